@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.25)
+project(firetrack VERSION 0.1.0 DESCRIPTION "Firefighting robot controller with video full closed loop" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every executable, tools and tests alike, lands in the build folder's bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(FIRETRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FIRETRACK_BUILD_BENCHMARKS "Build firetrack-bench (Google Benchmark)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(FiretrackDependencies)
+include(FiretrackWarnings)
+
+add_subdirectory(src)
+add_subdirectory(tools)
+
+if(FIRETRACK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
