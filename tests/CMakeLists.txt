@@ -1,1 +1,20 @@
+include(GoogleTest)
 
+# firetrack_add_test(NAME SOURCES a.cpp b.cpp LIBRARIES lib... [LABELS label...])
+# One GoogleTest executable; every test case becomes its own CTest test.
+function(firetrack_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main
+                                        firetrack_warnings)
+  target_compile_definitions(${name} PRIVATE
+    FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  set(labels unit ${ARG_LABELS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 120)
+endfunction()
+
+add_subdirectory(geometry)
+add_subdirectory(app)
+add_subdirectory(tools)
+add_subdirectory(format)
