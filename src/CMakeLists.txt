@@ -1,2 +1,3 @@
 add_subdirectory(geometry)
+add_subdirectory(config)
 add_subdirectory(app)

@@ -62,25 +62,31 @@ Expected<Eigen::Vector2d, LocaliseFailure> GroundLocaliser::ground_from_pixel(
   return Eigen::Vector2d{ground_point.x(), ground_point.y()};
 }
 
-std::optional<Eigen::Vector2d> GroundLocaliser::pixel_from_point(
-    const Eigen::Vector3d& point_m, const JointAngles& at_capture) const {
+std::optional<Projection> GroundLocaliser::project(const Eigen::Vector3d& point_m,
+                                                  const JointAngles& at_capture) const {
   const Eigen::Vector3d point_camera = kinematics_.ground_from_camera(at_capture).inverse() * point_m;
   if (!(point_camera.z() > kMinDepthM)) return std::nullopt;
   // Eq 1 with f = 1, then the lens model and the intrinsics.
   const Eigen::Vector2d normalised{point_camera.x() / point_camera.z(),
                                    point_camera.y() / point_camera.z()};
-  const Eigen::Vector2d pixel = camera_.pixel_from_normalised(normalised);
-  if (!camera_.contains(pixel)) return std::nullopt;
-  // Far outside the lens's field the distortion polynomial folds back onto
-  // the sensor; such a point is not really in view.
-  const std::optional<Eigen::Vector2d> back = camera_.normalised_from_pixel(pixel);
-  if (!back || (*back - normalised).norm() > 1e-9 * (1.0 + normalised.norm())) return std::nullopt;
-  return pixel;
+  Projection projection;
+  projection.pixel_px = camera_.pixel_from_normalised(normalised);
+  projection.visible = camera_.contains(projection.pixel_px);
+  if (projection.visible) {
+    // Far outside the lens's field the distortion polynomial folds back
+    // onto the sensor; such a point is not really in view.
+    const std::optional<Eigen::Vector2d> back = camera_.normalised_from_pixel(projection.pixel_px);
+    projection.visible =
+        back.has_value() && (*back - normalised).norm() <= 1e-9 * (1.0 + normalised.norm());
+  }
+  return projection;
 }
 
 std::optional<Eigen::Vector2d> GroundLocaliser::pixel_from_ground(
     const Eigen::Vector2d& ground_m, const JointAngles& at_capture) const {
-  return pixel_from_point({ground_m.x(), ground_m.y(), 0.0}, at_capture);
+  const std::optional<Projection> projection = project({ground_m.x(), ground_m.y(), 0.0}, at_capture);
+  if (!projection || !projection->visible) return std::nullopt;
+  return projection->pixel_px;
 }
 
 Expected<Eigen::Vector3d, LocaliseFailure> paper_camera_point_from_offset(double dm_m, double dn_m,

@@ -19,6 +19,13 @@ enum class LocaliseFailure {
 
 std::string_view describe(LocaliseFailure failure);
 
+// Where a point falls on the image plane: the pixel (possibly off the
+// sensor) and whether the camera actually sees it there.
+struct Projection {
+  Eigen::Vector2d pixel_px = Eigen::Vector2d::Zero();
+  bool visible = false;
+};
+
 class GroundLocaliser {
  public:
   GroundLocaliser(const RobotKinematics& kinematics, const CameraModel& camera);
@@ -33,9 +40,11 @@ class GroundLocaliser {
   std::optional<Eigen::Vector2d> pixel_from_ground(const Eigen::Vector2d& ground_m,
                                                    const JointAngles& at_capture) const;
 
-  // As pixel_from_ground, for any point in the ground frame.
-  std::optional<Eigen::Vector2d> pixel_from_point(const Eigen::Vector3d& point_m,
-                                                  const JointAngles& at_capture) const;
+  // Any point in the ground frame onto the image; nullopt where it lies
+  // behind the camera. visible is false off the sensor, and where the lens
+  // model folds a point far outside its field back onto the sensor.
+  std::optional<Projection> project(const Eigen::Vector3d& point_m,
+                                    const JointAngles& at_capture) const;
 
   const RobotKinematics& kinematics() const { return kinematics_; }
   const CameraModel& camera() const { return camera_; }

@@ -1,0 +1,47 @@
+#pragma once
+// firetrack's configuration: what the controller believes about its robot,
+// camera, compensation and jet. Loaded from TOML (config/firetrack.toml
+// documents every key) and validated completely before anything uses it.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "firetrack/geometry/aim_solver.hpp"
+#include "firetrack/geometry/ballistics.hpp"
+#include "firetrack/geometry/camera_model.hpp"
+#include "firetrack/geometry/compensation.hpp"
+#include "firetrack/geometry/kinematics.hpp"
+#include "firetrack/geometry/localisation.hpp"
+
+namespace firetrack::app {
+
+struct FiretrackConfig {
+  std::string source;  // the file it came from, for messages
+  geometry::RobotGeometry robot;
+  geometry::AimLimits limits;
+  geometry::CameraIntrinsics camera;
+  std::vector<double> compensation_breakpoints_deg;
+  std::vector<double> compensation_slopes;
+  geometry::JetParameters jet;
+};
+
+// Both throw config::ConfigError listing every problem, each with file,
+// line and key.
+FiretrackConfig load_config(const std::filesystem::path& path);
+FiretrackConfig parse_config(std::string_view toml_text, std::string source_name);
+
+// The geometry objects a validated configuration describes.
+struct GeometryModel {
+  explicit GeometryModel(const FiretrackConfig& config);
+
+  geometry::RobotKinematics kinematics;
+  geometry::CameraModel camera;
+  geometry::GroundLocaliser localiser;
+  geometry::ElevationCompensation compensation;
+  geometry::AimSolver aim_solver;
+  geometry::JetBallistics jet;
+};
+
+}  // namespace firetrack::app
