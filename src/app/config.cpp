@@ -26,10 +26,14 @@ void read_robot(TableReader& table, FiretrackConfig& config) {
   robot.link_m = table.required_number("link_m", NumberRange::between(0.0, kMaxLinkM));
   limits.monitoring_radius_m =
       table.required_number("monitoring_radius_m", NumberRange::positive(kMaxRadiusM));
-  limits.joint1_min_deg = table.number_or("joint1_min_deg", -180.0, NumberRange::between(-720.0, 720.0));
-  limits.joint1_max_deg = table.number_or("joint1_max_deg", 180.0, NumberRange::between(-720.0, 720.0));
-  limits.joint2_min_deg = table.number_or("joint2_min_deg", 0.0, NumberRange::between(-90.0, 180.0));
-  limits.joint2_max_deg = table.number_or("joint2_max_deg", 120.0, NumberRange::between(-90.0, 180.0));
+  limits.joint1_min_deg =
+      table.number_or("joint1_min_deg", -180.0, NumberRange::between(-720.0, 720.0));
+  limits.joint1_max_deg =
+      table.number_or("joint1_max_deg", 180.0, NumberRange::between(-720.0, 720.0));
+  limits.joint2_min_deg =
+      table.number_or("joint2_min_deg", 0.0, NumberRange::between(-90.0, 180.0));
+  limits.joint2_max_deg =
+      table.number_or("joint2_max_deg", 120.0, NumberRange::between(-90.0, 180.0));
   robot.joint1_zero_offset_deg =
       table.number_or("joint1_zero_offset_deg", 0.0, NumberRange::between(-180.0, 180.0));
   robot.joint2_zero_offset_deg =
@@ -40,7 +44,9 @@ void read_robot(TableReader& table, FiretrackConfig& config) {
   if (!(limits.joint2_max_deg > limits.joint2_min_deg)) {
     table.report("joint2_max_deg", "must be greater than joint2_min_deg");
   }
-  if (robot.link_m >= robot.height_m && table.has("link_m") && table.has("height_m")) {
+  // height_m falls back to 0 when it is itself wrong; then it has been
+  // reported already and this check would only echo it.
+  if (robot.height_m > 0.0 && robot.link_m >= robot.height_m) {
     table.report("link_m", "must be shorter than height_m: the outlet would reach the ground");
   }
   table.reject_unknown_keys();
@@ -55,9 +61,10 @@ void read_camera(TableReader& table, FiretrackConfig& config) {
   const bool opencv_form = table.has("fx_px") || table.has("fy_px") || table.has("cx_px") ||
                            table.has("cy_px") || table.has("distortion");
   if (paper_form && opencv_form) {
-    table.report("", "give the camera either in the paper's form (focal_length_m, "
-                     "linear_resolution_ppi) or as OpenCV intrinsics (fx_px, fy_px, cx_px, cy_px, "
-                     "distortion), not both");
+    table.report("",
+                 "give the camera either in the paper's form (focal_length_m, "
+                 "linear_resolution_ppi) or as OpenCV intrinsics (fx_px, fy_px, cx_px, cy_px, "
+                 "distortion), not both");
   } else if (paper_form) {
     geometry::PaperCameraForm paper;
     paper.focal_length_m = table.required_number("focal_length_m", NumberRange::positive(1.0));
@@ -70,16 +77,20 @@ void read_camera(TableReader& table, FiretrackConfig& config) {
     const NumberRange focal_range = NumberRange::positive(1e6);
     camera.fx_px = table.required_number("fx_px", focal_range);
     camera.fy_px = table.required_number("fy_px", focal_range);
-    camera.cx_px = table.required_number("cx_px", NumberRange::between(-0.5, camera.width_px - 0.5));
-    camera.cy_px = table.required_number("cy_px", NumberRange::between(-0.5, camera.height_px - 0.5));
-    const std::vector<double> distortion =
-        table.numbers_or("distortion", {0.0, 0.0, 0.0, 0.0, 0.0}, 5, NumberRange::between(-10.0, 10.0));
+    camera.cx_px =
+        table.required_number("cx_px", NumberRange::between(-0.5, camera.width_px - 0.5));
+    camera.cy_px =
+        table.required_number("cy_px", NumberRange::between(-0.5, camera.height_px - 0.5));
+    const std::vector<double> distortion = table.numbers_or("distortion", {0.0, 0.0, 0.0, 0.0, 0.0},
+                                                            5, NumberRange::between(-10.0, 10.0));
     if (distortion.size() == 5) {
-      camera.distortion = {distortion[0], distortion[1], distortion[2], distortion[3], distortion[4]};
+      camera.distortion = {distortion[0], distortion[1], distortion[2], distortion[3],
+                           distortion[4]};
     }
   } else {
-    table.report("", "the camera's focal length is missing: give focal_length_m and "
-                     "linear_resolution_ppi, or fx_px, fy_px, cx_px and cy_px");
+    table.report("",
+                 "the camera's focal length is missing: give focal_length_m and "
+                 "linear_resolution_ppi, or fx_px, fy_px, cx_px and cy_px");
   }
 
   auto& mount = config.robot.camera_mount;
@@ -97,14 +108,15 @@ void read_camera(TableReader& table, FiretrackConfig& config) {
 }
 
 void read_compensation(TableReader& table, FiretrackConfig& config) {
-  config.compensation_breakpoints_deg =
-      table.numbers_or("breakpoints_deg", geometry::ElevationCompensation::default_breakpoints_deg(),
-                       0, NumberRange::between(0.0, 180.0));
+  config.compensation_breakpoints_deg = table.numbers_or(
+      "breakpoints_deg", geometry::ElevationCompensation::default_breakpoints_deg(), 0,
+      NumberRange::between(0.0, 180.0));
   config.compensation_slopes = table.required_numbers("slopes", 0, NumberRange::between(-5.0, 5.0));
   if (!config.compensation_slopes.empty() && config.compensation_breakpoints_deg.size() >= 1) {
     const auto built = geometry::ElevationCompensation::create(config.compensation_breakpoints_deg,
                                                                config.compensation_slopes);
-    if (!built) table.report(table.has("breakpoints_deg") ? "breakpoints_deg" : "slopes", built.error());
+    if (!built)
+      table.report(table.has("breakpoints_deg") ? "breakpoints_deg" : "slopes", built.error());
   }
   table.reject_unknown_keys();
 }
@@ -124,7 +136,8 @@ FiretrackConfig read_config(TomlDocument& document) {
   TableReader root = document.root();
   if (auto robot = root.required_table("robot")) read_robot(*robot, config);
   if (auto camera = root.required_table("camera")) read_camera(*camera, config);
-  if (auto compensation = root.required_table("compensation")) read_compensation(*compensation, config);
+  if (auto compensation = root.required_table("compensation"))
+    read_compensation(*compensation, config);
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
   root.reject_unknown_keys();
   document.throw_if_issues();

@@ -201,7 +201,8 @@ double TableReader::required_number(std::string_view key, const NumberRange& ran
   return read_number(key, range).value_or(range.min);
 }
 
-double TableReader::number_or(std::string_view key, double default_value, const NumberRange& range) {
+double TableReader::number_or(std::string_view key, double default_value,
+                              const NumberRange& range) {
   return read_number(key, range).value_or(default_value);
 }
 
@@ -307,7 +308,8 @@ std::optional<std::vector<double>> TableReader::read_numbers(std::string_view ke
     const std::string element_name = "element " + std::to_string(index + 1);
     const int element_line = line_of_node(element) > 0 ? line_of_node(element) : line_of(key);
     if (!element.is_number()) {
-      report_at(element_line, key, element_name + " must be a number, not " + std::string(type_name(element)));
+      report_at(element_line, key,
+                element_name + " must be a number, not " + std::string(type_name(element)));
       all_valid = false;
       continue;
     }
@@ -316,8 +318,9 @@ std::optional<std::vector<double>> TableReader::read_numbers(std::string_view ke
       report_at(element_line, key, element_name + " must be a finite number");
       all_valid = false;
     } else if (!range.contains(value)) {
-      report_at(element_line, key,
-                element_name + " must be " + range.describe() + " (got " + format_number(value) + ")");
+      report_at(
+          element_line, key,
+          element_name + " must be " + range.describe() + " (got " + format_number(value) + ")");
       all_valid = false;
     }
     values.push_back(value);

@@ -27,9 +27,8 @@ Expected<AimCorrection, CorrectionFailure> correction_from_ground_error(
   const double fire_range_m = fire_m.norm();
   const double landing_range_m = landing_m.norm();
   if (fire_range_m >= min_bearing_radius_m && landing_range_m >= min_bearing_radius_m) {
-    correction.delta_theta1_deg =
-        wrap_degrees(degrees_from_radians(std::atan2(fire_m.y(), fire_m.x()) -
-                                          std::atan2(landing_m.y(), landing_m.x())));
+    correction.delta_theta1_deg = wrap_degrees(degrees_from_radians(
+        std::atan2(fire_m.y(), fire_m.x()) - std::atan2(landing_m.y(), landing_m.x())));
   }
   correction.delta_theta2_deg = (fire_range_m - landing_range_m) / range_slope_m_per_deg;
   return correction;

@@ -20,7 +20,8 @@ std::optional<double> azimuth_within_limits(double azimuth_deg, double current_d
   for (int turns = -2; turns <= 2; ++turns) {
     const double candidate = nearest + 360.0 * turns;
     if (candidate < min_deg || candidate > max_deg) continue;
-    if (!best || std::abs(candidate - current_deg) < std::abs(*best - current_deg)) best = candidate;
+    if (!best || std::abs(candidate - current_deg) < std::abs(*best - current_deg))
+      best = candidate;
   }
   return best;
 }

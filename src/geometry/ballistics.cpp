@@ -16,7 +16,8 @@ struct Derivative {
   Eigen::Vector3d acceleration_mps2;
 };
 
-Derivative derivative(const JetState& state, const JetParameters& jet, const Eigen::Vector3d& wind) {
+Derivative derivative(const JetState& state, const JetParameters& jet,
+                      const Eigen::Vector3d& wind) {
   const Eigen::Vector3d relative = state.velocity_mps - wind;
   Eigen::Vector3d acceleration = -jet.drag_per_m * relative.norm() * relative;
   acceleration.z() -= jet.gravity_mps2;
@@ -24,7 +25,8 @@ Derivative derivative(const JetState& state, const JetParameters& jet, const Eig
 }
 
 JetState advance(const JetState& state, const Derivative& slope, double dt) {
-  return {state.position_m + dt * slope.velocity_mps, state.velocity_mps + dt * slope.acceleration_mps2};
+  return {state.position_m + dt * slope.velocity_mps,
+          state.velocity_mps + dt * slope.acceleration_mps2};
 }
 
 JetState rk4_step(const JetState& state, double dt, const JetParameters& jet,
@@ -132,7 +134,8 @@ Expected<JetLanding, BallisticsFailure> JetBallistics::landing(const JointAngles
 }
 
 Expected<JetLanding, BallisticsFailure> JetBallistics::trajectory(
-    const JointAngles& command, double sample_period_s, std::vector<Eigen::Vector3d>& points) const {
+    const JointAngles& command, double sample_period_s,
+    std::vector<Eigen::Vector3d>& points) const {
   points.clear();
   if (!(sample_period_s > 0.0)) return unexpected(BallisticsFailure::invalid_parameters);
   double next_sample_s = 0.0;

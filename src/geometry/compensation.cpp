@@ -59,7 +59,8 @@ Expected<ElevationCompensation, std::string> ElevationCompensation::create(
     return unexpected(message.str());
   }
   for (std::size_t i = 0; i < slopes.size(); ++i) {
-    if (!std::isfinite(slopes[i])) return unexpected("slope k" + std::to_string(i + 1) + " is not finite");
+    if (!std::isfinite(slopes[i]))
+      return unexpected("slope k" + std::to_string(i + 1) + " is not finite");
   }
   return ElevationCompensation(std::move(breakpoints_deg), std::move(slopes));
 }
@@ -67,8 +68,8 @@ Expected<ElevationCompensation, std::string> ElevationCompensation::create(
 double ElevationCompensation::compensation_deg(double line_of_sight_theta2_deg) const {
   double total_deg = 0.0;
   for (std::size_t segment = 0; segment < slopes_.size(); ++segment) {
-    total_deg += slopes_[segment] *
-                 segment_extent_deg(breakpoints_deg_, segment, line_of_sight_theta2_deg);
+    total_deg +=
+        slopes_[segment] * segment_extent_deg(breakpoints_deg_, segment, line_of_sight_theta2_deg);
   }
   return total_deg;
 }
@@ -89,7 +90,8 @@ Expected<CompensationFit, std::string> fit_compensation_slopes(
   if (std::string problem = check_breakpoints(breakpoints_deg); !problem.empty()) {
     return unexpected(problem);
   }
-  if (!(height_m > 0.0) || !std::isfinite(height_m)) return unexpected(std::string("height must be positive"));
+  if (!(height_m > 0.0) || !std::isfinite(height_m))
+    return unexpected(std::string("height must be positive"));
   if (shots.empty()) return unexpected(std::string("no shots to fit"));
   const std::size_t segment_count = breakpoints_deg.size() - 1;
   const auto shot_count = static_cast<Eigen::Index>(shots.size());
@@ -101,7 +103,8 @@ Expected<CompensationFit, std::string> fit_compensation_slopes(
         shot.landing_range_m < 0.0) {
       return unexpected("shot " + std::to_string(row + 1) + " has a non-finite or negative value");
     }
-    const double line_of_sight_deg = degrees_from_radians(std::atan(shot.landing_range_m / height_m));
+    const double line_of_sight_deg =
+        degrees_from_radians(std::atan(shot.landing_range_m / height_m));
     needed_deg(row) = shot.command_theta2_deg - line_of_sight_deg;
     for (std::size_t segment = 0; segment < segment_count; ++segment) {
       basis(row, static_cast<Eigen::Index>(segment)) =

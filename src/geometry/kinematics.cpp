@@ -23,7 +23,8 @@ Eigen::Isometry3d nozzle_from_camera_transform(const CameraMount& mount) {
 }  // namespace
 
 RobotKinematics::RobotKinematics(const RobotGeometry& geometry)
-    : geometry_(geometry), nozzle_from_camera_(nozzle_from_camera_transform(geometry.camera_mount)) {}
+    : geometry_(geometry),
+      nozzle_from_camera_(nozzle_from_camera_transform(geometry.camera_mount)) {}
 
 JointAngles RobotKinematics::geometric_from_joint(const JointAngles& joint) const {
   return {joint.theta1_deg + geometry_.joint1_zero_offset_deg,

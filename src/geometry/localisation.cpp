@@ -63,8 +63,9 @@ Expected<Eigen::Vector2d, LocaliseFailure> GroundLocaliser::ground_from_pixel(
 }
 
 std::optional<Projection> GroundLocaliser::project(const Eigen::Vector3d& point_m,
-                                                  const JointAngles& at_capture) const {
-  const Eigen::Vector3d point_camera = kinematics_.ground_from_camera(at_capture).inverse() * point_m;
+                                                   const JointAngles& at_capture) const {
+  const Eigen::Vector3d point_camera =
+      kinematics_.ground_from_camera(at_capture).inverse() * point_m;
   if (!(point_camera.z() > kMinDepthM)) return std::nullopt;
   // Eq 1 with f = 1, then the lens model and the intrinsics.
   const Eigen::Vector2d normalised{point_camera.x() / point_camera.z(),
@@ -84,7 +85,8 @@ std::optional<Projection> GroundLocaliser::project(const Eigen::Vector3d& point_
 
 std::optional<Eigen::Vector2d> GroundLocaliser::pixel_from_ground(
     const Eigen::Vector2d& ground_m, const JointAngles& at_capture) const {
-  const std::optional<Projection> projection = project({ground_m.x(), ground_m.y(), 0.0}, at_capture);
+  const std::optional<Projection> projection =
+      project({ground_m.x(), ground_m.y(), 0.0}, at_capture);
   if (!projection || !projection->visible) return std::nullopt;
   return projection->pixel_px;
 }

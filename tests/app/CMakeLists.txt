@@ -1,1 +1,1 @@
-
+firetrack_add_test(firetrack_app_tests SOURCES config_test.cpp LIBRARIES firetrack_app)

@@ -1,1 +1,9 @@
+add_library(firetrack_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp)
+target_include_directories(firetrack_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(firetrack_test_support PRIVATE FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(firetrack_test_support PRIVATE firetrack_warnings)
 
+firetrack_add_test(firetrack_tool_tests SOURCES calibrate_cli_test.cpp
+                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
+# The tests run the tools, so the tools must be built first.
+add_dependencies(firetrack_tool_tests firetrack-calibrate)

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   std::vector<char*> arguments(argv, argv + argc);
   bool repetitions_given = false;
   for (int index = 1; index < argc; ++index) {
-    if (std::string_view(argv[index]).starts_with("--benchmark_repetitions")) repetitions_given = true;
+    if (std::string_view(argv[index]).starts_with("--benchmark_repetitions"))
+      repetitions_given = true;
   }
   std::string repetitions = "--benchmark_repetitions=9";
   std::string aggregates = "--benchmark_report_aggregates_only=true";

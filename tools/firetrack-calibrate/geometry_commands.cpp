@@ -10,7 +10,9 @@ namespace firetrack::tools {
 
 namespace {
 
-nlohmann::json pair(const Eigen::Vector2d& value) { return nlohmann::json::array({value.x(), value.y()}); }
+nlohmann::json pair(const Eigen::Vector2d& value) {
+  return nlohmann::json::array({value.x(), value.y()});
+}
 
 nlohmann::json aim_json(const geometry::AimSolution& aim) {
   nlohmann::json output = {
@@ -41,7 +43,8 @@ CommandResult locate_command(const app::GeometryModel& model, const geometry::Jo
                              const Eigen::Vector2d& pixel_px) {
   const auto ground = model.localiser.ground_from_pixel(pixel_px, joints);
   if (!ground) {
-    return {{{"error", std::string(geometry::describe(ground.error()))}}, kExitNoGroundIntersection};
+    return {{{"error", std::string(geometry::describe(ground.error()))}},
+            kExitNoGroundIntersection};
   }
   return {{{"ground_m", pair(*ground)}}, 0};
 }
@@ -56,10 +59,11 @@ CommandResult layout_command(const app::GeometryModel& model, const LayoutOption
     const double azimuth_deg = geometry::degrees_from_radians(std::atan2(fire.y(), fire.x()));
     const geometry::JointAngles scan_stop{azimuth_deg + options.stop_offset_deg,
                                           options.scan_theta2_deg};
-    nlohmann::json entry = {{"fire_m", pair(fire)},
-                            {"range_m", fire.norm()},
-                            {"scan_stop", {{"theta1_deg", scan_stop.theta1_deg},
-                                           {"theta2_deg", scan_stop.theta2_deg}}}};
+    nlohmann::json entry = {
+        {"fire_m", pair(fire)},
+        {"range_m", fire.norm()},
+        {"scan_stop",
+         {{"theta1_deg", scan_stop.theta1_deg}, {"theta2_deg", scan_stop.theta2_deg}}}};
     const auto pixel = model.localiser.pixel_from_ground(fire, scan_stop);
     if (!pixel) {
       entry["visible"] = false;
@@ -102,7 +106,8 @@ std::string layout_table(const nlohmann::json& layout) {
         error = line;
       }
     }
-    std::snprintf(line, sizeof line, "(%6.1f, %6.1f)  %7.2f  %-21s  %-20s  %-8s  %10.2f  %10.2f  %9.2f  %18.2f%s\n",
+    std::snprintf(line, sizeof line,
+                  "(%6.1f, %6.1f)  %7.2f  %-21s  %-20s  %-8s  %10.2f  %10.2f  %9.2f  %18.2f%s\n",
                   fire["fire_m"][0].get<double>(), fire["fire_m"][1].get<double>(),
                   fire["range_m"].get<double>(), seen.c_str(), located.c_str(), error.c_str(),
                   aim["theta1_deg"].get<double>(), aim["theta2_deg"].get<double>(),

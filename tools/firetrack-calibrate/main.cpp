@@ -26,7 +26,8 @@ constexpr int kExitUsage = 2;
 Eigen::Vector2d pair_or_throw(const std::string& text, const std::string& option) {
   const auto value = parse_pair(text);
   if (!value) {
-    throw CLI::ValidationError(option, "expected two numbers separated by a comma, got '" + text + "'");
+    throw CLI::ValidationError(option,
+                               "expected two numbers separated by a comma, got '" + text + "'");
   }
   return {(*value)[0], (*value)[1]};
 }
@@ -39,7 +40,8 @@ int usage_error(const CLI::App& app, const CLI::Error& error) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"firetrack-calibrate: the geometry of a firetrack installation, one JSON object per call"};
+  CLI::App app{
+      "firetrack-calibrate: the geometry of a firetrack installation, one JSON object per call"};
   app.require_subcommand(1);
 
   std::string config_path;
@@ -61,12 +63,14 @@ int main(int argc, char** argv) {
     command->add_option("--theta2", theta2_deg, "joint 2 angle at capture, degrees")->required();
   };
 
-  CLI::App* project = app.add_subcommand("project", "ground point -> pixel: {\"pixel\": [u, v], \"visible\": bool}");
+  CLI::App* project = app.add_subcommand(
+      "project", "ground point -> pixel: {\"pixel\": [u, v], \"visible\": bool}");
   add_config(project);
   add_joints(project);
   project->add_option("--ground", ground_text, "ground point X,Y in metres")->required();
 
-  CLI::App* locate = app.add_subcommand("locate", "pixel -> ground point (eq 1 to 7): {\"ground_m\": [x, y]}");
+  CLI::App* locate =
+      app.add_subcommand("locate", "pixel -> ground point (eq 1 to 7): {\"ground_m\": [x, y]}");
   add_config(locate);
   add_joints(locate);
   locate->add_option("--pixel", pixel_text, "pixel U,V")->required();
@@ -76,8 +80,9 @@ int main(int argc, char** argv) {
   aim->add_option("--target", target_text, "ground target X,Y in metres")->required();
 
   CLI::App* layout = app.add_subcommand(
-      "layout", "for each fire: the pixel it is seen at from a scan stop, the ground point located "
-                "back from it, and the joint command");
+      "layout",
+      "for each fire: the pixel it is seen at from a scan stop, the ground point located "
+      "back from it, and the joint command");
   add_config(layout);
   layout->add_option("--fire", fire_texts, "fire X,Y in metres (repeatable)")->required();
   layout->add_option("--scan-theta2", scan_theta2_deg, "camera elevation during the scan, degrees");

@@ -11,8 +11,8 @@ namespace firetrack::config {
 
 struct ConfigIssue {
   std::string file;
-  int line = 0;         // 1-based; 0 where no line applies (an unreadable file)
-  std::string key;      // dotted path, e.g. "robot.height_m"; empty for syntax errors
+  int line = 0;     // 1-based; 0 where no line applies (an unreadable file)
+  std::string key;  // dotted path, e.g. "robot.height_m"; empty for syntax errors
   std::string message;
 
   // "file:line: key: message"

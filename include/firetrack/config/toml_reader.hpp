@@ -4,6 +4,8 @@
 // every key left unread is reported as unknown, and every problem is kept
 // (not just the first) so that one run lists all of them.
 
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -11,8 +13,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "firetrack/config/config_error.hpp"
 

@@ -7,8 +7,12 @@
 
 namespace firetrack::geometry {
 
-constexpr double radians_from_degrees(double angle_deg) { return angle_deg * std::numbers::pi / 180.0; }
-constexpr double degrees_from_radians(double angle_rad) { return angle_rad * 180.0 / std::numbers::pi; }
+constexpr double radians_from_degrees(double angle_deg) {
+  return angle_deg * std::numbers::pi / 180.0;
+}
+constexpr double degrees_from_radians(double angle_rad) {
+  return angle_rad * 180.0 / std::numbers::pi;
+}
 
 // Wraps an angle into (-180, 180].
 inline double wrap_degrees(double angle_deg) {

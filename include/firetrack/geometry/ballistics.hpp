@@ -18,16 +18,16 @@ inline constexpr double kStandardGravityMps2 = 9.80665;
 inline constexpr double kWaterDensityKgPerM3 = 998.2;  // at 20 degrees C
 
 struct JetParameters {
-  double pressure_mpa = 0.8;                 // gauge pressure at the nozzle
-  double nozzle_velocity_coefficient = 0.97; // exit speed over Bernoulli's ideal
+  double pressure_mpa = 0.8;                  // gauge pressure at the nozzle
+  double nozzle_velocity_coefficient = 0.97;  // exit speed over Bernoulli's ideal
   // Quadratic drag: deceleration = drag_per_m * |v - wind| * (v - wind). An
   // effective figure for a jet breaking into drops; fitted, not derived.
   double drag_per_m = 0.0;
   Eigen::Vector2d wind_mps = Eigen::Vector2d::Zero();
   double gravity_mps2 = kStandardGravityMps2;
   double water_density_kg_per_m3 = kWaterDensityKgPerM3;
-  double step_s = 0.002;        // integration step (RK4)
-  double max_flight_s = 20.0;   // a jet still airborne after this is an error
+  double step_s = 0.002;       // integration step (RK4)
+  double max_flight_s = 20.0;  // a jet still airborne after this is an error
 };
 
 // Bernoulli: v = Cv * sqrt(2 p / rho).

@@ -12,8 +12,8 @@
 namespace firetrack::geometry {
 
 enum class LocaliseFailure {
-  undistortion_failed,   // the pixel lies where the lens model cannot be inverted
-  at_or_above_horizon,   // the pixel's ray never meets the ground in front of the camera
+  undistortion_failed,  // the pixel lies where the lens model cannot be inverted
+  at_or_above_horizon,  // the pixel's ray never meets the ground in front of the camera
   camera_not_above_ground,
 };
 
@@ -33,7 +33,7 @@ class GroundLocaliser {
   // The ground point (z = 0) seen at a pixel, given the joint angles at the
   // frame's capture.
   Expected<Eigen::Vector2d, LocaliseFailure> ground_from_pixel(const Eigen::Vector2d& pixel_px,
-                                                              const JointAngles& at_capture) const;
+                                                               const JointAngles& at_capture) const;
 
   // The pixel where a ground point appears, or nullopt where it is not in
   // view (behind the camera or off the sensor).

@@ -1,0 +1,231 @@
+// Configuration loading: the example files load, and every kind of mistake
+// gives one error line naming the file, the line and the key.
+
+#include "firetrack/app/config.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "firetrack/config/config_error.hpp"
+
+namespace {
+
+using firetrack::app::FiretrackConfig;
+using firetrack::app::GeometryModel;
+using firetrack::app::load_config;
+using firetrack::app::parse_config;
+using firetrack::config::ConfigError;
+using testing::HasSubstr;
+
+// A complete, valid configuration; line numbers below refer to it.
+const std::string kValid = R"([robot]
+height_m = 25.0
+link_m = 0.6
+monitoring_radius_m = 60.0
+
+[camera]
+width_px = 1280
+height_px = 720
+focal_length_m = 0.004
+linear_resolution_ppi = 7055.6
+
+[compensation]
+slopes = [0.5, 0.1, 0.3, 1.2]
+
+[jet]
+pressure_mpa = 0.8
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The message of the ConfigError that parsing `text` throws, or a failure.
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "site.toml");
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return {};
+}
+
+TEST(ConfigLoading, ValidTextLoadsWithDocumentedDefaults) {
+  const FiretrackConfig config = parse_config(kValid, "site.toml");
+  EXPECT_DOUBLE_EQ(config.robot.height_m, 25.0);
+  EXPECT_DOUBLE_EQ(config.robot.link_m, 0.6);
+  EXPECT_DOUBLE_EQ(config.limits.monitoring_radius_m, 60.0);
+  EXPECT_DOUBLE_EQ(config.limits.joint2_max_deg, 120.0);
+  EXPECT_EQ(config.compensation_breakpoints_deg, (std::vector<double>{35, 50, 55, 60, 65}));
+  EXPECT_DOUBLE_EQ(config.jet.nozzle_velocity_coefficient, 0.97);
+  // Paper form: fx = f / (0.0254 / P).
+  EXPECT_NEAR(config.camera.fx_px, 0.004 / (0.0254 / 7055.6), 1e-9);
+  EXPECT_DOUBLE_EQ(config.camera.cx_px, 639.5);
+  EXPECT_EQ(config.source, "site.toml");
+}
+
+TEST(ConfigLoading, IntegersAreAcceptedForRealNumbers) {
+  const FiretrackConfig config =
+      parse_config(replaced(kValid, "height_m = 25.0", "height_m = 25"), "s");
+  EXPECT_DOUBLE_EQ(config.robot.height_m, 25.0);
+}
+
+TEST(ConfigLoading, ExampleConfigsLoadAndBuildAGeometryModel) {
+  for (const char* name : {"config/firetrack.toml", "config/sim.toml"}) {
+    const std::filesystem::path path = std::filesystem::path(FIRETRACK_SOURCE_DIR) / name;
+    const FiretrackConfig config = load_config(path);
+    const GeometryModel model(config);
+    EXPECT_GT(model.camera.horizontal_fov_deg(), 30.0) << name;
+    // The paper's farthest test point is served by the simulated layout.
+    if (std::string(name) == "config/sim.toml") {
+      EXPECT_TRUE(model.aim_solver.aim({45.0, 45.0}).reachable());
+    }
+  }
+}
+
+TEST(ConfigErrors, UnknownKeyNamesFileLineAndKey) {
+  const std::string message =
+      error_of(replaced(kValid, "link_m = 0.6", "link_m = 0.6\nlink_mm = 600"));
+  EXPECT_THAT(message, HasSubstr("site.toml:4: robot.link_mm: unknown key"));
+}
+
+TEST(ConfigErrors, UnknownTableIsReported) {
+  const std::string message = error_of(kValid + "\n[robto]\nheight_m = 3\n");
+  EXPECT_THAT(message, HasSubstr("site.toml:18: robto: unknown table"));
+}
+
+TEST(ConfigErrors, WrongTypeIsReported) {
+  const std::string message = error_of(replaced(kValid, "height_m = 25.0", "height_m = \"25\""));
+  EXPECT_THAT(message, HasSubstr("site.toml:2: robot.height_m: must be a number, not a string"));
+}
+
+TEST(ConfigErrors, FractionalImageSizeIsReported) {
+  const std::string message = error_of(replaced(kValid, "width_px = 1280", "width_px = 1280.5"));
+  EXPECT_THAT(message, HasSubstr("site.toml:7: camera.width_px: must be a whole number"));
+}
+
+TEST(ConfigErrors, MissingRequiredKeyPointsAtItsTable) {
+  const std::string message = error_of(replaced(kValid, "height_m = 25.0\n", ""));
+  EXPECT_THAT(message, HasSubstr("site.toml:1: robot.height_m: required key is missing"));
+}
+
+TEST(ConfigErrors, MissingRequiredTableIsReported) {
+  const std::string message = error_of(replaced(kValid, "[jet]\npressure_mpa = 0.8\n", ""));
+  EXPECT_THAT(message, HasSubstr("site.toml:1: jet: required table is missing"));
+}
+
+TEST(ConfigErrors, OutOfRangeValueSaysTheRangeAndTheValue) {
+  const std::string message = error_of(replaced(kValid, "height_m = 25.0", "height_m = -3"));
+  EXPECT_THAT(message, HasSubstr("site.toml:2: robot.height_m: must be greater than 0"));
+  EXPECT_THAT(message, HasSubstr("(got -3)"));
+}
+
+TEST(ConfigErrors, NonFiniteValuesAreRejected) {
+  EXPECT_THAT(error_of(replaced(kValid, "height_m = 25.0", "height_m = nan")),
+              HasSubstr("robot.height_m: must be a finite number"));
+  EXPECT_THAT(error_of(replaced(kValid, "pressure_mpa = 0.8", "pressure_mpa = inf")),
+              HasSubstr("site.toml:16: jet.pressure_mpa: must be a finite number"));
+  EXPECT_THAT(error_of(replaced(kValid, "[0.5, 0.1, 0.3, 1.2]", "[0.5, -inf, 0.3, 1.2]")),
+              HasSubstr("site.toml:13: compensation.slopes: element 2 must be a finite number"));
+}
+
+TEST(ConfigErrors, EveryProblemIsListedAtOnce) {
+  std::string text = replaced(kValid, "height_m = 25.0", "height_m = -3");
+  text = replaced(text, "pressure_mpa = 0.8", "pressure_mpa = \"high\"");
+  try {
+    parse_config(text, "site.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    ASSERT_EQ(error.issues().size(), 2u);
+    EXPECT_EQ(error.issues()[0].key, "robot.height_m");
+    EXPECT_EQ(error.issues()[1].key, "jet.pressure_mpa");
+    EXPECT_EQ(error.issues()[1].line, 16);
+  }
+}
+
+TEST(ConfigErrors, SyntaxErrorNamesTheLine) {
+  const std::string message = error_of(replaced(kValid, "link_m = 0.6", "link_m = = 0.6"));
+  EXPECT_THAT(message, HasSubstr("site.toml:3: syntax error"));
+}
+
+TEST(ConfigErrors, MissingFileIsReported) {
+  try {
+    load_config("/nonexistent/firetrack.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("/nonexistent/firetrack.toml: the file does not exist"));
+  }
+}
+
+TEST(ConfigErrors, DirectoryInsteadOfFileIsReported) {
+  try {
+    load_config(FIRETRACK_SOURCE_DIR);
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("the file cannot be read"));
+  }
+}
+
+TEST(ConfigErrors, BothCameraFormsAtOnceAreRefused) {
+  const std::string message = error_of(
+      replaced(kValid, "focal_length_m = 0.004", "focal_length_m = 0.004\nfx_px = 1111.0"));
+  EXPECT_THAT(message,
+              HasSubstr("site.toml:6: camera: give the camera either in the paper's form"));
+}
+
+TEST(ConfigErrors, CameraWithoutFocalLengthIsRefused) {
+  std::string text = replaced(kValid, "focal_length_m = 0.004\n", "");
+  text = replaced(text, "linear_resolution_ppi = 7055.6\n", "");
+  EXPECT_THAT(error_of(text), HasSubstr("camera: the camera's focal length is missing"));
+}
+
+TEST(ConfigErrors, OpenCvFormNeedsEveryIntrinsic) {
+  const std::string text =
+      replaced(kValid, "focal_length_m = 0.004\nlinear_resolution_ppi = 7055.6",
+               "fx_px = 1100.0\nfy_px = 1100.0\ncx_px = 640.0\ndistortion = [0.1, 0.0, 0.0]");
+  const std::string message = error_of(text);
+  EXPECT_THAT(message, HasSubstr("camera.cy_px: required key is missing"));
+  EXPECT_THAT(message, HasSubstr("camera.distortion: must have exactly 5 numbers (got 3)"));
+}
+
+TEST(ConfigErrors, SlopeCountMustMatchBreakpoints) {
+  const std::string message = error_of(replaced(kValid, "[0.5, 0.1, 0.3, 1.2]", "[0.5, 0.1, 0.3]"));
+  EXPECT_THAT(
+      message,
+      HasSubstr("site.toml:13: compensation.slopes: needs one slope fewer than breakpoints"));
+}
+
+TEST(ConfigErrors, BreakpointsMustIncrease) {
+  const std::string message = error_of(
+      replaced(kValid, "slopes = ", "breakpoints_deg = [35.0, 50.0, 50.0, 60.0, 65.0]\nslopes = "));
+  EXPECT_THAT(
+      message,
+      HasSubstr("site.toml:13: compensation.breakpoints_deg: breakpoints must increase strictly"));
+}
+
+TEST(ConfigErrors, JointLimitsMustBeOrdered) {
+  const std::string message = error_of(replaced(
+      kValid, "link_m = 0.6", "link_m = 0.6\njoint2_min_deg = 50.0\njoint2_max_deg = 40.0"));
+  EXPECT_THAT(message,
+              HasSubstr("site.toml:5: robot.joint2_max_deg: must be greater than joint2_min_deg"));
+}
+
+TEST(ConfigErrors, LinkLongerThanHeightIsRefused) {
+  const std::string message = error_of(replaced(kValid, "height_m = 25.0", "height_m = 0.5"));
+  EXPECT_THAT(message, HasSubstr("robot.link_m: must be shorter than height_m"));
+}
+
+TEST(ConfigErrors, TableGivenAsValueIsReported) {
+  const std::string message = error_of("robot = 3\n" + replaced(kValid, "[robot]\n", "[robot2]\n"));
+  EXPECT_THAT(message, HasSubstr("site.toml:1: robot: must be a table, not an integer"));
+}
+
+}  // namespace
