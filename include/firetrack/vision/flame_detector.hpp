@@ -1,0 +1,87 @@
+#pragma once
+// Flame candidates in one IR-filter frame (paper §2 and §5): with the
+// 4.2-4.5 um filter in, a flame is a bright blob on a dim background.
+// Grey conversion, a threshold from the frame's own statistics, the paper's
+// dilate/erode clean-up, connected components, then filters on area,
+// brightness against the background and compactness.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "firetrack/vision/frame_quality.hpp"
+
+namespace firetrack::vision {
+
+struct FlameDetectorParams {
+  // Work on a copy reduced by this factor (1, 2 or 4) to find the blobs;
+  // each blob is then measured at full resolution.
+  int reduction = 2;
+  // Threshold = median + threshold_sigmas * robust sigma, but never below
+  // min_threshold_grey nor above max_threshold_grey.
+  double threshold_sigmas = 8.0;
+  int min_threshold_grey = 90;
+  int max_threshold_grey = 200;
+  // Candidate filters. Areas are for a 1280x720 frame and scale with the
+  // frame's pixel count.
+  double min_area_px_at_720p = 40.0;
+  double max_area_fraction = 0.25;
+  int min_peak_grey = 150;
+  // The blob's mean over the background's median, in grey levels.
+  double min_mean_contrast_grey = 60.0;
+  // Share of the bounding box the blob fills, and the limits of its
+  // width-to-height ratio: flames are compact, neither lines nor rings.
+  double min_fill_ratio = 0.25;
+  double min_aspect_ratio = 0.15;
+  double max_aspect_ratio = 4.0;
+  // Rows at the bottom of the blob averaged for its base centre, as a share
+  // of its height (at least 2 rows).
+  double base_band_fraction = 0.12;
+  FrameQualityLimits quality;
+};
+
+struct FlameCandidate {
+  cv::Point2d bottom_px;    // centre of the flame's base: the point the paper localises
+  cv::Point2d centroid_px;
+  cv::Rect bbox_px;
+  double area_px = 0.0;
+  double peak_intensity = 0.0;
+  double mean_intensity = 0.0;
+  double confidence = 0.0;  // 0..1
+};
+
+struct FlameDetection {
+  FrameVerdict verdict = FrameVerdict::invalid;
+  double background_grey = 0.0;
+  double threshold_grey = 0.0;
+  std::vector<FlameCandidate> candidates;  // largest first
+};
+
+// Holds its working buffers, so that steady-state detection allocates
+// nothing once the frame size is stable. Not thread-safe: one per thread.
+class FlameDetector {
+ public:
+  explicit FlameDetector(const FlameDetectorParams& params = {});
+
+  // frame: CV_8UC1 or CV_8UC3 (BGR). `detection` is overwritten (its
+  // vector's capacity is reused).
+  void detect(const cv::Mat& frame, FlameDetection& detection);
+
+  const FlameDetectorParams& params() const { return params_; }
+
+ private:
+  void measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bbox, double threshold,
+                    double background, FlameCandidate& candidate) const;
+
+  FlameDetectorParams params_;
+  cv::Mat grey_;
+  cv::Mat reduced_;
+  cv::Mat binary_;
+  cv::Mat cleaned_;
+  cv::Mat labels_;
+  cv::Mat stats_;
+  cv::Mat centroids_;
+  cv::Mat morphology_kernel_;
+  GreyStatistics statistics_;
+};
+
+}  // namespace firetrack::vision

@@ -1,0 +1,160 @@
+#include "firetrack/vision/flame_detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace firetrack::vision {
+
+namespace {
+
+constexpr double kReferencePixels = 1280.0 * 720.0;
+
+double clamp01(double value) { return std::clamp(value, 0.0, 1.0); }
+
+}  // namespace
+
+FlameDetector::FlameDetector(const FlameDetectorParams& params)
+    : params_(params),
+      morphology_kernel_(cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3))) {
+  params_.reduction = std::clamp(params_.reduction, 1, 4);
+}
+
+void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bbox,
+                                 double threshold, double background,
+                                 FlameCandidate& candidate) const {
+  const int reduction = params_.reduction;
+  // The blob at full resolution, with a margin for what the reduction blurred.
+  const cv::Rect roi =
+      cv::Rect(reduced_bbox.x * reduction - reduction, reduced_bbox.y * reduction - reduction,
+               (reduced_bbox.width + 2) * reduction, (reduced_bbox.height + 2) * reduction) &
+      cv::Rect(0, 0, grey.cols, grey.rows);
+
+  int peak = 0;
+  for (int row = roi.y; row < roi.br().y; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = roi.x; column < roi.br().x; ++column) peak = std::max<int>(peak, pixels[column]);
+  }
+  // Measure the blob at half its own height above the background: for a
+  // blurred edge that level crosses at the edge itself, so the base found is
+  // not pushed down by the flame's glow.
+  const double level = std::max(threshold, background + 0.5 * (peak - background));
+
+  double area = 0.0;
+  double sum_intensity = 0.0;
+  double sum_u = 0.0;
+  double sum_v = 0.0;
+  int min_u = roi.br().x;
+  int max_u = roi.x - 1;
+  int min_v = roi.br().y;
+  int max_v = roi.y - 1;
+  for (int row = roi.y; row < roi.br().y; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = roi.x; column < roi.br().x; ++column) {
+      if (pixels[column] < level) continue;
+      area += 1.0;
+      sum_intensity += pixels[column];
+      sum_u += column;
+      sum_v += row;
+      min_u = std::min(min_u, column);
+      max_u = std::max(max_u, column);
+      min_v = std::min(min_v, row);
+      max_v = std::max(max_v, row);
+    }
+  }
+  if (area <= 0.0) {
+    candidate.area_px = 0.0;
+    return;
+  }
+  const int height = max_v - min_v + 1;
+  const int band_rows = std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
+  double band_sum_u = 0.0;
+  double band_count = 0.0;
+  for (int row = std::max(min_v, max_v - band_rows + 1); row <= max_v; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = min_u; column <= max_u; ++column) {
+      if (pixels[column] < level) continue;
+      band_sum_u += column;
+      band_count += 1.0;
+    }
+  }
+  candidate.bottom_px = {band_sum_u / band_count, static_cast<double>(max_v)};
+  candidate.centroid_px = {sum_u / area, sum_v / area};
+  candidate.bbox_px = cv::Rect(min_u, min_v, max_u - min_u + 1, height);
+  candidate.area_px = area;
+  candidate.peak_intensity = peak;
+  candidate.mean_intensity = sum_intensity / area;
+}
+
+void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
+  detection.candidates.clear();
+  detection.background_grey = 0.0;
+  detection.threshold_grey = 0.0;
+  if (!is_supported_frame(frame)) {
+    detection.verdict = FrameVerdict::invalid;
+    return;
+  }
+  const cv::Mat* grey = &frame;
+  if (frame.channels() == 3) {
+    cv::cvtColor(frame, grey_, cv::COLOR_BGR2GRAY);
+    grey = &grey_;
+  }
+  const int reduction = params_.reduction;
+  if (reduction > 1 && grey->cols >= 2 * reduction && grey->rows >= 2 * reduction) {
+    cv::resize(*grey, reduced_, cv::Size(grey->cols / reduction, grey->rows / reduction), 0, 0,
+               cv::INTER_AREA);
+  } else {
+    grey->copyTo(reduced_);
+  }
+  const double scale = static_cast<double>(grey->cols) / reduced_.cols;
+
+  compute_grey_statistics(reduced_, statistics_);
+  detection.verdict = judge_frame(statistics_, params_.quality);
+  detection.background_grey = statistics_.median;
+  const double threshold =
+      std::clamp(statistics_.median + params_.threshold_sigmas * statistics_.robust_sigma,
+                 static_cast<double>(params_.min_threshold_grey),
+                 static_cast<double>(params_.max_threshold_grey));
+  detection.threshold_grey = threshold;
+  if (detection.verdict != FrameVerdict::usable) return;
+
+  cv::threshold(reduced_, binary_, threshold, 255, cv::THRESH_BINARY);
+  // The paper's dilate/erode clean-up: closing joins a flame's tongues into
+  // one blob, opening then removes specks of noise and glints.
+  cv::morphologyEx(binary_, cleaned_, cv::MORPH_CLOSE, morphology_kernel_);
+  cv::morphologyEx(cleaned_, binary_, cv::MORPH_OPEN, morphology_kernel_);
+  const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
+
+  const double frame_pixels = static_cast<double>(grey->total());
+  const double min_area = params_.min_area_px_at_720p * frame_pixels / kReferencePixels;
+  const double max_area = params_.max_area_fraction * frame_pixels;
+  for (int label = 1; label < label_count; ++label) {
+    const double reduced_area = stats_.at<int>(label, cv::CC_STAT_AREA);
+    const double approximate_area = reduced_area * scale * scale;
+    if (approximate_area < 0.5 * min_area || approximate_area > max_area) continue;
+    const cv::Rect reduced_bbox(stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
+                                stats_.at<int>(label, cv::CC_STAT_WIDTH),
+                                stats_.at<int>(label, cv::CC_STAT_HEIGHT));
+    FlameCandidate candidate;
+    measure_blob(*grey, reduced_bbox, threshold, statistics_.median, candidate);
+    if (candidate.area_px < min_area || candidate.area_px > max_area) continue;
+    if (candidate.peak_intensity < params_.min_peak_grey) continue;
+    if (candidate.mean_intensity - statistics_.median < params_.min_mean_contrast_grey) continue;
+    const double box_area = static_cast<double>(candidate.bbox_px.area());
+    const double fill_ratio = candidate.area_px / box_area;
+    const double aspect_ratio = static_cast<double>(candidate.bbox_px.width) / candidate.bbox_px.height;
+    if (fill_ratio < params_.min_fill_ratio) continue;
+    if (aspect_ratio < params_.min_aspect_ratio || aspect_ratio > params_.max_aspect_ratio) continue;
+
+    const double peak_score =
+        clamp01((candidate.peak_intensity - params_.min_peak_grey) / (255.0 - params_.min_peak_grey + 1.0));
+    const double area_score = clamp01(candidate.area_px / (4.0 * min_area));
+    const double fill_score = clamp01((fill_ratio - params_.min_fill_ratio) / (0.6 - params_.min_fill_ratio));
+    candidate.confidence = (peak_score + area_score + fill_score) / 3.0;
+    detection.candidates.push_back(candidate);
+  }
+  std::sort(detection.candidates.begin(), detection.candidates.end(),
+            [](const FlameCandidate& a, const FlameCandidate& b) { return a.area_px > b.area_px; });
+}
+
+}  // namespace firetrack::vision
