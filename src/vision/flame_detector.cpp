@@ -33,7 +33,8 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
   int peak = 0;
   for (int row = roi.y; row < roi.br().y; ++row) {
     const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
-    for (int column = roi.x; column < roi.br().x; ++column) peak = std::max<int>(peak, pixels[column]);
+    for (int column = roi.x; column < roi.br().x; ++column)
+      peak = std::max<int>(peak, pixels[column]);
   }
   // Measure the blob at half its own height above the background: for a
   // blurred edge that level crosses at the edge itself, so the base found is
@@ -67,7 +68,8 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
     return;
   }
   const int height = max_v - min_v + 1;
-  const int band_rows = std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
+  const int band_rows =
+      std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
   double band_sum_u = 0.0;
   double band_count = 0.0;
   for (int row = std::max(min_v, max_v - band_rows + 1); row <= max_v; ++row) {
@@ -123,7 +125,8 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
   // one blob, opening then removes specks of noise and glints.
   cv::morphologyEx(binary_, cleaned_, cv::MORPH_CLOSE, morphology_kernel_);
   cv::morphologyEx(cleaned_, binary_, cv::MORPH_OPEN, morphology_kernel_);
-  const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
+  const int label_count =
+      cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
 
   const double frame_pixels = static_cast<double>(grey->total());
   const double min_area = params_.min_area_px_at_720p * frame_pixels / kReferencePixels;
@@ -132,9 +135,9 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
     const double reduced_area = stats_.at<int>(label, cv::CC_STAT_AREA);
     const double approximate_area = reduced_area * scale * scale;
     if (approximate_area < 0.5 * min_area || approximate_area > max_area) continue;
-    const cv::Rect reduced_bbox(stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
-                                stats_.at<int>(label, cv::CC_STAT_WIDTH),
-                                stats_.at<int>(label, cv::CC_STAT_HEIGHT));
+    const cv::Rect reduced_bbox(
+        stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
+        stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT));
     FlameCandidate candidate;
     measure_blob(*grey, reduced_bbox, threshold, statistics_.median, candidate);
     if (candidate.area_px < min_area || candidate.area_px > max_area) continue;
@@ -142,14 +145,17 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
     if (candidate.mean_intensity - statistics_.median < params_.min_mean_contrast_grey) continue;
     const double box_area = static_cast<double>(candidate.bbox_px.area());
     const double fill_ratio = candidate.area_px / box_area;
-    const double aspect_ratio = static_cast<double>(candidate.bbox_px.width) / candidate.bbox_px.height;
+    const double aspect_ratio =
+        static_cast<double>(candidate.bbox_px.width) / candidate.bbox_px.height;
     if (fill_ratio < params_.min_fill_ratio) continue;
-    if (aspect_ratio < params_.min_aspect_ratio || aspect_ratio > params_.max_aspect_ratio) continue;
+    if (aspect_ratio < params_.min_aspect_ratio || aspect_ratio > params_.max_aspect_ratio)
+      continue;
 
-    const double peak_score =
-        clamp01((candidate.peak_intensity - params_.min_peak_grey) / (255.0 - params_.min_peak_grey + 1.0));
+    const double peak_score = clamp01((candidate.peak_intensity - params_.min_peak_grey) /
+                                      (255.0 - params_.min_peak_grey + 1.0));
     const double area_score = clamp01(candidate.area_px / (4.0 * min_area));
-    const double fill_score = clamp01((fill_ratio - params_.min_fill_ratio) / (0.6 - params_.min_fill_ratio));
+    const double fill_score =
+        clamp01((fill_ratio - params_.min_fill_ratio) / (0.6 - params_.min_fill_ratio));
     candidate.confidence = (peak_score + area_score + fill_score) / 3.0;
     detection.candidates.push_back(candidate);
   }

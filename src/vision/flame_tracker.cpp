@@ -33,7 +33,8 @@ double coefficient_of_variation(const Values& values, const std::vector<bool>& u
 std::string validate(const FlameTrackerParams& params) {
   if (params.window_frames < 2 || params.window_frames > 64) return "window_frames must be 2 to 64";
   if (params.confirm_hits < 2) return "confirm_hits must be at least 2: one frame never confirms";
-  if (params.confirm_hits > params.window_frames) return "confirm_hits must not exceed window_frames";
+  if (params.confirm_hits > params.window_frames)
+    return "confirm_hits must not exceed window_frames";
   if (!(params.match_distance_fraction > 0.0) || !(params.position_tolerance_fraction > 0.0)) {
     return "match_distance_fraction and position_tolerance_fraction must be positive";
   }
@@ -54,7 +55,8 @@ void FlameTracker::reset() {
 }
 
 bool FlameTracker::any_confirmed() const {
-  return std::any_of(flames_.begin(), flames_.end(), [](const TrackedFlame& flame) { return flame.confirmed; });
+  return std::any_of(flames_.begin(), flames_.end(),
+                     [](const TrackedFlame& flame) { return flame.confirmed; });
 }
 
 void FlameTracker::record(std::size_t track, const FlameCandidate* candidate) {
@@ -86,7 +88,8 @@ void FlameTracker::evaluate(std::size_t track, double diagonal_px) {
     mean_base *= 1.0 / flame.hits_in_window;
     const double tolerance_px = params_.position_tolerance_fraction * diagonal_px;
     for (std::size_t slot = 0; slot < history.hit.size(); ++slot) {
-      if (history.hit[slot] && cv::norm(history.base[slot] - mean_base) > tolerance_px) consistent = false;
+      if (history.hit[slot] && cv::norm(history.base[slot] - mean_base) > tolerance_px)
+        consistent = false;
     }
   }
   flame.flicker = std::max(coefficient_of_variation(history.area, history.hit),
@@ -113,7 +116,8 @@ void FlameTracker::update(const FlameDetection& detection, cv::Size frame_size) 
       if (track_taken_[track]) continue;
       for (std::size_t index = 0; index < candidates.size(); ++index) {
         if (assignment_[index] >= 0) continue;
-        const double distance = cv::norm(candidates[index].bottom_px - flames_[track].latest.bottom_px);
+        const double distance =
+            cv::norm(candidates[index].bottom_px - flames_[track].latest.bottom_px);
         if (distance <= best_distance) {
           best_distance = distance;
           best_track = static_cast<int>(track);
@@ -139,7 +143,8 @@ void FlameTracker::update(const FlameDetection& detection, cv::Size frame_size) 
     flame.id = next_id_++;
     flames_.push_back(flame);
     histories_.push_back(History{std::vector<bool>(window, false), std::vector<cv::Point2d>(window),
-                                 std::vector<double>(window, 0.0), std::vector<double>(window, 0.0)});
+                                 std::vector<double>(window, 0.0),
+                                 std::vector<double>(window, 0.0)});
     record(flames_.size() - 1, &candidates[index]);
   }
 

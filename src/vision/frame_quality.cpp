@@ -40,7 +40,8 @@ void compute_grey_statistics(const cv::Mat& grey, GreyStatistics& statistics) {
     constant_rows += constant ? 1 : 0;
   }
   statistics.pixel_count = static_cast<std::uint32_t>(grey.total());
-  statistics.constant_row_fraction = grey.rows > 0 ? static_cast<double>(constant_rows) / grey.rows : 0.0;
+  statistics.constant_row_fraction =
+      grey.rows > 0 ? static_cast<double>(constant_rows) / grey.rows : 0.0;
 
   const auto& histogram = statistics.histogram;
   const double half = 0.5 * statistics.pixel_count;
@@ -84,7 +85,8 @@ FrameVerdict judge_frame(const GreyStatistics& statistics, const FrameQualityLim
     return FrameVerdict::corrupted;
   }
   std::uint64_t saturated = 0;
-  for (int level = limits.saturation_level; level < 256; ++level) saturated += statistics.histogram[level];
+  for (int level = limits.saturation_level; level < 256; ++level)
+    saturated += statistics.histogram[level];
   const double saturated_fraction = static_cast<double>(saturated) / statistics.pixel_count;
   if (saturated_fraction > limits.max_saturated_fraction) return FrameVerdict::saturated;
   if (statistics.percentile_999 < limits.min_percentile_999) return FrameVerdict::under_exposed;

@@ -92,10 +92,12 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
 
   // Binarisation and removal of impurity points.
   const double threshold =
-      statistics_.median + std::max(params_.min_contrast_grey, params_.threshold_sigmas * statistics_.robust_sigma);
+      statistics_.median +
+      std::max(params_.min_contrast_grey, params_.threshold_sigmas * statistics_.robust_sigma);
   cv::threshold(reduced_, binary_, std::min(threshold, 254.0), 255, cv::THRESH_BINARY);
   cv::morphologyEx(binary_, binary_, cv::MORPH_OPEN, kernel_);
-  const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
+  const int label_count =
+      cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
 
   // Rejection of disturbing regions: the jet starts at the nozzle, is long
   // and elongated; a fire or a sunlit puddle is not.
@@ -104,16 +106,18 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   int jet_label = -1;
   double jet_area = 0.0;
   for (int label = 1; label < label_count; ++label) {
-    const cv::Rect box(stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
-                       stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT));
+    const cv::Rect box(
+        stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
+        stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT));
     const double area = stats_.at<int>(label, cv::CC_STAT_AREA);
     const double gap_x = std::max({box.x - nozzle_reduced.x, 0.0, nozzle_reduced.x - box.br().x});
     const double gap_y = std::max({box.y - nozzle_reduced.y, 0.0, nozzle_reduced.y - box.br().y});
     if (std::hypot(gap_x, gap_y) * scale > params_.nozzle_search_fraction * diagonal_px) continue;
     // Length: from the nozzle to the farthest corner of the region's box.
     double length = 0.0;
-    for (const cv::Point2d corner : {cv::Point2d(box.x, box.y), cv::Point2d(box.br().x, box.y),
-                                     cv::Point2d(box.x, box.br().y), cv::Point2d(box.br().x, box.br().y)}) {
+    for (const cv::Point2d corner :
+         {cv::Point2d(box.x, box.y), cv::Point2d(box.br().x, box.y), cv::Point2d(box.x, box.br().y),
+          cv::Point2d(box.br().x, box.br().y)}) {
       length = std::max(length, cv::norm(corner - nozzle_reduced));
     }
     if (length * scale < params_.min_length_fraction * diagonal_px) continue;
@@ -136,11 +140,12 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   const int cross_size = by_rows ? frame.cols : frame.rows;
   detection.scanned_by_rows = by_rows;
 
-  const int half_window =
-      std::max(2, static_cast<int>(std::lround(params_.window_half_width_px_at_720p * frame.rows / 720.0)));
+  const int half_window = std::max(
+      2, static_cast<int>(std::lround(params_.window_half_width_px_at_720p * frame.rows / 720.0)));
   const int along = params_.along_average_px;
   const int half_along = along / 2;
-  int scan = std::clamp(static_cast<int>(std::lround(by_rows ? nozzle_px.y : nozzle_px.x)), 0, scan_size - 1);
+  int scan = std::clamp(static_cast<int>(std::lround(by_rows ? nozzle_px.y : nozzle_px.x)), 0,
+                        scan_size - 1);
   double cross = std::clamp(by_rows ? nozzle_px.x : nozzle_px.y, 0.0, cross_size - 1.0);
 
   // Trace M_i: in each step's window around the previous point, the point
@@ -179,7 +184,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     while (run_end + 1 < count && values[run_end + 1] >= best - kRunTolerance) ++run_end;
     cross = low + 0.5 * (run_start + run_end);
     detection.points.emplace_back(by_rows ? cv::Point2d(cross, scan) : cv::Point2d(scan, cross));
-    colours.push_back(patch_colour(frame, by_rows, scan, static_cast<int>(std::lround(cross)), along));
+    colours.push_back(
+        patch_colour(frame, by_rows, scan, static_cast<int>(std::lround(cross)), along));
   }
 
   // Eq 12: T1 = |D(M_i+3) - D(M_i)| + C(M_i+3 - M_i); the jet ends where T1
@@ -188,7 +194,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   std::size_t end_index = colours.size();
   int above = 0;
   for (std::size_t i = 0; i + k < colours.size(); ++i) {
-    const double t1 = std::abs(colours[i + k].grey - colours[i].grey) + chromatic_aberration(colours[i + k], colours[i]);
+    const double t1 = std::abs(colours[i + k].grey - colours[i].grey) +
+                      chromatic_aberration(colours[i + k], colours[i]);
     above = t1 >= params_.end_threshold ? above + 1 : 0;
     if (above >= params_.end_confirm_steps) {
       // The change lies between M_i and M_(i+k) of the first step above Td.
@@ -221,15 +228,17 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   const cv::Point2d& end = detection.points.back();
   const double end_scan = by_rows ? end.y : end.x;
   const double end_cross = detection.a0 + detection.a1 * end_scan;
-  detection.landing_px = by_rows ? cv::Point2d(end_cross, end_scan) : cv::Point2d(end_scan, end_cross);
+  detection.landing_px =
+      by_rows ? cv::Point2d(end_cross, end_scan) : cv::Point2d(end_scan, end_cross);
 
   // The splash: bright pixels of the binarised frame around the landing point.
   const double search_px = params_.splash_search_fraction * diagonal_px / scale;
   const cv::Point2d landing_reduced = detection.landing_px * (1.0 / scale);
-  const cv::Rect search_box = cv::Rect(static_cast<int>(landing_reduced.x - search_px),
-                                       static_cast<int>(landing_reduced.y - search_px),
-                                       static_cast<int>(2 * search_px) + 1, static_cast<int>(2 * search_px) + 1) &
-                              cv::Rect(0, 0, binary_.cols, binary_.rows);
+  const cv::Rect search_box =
+      cv::Rect(static_cast<int>(landing_reduced.x - search_px),
+               static_cast<int>(landing_reduced.y - search_px), static_cast<int>(2 * search_px) + 1,
+               static_cast<int>(2 * search_px) + 1) &
+      cv::Rect(0, 0, binary_.cols, binary_.rows);
   double splash_count = 0.0;
   cv::Point2d splash_sum(0.0, 0.0);
   for (int row = search_box.y; row < search_box.br().y; ++row) {
@@ -241,7 +250,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
       splash_sum += cv::Point2d(column, row);
     }
   }
-  detection.splash_centre_px = splash_count > 0.0 ? splash_sum * (scale / splash_count) : detection.landing_px;
+  detection.splash_centre_px =
+      splash_count > 0.0 ? splash_sum * (scale / splash_count) : detection.landing_px;
   detection.splash_radius_px = std::sqrt(splash_count / CV_PI) * scale;
 
   // Confidence: a long trace that fits its line closely.

@@ -1,1 +1,17 @@
-# (filled by the geometry test suite)
+# The geometry library's unit tests. OpenCV is linked here only, to
+# cross-check the lens model against cv::projectPoints and cv::undistortPoints.
+firetrack_add_test(firetrack_geometry_tests
+  SOURCES
+    aim_correction_test.cpp
+    aim_solver_test.cpp
+    angles_test.cpp
+    ballistics_test.cpp
+    camera_model_test.cpp
+    compensation_test.cpp
+    kinematics_test.cpp
+    localisation_failure_test.cpp
+    localisation_test.cpp
+    paper_localisation_test.cpp
+    paper_test_points_test.cpp
+  LIBRARIES firetrack_geometry opencv_core opencv_calib3d
+)

@@ -9,15 +9,16 @@
 // and the nozzle axis passes through the pivot (0, 0, H), so it meets the
 // ground at H tan t2 along the azimuth whatever L is.
 
+#include "firetrack/geometry/localisation.hpp"
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "firetrack/geometry/camera_model.hpp"
 #include "firetrack/geometry/kinematics.hpp"
-#include "firetrack/geometry/localisation.hpp"
 
 namespace firetrack::geometry {
 namespace {
@@ -99,8 +100,8 @@ RoundTripStats round_trip_grid(const RobotGeometry& geometry, const CameraIntrin
       }
       const double error_m = (*back - ground).norm();
       stats.max_error_m = std::max(stats.max_error_m, error_m);
-      EXPECT_LE(error_m, tolerance_m) << "H " << geometry.height_m << " r " << radius_m << " az "
-                                      << azimuth_deg;
+      EXPECT_LE(error_m, tolerance_m)
+          << "H " << geometry.height_m << " r " << radius_m << " az " << azimuth_deg;
     }
   }
   return stats;
@@ -160,6 +161,20 @@ TEST(LocalisationClosedForm, PrincipalPointLiesOnTheNozzleAxis) {
       EXPECT_NEAR(ground->y(), radius * std::sin(t1 * kDeg), 1e-9);
     }
   }
+}
+
+// The joints report geometric angle minus zero offset: joint (t1, t2) with
+// offsets (o1, o2) looks along azimuth t1 + o1 at t2 + o2 from the vertical.
+TEST(LocalisationClosedForm, ZeroOffsetsTurnTheView) {
+  const double height_m = 25.0;
+  RobotGeometry geometry = plain_geometry(height_m);
+  geometry.joint1_zero_offset_deg = 4.0;
+  geometry.joint2_zero_offset_deg = -2.5;
+  const auto ground = make_localiser(geometry).ground_from_pixel({639.5, 359.5}, {100.0, 50.0});
+  ASSERT_TRUE(ground.has_value());
+  const double radius = height_m * std::tan(47.5 * kDeg);
+  EXPECT_NEAR(ground->x(), radius * std::cos(104.0 * kDeg), 1e-9);
+  EXPECT_NEAR(ground->y(), radius * std::sin(104.0 * kDeg), 1e-9);
 }
 
 // Right of the image is to the right of the azimuth (clockwise seen from
@@ -317,7 +332,25 @@ TEST(LocalisationVisibility, PointsBehindOrBesideTheCameraAreNotInView) {
   EXPECT_TRUE(localiser.pixel_from_ground({25.0 * std::tan(60.0 * kDeg), 0.0}, joint));
   EXPECT_FALSE(localiser.pixel_from_ground({-30.0, 0.0}, joint));  // behind
   EXPECT_FALSE(localiser.pixel_from_ground({5.0, 40.0}, joint));   // far to the left
-  EXPECT_FALSE(localiser.pixel_from_point({0.0, 0.0, 30.0}, joint));  // above the pivot
+  // Behind the camera there is no projection at all.
+  EXPECT_FALSE(localiser.project({0.0, 0.0, 30.0}, joint));  // above the pivot
+  EXPECT_FALSE(localiser.project({-30.0, 0.0, 0.0}, joint));
+  // Beside it there is one, off the sensor: camera x is ground -y here, so
+  // the point 40 m to the left projects far left of the image.
+  const auto beside = localiser.project({5.0, 40.0, 0.0}, joint);
+  ASSERT_TRUE(beside.has_value());
+  EXPECT_FALSE(beside->visible);
+  EXPECT_LT(beside->pixel_px.x(), -0.5);
+  // In view: visible, and the same pixel as pixel_from_ground.
+  const Eigen::Vector2d ahead{25.0 * std::tan(55.0 * kDeg), 3.0};
+  const auto seen = localiser.project({ahead.x(), ahead.y(), 0.0}, joint);
+  ASSERT_TRUE(seen.has_value());
+  EXPECT_TRUE(seen->visible);
+  EXPECT_EQ(seen->pixel_px, *localiser.pixel_from_ground(ahead, joint));
+  // A point 3 m left of ahead lies left of the image centre, and nearer
+  // the robot (smaller theta than the axis) lies below it.
+  EXPECT_LT(seen->pixel_px.x(), 639.5);
+  EXPECT_GT(seen->pixel_px.y(), 359.5);
 }
 
 // With k1 = -0.5 the lens polynomial r (1 - 0.5 r^2) peaks at r = 0.816; a
@@ -332,8 +365,13 @@ TEST(LocalisationVisibility, PointBeyondTheLensFoldIsNotInView) {
   ASSERT_TRUE(camera.contains(folded));
   // The nozzle horizontal along +x: camera x is ground -y, camera z ground +x.
   const JointAngles joint{0.0, 90.0};
-  EXPECT_FALSE(localiser.pixel_from_point({10.6, -12.0, 25.0}, joint));
-  EXPECT_TRUE(localiser.pixel_from_point({10.6, -3.0, 25.0}, joint));
+  const auto beyond = localiser.project({10.6, -12.0, 25.0}, joint);
+  ASSERT_TRUE(beyond.has_value());
+  EXPECT_NEAR((beyond->pixel_px - folded).norm(), 0.0, 1e-9);  // on the sensor...
+  EXPECT_FALSE(beyond->visible);                               // ...but not seen there
+  const auto within = localiser.project({10.6, -3.0, 25.0}, joint);
+  ASSERT_TRUE(within.has_value());
+  EXPECT_TRUE(within->visible);
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ struct FlameDetectorParams {
 };
 
 struct FlameCandidate {
-  cv::Point2d bottom_px;    // centre of the flame's base: the point the paper localises
+  cv::Point2d bottom_px;  // centre of the flame's base: the point the paper localises
   cv::Point2d centroid_px;
   cv::Rect bbox_px;
   double area_px = 0.0;

@@ -15,8 +15,8 @@
 namespace firetrack::vision {
 
 struct FlameTrackerParams {
-  int confirm_hits = 5;    // N
-  int window_frames = 7;   // M
+  int confirm_hits = 5;   // N
+  int window_frames = 7;  // M
   // A detection joins a track when its base lies within this share of the
   // image diagonal from the track's last base.
   double match_distance_fraction = 0.03;
@@ -36,7 +36,7 @@ struct TrackedFlame {
   std::uint32_t id = 0;
   FlameCandidate latest;  // the most recent detection
   int hits_in_window = 0;
-  double flicker = 0.0;   // the larger coefficient of variation (area, brightness)
+  double flicker = 0.0;  // the larger coefficient of variation (area, brightness)
   bool confirmed = false;
   int frames_since_seen = 0;
 };

@@ -28,7 +28,7 @@ struct GreyStatistics {
   double median = 0.0;
   // Median absolute deviation scaled to a Gaussian's sigma (1.4826 MAD).
   double robust_sigma = 0.0;
-  int percentile_999 = 0;           // grey level below which 99.9% of pixels lie
+  int percentile_999 = 0;  // grey level below which 99.9% of pixels lie
   double constant_row_fraction = 0.0;
 };
 
