@@ -16,5 +16,6 @@ endfunction()
 
 add_subdirectory(geometry)
 add_subdirectory(app)
+add_subdirectory(vision)
 add_subdirectory(tools)
 add_subdirectory(format)

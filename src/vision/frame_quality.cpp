@@ -37,7 +37,9 @@ void compute_grey_statistics(const cv::Mat& grey, GreyStatistics& statistics) {
       ++statistics.histogram[pixels[column]];
       constant = constant && pixels[column] == first;
     }
-    constant_rows += constant ? 1 : 0;
+    // A row pinned at 0 or 255 is clipping (a black or blinded sensor), which
+    // the exposure checks judge; a torn frame's filler is a mid grey.
+    constant_rows += constant && first != 0 && first != 255 ? 1 : 0;
   }
   statistics.pixel_count = static_cast<std::uint32_t>(grey.total());
   statistics.constant_row_fraction =

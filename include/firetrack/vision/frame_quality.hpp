@@ -37,8 +37,9 @@ struct FrameQualityLimits {
   double max_saturated_fraction = 0.30;
   // Under-exposed when the 99.9th percentile stays below this grey level.
   int min_percentile_999 = 12;
-  // Corrupted when more than this share of rows is perfectly constant (a
-  // torn frame's missing part); real rows always carry sensor noise.
+  // Corrupted when more than this share of rows is perfectly constant at a
+  // level other than 0 or 255 (a torn frame's missing part); real rows
+  // always carry sensor noise.
   double max_constant_row_fraction = 0.20;
 };
 

@@ -1,0 +1,6 @@
+firetrack_add_test(firetrack_vision_tests
+  SOURCES
+    flame_tracker_test.cpp
+    frame_quality_test.cpp
+  LIBRARIES firetrack_vision
+)
