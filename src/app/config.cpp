@@ -139,6 +139,7 @@ FiretrackConfig read_config(TomlDocument& document) {
   if (auto compensation = root.required_table("compensation"))
     read_compensation(*compensation, config);
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
+  if (auto vision = root.optional_table("vision")) read_vision(*vision, config.vision);
   root.reject_unknown_keys();
   document.throw_if_issues();
   return config;

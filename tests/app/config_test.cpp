@@ -229,3 +229,31 @@ TEST(ConfigErrors, TableGivenAsValueIsReported) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(VisionConfig, DefaultsWhenAbsentAndOverridesWhenGiven) {
+  const FiretrackConfig defaults = parse_config(kValid, "site.toml");
+  EXPECT_EQ(defaults.vision.tracker.confirm_hits, 5);
+  EXPECT_EQ(defaults.vision.tracker.window_frames, 7);
+  const FiretrackConfig tuned =
+      parse_config(kValid +
+                       "\n[vision.tracker]\nconfirm_hits = 4\nrequire_flicker = "
+                       "false\n[vision.jet]\nend_threshold = 55.0\n",
+                   "site.toml");
+  EXPECT_EQ(tuned.vision.tracker.confirm_hits, 4);
+  EXPECT_FALSE(tuned.vision.tracker.require_flicker);
+  EXPECT_DOUBLE_EQ(tuned.vision.jet.end_threshold, 55.0);
+}
+
+TEST(VisionConfig, SingleFrameConfirmationIsRefused) {
+  const std::string message = error_of(kValid + "\n[vision.tracker]\nconfirm_hits = 1\n");
+  EXPECT_THAT(message, HasSubstr("site.toml:19: vision.tracker.confirm_hits: must be at least 2"));
+}
+
+TEST(VisionConfig, UnknownVisionKeyIsReported) {
+  const std::string message = error_of(kValid + "\n[vision.flame]\nthreshold = 3\n");
+  EXPECT_THAT(message, HasSubstr("site.toml:19: vision.flame.threshold: unknown key"));
+}
+
+}  // namespace

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "firetrack/app/vision_config.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
 #include "firetrack/geometry/camera_model.hpp"
@@ -25,6 +26,7 @@ struct FiretrackConfig {
   std::vector<double> compensation_breakpoints_deg;
   std::vector<double> compensation_slopes;
   geometry::JetParameters jet;
+  VisionConfig vision;  // optional [vision] section
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

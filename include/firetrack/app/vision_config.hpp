@@ -1,0 +1,20 @@
+#pragma once
+// The [vision] section of the configuration: the detectors' thresholds, all
+// optional, each defaulting to the value docs/vision.md explains.
+
+#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/flame_tracker.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+
+namespace firetrack::app {
+
+struct VisionConfig {
+  vision::FlameDetectorParams flame;
+  vision::FlameTrackerParams tracker;
+  vision::LandingDetectorParams jet;
+};
+
+void read_vision(config::TableReader& table, VisionConfig& vision);
+
+}  // namespace firetrack::app

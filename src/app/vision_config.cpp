@@ -1,0 +1,94 @@
+#include "firetrack/app/vision_config.hpp"
+
+namespace firetrack::app {
+
+namespace {
+
+using config::NumberRange;
+using config::TableReader;
+
+int read_int(TableReader& table, std::string_view key, int current, int min, int max) {
+  return static_cast<int>(table.integer_or(key, current, min, max));
+}
+
+void read_flame(TableReader& table, vision::FlameDetectorParams& flame) {
+  flame.reduction = read_int(table, "reduction", flame.reduction, 1, 4);
+  flame.threshold_sigmas =
+      table.number_or("threshold_sigmas", flame.threshold_sigmas, NumberRange::positive(50.0));
+  flame.min_threshold_grey =
+      read_int(table, "min_threshold_grey", flame.min_threshold_grey, 1, 254);
+  flame.max_threshold_grey =
+      read_int(table, "max_threshold_grey", flame.max_threshold_grey, 1, 254);
+  flame.min_area_px_at_720p =
+      table.number_or("min_area_px_at_720p", flame.min_area_px_at_720p, NumberRange::positive(1e6));
+  flame.max_area_fraction =
+      table.number_or("max_area_fraction", flame.max_area_fraction, NumberRange::positive(1.0));
+  flame.min_peak_grey = read_int(table, "min_peak_grey", flame.min_peak_grey, 1, 255);
+  flame.min_mean_contrast_grey = table.number_or(
+      "min_mean_contrast_grey", flame.min_mean_contrast_grey, NumberRange::between(0.0, 255.0));
+  flame.min_fill_ratio =
+      table.number_or("min_fill_ratio", flame.min_fill_ratio, NumberRange::between(0.0, 1.0));
+  flame.min_aspect_ratio =
+      table.number_or("min_aspect_ratio", flame.min_aspect_ratio, NumberRange::positive(100.0));
+  flame.max_aspect_ratio =
+      table.number_or("max_aspect_ratio", flame.max_aspect_ratio, NumberRange::positive(100.0));
+  if (flame.max_threshold_grey < flame.min_threshold_grey) {
+    table.report("max_threshold_grey", "must not be below min_threshold_grey");
+  }
+  if (flame.max_aspect_ratio <= flame.min_aspect_ratio) {
+    table.report("max_aspect_ratio", "must be greater than min_aspect_ratio");
+  }
+  table.reject_unknown_keys();
+}
+
+void read_tracker(TableReader& table, vision::FlameTrackerParams& tracker) {
+  tracker.confirm_hits = read_int(table, "confirm_hits", tracker.confirm_hits, 2, 64);
+  tracker.window_frames = read_int(table, "window_frames", tracker.window_frames, 2, 64);
+  tracker.match_distance_fraction = table.number_or(
+      "match_distance_fraction", tracker.match_distance_fraction, NumberRange::positive(1.0));
+  tracker.position_tolerance_fraction =
+      table.number_or("position_tolerance_fraction", tracker.position_tolerance_fraction,
+                      NumberRange::positive(1.0));
+  tracker.require_flicker = table.boolean_or("require_flicker", tracker.require_flicker);
+  tracker.min_flicker =
+      table.number_or("min_flicker", tracker.min_flicker, NumberRange::between(0.0, 10.0));
+  if (const std::string problem = vision::validate(tracker); !problem.empty()) {
+    table.report("confirm_hits", problem);
+  }
+  table.reject_unknown_keys();
+}
+
+void read_jet(TableReader& table, vision::LandingDetectorParams& jet) {
+  jet.reduction = read_int(table, "reduction", jet.reduction, 1, 4);
+  jet.threshold_sigmas =
+      table.number_or("threshold_sigmas", jet.threshold_sigmas, NumberRange::positive(50.0));
+  jet.min_contrast_grey =
+      table.number_or("min_contrast_grey", jet.min_contrast_grey, NumberRange::between(1.0, 254.0));
+  jet.nozzle_search_fraction = table.number_or("nozzle_search_fraction", jet.nozzle_search_fraction,
+                                               NumberRange::positive(1.0));
+  jet.min_length_fraction =
+      table.number_or("min_length_fraction", jet.min_length_fraction, NumberRange::positive(1.0));
+  jet.min_elongation =
+      table.number_or("min_elongation", jet.min_elongation, NumberRange::between(1.0, 1000.0));
+  jet.window_half_width_px_at_720p =
+      read_int(table, "window_half_width_px_at_720p", jet.window_half_width_px_at_720p, 1, 30);
+  jet.along_average_px = read_int(table, "along_average_px", jet.along_average_px, 1, 31);
+  jet.end_test_step = read_int(table, "end_test_step", jet.end_test_step, 1, 20);
+  jet.end_threshold =
+      table.number_or("end_threshold", jet.end_threshold, NumberRange::positive(1000.0));
+  jet.end_confirm_steps = read_int(table, "end_confirm_steps", jet.end_confirm_steps, 1, 20);
+  jet.splash_search_fraction = table.number_or("splash_search_fraction", jet.splash_search_fraction,
+                                               NumberRange::positive(1.0));
+  table.reject_unknown_keys();
+}
+
+}  // namespace
+
+void read_vision(TableReader& table, VisionConfig& vision) {
+  if (auto flame = table.optional_table("flame")) read_flame(*flame, vision.flame);
+  if (auto tracker = table.optional_table("tracker")) read_tracker(*tracker, vision.tracker);
+  if (auto jet = table.optional_table("jet")) read_jet(*jet, vision.jet);
+  table.reject_unknown_keys();
+}
+
+}  // namespace firetrack::app
