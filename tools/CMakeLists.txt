@@ -1,4 +1,5 @@
 add_subdirectory(firetrack-calibrate)
+add_subdirectory(synthetic)
 add_subdirectory(firetrack-detect)
 if(FIRETRACK_BUILD_BENCHMARKS)
   add_subdirectory(firetrack-bench)

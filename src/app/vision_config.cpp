@@ -77,8 +77,18 @@ void read_jet(TableReader& table, vision::LandingDetectorParams& jet) {
   jet.end_threshold =
       table.number_or("end_threshold", jet.end_threshold, NumberRange::positive(1000.0));
   jet.end_confirm_steps = read_int(table, "end_confirm_steps", jet.end_confirm_steps, 1, 20);
-  jet.splash_search_fraction = table.number_or("splash_search_fraction", jet.splash_search_fraction,
-                                               NumberRange::positive(1.0));
+  jet.water_contrast_grey = table.number_or("water_contrast_grey", jet.water_contrast_grey,
+                                            NumberRange::between(1.0, 254.0));
+  jet.max_red_over_blue =
+      table.number_or("max_red_over_blue", jet.max_red_over_blue, NumberRange::between(0.0, 255.0));
+  jet.band_half_width_fraction = table.number_or(
+      "band_half_width_fraction", jet.band_half_width_fraction, NumberRange::positive(0.5));
+  jet.max_gap_fraction =
+      table.number_or("max_gap_fraction", jet.max_gap_fraction, NumberRange::positive(1.0));
+  jet.splash_width_factor = table.number_or("splash_width_factor", jet.splash_width_factor,
+                                            NumberRange::between(1.0, 100.0));
+  jet.min_splash_width_px_at_720p = table.number_or(
+      "min_splash_width_px_at_720p", jet.min_splash_width_px_at_720p, NumberRange::positive(720.0));
   table.reject_unknown_keys();
 }
 

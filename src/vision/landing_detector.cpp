@@ -140,78 +140,119 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   const int cross_size = by_rows ? frame.cols : frame.rows;
   detection.scanned_by_rows = by_rows;
 
-  const int half_window = std::max(
-      2, static_cast<int>(std::lround(params_.window_half_width_px_at_720p * frame.rows / 720.0)));
+  const double rows_scale = frame.rows / 720.0;
+  const int half_window =
+      std::max(2, static_cast<int>(std::lround(params_.window_half_width_px_at_720p * rows_scale)));
+  const int band_half_width =
+      std::max(half_window + 2,
+               static_cast<int>(std::lround(params_.band_half_width_fraction * diagonal_px)));
+  const int max_gap_steps =
+      std::max(3, static_cast<int>(std::lround(params_.max_gap_fraction * scan_size)));
   const int along = params_.along_average_px;
   const int half_along = along / 2;
   int scan = std::clamp(static_cast<int>(std::lround(by_rows ? nozzle_px.y : nozzle_px.x)), 0,
                         scan_size - 1);
   double cross = std::clamp(by_rows ? nozzle_px.x : nozzle_px.y, 0.0, cross_size - 1.0);
 
-  // Trace M_i: in each step's window around the previous point, the point
-  // of maximum grey (averaged along the scan); for a flat-topped (saturated)
-  // jet, the middle of the run of maximal values.
-  constexpr double kRunTolerance = 6.0;
   std::vector<PatchColour>& colours = trace_colours_;
   colours.clear();
-  for (; scan >= 0 && scan < scan_size; scan += step) {
+  water_width_px_.clear();
+  water_cross_px_.clear();
+  std::vector<cv::Point2d>& points = detection.points;
+  constexpr double kRunTolerance = 6.0;
+  int last_water_step = 0;
+  for (int step_index = 0; scan >= 0 && scan < scan_size; scan += step, ++step_index) {
+    // M_i: in the window around the previous point, the point of maximum
+    // grey (averaged along the scan, so that a gap between droplets does not
+    // lose the trace); for a flat-topped (saturated) jet, the middle of the
+    // run of maximal values.
     const int centre = static_cast<int>(std::lround(cross));
     const int low = std::max(0, centre - half_window);
     const int high = std::min(cross_size - 1, centre + half_window);
-    double best = -1.0;
-    int best_cross = centre;
     double values[64];
     const int count = std::min(64, high - low + 1);
+    double best = -1.0;
+    int best_index = 0;
     for (int index = 0; index < count; ++index) {
       double sum = 0.0;
       int samples = 0;
       for (int a = -half_along; a <= half_along; ++a) {
         const int s = scan + a;
         if (s < 0 || s >= scan_size) continue;
-        const cv::Point point = to_image(by_rows, s, low + index);
-        sum += grey->at<std::uint8_t>(point);
+        sum += grey->at<std::uint8_t>(to_image(by_rows, s, low + index));
         ++samples;
       }
       values[index] = samples > 0 ? sum / samples : 0.0;
       if (values[index] > best) {
         best = values[index];
-        best_cross = low + index;
+        best_index = index;
       }
     }
-    int run_start = best_cross - low;
-    int run_end = run_start;
+    int run_start = best_index;
+    int run_end = best_index;
     while (run_start > 0 && values[run_start - 1] >= best - kRunTolerance) --run_start;
     while (run_end + 1 < count && values[run_end + 1] >= best - kRunTolerance) ++run_end;
     cross = low + 0.5 * (run_start + run_end);
-    detection.points.emplace_back(by_rows ? cv::Point2d(cross, scan) : cv::Point2d(scan, cross));
+    points.emplace_back(by_rows ? cv::Point2d(cross, scan) : cv::Point2d(scan, cross));
     colours.push_back(
         patch_colour(frame, by_rows, scan, static_cast<int>(std::lround(cross)), along));
-  }
 
-  // Eq 12: T1 = |D(M_i+3) - D(M_i)| + C(M_i+3 - M_i); the jet ends where T1
-  // reaches Td for end_confirm_steps steps in a row.
+    // Across the trace: the local ground (the band's median) and how wide
+    // the water is here. The splash is where it widens.
+    const int band_low = std::max(0, static_cast<int>(std::lround(cross)) - band_half_width);
+    const int band_high =
+        std::min(cross_size - 1, static_cast<int>(std::lround(cross)) + band_half_width);
+    band_values_.clear();
+    for (int c = band_low; c <= band_high; ++c) {
+      band_values_.push_back(grey->at<std::uint8_t>(to_image(by_rows, scan, c)));
+    }
+    band_sorted_.assign(band_values_.begin(), band_values_.end());
+    auto middle = band_sorted_.begin() + static_cast<std::ptrdiff_t>(band_sorted_.size() / 2);
+    std::nth_element(band_sorted_.begin(), middle, band_sorted_.end());
+    const double ground = *middle;
+    double width = 0.0;
+    double cross_sum = 0.0;
+    for (int c = band_low; c <= band_high; ++c) {
+      if (band_values_[static_cast<std::size_t>(c - band_low)] <
+          ground + params_.water_contrast_grey)
+        continue;
+      if (frame.channels() == 3) {
+        const cv::Vec3b& pixel = frame.at<cv::Vec3b>(to_image(by_rows, scan, c));
+        if (pixel[2] - pixel[0] > params_.max_red_over_blue) continue;  // fire-coloured, not water
+      }
+      width += 1.0;
+      cross_sum += c;
+    }
+    water_width_px_.push_back(width);
+    water_cross_px_.push_back(width > 0.0 ? cross_sum / width : cross);
+    if (colours.back().grey >= ground + params_.water_contrast_grey) last_water_step = step_index;
+    if (step_index - last_water_step > max_gap_steps) break;
+  }
+  const std::size_t water_end = static_cast<std::size_t>(last_water_step);
+
+  // Eq 12: T1 = |D(M_i+3) - D(M_i)| + C(M_i+3 - M_i); the coherent jet ends
+  // where T1 reaches Td for end_confirm_steps steps in a row.
   const std::size_t k = static_cast<std::size_t>(params_.end_test_step);
-  std::size_t end_index = colours.size();
+  std::size_t coherent_end = water_end;
   int above = 0;
-  for (std::size_t i = 0; i + k < colours.size(); ++i) {
+  for (std::size_t i = 0; i + k <= water_end; ++i) {
     const double t1 = std::abs(colours[i + k].grey - colours[i].grey) +
                       chromatic_aberration(colours[i + k], colours[i]);
     above = t1 >= params_.end_threshold ? above + 1 : 0;
     if (above >= params_.end_confirm_steps) {
       // The change lies between M_i and M_(i+k) of the first step above Td.
-      end_index = i + 1 - static_cast<std::size_t>(params_.end_confirm_steps) + k / 2;
+      coherent_end = i + 1 - static_cast<std::size_t>(params_.end_confirm_steps) + k / 2;
       break;
     }
   }
-  // A trace that runs off the image without ending: the landing is not in view.
-  if (end_index >= colours.size()) return;
-  detection.points.resize(end_index + 1);
 
-  // Eq 13: least squares cross = a0 + a1 * scan over the trajectory points.
+  // Eq 13: least squares cross = a0 + a1 * scan over the coherent jet.
+  constexpr std::size_t kMinPoints = 8;
+  if (coherent_end + 1 < kMinPoints) return;
   double n = 0.0, sum_s = 0.0, sum_c = 0.0, sum_ss = 0.0, sum_sc = 0.0;
-  for (const cv::Point2d& point : detection.points) {
-    const double s = by_rows ? point.y : point.x;
-    const double c = by_rows ? point.x : point.y;
+  for (std::size_t i = 0; i <= coherent_end; ++i) {
+    const double s = by_rows ? points[i].y : points[i].x;
+    const double c = by_rows ? points[i].x : points[i].y;
     n += 1.0;
     sum_s += s;
     sum_c += c;
@@ -219,53 +260,78 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     sum_sc += s * c;
   }
   const double determinant = n * sum_ss - sum_s * sum_s;
-  constexpr double kMinPoints = 8.0;
-  if (n < kMinPoints || std::abs(determinant) < 1e-9) return;
+  if (std::abs(determinant) < 1e-9) return;
   detection.a0 = (sum_ss * sum_c - sum_s * sum_sc) / determinant;
   detection.a1 = (n * sum_sc - sum_s * sum_c) / determinant;
 
-  // Eq 14: the landing point lies on the fitted line, where the jet ends.
-  const cv::Point2d& end = detection.points.back();
-  const double end_scan = by_rows ? end.y : end.x;
-  const double end_cross = detection.a0 + detection.a1 * end_scan;
-  detection.landing_px =
-      by_rows ? cv::Point2d(end_cross, end_scan) : cv::Point2d(end_scan, end_cross);
-
-  // The splash: bright pixels of the binarised frame around the landing point.
-  const double search_px = params_.splash_search_fraction * diagonal_px / scale;
-  const cv::Point2d landing_reduced = detection.landing_px * (1.0 / scale);
-  const cv::Rect search_box =
-      cv::Rect(static_cast<int>(landing_reduced.x - search_px),
-               static_cast<int>(landing_reduced.y - search_px), static_cast<int>(2 * search_px) + 1,
-               static_cast<int>(2 * search_px) + 1) &
-      cv::Rect(0, 0, binary_.cols, binary_.rows);
-  double splash_count = 0.0;
-  cv::Point2d splash_sum(0.0, 0.0);
-  for (int row = search_box.y; row < search_box.br().y; ++row) {
-    const std::uint8_t* pixels = binary_.ptr<std::uint8_t>(row);
-    for (int column = search_box.x; column < search_box.br().x; ++column) {
-      if (pixels[column] == 0) continue;
-      if (std::hypot(column - landing_reduced.x, row - landing_reduced.y) > search_px) continue;
-      splash_count += 1.0;
-      splash_sum += cv::Point2d(column, row);
+  // The splash: the last stretch, from the coherent jet's end to where the
+  // water ends, where the water is much wider than the jet.
+  std::vector<double>& sorted = band_sorted_;
+  sorted.assign(water_width_px_.begin(),
+                water_width_px_.begin() + static_cast<std::ptrdiff_t>(coherent_end + 1));
+  auto median_width = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), median_width, sorted.end());
+  const double splash_min_width = std::max(params_.splash_width_factor * *median_width,
+                                           params_.min_splash_width_px_at_720p * rows_scale);
+  // The last run of wide steps (gaps of up to kMaxRunGap steps bridged):
+  // a wide patch the jet passes on its way is not where it lands.
+  constexpr std::size_t kMaxRunGap = 2;
+  std::size_t run_first = 0;
+  std::size_t run_last = 0;
+  bool have_run = false;
+  for (std::size_t i = coherent_end / 2; i <= water_end; ++i) {
+    if (water_width_px_[i] < splash_min_width) continue;
+    if (have_run && i - run_last <= kMaxRunGap + 1) {
+      run_last = i;
+    } else {
+      run_first = run_last = i;
+      have_run = true;
     }
   }
-  detection.splash_centre_px =
-      splash_count > 0.0 ? splash_sum * (scale / splash_count) : detection.landing_px;
-  detection.splash_radius_px = std::sqrt(splash_count / CV_PI) * scale;
 
-  // Confidence: a long trace that fits its line closely.
+  double landing_scan = 0.0;
+  double landing_cross = 0.0;
+  if (have_run && run_last > run_first) {
+    double weight = 0.0, scan_sum = 0.0, cross_sum = 0.0, widest = 0.0;
+    for (std::size_t i = run_first; i <= run_last; ++i) {
+      const double w = water_width_px_[i];
+      weight += w;
+      scan_sum += w * (by_rows ? points[i].y : points[i].x);
+      cross_sum += w * water_cross_px_[i];
+      widest = std::max(widest, w);
+    }
+    landing_scan = scan_sum / weight;
+    landing_cross = cross_sum / weight;
+    detection.splash_radius_px =
+        0.5 * std::max(widest, std::abs(static_cast<double>(run_last - run_first)));
+  } else {
+    // No splash to see (small at long range): the water's end on the line.
+    landing_scan = by_rows ? points[water_end].y : points[water_end].x;
+    landing_cross = detection.a0 + detection.a1 * landing_scan;
+  }
+  // Eq 14: where the splash lies on the fitted line (within the window), the
+  // landing point is the line's point there; a jet bowed by wind leaves the
+  // line, and then the splash's own centre is the better estimate.
+  const double on_line = detection.a0 + detection.a1 * landing_scan;
+  if (std::abs(landing_cross - on_line) <= half_window) landing_cross = on_line;
+  detection.landing_px =
+      by_rows ? cv::Point2d(landing_cross, landing_scan) : cv::Point2d(landing_scan, landing_cross);
+  detection.splash_centre_px = detection.landing_px;
+  points.resize(water_end + 1);
+
+  // Confidence: a long coherent jet that fits its line closely, ending in a splash.
   double squared_residuals = 0.0;
-  for (const cv::Point2d& point : detection.points) {
-    const double s = by_rows ? point.y : point.x;
-    const double c = by_rows ? point.x : point.y;
+  for (std::size_t i = 0; i <= coherent_end; ++i) {
+    const double s = by_rows ? points[i].y : points[i].x;
+    const double c = by_rows ? points[i].x : points[i].y;
     const double residual = c - (detection.a0 + detection.a1 * s);
     squared_residuals += residual * residual;
   }
   const double rms_px = std::sqrt(squared_residuals / n);
   const double length_score = std::clamp(n / (0.15 * scan_size), 0.0, 1.0);
   const double fit_score = std::clamp(1.0 - rms_px / half_window, 0.0, 1.0);
-  detection.confidence = 0.5 * (length_score + fit_score);
+  const double splash_score = have_run ? 1.0 : 0.5;
+  detection.confidence = (length_score + fit_score + splash_score) / 3.0;
   detection.found = true;
 }
 

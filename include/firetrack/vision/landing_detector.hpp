@@ -33,13 +33,24 @@ struct LandingDetectorParams {
   int along_average_px = 5;
   // Eq 12's step: compare M_i with M_(i+3).
   int end_test_step = 3;
-  // Td: the jet ends where T1 reaches it.
+  // Td: the coherent jet ends where T1 reaches it.
   double end_threshold = 70.0;
-  // Consecutive steps T1 must stay at or above Td to end the jet.
+  // Consecutive steps T1 must stay at or above Td to end the coherent jet.
   int end_confirm_steps = 2;
-  // The splash is searched within this share of the image diagonal of the
-  // jet's end.
-  double splash_search_fraction = 0.05;
+  // Water: at least this many grey levels above the local ground (the
+  // median across the search band), and not fire-coloured (red at most
+  // max_red_over_blue above blue).
+  double water_contrast_grey = 30.0;
+  double max_red_over_blue = 30.0;
+  // Across the trace, the band searched for water is this share of the
+  // image diagonal either side; the trace gives up after this share of the
+  // scan without water (the jet has ended and only ground follows).
+  double band_half_width_fraction = 0.05;
+  double max_gap_fraction = 0.04;
+  // The splash is where the water widens to at least splash_width_factor
+  // times the coherent jet's width (and at least min_splash_width_px_at_720p).
+  double splash_width_factor = 2.5;
+  double min_splash_width_px_at_720p = 10.0;
   FrameQualityLimits quality{250, 0.30, 25, 0.20};
 };
 
@@ -53,7 +64,7 @@ struct JetDetection {
   double a0 = 0.0;
   double a1 = 0.0;
   bool scanned_by_rows = true;
-  std::vector<cv::Point2d> points;  // the M_i, nozzle first
+  std::vector<cv::Point2d> points;  // the M_i of the coherent jet, nozzle first
   cv::Point2d splash_centre_px;
   double splash_radius_px = 0.0;
   double confidence = 0.0;
@@ -88,6 +99,10 @@ class LandingPointDetector {
   cv::Mat kernel_;
   GreyStatistics statistics_;
   std::vector<PatchColour> trace_colours_;
+  std::vector<double> water_width_px_;  // per trace step
+  std::vector<double> water_cross_px_;  // per trace step: centre of the water across
+  std::vector<double> band_values_;
+  std::vector<double> band_sorted_;
 };
 
 }  // namespace firetrack::vision
