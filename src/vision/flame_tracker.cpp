@@ -65,6 +65,7 @@ void FlameTracker::record(std::size_t track, const FlameCandidate* candidate) {
   history.hit[slot] = candidate != nullptr;
   if (candidate != nullptr) {
     history.base[slot] = candidate->bottom_px;
+    history.height[slot] = candidate->bbox_px.height;
     history.area[slot] = candidate->area_px;
     history.brightness[slot] = candidate->mean_intensity;
     flames_[track].latest = *candidate;
@@ -92,8 +93,9 @@ void FlameTracker::evaluate(std::size_t track, double diagonal_px) {
         consistent = false;
     }
   }
-  flame.flicker = std::max(coefficient_of_variation(history.area, history.hit),
-                           coefficient_of_variation(history.brightness, history.hit));
+  flame.flicker = std::max({coefficient_of_variation(history.height, history.hit),
+                            coefficient_of_variation(history.area, history.hit),
+                            coefficient_of_variation(history.brightness, history.hit)});
   const bool flickers = !params_.require_flicker || flame.flicker >= params_.min_flicker;
   flame.confirmed = flame.hits_in_window >= params_.confirm_hits && consistent && flickers;
 }
@@ -142,9 +144,7 @@ void FlameTracker::update(const FlameDetection& detection, cv::Size frame_size) 
     TrackedFlame flame;
     flame.id = next_id_++;
     flames_.push_back(flame);
-    histories_.push_back(History{std::vector<bool>(window, false), std::vector<cv::Point2d>(window),
-                                 std::vector<double>(window, 0.0),
-                                 std::vector<double>(window, 0.0)});
+    histories_.emplace_back(window);
     record(flames_.size() - 1, &candidates[index]);
   }
 

@@ -26,7 +26,10 @@ struct FlameTrackerParams {
   // Flicker: the coefficient of variation of area or of mean brightness over
   // the window's hits must reach min_flicker.
   bool require_flicker = true;
-  double min_flicker = 0.02;
+  // 0.008 separates a steady hot object (at most 0.006 with sensor noise
+  // sigma 5) from flames that flicker (at least 0.009 over any 7-frame window
+  // for the generator's flicker 0.2 and above); see docs/vision.md.
+  double min_flicker = 0.008;
 };
 
 // Checks the parameters; returns an empty string or what is wrong.
@@ -56,8 +59,16 @@ class FlameTracker {
 
  private:
   struct History {
+    History() = default;
+    explicit History(std::size_t window)
+        : hit(window, false),
+          base(window),
+          height(window, 0.0),
+          area(window, 0.0),
+          brightness(window, 0.0) {}
     std::vector<bool> hit;  // ring of window_frames entries
     std::vector<cv::Point2d> base;
+    std::vector<double> height;
     std::vector<double> area;
     std::vector<double> brightness;
   };
