@@ -55,7 +55,7 @@ double chromatic_aberration(const PatchColour& m, const PatchColour& n) {
 }  // namespace
 
 LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params)
-    : params_(params), kernel_(cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3))) {
+    : params_(params) {
   params_.reduction = std::clamp(params_.reduction, 1, 4);
   params_.along_average_px = std::max(1, params_.along_average_px | 1);
   params_.end_test_step = std::max(1, params_.end_test_step);
@@ -90,12 +90,13 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.verdict = judge_frame(statistics_, params_.quality);
   if (detection.verdict != FrameVerdict::usable) return;
 
-  // Binarisation and removal of impurity points.
+  // Binarisation. Impurity points are left to the region filters below:
+  // a morphological opening would also erase a thin jet (4 px at full
+  // resolution is 2 px here).
   const double threshold =
       statistics_.median +
       std::max(params_.min_contrast_grey, params_.threshold_sigmas * statistics_.robust_sigma);
   cv::threshold(reduced_, binary_, std::min(threshold, 254.0), 255, cv::THRESH_BINARY);
-  cv::morphologyEx(binary_, binary_, cv::MORPH_OPEN, kernel_);
   const int label_count =
       cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
 
@@ -157,6 +158,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   std::vector<PatchColour>& colours = trace_colours_;
   colours.clear();
   water_width_px_.clear();
+  water_ground_.clear();
   water_cross_px_.clear();
   std::vector<cv::Point2d>& points = detection.points;
   constexpr double kRunTolerance = 6.0;
@@ -224,6 +226,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
       cross_sum += c;
     }
     water_width_px_.push_back(width);
+    water_ground_.push_back(ground);
     water_cross_px_.push_back(width > 0.0 ? cross_sum / width : cross);
     if (colours.back().grey >= ground + params_.water_contrast_grey) last_water_step = step_index;
     if (step_index - last_water_step > max_gap_steps) break;
@@ -264,8 +267,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.a0 = (sum_ss * sum_c - sum_s * sum_sc) / determinant;
   detection.a1 = (n * sum_sc - sum_s * sum_c) / determinant;
 
-  // The splash: the last stretch, from the coherent jet's end to where the
-  // water ends, where the water is much wider than the jet.
+  // The splash: beyond the coherent jet, where the water is widest, if that
+  // is clearly wider than the jet itself.
   std::vector<double>& sorted = band_sorted_;
   sorted.assign(water_width_px_.begin(),
                 water_width_px_.begin() + static_cast<std::ptrdiff_t>(coherent_end + 1));
@@ -273,47 +276,85 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   std::nth_element(sorted.begin(), median_width, sorted.end());
   const double splash_min_width = std::max(params_.splash_width_factor * *median_width,
                                            params_.min_splash_width_px_at_720p * rows_scale);
-  // The last run of wide steps (gaps of up to kMaxRunGap steps bridged):
-  // a wide patch the jet passes on its way is not where it lands.
-  constexpr std::size_t kMaxRunGap = 2;
-  std::size_t run_first = 0;
-  std::size_t run_last = 0;
-  bool have_run = false;
-  for (std::size_t i = coherent_end / 2; i <= water_end; ++i) {
-    if (water_width_px_[i] < splash_min_width) continue;
-    if (have_run && i - run_last <= kMaxRunGap + 1) {
-      run_last = i;
-    } else {
-      run_first = run_last = i;
-      have_run = true;
-    }
+  std::size_t widest_step = coherent_end;
+  for (std::size_t i = coherent_end; i <= water_end; ++i) {
+    if (water_width_px_[i] >= water_width_px_[widest_step]) widest_step = i;
+  }
+  const double widest = water_width_px_[widest_step];
+  const bool have_splash = widest >= splash_min_width;
+  // Its core: the steps around the widest at least half as wide (gaps of up
+  // to kMaxGap steps bridged). A circle's chords there are symmetric about
+  // its centre, while the droplets arriving from the nozzle's side, which
+  // would pull a plain centroid back, are narrower.
+  constexpr std::size_t kMaxGap = 2;
+  std::size_t core_first = widest_step;
+  std::size_t core_last = widest_step;
+  for (std::size_t i = widest_step; i-- > coherent_end / 2 && core_first - i <= kMaxGap + 1;) {
+    if (water_width_px_[i] >= 0.5 * widest) core_first = i;
+  }
+  for (std::size_t i = widest_step + 1; i <= water_end && i - core_last <= kMaxGap + 1; ++i) {
+    if (water_width_px_[i] >= 0.5 * widest) core_last = i;
   }
 
   double landing_scan = 0.0;
   double landing_cross = 0.0;
-  if (have_run && run_last > run_first) {
-    double weight = 0.0, scan_sum = 0.0, cross_sum = 0.0, widest = 0.0;
-    for (std::size_t i = run_first; i <= run_last; ++i) {
+  if (have_splash) {
+    double weight = 0.0, scan_sum = 0.0, cross_sum = 0.0;
+    for (std::size_t i = core_first; i <= core_last; ++i) {
       const double w = water_width_px_[i];
+      if (w < 0.5 * widest) continue;
       weight += w;
       scan_sum += w * (by_rows ? points[i].y : points[i].x);
       cross_sum += w * water_cross_px_[i];
-      widest = std::max(widest, w);
     }
     landing_scan = scan_sum / weight;
     landing_cross = cross_sum / weight;
-    detection.splash_radius_px =
-        0.5 * std::max(widest, std::abs(static_cast<double>(run_last - run_first)));
+    detection.splash_radius_px = 0.5 * widest;
+    // Where the jet arrives at an angle to the scan, the droplets just
+    // before the splash share its columns (or rows); a few mean-shift steps
+    // over the water within the splash's radius settle on its centre.
+    const double ground = water_ground_[widest_step];
+    const double radius = std::max(2.0, 1.0 * detection.splash_radius_px);
+    cv::Point2d centre = by_rows ? cv::Point2d(landing_cross, landing_scan)
+                                 : cv::Point2d(landing_scan, landing_cross);
+    for (int iteration = 0; iteration < 4; ++iteration) {
+      const cv::Rect box =
+          cv::Rect(static_cast<int>(centre.x - radius), static_cast<int>(centre.y - radius),
+                   static_cast<int>(2.0 * radius) + 1, static_cast<int>(2.0 * radius) + 1) &
+          cv::Rect(0, 0, frame.cols, frame.rows);
+      double count = 0.0;
+      cv::Point2d sum(0.0, 0.0);
+      for (int row = box.y; row < box.br().y; ++row) {
+        const std::uint8_t* grey_row = grey->ptr<std::uint8_t>(row);
+        for (int column = box.x; column < box.br().x; ++column) {
+          if (grey_row[column] < ground + params_.water_contrast_grey) continue;
+          if (std::hypot(column - centre.x, row - centre.y) > radius) continue;
+          if (frame.channels() == 3) {
+            const cv::Vec3b& pixel = frame.at<cv::Vec3b>(row, column);
+            if (pixel[2] - pixel[0] > params_.max_red_over_blue) continue;
+          }
+          // Weighted by contrast: the spray is densest at the centre.
+          const double weight = grey_row[column] - ground;
+          count += weight;
+          sum += weight * cv::Point2d(column, row);
+        }
+      }
+      if (count <= 0.0) break;
+      centre = sum * (1.0 / count);
+    }
+    landing_scan = by_rows ? centre.y : centre.x;
+    landing_cross = by_rows ? centre.x : centre.y;
   } else {
     // No splash to see (small at long range): the water's end on the line.
     landing_scan = by_rows ? points[water_end].y : points[water_end].x;
     landing_cross = detection.a0 + detection.a1 * landing_scan;
   }
-  // Eq 14: where the splash lies on the fitted line (within the window), the
-  // landing point is the line's point there; a jet bowed by wind leaves the
-  // line, and then the splash's own centre is the better estimate.
+  // Eq 14: where the splash lies on the fitted line (within half the jet's
+  // width), the landing point is the line's point there; a jet bowed by
+  // wind leaves the line, and then the splash's own centre is the better
+  // estimate.
   const double on_line = detection.a0 + detection.a1 * landing_scan;
-  if (std::abs(landing_cross - on_line) <= half_window) landing_cross = on_line;
+  if (std::abs(landing_cross - on_line) <= 0.5 * *median_width) landing_cross = on_line;
   detection.landing_px =
       by_rows ? cv::Point2d(landing_cross, landing_scan) : cv::Point2d(landing_scan, landing_cross);
   detection.splash_centre_px = detection.landing_px;
@@ -330,7 +371,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   const double rms_px = std::sqrt(squared_residuals / n);
   const double length_score = std::clamp(n / (0.15 * scan_size), 0.0, 1.0);
   const double fit_score = std::clamp(1.0 - rms_px / half_window, 0.0, 1.0);
-  const double splash_score = have_run ? 1.0 : 0.5;
+  const double splash_score = have_splash ? 1.0 : 0.5;
   detection.confidence = (length_score + fit_score + splash_score) / 3.0;
   detection.found = true;
 }

@@ -27,7 +27,7 @@ struct LandingDetectorParams {
   double min_elongation = 4.0;
   // The trace: the paper's window X(i, b-5) .. X(i, b+5) around the
   // previous point, as a half-width in pixels at 720 rows (scaled).
-  int window_half_width_px_at_720p = 5;
+  int window_half_width_px_at_720p = 9;
   // Grey and colour are averaged over this many pixels along the trace
   // (odd), so that gaps between droplets do not end it.
   int along_average_px = 5;
@@ -47,9 +47,10 @@ struct LandingDetectorParams {
   // scan without water (the jet has ended and only ground follows).
   double band_half_width_fraction = 0.05;
   double max_gap_fraction = 0.04;
-  // The splash is where the water widens to at least splash_width_factor
-  // times the coherent jet's width (and at least min_splash_width_px_at_720p).
-  double splash_width_factor = 2.5;
+  // The splash is where the water, beyond the coherent jet, is widest, if
+  // that is at least splash_width_factor times the coherent jet's width
+  // (and at least min_splash_width_px_at_720p).
+  double splash_width_factor = 1.5;
   double min_splash_width_px_at_720p = 10.0;
   FrameQualityLimits quality{250, 0.30, 25, 0.20};
 };
@@ -96,11 +97,11 @@ class LandingPointDetector {
   cv::Mat labels_;
   cv::Mat stats_;
   cv::Mat centroids_;
-  cv::Mat kernel_;
   GreyStatistics statistics_;
   std::vector<PatchColour> trace_colours_;
   std::vector<double> water_width_px_;  // per trace step
   std::vector<double> water_cross_px_;  // per trace step: centre of the water across
+  std::vector<double> water_ground_;    // per trace step: the local ground's grey
   std::vector<double> band_values_;
   std::vector<double> band_sorted_;
 };

@@ -1,0 +1,169 @@
+// The water jet's landing point on synthetic visible frames with known
+// truth: within 1% of the image height on clean jets, 2% with distractors
+// and noise, in any image direction.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "firetrack/vision/landing_detector.hpp"
+#include "synthetic/synthetic_frames.hpp"
+
+namespace firetrack::vision {
+namespace {
+
+using synthetic::Distractor;
+using synthetic::DistractorKind;
+using synthetic::Jet;
+using synthetic::VisibleFrameTruth;
+using synthetic::VisibleScene;
+
+// A jet entering at `nozzle` and landing `length_px` away in `direction_deg`
+// (image angle, 0 = +u, 90 = +v), with random width, brightness, bow, splash.
+Jet random_jet(std::mt19937& rng, cv::Point2d nozzle, double direction_deg, double length_px) {
+  std::uniform_real_distribution<double> width(4.0, 10.0);
+  std::uniform_real_distribution<double> brightness(195.0, 230.0);
+  std::uniform_real_distribution<double> bend(-25.0, 25.0);
+  std::uniform_real_distribution<double> splash(12.0, 30.0);
+  std::uniform_real_distribution<double> breakup(0.6, 0.85);
+  Jet jet;
+  jet.nozzle_px = nozzle;
+  const double angle = direction_deg * CV_PI / 180.0;
+  jet.landing_px = nozzle + length_px * cv::Point2d(std::cos(angle), std::sin(angle));
+  jet.width_px = width(rng);
+  jet.brightness = brightness(rng);
+  jet.bend_px = bend(rng);
+  jet.splash_radius_px = splash(rng);
+  jet.breakup_fraction = breakup(rng);
+  return jet;
+}
+
+// Where jets come from: the bottom edge going up (the usual mounting), the
+// sides going across (scanned by columns), and the top going down.
+struct Entry {
+  cv::Point2d nozzle;
+  double direction_deg;
+};
+std::vector<Entry> entries(cv::Size size) {
+  const double w = size.width;
+  const double h = size.height;
+  return {{{0.47 * w, h - 1}, -90.0}, {{0.40 * w, h - 1}, -70.0}, {{0.60 * w, h - 1}, -115.0},
+          {{0.0, 0.55 * h}, -10.0},   {{w - 1, 0.50 * h}, 185.0}, {{0.50 * w, 0.0}, 95.0},
+          {{0.30 * w, h - 1}, -45.0}};
+}
+
+struct ErrorFigures {
+  int frames = 0;
+  int found = 0;
+  double worst_px = 0.0;
+};
+
+ErrorFigures run_jets(bool with_distractors, double noise_sigma, std::uint64_t seed) {
+  std::mt19937 rng(static_cast<std::uint32_t>(seed));
+  LandingPointDetector detector;
+  JetDetection detection;
+  ErrorFigures figures;
+  std::uniform_real_distribution<double> length_share(0.35, 0.6);
+  for (int round = 0; round < 6; ++round) {
+    for (const Entry& entry : entries({1280, 720})) {
+      VisibleScene scene;
+      const double span =
+          std::abs(std::sin(entry.direction_deg * CV_PI / 180.0)) > 0.7 ? 720.0 : 1280.0;
+      scene.jet = random_jet(rng, entry.nozzle, entry.direction_deg, length_share(rng) * span);
+      scene.imaging.noise_sigma = noise_sigma;
+      if (with_distractors) {
+        const cv::Point2d along = scene.jet.landing_px - scene.jet.nozzle_px;
+        const cv::Point2d side = cv::Point2d(-along.y, along.x) * (1.0 / cv::norm(along));
+        // The fire burns beside the landing point, as it does while spraying.
+        synthetic::Flame fire;
+        fire.base_centre_px = scene.jet.landing_px + side * (scene.jet.splash_radius_px + 30.0);
+        fire.width_px = 30.0;
+        fire.height_px = 36.0;
+        scene.flames = {fire};
+        // Daylight distractors away from the jet's path.
+        const cv::Point2d middle = 0.5 * (scene.jet.nozzle_px + scene.jet.landing_px);
+        scene.distractors = {
+            {DistractorKind::sun_glare, middle + side * 200.0, 150.0},
+            {DistractorKind::puddle, middle - side * 180.0 + along * 0.3, 120.0},
+            {DistractorKind::white_shirt, scene.jet.landing_px - side * 120.0, 90.0},
+            {DistractorKind::car, middle + side * 330.0 - along * 0.2, 200.0},
+        };
+        scene.imaging.motion_blur_px = round % 2 == 0 ? 0.0 : 3.0;
+      }
+      VisibleFrameTruth truth;
+      const cv::Mat frame = synthetic::render_visible_frame(scene, round, seed + round, &truth);
+      detector.detect(frame, scene.jet.nozzle_px, detection);
+      ++figures.frames;
+      if (!detection.found) {
+        ADD_FAILURE() << "no jet found: nozzle " << scene.jet.nozzle_px << " landing "
+                      << truth.landing_px << " bend " << scene.jet.bend_px << " splash "
+                      << scene.jet.splash_radius_px << " width " << scene.jet.width_px
+                      << " brightness " << scene.jet.brightness << " breakup "
+                      << scene.jet.breakup_fraction << " frame " << round << " seed "
+                      << seed + round;
+        continue;
+      }
+      ++figures.found;
+      const double error_px = cv::norm(detection.landing_px - truth.landing_px);
+      figures.worst_px = std::max(figures.worst_px, error_px);
+      const double limit_px = (with_distractors ? 0.02 : 0.01) * frame.rows;
+      EXPECT_LE(error_px, limit_px)
+          << "nozzle " << scene.jet.nozzle_px << " truth " << truth.landing_px << " found "
+          << detection.landing_px << " bend " << scene.jet.bend_px << " splash "
+          << scene.jet.splash_radius_px << " width " << scene.jet.width_px << " brightness "
+          << scene.jet.brightness << " breakup " << scene.jet.breakup_fraction << " frame " << round
+          << " seed " << seed + round;
+    }
+  }
+  return figures;
+}
+
+TEST(LandingDetection, CleanJetsWithinOnePercentOfImageHeight) {
+  const ErrorFigures figures = run_jets(false, 0.0, 1000);
+  EXPECT_EQ(figures.found, figures.frames);
+  RecordProperty("worst_landing_error_px", std::to_string(figures.worst_px));
+}
+
+TEST(LandingDetection, JetsAmongDistractorsAndNoiseWithinTwoPercent) {
+  const ErrorFigures figures = run_jets(true, 3.0, 2000);
+  EXPECT_EQ(figures.found, figures.frames);
+  RecordProperty("worst_landing_error_px", std::to_string(figures.worst_px));
+}
+
+TEST(LandingDetection, NoJetMeansNotFound) {
+  VisibleScene scene;
+  scene.has_jet = false;
+  scene.imaging.noise_sigma = 3.0;
+  scene.distractors = {{DistractorKind::sun_glare, {640.0, 500.0}, 160.0},
+                       {DistractorKind::puddle, {600.0, 640.0}, 140.0}};
+  LandingPointDetector detector;
+  JetDetection detection;
+  detector.detect(synthetic::render_visible_frame(scene, 0, 4), {640.0, 719.0}, detection);
+  EXPECT_EQ(detection.verdict, FrameVerdict::usable);
+  EXPECT_FALSE(detection.found);
+}
+
+TEST(LandingDetection, ReportsTheFittedLineAndTheSplash) {
+  VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {640.0, 300.0};
+  scene.jet.splash_radius_px = 24.0;
+  VisibleFrameTruth truth;
+  LandingPointDetector detector;
+  JetDetection detection;
+  detector.detect(synthetic::render_visible_frame(scene, 0, 8, &truth), scene.jet.nozzle_px,
+                  detection);
+  ASSERT_TRUE(detection.found);
+  EXPECT_TRUE(detection.scanned_by_rows);
+  // u = a0 + a1 v through the nozzle and toward the landing point.
+  EXPECT_NEAR(detection.a0 + detection.a1 * 719.0, 600.0, 4.0);
+  EXPECT_NEAR(detection.a1, (640.0 - 600.0) / (300.0 - 719.0), 0.05);
+  EXPECT_NEAR(detection.splash_radius_px, 24.0, 12.0);
+  EXPECT_GT(detection.confidence, 0.5);
+  ASSERT_FALSE(detection.points.empty());
+  EXPECT_NEAR(detection.points.front().y, 719.0, 1.0);
+}
+
+}  // namespace
+}  // namespace firetrack::vision
