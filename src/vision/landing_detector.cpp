@@ -54,8 +54,7 @@ double chromatic_aberration(const PatchColour& m, const PatchColour& n) {
 
 }  // namespace
 
-LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params)
-    : params_(params) {
+LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params) : params_(params) {
   params_.reduction = std::clamp(params_.reduction, 1, 4);
   params_.along_average_px = std::max(1, params_.along_average_px | 1);
   params_.end_test_step = std::max(1, params_.end_test_step);
