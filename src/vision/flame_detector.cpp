@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "binary_morphology.hpp"
+
 namespace firetrack::vision {
 
 namespace {
@@ -14,9 +16,7 @@ double clamp01(double value) { return std::clamp(value, 0.0, 1.0); }
 
 }  // namespace
 
-FlameDetector::FlameDetector(const FlameDetectorParams& params)
-    : params_(params),
-      morphology_kernel_(cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3))) {
+FlameDetector::FlameDetector(const FlameDetectorParams& params) : params_(params) {
   params_.reduction = std::clamp(params_.reduction, 1, 4);
 }
 
@@ -123,8 +123,10 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
   cv::threshold(reduced_, binary_, threshold, 255, cv::THRESH_BINARY);
   // The paper's dilate/erode clean-up: closing joins a flame's tongues into
   // one blob, opening then removes specks of noise and glints.
-  cv::morphologyEx(binary_, cleaned_, cv::MORPH_CLOSE, morphology_kernel_);
-  cv::morphologyEx(cleaned_, binary_, cv::MORPH_OPEN, morphology_kernel_);
+  dilate_3x3(binary_, cleaned_, scratch_);
+  erode_3x3(cleaned_, binary_, scratch_);
+  erode_3x3(binary_, cleaned_, scratch_);
+  dilate_3x3(cleaned_, binary_, scratch_);
   const int label_count =
       cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
 

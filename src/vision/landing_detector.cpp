@@ -156,6 +156,15 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
 
   std::vector<PatchColour>& colours = trace_colours_;
   colours.clear();
+  // Capacity for the longest trace and widest band this frame size allows,
+  // so that a later, longer trace does not grow them.
+  const auto capacity = static_cast<std::size_t>(std::max(scan_size, 2 * band_half_width + 1));
+  for (std::vector<double>* buffer :
+       {&water_width_px_, &water_cross_px_, &water_ground_, &band_values_, &band_sorted_}) {
+    buffer->reserve(capacity);
+  }
+  trace_colours_.reserve(capacity);
+  detection.points.reserve(capacity);
   water_width_px_.clear();
   water_ground_.clear();
   water_cross_px_.clear();

@@ -6,3 +6,9 @@ firetrack_add_test(firetrack_vision_tests
     frame_quality_test.cpp
   LIBRARIES firetrack_vision firetrack_synthetic
 )
+
+# Its own binary: it replaces the global operator new to count allocations.
+firetrack_add_test(firetrack_vision_allocation_tests
+  SOURCES steady_state_allocation_test.cpp
+  LIBRARIES firetrack_vision firetrack_synthetic
+)

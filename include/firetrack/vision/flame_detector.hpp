@@ -80,7 +80,7 @@ class FlameDetector {
   cv::Mat labels_;
   cv::Mat stats_;
   cv::Mat centroids_;
-  cv::Mat morphology_kernel_;
+  cv::Mat scratch_;
   GreyStatistics statistics_;
 };
 

@@ -1,0 +1,94 @@
+// Steady-state detection allocates (almost) nothing on the C++ heap: the
+// detectors keep their buffers and the caller's result vectors keep their
+// capacity. Counted by replacing the global operator new in this test
+// binary only, with OpenCV on one thread as the control loop runs it.
+//
+// What remains is inside OpenCV and cannot be avoided while we call it:
+// connectedComponentsWithStats allocates 2 blocks per call, and 2 more when
+// the number of regions changes (it re-creates its stats and centroids
+// outputs), and resize 1 (traced with backtraces, OpenCV 4.6). The bound
+// below is those 5 per frame, so our own code adding one allocation per
+// frame fails the test.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+#include "synthetic/synthetic_frames.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* memory = std::malloc(size == 0 ? 1 : size)) return memory;
+  throw std::bad_alloc();
+}
+void operator delete(void* memory) noexcept { std::free(memory); }
+void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
+
+namespace firetrack::vision {
+namespace {
+
+constexpr long kOpenCvAllocationsPerFrame = 5;
+
+class SteadyStateAllocation : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    threads_ = cv::getNumThreads();
+    cv::setNumThreads(1);
+  }
+  void TearDown() override { cv::setNumThreads(threads_); }
+
+ private:
+  int threads_ = 0;
+};
+
+TEST_F(SteadyStateAllocation, FlameDetectionAllocatesOnlyInsideOpenCvOnceWarm) {
+  synthetic::IrScene scene;
+  synthetic::Flame flame;
+  flame.base_centre_px = {600.0, 500.0};
+  scene.flames = {flame};
+  scene.distractors = {{synthetic::DistractorKind::hot_object, {900.0, 300.0}, 40.0}};
+  scene.imaging.noise_sigma = 3.0;
+  std::vector<cv::Mat> frames;
+  for (int index = 0; index < 6; ++index)
+    frames.push_back(synthetic::render_ir_frame(scene, index, 1));
+  FlameDetector detector;
+  FlameDetection detection;
+  detector.detect(frames[0], detection);
+  detector.detect(frames[1], detection);
+  const long before = g_allocations.load();
+  for (int index = 2; index < 6; ++index)
+    detector.detect(frames[static_cast<std::size_t>(index)], detection);
+  EXPECT_LE(g_allocations.load() - before, 4 * kOpenCvAllocationsPerFrame);
+  EXPECT_FALSE(detection.candidates.empty());
+}
+
+TEST_F(SteadyStateAllocation, LandingDetectionAllocatesOnlyInsideOpenCvOnceWarm) {
+  synthetic::VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {660.0, 320.0};
+  scene.imaging.noise_sigma = 3.0;
+  std::vector<cv::Mat> frames;
+  for (int index = 0; index < 6; ++index)
+    frames.push_back(synthetic::render_visible_frame(scene, index, 1));
+  LandingPointDetector detector;
+  JetDetection detection;
+  detector.detect(frames[0], scene.jet.nozzle_px, detection);
+  detector.detect(frames[1], scene.jet.nozzle_px, detection);
+  const long before = g_allocations.load();
+  for (int index = 2; index < 6; ++index) {
+    detector.detect(frames[static_cast<std::size_t>(index)], scene.jet.nozzle_px, detection);
+  }
+  EXPECT_LE(g_allocations.load() - before, 4 * kOpenCvAllocationsPerFrame);
+  EXPECT_TRUE(detection.found);
+}
+
+}  // namespace
+}  // namespace firetrack::vision
