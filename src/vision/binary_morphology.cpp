@@ -18,12 +18,16 @@ void filter_3x3(const cv::Mat& source, cv::Mat& destination, cv::Mat& scratch, P
   for (int row = 0; row < rows; ++row) {
     const std::uint8_t* in = source.ptr<std::uint8_t>(row);
     std::uint8_t* out = scratch.ptr<std::uint8_t>(row);
-    for (int column = 0; column < columns; ++column) {
-      std::uint8_t value = in[column];
-      if (column > 0) value = pick(value, in[column - 1]);
-      if (column + 1 < columns) value = pick(value, in[column + 1]);
-      out[column] = value;
+    if (columns == 1) {
+      out[0] = in[0];
+      continue;
     }
+    out[0] = pick(in[0], in[1]);
+    // Branch-free interior, so that the compiler vectorises it.
+    for (int column = 1; column + 1 < columns; ++column) {
+      out[column] = pick(pick(in[column - 1], in[column]), in[column + 1]);
+    }
+    out[columns - 1] = pick(in[columns - 2], in[columns - 1]);
   }
   for (int row = 0; row < rows; ++row) {
     const std::uint8_t* above = scratch.ptr<std::uint8_t>(std::max(0, row - 1));

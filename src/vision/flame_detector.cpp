@@ -127,8 +127,8 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
   erode_3x3(cleaned_, binary_, scratch_);
   erode_3x3(binary_, cleaned_, scratch_);
   dilate_3x3(cleaned_, binary_, scratch_);
-  const int label_count =
-      cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
+  const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8,
+                                                           CV_32S, cv::CCL_GRANA);
 
   const double frame_pixels = static_cast<double>(grey->total());
   const double min_area = params_.min_area_px_at_720p * frame_pixels / kReferencePixels;

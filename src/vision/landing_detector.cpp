@@ -96,8 +96,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
       statistics_.median +
       std::max(params_.min_contrast_grey, params_.threshold_sigmas * statistics_.robust_sigma);
   cv::threshold(reduced_, binary_, std::min(threshold, 254.0), 255, cv::THRESH_BINARY);
-  const int label_count =
-      cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8, CV_32S);
+  const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8,
+                                                           CV_32S, cv::CCL_GRANA);
 
   // Rejection of disturbing regions: the jet starts at the nozzle, is long
   // and elongated; a fire or a sunlit puddle is not.

@@ -1,0 +1,117 @@
+// The detectors on synthetic frames, one core, with plain passes over the
+// same frames as baselines: read detection time as a ratio to them.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+#include "synthetic/synthetic_frames.hpp"
+
+namespace {
+
+using namespace firetrack;
+
+cv::Mat ir_frame(cv::Size size) {
+  synthetic::IrScene scene;
+  scene.size = size;
+  const double scale = size.height / 720.0;
+  synthetic::Flame flame;
+  flame.base_centre_px = {0.45 * size.width, 0.7 * size.height};
+  flame.width_px = 40.0 * scale;
+  flame.height_px = 60.0 * scale;
+  synthetic::Flame small = flame;
+  small.base_centre_px = {0.7 * size.width, 0.4 * size.height};
+  small.width_px = 16.0 * scale;
+  small.height_px = 22.0 * scale;
+  scene.flames = {flame, small};
+  scene.distractors = {
+      {synthetic::DistractorKind::sun_glare, {0.15 * size.width, 0.8 * size.height}, 160.0 * scale},
+      {synthetic::DistractorKind::white_shirt,
+       {0.25 * size.width, 0.4 * size.height},
+       90.0 * scale},
+      {synthetic::DistractorKind::hot_object,
+       {0.85 * size.width, 0.65 * size.height},
+       40.0 * scale}};
+  scene.imaging.noise_sigma = 3.0;
+  return synthetic::render_ir_frame(scene, 0, 1);
+}
+
+cv::Mat visible_frame(synthetic::Jet* jet_out) {
+  synthetic::VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {700.0, 300.0};
+  scene.jet.bend_px = 20.0;
+  scene.jet.splash_radius_px = 24.0;
+  scene.flames = {synthetic::Flame{{760.0, 330.0}, 30.0, 36.0, 240.0, 0.3}};
+  scene.distractors = {{synthetic::DistractorKind::sun_glare, {200.0, 550.0}, 160.0},
+                       {synthetic::DistractorKind::puddle, {900.0, 600.0}, 140.0},
+                       {synthetic::DistractorKind::car, {1000.0, 200.0}, 220.0}};
+  scene.imaging.noise_sigma = 3.0;
+  *jet_out = scene.jet;
+  return synthetic::render_visible_frame(scene, 0, 1);
+}
+
+void BM_BaselineCopy(benchmark::State& state, cv::Mat frame) {
+  cv::setNumThreads(1);
+  cv::Mat copy = frame.clone();
+  for (auto _ : state) {
+    frame.copyTo(copy);
+    benchmark::DoNotOptimize(copy.data);
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_BaselineSum(benchmark::State& state, cv::Mat frame) {
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    cv::Scalar sum = cv::sum(frame);
+    benchmark::DoNotOptimize(sum);
+  }
+}
+
+void BM_FlameDetect(benchmark::State& state, cv::Mat frame) {
+  cv::setNumThreads(1);
+  vision::FlameDetector detector;
+  vision::FlameDetection detection;
+  for (auto _ : state) {
+    detector.detect(frame, detection);
+    benchmark::DoNotOptimize(detection.candidates.data());
+  }
+  state.counters["candidates"] = static_cast<double>(detection.candidates.size());
+}
+
+void BM_JetDetect(benchmark::State& state) {
+  cv::setNumThreads(1);
+  synthetic::Jet jet;
+  const cv::Mat frame = visible_frame(&jet);
+  vision::LandingPointDetector detector;
+  vision::JetDetection detection;
+  for (auto _ : state) {
+    detector.detect(frame, jet.nozzle_px, detection);
+    benchmark::DoNotOptimize(detection.landing_px);
+  }
+  state.counters["found"] = detection.found ? 1.0 : 0.0;
+}
+
+void BM_BaselineCopyVisible(benchmark::State& state) {
+  synthetic::Jet jet;
+  BM_BaselineCopy(state, visible_frame(&jet));
+}
+void BM_BaselineSumVisible(benchmark::State& state) {
+  synthetic::Jet jet;
+  BM_BaselineSum(state, visible_frame(&jet));
+}
+
+}  // namespace
+
+BENCHMARK_CAPTURE(BM_BaselineCopy, ir_720p, ir_frame({1280, 720}));
+BENCHMARK_CAPTURE(BM_BaselineSum, ir_720p, ir_frame({1280, 720}));
+BENCHMARK_CAPTURE(BM_FlameDetect, ir_720p, ir_frame({1280, 720}));
+BENCHMARK_CAPTURE(BM_BaselineCopy, ir_1080p, ir_frame({1920, 1080}));
+BENCHMARK_CAPTURE(BM_BaselineSum, ir_1080p, ir_frame({1920, 1080}));
+BENCHMARK_CAPTURE(BM_FlameDetect, ir_1080p, ir_frame({1920, 1080}));
+BENCHMARK(BM_BaselineCopyVisible);
+BENCHMARK(BM_BaselineSumVisible);
+BENCHMARK(BM_JetDetect);
