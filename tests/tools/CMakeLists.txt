@@ -7,3 +7,8 @@ firetrack_add_test(firetrack_tool_tests SOURCES calibrate_cli_test.cpp
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
 # The tests run the tools, so the tools must be built first.
 add_dependencies(firetrack_tool_tests firetrack-calibrate)
+
+firetrack_add_test(firetrack_detect_tool_tests SOURCES detect_cli_test.cpp
+                   LIBRARIES firetrack_test_support firetrack_synthetic opencv_imgcodecs opencv_videoio
+                             nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_detect_tool_tests firetrack-detect)

@@ -1,0 +1,144 @@
+// firetrack-detect as a user runs it: one JSON object per image, an error
+// object and exit status 2 for a bad file while the others are still
+// processed, annotated pictures on request, and the temporal confirmation
+// over a video.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+
+#include "run_process.hpp"
+#include "synthetic/synthetic_frames.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using firetrack::testing_support::built_executable;
+using firetrack::testing_support::ProcessResult;
+using firetrack::testing_support::run_process;
+using testing::HasSubstr;
+
+std::vector<nlohmann::json> json_lines(const std::string& text) {
+  std::vector<nlohmann::json> objects;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty()) objects.push_back(nlohmann::json::parse(line));
+  }
+  return objects;
+}
+
+class DetectCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::path(testing::TempDir()) / ("detect_cli_" + std::to_string(::getpid()));
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+
+  std::string path(const std::string& name) const { return (folder_ / name).string(); }
+
+  firetrack::synthetic::IrScene flame_scene() const {
+    firetrack::synthetic::IrScene scene;
+    firetrack::synthetic::Flame flame;
+    flame.base_centre_px = {640.0, 500.0};
+    flame.width_px = 40.0;
+    flame.height_px = 60.0;
+    scene.flames = {flame};
+    scene.imaging.noise_sigma = 2.0;
+    return scene;
+  }
+
+  ProcessResult detect(std::vector<std::string> arguments) const {
+    arguments.insert(arguments.begin(), built_executable("firetrack-detect"));
+    return run_process(arguments);
+  }
+
+  fs::path folder_;
+};
+
+TEST_F(DetectCli, FlameImagesGiveOneObjectEachAndBadFilesAnErrorObject) {
+  ASSERT_TRUE(
+      cv::imwrite(path("fire.png"), firetrack::synthetic::render_ir_frame(flame_scene(), 0, 1)));
+  ASSERT_TRUE(
+      cv::imwrite(path("fire.jpg"), firetrack::synthetic::render_ir_frame(flame_scene(), 1, 1)));
+  std::ofstream(path("corrupt.png")) << "\x89PNG\r\n\x1a\n this is not an image";
+  const ProcessResult result = detect(
+      {"flame", path("fire.png"), path("missing.png"), path("corrupt.png"), path("fire.jpg")});
+  EXPECT_EQ(result.exit_status, 2);
+  const auto objects = json_lines(result.standard_output);
+  ASSERT_EQ(objects.size(), 4u) << result.standard_output;
+  for (const std::size_t good : {std::size_t{0}, std::size_t{3}}) {
+    const auto& flames = objects[good].at("flames");
+    ASSERT_EQ(flames.size(), 1u) << objects[good].dump();
+    EXPECT_NEAR(flames[0].at("bottom_px")[0].get<double>(), 640.0, 2.0);
+    EXPECT_NEAR(flames[0].at("bottom_px")[1].get<double>(), 500.0, 2.0);
+    EXPECT_EQ(flames[0].at("bbox_px").size(), 4u);
+    EXPECT_FALSE(flames[0].at("confirmed").get<bool>());  // one picture never confirms
+  }
+  EXPECT_EQ(objects[1].at("image").get<std::string>(), path("missing.png"));
+  EXPECT_THAT(objects[1].at("error").get<std::string>(), HasSubstr("does not exist"));
+  EXPECT_THAT(objects[2].at("error").get<std::string>(), HasSubstr("corrupt"));
+}
+
+TEST_F(DetectCli, JetImageGivesTheLandingPointAndAnnotates) {
+  firetrack::synthetic::VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {680.0, 320.0};
+  ASSERT_TRUE(
+      cv::imwrite(path("shot.png"), firetrack::synthetic::render_visible_frame(scene, 0, 1)));
+  const ProcessResult result =
+      detect({"jet", "--nozzle", "600,719", "--annotate", path("annotated"), path("shot.png")});
+  ASSERT_EQ(result.exit_status, 0) << result.standard_error;
+  const auto objects = json_lines(result.standard_output);
+  ASSERT_EQ(objects.size(), 1u);
+  const auto& jet = objects[0].at("jet");
+  ASSERT_TRUE(jet.at("found").get<bool>());
+  EXPECT_NEAR(jet.at("landing_px")[0].get<double>(), 680.0, 7.2);
+  EXPECT_NEAR(jet.at("landing_px")[1].get<double>(), 320.0, 7.2);
+  EXPECT_EQ(jet.at("line").size(), 2u);
+  EXPECT_FALSE(jet.at("points").empty());
+  const cv::Mat annotated = cv::imread(path("annotated/shot.png"));
+  EXPECT_EQ(annotated.size(), cv::Size(1280, 720));
+}
+
+TEST_F(DetectCli, VideoConfirmsAFlickeringFlame) {
+  cv::VideoWriter writer(path("fire.avi"), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
+                         {1280, 720}, false);
+  ASSERT_TRUE(writer.isOpened());
+  for (int frame = 0; frame < 12; ++frame)
+    writer.write(firetrack::synthetic::render_ir_frame(flame_scene(), frame, 1));
+  writer.release();
+  const ProcessResult result = detect({"flame", "--video", path("fire.avi")});
+  ASSERT_EQ(result.exit_status, 0) << result.standard_error;
+  const auto objects = json_lines(result.standard_output);
+  ASSERT_EQ(objects.size(), 12u);
+  EXPECT_FALSE(objects[0].at("flames")[0].at("confirmed").get<bool>());
+  const auto& last = objects.back().at("flames");
+  ASSERT_EQ(last.size(), 1u);
+  EXPECT_TRUE(last[0].at("confirmed").get<bool>());
+  EXPECT_EQ(last[0].at("id"), objects[0].at("flames")[0].at("id"));
+}
+
+TEST_F(DetectCli, BadArgumentsGiveUsageAndStatusTwo) {
+  for (const auto& call :
+       std::vector<std::vector<std::string>>{{},
+                                             {"flame"},
+                                             {"jet", path("x.png")},
+                                             {"jet", "--nozzle", "1", path("x.png")},
+                                             {"flame", "--video", path("x.avi"), path("y.png")}}) {
+    const ProcessResult result = detect(call);
+    EXPECT_EQ(result.exit_status, 2) << testing::PrintToString(call);
+    EXPECT_THAT(result.standard_error, HasSubstr("Usage")) << testing::PrintToString(call);
+  }
+  const ProcessResult missing_video = detect({"flame", "--video", path("none.avi")});
+  EXPECT_EQ(missing_video.exit_status, 2);
+  EXPECT_THAT(missing_video.standard_output, HasSubstr("error"));
+}
+
+}  // namespace
