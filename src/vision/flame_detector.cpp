@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "binary_morphology.hpp"
+#include "grey_frames.hpp"
 
 namespace firetrack::vision {
 
@@ -96,19 +97,9 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
     detection.verdict = FrameVerdict::invalid;
     return;
   }
-  const cv::Mat* grey = &frame;
-  if (frame.channels() == 3) {
-    cv::cvtColor(frame, grey_, cv::COLOR_BGR2GRAY);
-    grey = &grey_;
-  }
-  const int reduction = params_.reduction;
-  if (reduction > 1 && grey->cols >= 2 * reduction && grey->rows >= 2 * reduction) {
-    cv::resize(*grey, reduced_, cv::Size(grey->cols / reduction, grey->rows / reduction), 0, 0,
-               cv::INTER_AREA);
-  } else {
-    grey->copyTo(reduced_);
-  }
-  const double scale = static_cast<double>(grey->cols) / reduced_.cols;
+  const GreyFrames frames = make_grey_frames(frame, params_.reduction, grey_, reduced_);
+  const cv::Mat* grey = frames.full;
+  const double scale = frames.scale;
 
   compute_grey_statistics(reduced_, statistics_);
   detection.verdict = judge_frame(statistics_, params_.quality);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "grey_frames.hpp"
+
 namespace firetrack::vision {
 
 namespace {
@@ -71,20 +73,9 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     detection.verdict = FrameVerdict::invalid;
     return;
   }
-  const cv::Mat* grey = &frame;
-  if (frame.channels() == 3) {
-    // OpenCV's BGR-to-grey weights are eq 10's.
-    cv::cvtColor(frame, grey_, cv::COLOR_BGR2GRAY);
-    grey = &grey_;
-  }
-  const int reduction = params_.reduction;
-  if (reduction > 1 && grey->cols >= 2 * reduction && grey->rows >= 2 * reduction) {
-    cv::resize(*grey, reduced_, cv::Size(grey->cols / reduction, grey->rows / reduction), 0, 0,
-               cv::INTER_AREA);
-  } else {
-    grey->copyTo(reduced_);
-  }
-  const double scale = static_cast<double>(grey->cols) / reduced_.cols;
+  const GreyFrames frames = make_grey_frames(frame, params_.reduction, grey_, reduced_);
+  const cv::Mat* grey = frames.full;
+  const double scale = frames.scale;
   compute_grey_statistics(reduced_, statistics_);
   detection.verdict = judge_frame(statistics_, params_.quality);
   if (detection.verdict != FrameVerdict::usable) return;

@@ -92,9 +92,10 @@ class Annotator {
   std::string folder_;
 };
 
-int run_flame_images(const std::vector<std::string>& images, const Annotator& annotator) {
-  vision::FlameDetector detector;
-  vision::FlameDetection detection;
+// Calls `process` for every image that can be read; prints an error object
+// for each one that cannot. Returns the exit status: 2 if any failed.
+template <typename Process>
+int for_each_image(const std::vector<std::string>& images, Process&& process) {
   int status = 0;
   for (const std::string& path : images) {
     std::string error;
@@ -104,6 +105,15 @@ int run_flame_images(const std::vector<std::string>& images, const Annotator& an
       status = kExitBadInput;
       continue;
     }
+    process(path, frame);
+  }
+  return status;
+}
+
+int run_flame_images(const std::vector<std::string>& images, const Annotator& annotator) {
+  vision::FlameDetector detector;
+  vision::FlameDetection detection;
+  return for_each_image(images, [&](const std::string& path, const cv::Mat& frame) {
     detector.detect(frame, detection);
     json flames = json::array();
     for (const auto& candidate : detection.candidates)
@@ -115,8 +125,7 @@ int run_flame_images(const std::vector<std::string>& images, const Annotator& an
               << '\n';
     if (annotator.enabled())
       annotator.write(path, "", tools::annotate_flames(frame, detection, nullptr));
-  }
-  return status;
+  });
 }
 
 int run_flame_video(const std::string& path, const Annotator& annotator) {
@@ -163,15 +172,7 @@ int run_jet(const std::vector<std::string>& images, const cv::Point2d& nozzle_px
             const Annotator& annotator) {
   vision::LandingPointDetector detector;
   vision::JetDetection detection;
-  int status = 0;
-  for (const std::string& path : images) {
-    std::string error;
-    const cv::Mat frame = read_image(path, error);
-    if (frame.empty()) {
-      std::cout << json{{"image", path}, {"error", error}}.dump() << '\n';
-      status = kExitBadInput;
-      continue;
-    }
+  return for_each_image(images, [&](const std::string& path, const cv::Mat& frame) {
     detector.detect(frame, nozzle_px, detection);
     json points = json::array();
     for (const auto& point : detection.points) points.push_back(pair(point));
@@ -191,8 +192,7 @@ int run_jet(const std::vector<std::string>& images, const cv::Point2d& nozzle_px
               << '\n';
     if (annotator.enabled())
       annotator.write(path, "", tools::annotate_jet(frame, nozzle_px, detection));
-  }
-  return status;
+  });
 }
 
 }  // namespace
