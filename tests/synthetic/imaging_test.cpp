@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
@@ -141,43 +140,6 @@ TEST(SyntheticImaging, MotionBlurSmearsHorizontallyOnly) {
             0.01 * cv::norm(sharp_rows, cv::NORM_INF));
 }
 
-// Optimised builds only: sanitisers and -O0 are many times slower.
-#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
-constexpr bool kTimingBuild = false;
-#else
-constexpr bool kTimingBuild = true;
-#endif
-
-TEST(SyntheticImaging, RendersA720pFrameInAFewMilliseconds) {
-  if (!kTimingBuild) {
-    GTEST_SKIP() << "render time is measured in optimised builds only";
-  }
-  VisibleScene visible = full_visible_scene();
-  visible.imaging = {4.0, 1.1, 5.0};
-  IrScene ir = flame_scene();
-  ir.distractors = visible.distractors;
-  ir.imaging = {3.0, 1.0, 5.0};
-  // Warm the per-thread background cache and the noise table.
-  render_visible_frame(visible, 0, 1);
-  render_ir_frame(ir, 0, 1);
-  constexpr int kFrames = 40;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < kFrames; ++i) {
-    render_visible_frame(visible, i, 1);
-  }
-  const auto t1 = std::chrono::steady_clock::now();
-  for (int i = 0; i < kFrames; ++i) {
-    render_ir_frame(ir, i, 1);
-  }
-  const auto t2 = std::chrono::steady_clock::now();
-  const double visible_ms = std::chrono::duration<double, std::milli>(t1 - t0).count() / kFrames;
-  const double ir_ms = std::chrono::duration<double, std::milli>(t2 - t1).count() / kFrames;
-  RecordProperty("visible_ms", std::to_string(visible_ms));
-  RecordProperty("ir_ms", std::to_string(ir_ms));
-  std::printf("1280x720 render: visible %.2f ms, IR %.2f ms\n", visible_ms, ir_ms);
-  // About 5 and 2 ms on one core; loose bounds for a shared machine.
-  EXPECT_LT(visible_ms, 30.0);
-  EXPECT_LT(ir_ms, 20.0);
-}
+// Render time is measured by firetrack-bench (BM_Render*), not by a timed test.
 
 }  // namespace

@@ -104,8 +104,28 @@ void BM_BaselineSumVisible(benchmark::State& state) {
   BM_BaselineSum(state, visible_frame(&jet));
 }
 
+// The generator itself: tests render thousands of frames.
+void BM_RenderIrFrame720p(benchmark::State& state) {
+  cv::setNumThreads(1);
+  for (auto _ : state) {
+    cv::Mat frame = ir_frame({1280, 720});
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+
+void BM_RenderVisibleFrame720p(benchmark::State& state) {
+  cv::setNumThreads(1);
+  synthetic::Jet jet;
+  for (auto _ : state) {
+    cv::Mat frame = visible_frame(&jet);
+    benchmark::DoNotOptimize(frame.data);
+  }
+}
+
 }  // namespace
 
+BENCHMARK(BM_RenderIrFrame720p);
+BENCHMARK(BM_RenderVisibleFrame720p);
 BENCHMARK_CAPTURE(BM_BaselineCopy, ir_720p, ir_frame({1280, 720}));
 BENCHMARK_CAPTURE(BM_BaselineSum, ir_720p, ir_frame({1280, 720}));
 BENCHMARK_CAPTURE(BM_FlameDetect, ir_720p, ir_frame({1280, 720}));
