@@ -8,7 +8,10 @@ firetrack_add_test(firetrack_vision_tests
 )
 
 # Its own binary: it replaces the global operator new to count allocations.
-firetrack_add_test(firetrack_vision_allocation_tests
-  SOURCES steady_state_allocation_test.cpp
-  LIBRARIES firetrack_vision firetrack_synthetic
-)
+# Not under the sanitizers, which replace operator new themselves.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  firetrack_add_test(firetrack_vision_allocation_tests
+    SOURCES steady_state_allocation_test.cpp
+    LIBRARIES firetrack_vision firetrack_synthetic
+  )
+endif()
