@@ -112,7 +112,7 @@ void read_compensation(TableReader& table, FiretrackConfig& config) {
       "breakpoints_deg", geometry::ElevationCompensation::default_breakpoints_deg(), 0,
       NumberRange::between(0.0, 180.0));
   config.compensation_slopes = table.required_numbers("slopes", 0, NumberRange::between(-5.0, 5.0));
-  if (!config.compensation_slopes.empty() && config.compensation_breakpoints_deg.size() >= 1) {
+  if (!config.compensation_slopes.empty()) {
     const auto built = geometry::ElevationCompensation::create(config.compensation_breakpoints_deg,
                                                                config.compensation_slopes);
     if (!built)

@@ -138,7 +138,11 @@ TEST_F(DetectCli, BadArgumentsGiveUsageAndStatusTwo) {
   }
   const ProcessResult missing_video = detect({"flame", "--video", path("none.avi")});
   EXPECT_EQ(missing_video.exit_status, 2);
-  EXPECT_THAT(missing_video.standard_output, HasSubstr("error"));
+  EXPECT_THAT(missing_video.standard_output, HasSubstr("does not exist"));
+  std::ofstream(path("garbage.avi")) << "RIFF this is not a video";
+  const ProcessResult garbage_video = detect({"flame", "--video", path("garbage.avi")});
+  EXPECT_EQ(garbage_video.exit_status, 2);
+  EXPECT_THAT(garbage_video.standard_output, HasSubstr("cannot be opened as a video"));
 }
 
 }  // namespace

@@ -129,7 +129,14 @@ int run_flame_images(const std::vector<std::string>& images, const Annotator& an
 }
 
 int run_flame_video(const std::string& path, const Annotator& annotator) {
-  cv::VideoCapture video(path);
+  std::error_code ignored;
+  if (!fs::is_regular_file(path, ignored)) {
+    std::cout << json{{"image", path}, {"error", "the video file does not exist"}}.dump() << '\n';
+    return kExitBadInput;
+  }
+  // FFmpeg only: the other back-ends would take a file name for a camera
+  // pipeline or an image sequence and say something confusing.
+  cv::VideoCapture video(path, cv::CAP_FFMPEG);
   if (!video.isOpened()) {
     std::cout << json{{"image", path}, {"error", "cannot be opened as a video"}}.dump() << '\n';
     return kExitBadInput;
