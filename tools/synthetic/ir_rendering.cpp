@@ -63,11 +63,7 @@ void draw_ir_distractor(cv::Mat& frame, const Distractor& d, std::size_t index, 
   switch (d.kind) {
     case DistractorKind::sun_glare: {
       // Sunlit ground: a soft, irregular patch only a little above the background.
-      Canvas patch(roi);
-      const double angle = rng.uniform(-30.0, 30.0);
-      patch.ellipse(c, {0.5 * s, 0.3 * s}, angle);
-      patch.ellipse(c + cv::Point2d(rng.uniform(-0.2, 0.2) * s, rng.uniform(-0.1, 0.1) * s),
-                    {0.28 * s, 0.22 * s}, angle + 40.0);
+      const Canvas patch = sun_glare_shape(roi, c, s, rng);
       add_canvas(frame, patch, 0.1 * s, rng.uniform(20.0, 28.0));
       break;
     }

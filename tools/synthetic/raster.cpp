@@ -25,6 +25,16 @@ cv::Rect clip_roi(cv::Size size, const cv::Rect2d& want) {
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+Canvas sun_glare_shape(const cv::Rect& roi, cv::Point2d centre, double size_px, cv::RNG& rng) {
+  Canvas patch(roi);
+  const double angle = rng.uniform(-30.0, 30.0);
+  patch.ellipse(centre, {0.5 * size_px, 0.3 * size_px}, angle);
+  patch.ellipse(
+      centre + cv::Point2d(rng.uniform(-0.2, 0.2) * size_px, rng.uniform(-0.1, 0.1) * size_px),
+      {0.28 * size_px, 0.22 * size_px}, angle + 40.0);
+  return patch;
+}
+
 cv::Rect distractor_roi(cv::Size image, const Distractor& d) {
   const double s = std::max(d.size_px, 4.0);
   cv::Size2d half;

@@ -119,6 +119,10 @@ cv::Mat visible_ground(cv::Size size, double level, std::uint64_t seed);
 // shadows included, around its centre (both renderings).
 cv::Rect distractor_roi(cv::Size image, const Distractor& distractor);
 
+// A sun-glare patch's coverage over roi: the same soft, irregular shape in
+// both renderings (it draws from rng in a fixed order).
+Canvas sun_glare_shape(const cv::Rect& roi, cv::Point2d centre, double size_px, cv::RNG& rng);
+
 void draw_ir_distractor(cv::Mat& frame, const Distractor& distractor, std::size_t index,
                         std::uint64_t seed, double background_level);
 void draw_visible_distractor(cv::Mat& frame, const Distractor& distractor, std::size_t index,

@@ -177,11 +177,7 @@ void draw_visible_distractor(cv::Mat& frame, const Distractor& d, std::size_t in
   }
   switch (d.kind) {
     case DistractorKind::sun_glare: {
-      Canvas patch(roi);
-      const double angle = rng.uniform(-30.0, 30.0);
-      patch.ellipse(c, {0.5 * s, 0.3 * s}, angle);
-      patch.ellipse(c + cv::Point2d(rng.uniform(-0.2, 0.2) * s, rng.uniform(-0.1, 0.1) * s),
-                    {0.28 * s, 0.22 * s}, angle + 40.0);
+      const Canvas patch = sun_glare_shape(roi, c, s, rng);
       blend_colour(frame, roi, patch.field(0.1 * s), {246.0F, 250.0F, 255.0F}, 1.1F);
       break;
     }
