@@ -19,23 +19,14 @@
 
 #include "firetrack/geometry/camera_model.hpp"
 #include "firetrack/geometry/kinematics.hpp"
+#include "test_camera.hpp"
 
 namespace firetrack::geometry {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-CameraIntrinsics test_intrinsics(const Distortion& distortion = {}) {
-  CameraIntrinsics in;
-  in.fx_px = 1111.0;
-  in.fy_px = 1111.0;
-  in.cx_px = 639.5;
-  in.cy_px = 359.5;
-  in.width_px = 1280;
-  in.height_px = 720;
-  in.distortion = distortion;
-  return in;
-}
+using test::test_intrinsics;
 
 Distortion test_distortion() {
   Distortion d;

@@ -14,6 +14,7 @@
 #include "firetrack/geometry/compensation.hpp"
 #include "firetrack/geometry/kinematics.hpp"
 #include "firetrack/geometry/localisation.hpp"
+#include "test_camera.hpp"
 
 namespace firetrack::geometry {
 namespace {
@@ -98,13 +99,7 @@ TEST(PaperTestPoints, CommandIsLineOfSightPlusCompensation) {
 // degrees off and the nozzle a few degrees short. The localised fire is
 // where it was, and aiming at it gives eq 8 again.
 TEST(PaperTestPoints, LocalisedThenAimed) {
-  CameraIntrinsics intrinsics;
-  intrinsics.fx_px = 1111.0;
-  intrinsics.fy_px = 1111.0;
-  intrinsics.cx_px = 639.5;
-  intrinsics.cy_px = 359.5;
-  intrinsics.width_px = 1280;
-  intrinsics.height_px = 720;
+  const CameraIntrinsics intrinsics = test::test_intrinsics();
   const RobotGeometry geometry = paper_geometry();
   const GroundLocaliser localiser{RobotKinematics(geometry), CameraModel(intrinsics)};
   const AimSolver solver = paper_solver();
