@@ -1,0 +1,108 @@
+#pragma once
+// A simulated incident: the world as it really is (the truth), as opposed
+// to the controller's configuration (what it believes). Loaded from TOML;
+// docs/simulator.md documents every key with its unit and default.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace firetrack::sim {
+
+struct ScenarioRobot {
+  double height_m = 25.0;
+  double link_m = 0.6;
+  // Installation errors: the true geometric angle is the joint angle plus
+  // the controller's believed offset plus these.
+  double theta1_zero_error_deg = 0.0;
+  double theta2_zero_error_deg = 0.0;
+  // Drive limits of both joints.
+  double max_speed_dps = 30.0;
+  double max_acceleration_dps2 = 60.0;
+  double encoder_resolution_deg = 0.001;
+};
+
+struct ScenarioCamera {
+  int width = 640;
+  int height = 360;
+  double fps = 25.0;
+  double hfov_deg = 59.8;
+  double noise_sigma = 2.0;
+  // The mounting's error against what the controller believes, degrees:
+  // roll, pitch, yaw (CameraMount's convention).
+  std::array<double, 3> mount_error_deg{0.0, 0.0, 0.0};
+  double latency_ms = 30.0;                                   // capture to delivery
+  std::array<double, 5> distortion{0.0, 0.0, 0.0, 0.0, 0.0};  // k1 k2 p1 p2 k3
+};
+
+struct ScenarioWater {
+  double pressure_mpa = 0.8;
+  // Slow variation of the pressure: fractional amplitude and period.
+  double pressure_drift = 0.0;
+  double pressure_drift_period_s = 60.0;
+  std::array<double, 2> wind_mps{0.0, 0.0};
+  double drag_per_m = 0.012;
+  double nozzle_velocity_coefficient = 0.97;
+};
+
+struct ScenarioAlarm {
+  std::optional<double> at_s;     // no alarm when absent
+  std::optional<double> clear_s;  // the panel resets the alarm
+};
+
+struct ScenarioFire {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double diameter_m = 0.5;
+  double start_s = 0.0;  // from the scenario's start
+  double flame_height_m = 1.0;
+  // Water dose to put it out: seconds of the splash circle covering its
+  // centre at full flow.
+  double extinguish_dose_s = 6.0;
+  std::optional<double> reignite_after_s;  // after going out
+};
+
+enum class DistractorKind { sun_glare, white_shirt, car, puddle, hot_object };
+std::string_view name(DistractorKind kind);
+
+struct ScenarioDistractor {
+  DistractorKind kind = DistractorKind::sun_glare;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double size_m = 1.0;
+};
+
+enum class FaultKind { camera_stall, axis_comm_loss, filter_stuck, flow_lost, estop };
+std::string_view name(FaultKind kind);
+
+struct ScenarioFault {
+  FaultKind kind = FaultKind::camera_stall;
+  double at_s = 0.0;
+  // How long the fault lasts; absent: until the end.
+  std::optional<double> duration_s;
+  int axis = 1;  // axis_comm_loss: which joint (1 or 2)
+};
+
+struct Scenario {
+  std::string source;  // the file it came from, for messages
+  double duration_s = 120.0;
+  std::uint64_t seed = 1;
+  ScenarioRobot robot;
+  ScenarioCamera camera;
+  ScenarioWater water;
+  ScenarioAlarm alarm;
+  std::vector<ScenarioFire> fires;
+  std::vector<ScenarioDistractor> distractors;
+  std::vector<ScenarioFault> faults;
+};
+
+// Both throw config::ConfigError listing every problem with file, line and
+// key: unknown keys and tables, wrong types, values out of range.
+Scenario load_scenario(const std::filesystem::path& path);
+Scenario parse_scenario(std::string_view toml_text, std::string source_name);
+
+}  // namespace firetrack::sim

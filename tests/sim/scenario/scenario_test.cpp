@@ -1,0 +1,508 @@
+// Scenario loading: a scenario reads back exactly as written, absent keys
+// take the header's defaults, the example scenarios all load, and every
+// kind of mistake gives an error line naming the file, the line and the key.
+
+#include "firetrack/sim/scenario.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "firetrack/config/config_error.hpp"
+
+namespace {
+
+using firetrack::config::ConfigError;
+using firetrack::sim::DistractorKind;
+using firetrack::sim::FaultKind;
+using firetrack::sim::load_scenario;
+using firetrack::sim::parse_scenario;
+using firetrack::sim::Scenario;
+using testing::HasSubstr;
+
+// Every key, none at its default; line numbers in the tests refer to it.
+const std::string kFull = R"(duration_s = 300.0
+seed = 42
+
+[robot]
+height_m = 20.0
+link_m = 0.5
+theta1_zero_error_deg = -0.3
+theta2_zero_error_deg = 1.0
+max_speed_dps = 45.0
+max_acceleration_dps2 = 90.0
+encoder_resolution_deg = 0.01
+
+[camera]
+width = 1280
+height = 720
+fps = 30.0
+hfov_deg = 70.0
+noise_sigma = 3.5
+mount_error_deg = [0.1, 0.5, -0.5]
+latency_ms = 50.0
+distortion = [-0.1, 0.01, 0.001, -0.002, 0.0005]
+
+[water]
+pressure_mpa = 1.2
+pressure_drift = 0.1
+pressure_drift_period_s = 30.0
+wind_mps = [2.0, -1.5]
+drag_per_m = 0.02
+nozzle_velocity_coefficient = 0.95
+
+[alarm]
+at_s = 1.5
+clear_s = 250.0
+
+[[fire]]
+x_m = 35.0
+y_m = -12.5
+diameter_m = 1.5
+start_s = 10.0
+flame_height_m = 2.0
+extinguish_dose_s = 8.0
+reignite_after_s = 20.0
+
+[[fire]]
+x_m = -5
+y_m = 7
+
+[[distractor]]
+kind = "car"
+x_m = 12.0
+y_m = 3.0
+size_m = 4.5
+
+[[fault]]
+kind = "axis_comm_loss"
+at_s = 40.0
+duration_s = 5.0
+axis = 2
+)";
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The ConfigError that parsing `text` throws, or a failure.
+ConfigError error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "s.toml");
+  } catch (const ConfigError& error) {
+    return error;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return ConfigError({});
+}
+
+std::string message_of(const std::string& text) { return error_of(text).what(); }
+
+std::filesystem::path scenarios_dir() {
+  return std::filesystem::path(FIRETRACK_SOURCE_DIR) / "scenarios";
+}
+
+TEST(ScenarioLoading, FullScenarioParsesIntoExactlyTheValuesWritten) {
+  const Scenario s = parse_scenario(kFull, "s.toml");
+  EXPECT_EQ(s.source, "s.toml");
+  EXPECT_DOUBLE_EQ(s.duration_s, 300.0);
+  EXPECT_EQ(s.seed, 42u);
+
+  EXPECT_DOUBLE_EQ(s.robot.height_m, 20.0);
+  EXPECT_DOUBLE_EQ(s.robot.link_m, 0.5);
+  EXPECT_DOUBLE_EQ(s.robot.theta1_zero_error_deg, -0.3);
+  EXPECT_DOUBLE_EQ(s.robot.theta2_zero_error_deg, 1.0);
+  EXPECT_DOUBLE_EQ(s.robot.max_speed_dps, 45.0);
+  EXPECT_DOUBLE_EQ(s.robot.max_acceleration_dps2, 90.0);
+  EXPECT_DOUBLE_EQ(s.robot.encoder_resolution_deg, 0.01);
+
+  EXPECT_EQ(s.camera.width, 1280);
+  EXPECT_EQ(s.camera.height, 720);
+  EXPECT_DOUBLE_EQ(s.camera.fps, 30.0);
+  EXPECT_DOUBLE_EQ(s.camera.hfov_deg, 70.0);
+  EXPECT_DOUBLE_EQ(s.camera.noise_sigma, 3.5);
+  EXPECT_EQ(s.camera.mount_error_deg, (std::array<double, 3>{0.1, 0.5, -0.5}));
+  EXPECT_DOUBLE_EQ(s.camera.latency_ms, 50.0);
+  EXPECT_EQ(s.camera.distortion, (std::array<double, 5>{-0.1, 0.01, 0.001, -0.002, 0.0005}));
+
+  EXPECT_DOUBLE_EQ(s.water.pressure_mpa, 1.2);
+  EXPECT_DOUBLE_EQ(s.water.pressure_drift, 0.1);
+  EXPECT_DOUBLE_EQ(s.water.pressure_drift_period_s, 30.0);
+  EXPECT_EQ(s.water.wind_mps, (std::array<double, 2>{2.0, -1.5}));
+  EXPECT_DOUBLE_EQ(s.water.drag_per_m, 0.02);
+  EXPECT_DOUBLE_EQ(s.water.nozzle_velocity_coefficient, 0.95);
+
+  EXPECT_EQ(s.alarm.at_s, 1.5);
+  EXPECT_EQ(s.alarm.clear_s, 250.0);
+
+  ASSERT_EQ(s.fires.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.fires[0].x_m, 35.0);
+  EXPECT_DOUBLE_EQ(s.fires[0].y_m, -12.5);
+  EXPECT_DOUBLE_EQ(s.fires[0].diameter_m, 1.5);
+  EXPECT_DOUBLE_EQ(s.fires[0].start_s, 10.0);
+  EXPECT_DOUBLE_EQ(s.fires[0].flame_height_m, 2.0);
+  EXPECT_DOUBLE_EQ(s.fires[0].extinguish_dose_s, 8.0);
+  EXPECT_EQ(s.fires[0].reignite_after_s, 20.0);
+  // Integers are accepted for real numbers.
+  EXPECT_DOUBLE_EQ(s.fires[1].x_m, -5.0);
+  EXPECT_DOUBLE_EQ(s.fires[1].y_m, 7.0);
+
+  ASSERT_EQ(s.distractors.size(), 1u);
+  EXPECT_EQ(s.distractors[0].kind, DistractorKind::car);
+  EXPECT_DOUBLE_EQ(s.distractors[0].x_m, 12.0);
+  EXPECT_DOUBLE_EQ(s.distractors[0].y_m, 3.0);
+  EXPECT_DOUBLE_EQ(s.distractors[0].size_m, 4.5);
+
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::axis_comm_loss);
+  EXPECT_DOUBLE_EQ(s.faults[0].at_s, 40.0);
+  EXPECT_EQ(s.faults[0].duration_s, 5.0);
+  EXPECT_EQ(s.faults[0].axis, 2);
+}
+
+TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
+  const Scenario defaults;
+  const Scenario s = parse_scenario("", "empty.toml");
+  EXPECT_EQ(s.duration_s, defaults.duration_s);
+  EXPECT_EQ(s.seed, defaults.seed);
+  EXPECT_EQ(s.robot.height_m, defaults.robot.height_m);
+  EXPECT_EQ(s.robot.link_m, defaults.robot.link_m);
+  EXPECT_EQ(s.robot.theta1_zero_error_deg, defaults.robot.theta1_zero_error_deg);
+  EXPECT_EQ(s.robot.theta2_zero_error_deg, defaults.robot.theta2_zero_error_deg);
+  EXPECT_EQ(s.robot.max_speed_dps, defaults.robot.max_speed_dps);
+  EXPECT_EQ(s.robot.max_acceleration_dps2, defaults.robot.max_acceleration_dps2);
+  EXPECT_EQ(s.robot.encoder_resolution_deg, defaults.robot.encoder_resolution_deg);
+  EXPECT_EQ(s.camera.width, defaults.camera.width);
+  EXPECT_EQ(s.camera.height, defaults.camera.height);
+  EXPECT_EQ(s.camera.fps, defaults.camera.fps);
+  EXPECT_EQ(s.camera.hfov_deg, defaults.camera.hfov_deg);
+  EXPECT_EQ(s.camera.noise_sigma, defaults.camera.noise_sigma);
+  EXPECT_EQ(s.camera.mount_error_deg, defaults.camera.mount_error_deg);
+  EXPECT_EQ(s.camera.latency_ms, defaults.camera.latency_ms);
+  EXPECT_EQ(s.camera.distortion, defaults.camera.distortion);
+  EXPECT_EQ(s.water.pressure_mpa, defaults.water.pressure_mpa);
+  EXPECT_EQ(s.water.pressure_drift, defaults.water.pressure_drift);
+  EXPECT_EQ(s.water.pressure_drift_period_s, defaults.water.pressure_drift_period_s);
+  EXPECT_EQ(s.water.wind_mps, defaults.water.wind_mps);
+  EXPECT_EQ(s.water.drag_per_m, defaults.water.drag_per_m);
+  EXPECT_EQ(s.water.nozzle_velocity_coefficient, defaults.water.nozzle_velocity_coefficient);
+  EXPECT_FALSE(s.alarm.at_s.has_value());
+  EXPECT_FALSE(s.alarm.clear_s.has_value());
+  EXPECT_TRUE(s.fires.empty());
+  EXPECT_TRUE(s.distractors.empty());
+  EXPECT_TRUE(s.faults.empty());
+  // The values the docs promise, so that a changed default is noticed.
+  EXPECT_EQ(s.duration_s, 120.0);
+  EXPECT_EQ(s.robot.height_m, 25.0);
+  EXPECT_EQ(s.camera.width, 640);
+  EXPECT_EQ(s.camera.height, 360);
+}
+
+TEST(ScenarioLoading, EntriesGivenOnlyTheirRequiredKeysTakeDefaults) {
+  const Scenario s = parse_scenario(
+      "[alarm]\nat_s = 2\n[[fire]]\nx_m = 1\ny_m = 2\n"
+      "[[distractor]]\nkind = \"puddle\"\nx_m = 3\ny_m = 4\n"
+      "[[fault]]\nkind = \"estop\"\nat_s = 5\n",
+      "s.toml");
+  const firetrack::sim::ScenarioFire fire_defaults;
+  const firetrack::sim::ScenarioDistractor distractor_defaults;
+  const firetrack::sim::ScenarioFault fault_defaults;
+  EXPECT_EQ(s.alarm.at_s, 2.0);
+  EXPECT_FALSE(s.alarm.clear_s.has_value());
+  ASSERT_EQ(s.fires.size(), 1u);
+  EXPECT_EQ(s.fires[0].diameter_m, fire_defaults.diameter_m);
+  EXPECT_EQ(s.fires[0].start_s, fire_defaults.start_s);
+  EXPECT_EQ(s.fires[0].flame_height_m, fire_defaults.flame_height_m);
+  EXPECT_EQ(s.fires[0].extinguish_dose_s, fire_defaults.extinguish_dose_s);
+  EXPECT_FALSE(s.fires[0].reignite_after_s.has_value());
+  ASSERT_EQ(s.distractors.size(), 1u);
+  EXPECT_EQ(s.distractors[0].kind, DistractorKind::puddle);
+  EXPECT_EQ(s.distractors[0].size_m, distractor_defaults.size_m);
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::estop);
+  EXPECT_EQ(s.faults[0].at_s, 5.0);
+  EXPECT_FALSE(s.faults[0].duration_s.has_value());
+  EXPECT_EQ(s.faults[0].axis, fault_defaults.axis);
+}
+
+TEST(ScenarioLoading, EveryDistractorKindNameParses) {
+  const std::vector<std::pair<DistractorKind, std::string>> kinds{
+      {DistractorKind::sun_glare, "sun_glare"},
+      {DistractorKind::white_shirt, "white_shirt"},
+      {DistractorKind::car, "car"},
+      {DistractorKind::puddle, "puddle"},
+      {DistractorKind::hot_object, "hot_object"}};
+  for (const auto& [kind, text] : kinds) {
+    EXPECT_EQ(firetrack::sim::name(kind), text);
+    const Scenario s =
+        parse_scenario("[[distractor]]\nkind = \"" + text + "\"\nx_m = 1.0\ny_m = 2.0\n", "s.toml");
+    ASSERT_EQ(s.distractors.size(), 1u);
+    EXPECT_EQ(s.distractors[0].kind, kind) << text;
+  }
+}
+
+TEST(ScenarioLoading, EveryFaultKindNameParses) {
+  const std::vector<std::pair<FaultKind, std::string>> kinds{
+      {FaultKind::camera_stall, "camera_stall"},
+      {FaultKind::axis_comm_loss, "axis_comm_loss"},
+      {FaultKind::filter_stuck, "filter_stuck"},
+      {FaultKind::flow_lost, "flow_lost"},
+      {FaultKind::estop, "estop"}};
+  for (const auto& [kind, text] : kinds) {
+    EXPECT_EQ(firetrack::sim::name(kind), text);
+    const Scenario s = parse_scenario("[[fault]]\nkind = \"" + text + "\"\nat_s = 3.0\n", "s.toml");
+    ASSERT_EQ(s.faults.size(), 1u);
+    EXPECT_EQ(s.faults[0].kind, kind) << text;
+  }
+}
+
+TEST(ScenarioErrors, UnknownTopLevelKeyNamesFileLineAndKey) {
+  EXPECT_THAT(message_of(replaced(kFull, "seed = 42", "seed = 42\nduration = 10")),
+              HasSubstr("s.toml:3: duration: unknown key"));
+}
+
+TEST(ScenarioErrors, UnknownTableIsReported) {
+  EXPECT_THAT(message_of(kFull + "\n[wind]\nx = 3\n"), HasSubstr("s.toml:60: wind: unknown table"));
+}
+
+TEST(ScenarioErrors, UnknownKeyInATableNamesTheDottedKey) {
+  EXPECT_THAT(message_of(replaced(kFull, "link_m = 0.5", "link_m = 0.5\nlink_mm = 500")),
+              HasSubstr("s.toml:7: robot.link_mm: unknown key"));
+}
+
+TEST(ScenarioErrors, UnknownKeyInAFireEntryNamesTheEntry) {
+  EXPECT_THAT(message_of(replaced(kFull, "y_m = 7", "y_m = 7\ncolour = \"red\"")),
+              HasSubstr("s.toml:47: fire[1].colour: unknown key"));
+}
+
+TEST(ScenarioErrors, UnknownKeyInAFaultEntryIsReported) {
+  EXPECT_THAT(message_of(replaced(kFull, "axis = 2", "axis = 2\njoint = 2")),
+              HasSubstr("s.toml:59: fault[0].joint: unknown key"));
+}
+
+TEST(ScenarioErrors, WrongTypeIsReported) {
+  EXPECT_THAT(message_of(replaced(kFull, "height_m = 20.0", "height_m = \"20\"")),
+              HasSubstr("s.toml:5: robot.height_m: must be a number, not a string"));
+  EXPECT_THAT(message_of(replaced(kFull, "width = 1280", "width = 1280.5")),
+              HasSubstr("s.toml:14: camera.width: must be a whole number, not a number"));
+  EXPECT_THAT(message_of(replaced(kFull, "[2.0, -1.5]", "[2.0, \"east\"]")),
+              HasSubstr("s.toml:27: water.wind_mps: element 2 must be a number, not a string"));
+  EXPECT_THAT(message_of(replaced(kFull, "[robot]", "[[robot]]")),
+              HasSubstr("robot: must be a table, not an array"));
+}
+
+TEST(ScenarioErrors, SingleFireTableInsteadOfArrayIsReported) {
+  EXPECT_THAT(message_of("[fire]\nx_m = 1\ny_m = 2\n"),
+              HasSubstr("s.toml:1: fire: must be an array of tables ([[fire]])"));
+}
+
+TEST(ScenarioErrors, OutOfRangeValueSaysTheRangeAndTheValue) {
+  // Kilopascals for megapascals.
+  EXPECT_THAT(message_of(replaced(kFull, "pressure_mpa = 1.2", "pressure_mpa = 800")),
+              HasSubstr("s.toml:24: water.pressure_mpa: must be at least 0.05 and at most 5 "
+                        "(got 800)"));
+  EXPECT_THAT(message_of(replaced(kFull, "duration_s = 300.0", "duration_s = 0")),
+              HasSubstr("s.toml:1: duration_s: must be greater than 0 and at most 3600 (got 0)"));
+  EXPECT_THAT(message_of(replaced(kFull, "seed = 42", "seed = -1")),
+              HasSubstr("s.toml:2: seed: must be at least 0"));
+  EXPECT_THAT(message_of(replaced(kFull, "x_m = 35.0", "x_m = 35000.0")),
+              HasSubstr("s.toml:36: fire[0].x_m: must be at least -500 and at most 500"));
+  EXPECT_THAT(message_of(replaced(kFull, "[0.1, 0.5, -0.5]", "[0.1, 28.6, -0.5]")),
+              HasSubstr("s.toml:19: camera.mount_error_deg: element 2 must be at least -10"));
+  EXPECT_THAT(message_of(replaced(kFull, "axis = 2", "axis = 3")),
+              HasSubstr("s.toml:58: fault[0].axis: must be at least 1 and at most 2 (got 3)"));
+}
+
+TEST(ScenarioErrors, ArrayOfTheWrongLengthIsReported) {
+  EXPECT_THAT(message_of(replaced(kFull, "[0.1, 0.5, -0.5]", "[0.5, -0.5]")),
+              HasSubstr("s.toml:19: camera.mount_error_deg: must have exactly 3 numbers (got 2)"));
+}
+
+TEST(ScenarioErrors, MissingRequiredFireKeyPointsAtTheEntry) {
+  EXPECT_THAT(message_of(replaced(kFull, "y_m = 7\n", "")),
+              HasSubstr("s.toml:44: fire[1].y_m: required key is missing"));
+}
+
+TEST(ScenarioErrors, MissingDistractorKindAndFaultTimeAreReported) {
+  std::string text = replaced(kFull, "kind = \"car\"\n", "");
+  text = replaced(text, "at_s = 40.0\n", "");
+  const ConfigError error = error_of(text);
+  ASSERT_EQ(error.issues().size(), 2u) << error.what();
+  EXPECT_EQ(error.issues()[0].to_string(),
+            "s.toml:48: distractor[0].kind: required key is missing");
+  EXPECT_EQ(error.issues()[1].to_string(), "s.toml:53: fault[0].at_s: required key is missing");
+}
+
+TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
+  EXPECT_THAT(message_of(replaced(kFull, "kind = \"car\"", "kind = \"truck\"")),
+              HasSubstr("s.toml:49: distractor[0].kind: must be one of \"sun_glare\", "
+                        "\"white_shirt\", \"car\", \"puddle\", \"hot_object\" (got \"truck\")"));
+  EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"power_cut\"")),
+              HasSubstr("s.toml:55: fault[0].kind: must be one of \"camera_stall\", "
+                        "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\" "
+                        "(got \"power_cut\")"));
+}
+
+TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
+  EXPECT_THAT(message_of(replaced(kFull, "clear_s = 250.0", "clear_s = 1.0")),
+              HasSubstr("s.toml:33: alarm.clear_s: must be later than at_s"));
+  EXPECT_THAT(message_of(replaced(kFull, "clear_s = 250.0", "clear_s = 1.5")),
+              HasSubstr("s.toml:33: alarm.clear_s: must be later than at_s"));
+}
+
+TEST(ScenarioErrors, AlarmClearedWithoutBeingRaisedIsRefused) {
+  EXPECT_THAT(message_of(replaced(kFull, "at_s = 1.5\n", "")),
+              HasSubstr("s.toml:32: alarm.clear_s: needs at_s"));
+}
+
+TEST(ScenarioErrors, EventsAfterTheEndAreRefused) {
+  EXPECT_THAT(message_of(replaced(kFull, "at_s = 40.0", "at_s = 400.0")),
+              HasSubstr("s.toml:56: fault[0].at_s: must not be later than duration_s (300 s)"));
+  EXPECT_THAT(message_of(replaced(kFull, "clear_s = 250.0", "clear_s = 301")),
+              HasSubstr("s.toml:33: alarm.clear_s: must not be later than duration_s"));
+  EXPECT_THAT(message_of(replaced(kFull, "start_s = 10.0", "start_s = 310.0")),
+              HasSubstr("s.toml:39: fire[0].start_s: must not be later than duration_s"));
+}
+
+TEST(ScenarioErrors, AWrongDurationIsReportedOnceWithoutEchoes) {
+  // 300 s would have been 300 ms: the fault at 40 s is not blamed for it.
+  const ConfigError error = error_of(replaced(kFull, "duration_s = 300.0", "duration_s = 300000"));
+  ASSERT_EQ(error.issues().size(), 1u) << error.what();
+  EXPECT_EQ(error.issues()[0].key, "duration_s");
+}
+
+TEST(ScenarioErrors, OddImageSidesAreRefused) {
+  std::string text = replaced(kFull, "width = 1280", "width = 1279");
+  text = replaced(text, "height = 720", "height = 721");
+  const std::string message = message_of(text);
+  EXPECT_THAT(message, HasSubstr("s.toml:14: camera.width: must be even"));
+  EXPECT_THAT(message, HasSubstr("s.toml:15: camera.height: must be even"));
+}
+
+TEST(ScenarioErrors, AxisOnAnotherFaultKindIsRefused) {
+  EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"flow_lost\"")),
+              HasSubstr("s.toml:58: fault[0].axis: only applies to kind = \"axis_comm_loss\""));
+}
+
+TEST(ScenarioErrors, LinkLongerThanHeightIsRefused) {
+  EXPECT_THAT(
+      message_of(replaced(kFull, "height_m = 20.0\nlink_m = 0.5", "height_m = 1.0\nlink_m = 1.5")),
+      HasSubstr("robot.link_m: must be shorter than height_m"));
+}
+
+TEST(ScenarioErrors, EveryProblemIsListedAtOnce) {
+  std::string text = replaced(kFull, "fps = 30.0", "fps = 0");
+  text = replaced(text, "size_m = 4.5", "size_m = \"big\"");
+  text = replaced(text, "y_m = 7", "y_m = 7\nz_m = 0");
+  const ConfigError error = error_of(text);
+  ASSERT_EQ(error.issues().size(), 3u) << error.what();
+  EXPECT_EQ(error.issues()[0].key, "camera.fps");
+  EXPECT_EQ(error.issues()[1].key, "fire[1].z_m");
+  EXPECT_EQ(error.issues()[2].key, "distractor[0].size_m");
+}
+
+TEST(ScenarioErrors, SyntaxErrorNamesTheLine) {
+  EXPECT_THAT(message_of(replaced(kFull, "seed = 42", "seed = = 42")),
+              HasSubstr("s.toml:2: syntax error"));
+}
+
+TEST(ScenarioErrors, MissingFileNamesTheFile) {
+  try {
+    load_scenario("/nonexistent/scenarios/fire.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_THAT(error.what(),
+                HasSubstr("/nonexistent/scenarios/fire.toml: the file does not exist"));
+  }
+}
+
+TEST(ScenarioErrors, LoadedFileIsNamedInItsErrors) {
+  const std::filesystem::path path =
+      std::filesystem::path(FIRETRACK_BINARY_DIR) / "scenario_test_bad.toml";
+  {
+    std::ofstream file(path);
+    file << "# bad on purpose\nduration_s = 60\n[camera]\nfsp = 25\n";
+  }
+  try {
+    load_scenario(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& error) {
+    EXPECT_THAT(error.what(), HasSubstr(path.string() + ":4: camera.fsp: unknown key"));
+  }
+  std::filesystem::remove(path);
+}
+
+// The example scenarios are what the hardware-in-the-loop tests and the demo
+// run: each must load, and each must say in its first line what it is for.
+std::vector<std::filesystem::path> example_scenarios() {
+  std::vector<std::filesystem::path> paths;
+  for (const auto& entry : std::filesystem::directory_iterator(scenarios_dir())) {
+    if (entry.path().extension() == ".toml") paths.push_back(entry.path());
+  }
+  std::sort(paths.begin(), paths.end());
+  return paths;
+}
+
+TEST(ScenarioFiles, EveryExampleScenarioLoadsWithoutIssues) {
+  const std::vector<std::filesystem::path> paths = example_scenarios();
+  EXPECT_GE(paths.size(), 18u);
+  for (const std::filesystem::path& path : paths) {
+    SCOPED_TRACE(path.string());
+    EXPECT_NO_THROW({
+      try {
+        const Scenario scenario = load_scenario(path);
+        EXPECT_EQ(scenario.source, path.string());
+      } catch (const ConfigError& error) {
+        ADD_FAILURE() << error.what();
+        throw;
+      }
+    });
+    std::ifstream file(path);
+    std::string first_line;
+    std::getline(file, first_line);
+    EXPECT_THAT(first_line, testing::StartsWith("# "));
+  }
+}
+
+TEST(ScenarioFiles, PaperScenariosAreThePapersLayout) {
+  for (const int coordinate : {15, 25, 35, 45}) {
+    const std::string file =
+        "paper_" + std::to_string(coordinate) + "_" + std::to_string(coordinate) + ".toml";
+    SCOPED_TRACE(file);
+    const Scenario s = load_scenario(scenarios_dir() / file);
+    EXPECT_EQ(s.robot.height_m, 25.0);
+    EXPECT_EQ(s.duration_s, 120.0);
+    EXPECT_EQ(s.alarm.at_s, 1.0);
+    EXPECT_EQ(s.camera.width, 640);
+    EXPECT_EQ(s.camera.height, 360);
+    ASSERT_EQ(s.fires.size(), 1u);
+    EXPECT_EQ(s.fires[0].x_m, coordinate);
+    EXPECT_EQ(s.fires[0].y_m, coordinate);
+    EXPECT_EQ(s.fires[0].diameter_m, 0.5);
+  }
+}
+
+TEST(ScenarioFiles, FaultScenariosStrikeWhileSpraying) {
+  for (const FaultKind kind : {FaultKind::camera_stall, FaultKind::axis_comm_loss,
+                               FaultKind::filter_stuck, FaultKind::flow_lost, FaultKind::estop}) {
+    const std::string file = "fault_" + std::string(firetrack::sim::name(kind)) + ".toml";
+    SCOPED_TRACE(file);
+    const Scenario s = load_scenario(scenarios_dir() / file);
+    ASSERT_EQ(s.fires.size(), 1u);
+    EXPECT_EQ(s.fires[0].x_m, 25.0);
+    EXPECT_EQ(s.fires[0].y_m, 25.0);
+    ASSERT_EQ(s.faults.size(), 1u);
+    EXPECT_EQ(s.faults[0].kind, kind);
+    EXPECT_EQ(s.faults[0].at_s, 40.0);
+  }
+}
+
+}  // namespace
