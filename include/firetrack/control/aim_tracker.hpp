@@ -1,0 +1,58 @@
+#pragma once
+// The closed loop's correction step (paper §4, "dynamically adjusts the
+// water landing point"): from settled landing points and the fire's
+// position, a bounded correction of the aim. The water's time of flight
+// delays every observation, so a correction is made only once the landing
+// point has settled after the previous aim change, with a gain below 1.
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "firetrack/control/control_config.hpp"
+#include "firetrack/geometry/kinematics.hpp"
+#include "firetrack/hal/clock.hpp"
+
+namespace firetrack::control {
+
+struct AimStep {
+  geometry::JointAngles command;                      // the new joint command
+  Eigen::Vector2d error_m = Eigen::Vector2d::Zero();  // fire minus landing, before the step
+};
+
+class AimTracker {
+ public:
+  explicit AimTracker(const TrackConfig& config);
+
+  // A new open-loop aim: corrections start again from it.
+  void start(const geometry::JointAngles& open_loop_command, hal::Timestamp settled_after);
+  // The aim changed at `now`; the landing point settles `settle_s` later.
+  void aim_changed(hal::Timestamp now, double settle_s);
+
+  // One landing point, localised on the ground, from a frame captured at
+  // `captured`. Points from before the settle time are ignored.
+  void add_landing(const Eigen::Vector2d& landing_m, hal::Timestamp captured);
+
+  // The median of the settled landing points, once there are enough and
+  // they agree; empty otherwise.
+  std::optional<Eigen::Vector2d> settled_landing() const;
+
+  // A correction toward the fire, or nothing while unsettled or within the
+  // deadband. range_slope_m_per_deg: d(range)/d(theta2) at the aim.
+  std::optional<AimStep> correction(const Eigen::Vector2d& fire_m, double range_slope_m_per_deg);
+
+  const geometry::JointAngles& command() const { return command_; }
+  const geometry::JointAngles& open_loop_command() const { return open_loop_; }
+  hal::Timestamp settled_after() const { return settled_after_; }
+  int corrections() const { return corrections_; }
+
+ private:
+  TrackConfig config_;
+  geometry::JointAngles open_loop_;
+  geometry::JointAngles command_;
+  hal::Timestamp settled_after_;
+  std::vector<Eigen::Vector2d> landings_m_;
+  int corrections_ = 0;
+};
+
+}  // namespace firetrack::control

@@ -1,0 +1,129 @@
+#pragma once
+// What the supervisor needs to know beyond the geometry: input wiring,
+// timings, scan pattern, closed-loop gains and safe states. Plain values;
+// app/ fills them from the configuration file's [control] and [io] tables.
+
+#include <string>
+#include <vector>
+
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/flame_tracker.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+
+namespace firetrack::control {
+
+// An input's wiring: the electrical level that means "asserted", and how
+// long a change must last before it counts.
+struct InputWiring {
+  bool active_high = true;
+  double debounce_s = 0.05;
+};
+
+enum class FireChoice { largest_first, nearest_first };
+
+struct ScanConfig {
+  // Azimuth sector to sweep (joint 1, joint angles): walls may limit it.
+  double azimuth_min_deg = -180.0;
+  double azimuth_max_deg = 180.0;
+  // Share of the camera's vertical field by which neighbouring rings overlap.
+  double ring_overlap_fraction = 0.05;
+  // Every ground point must stay in view for this many frames while the
+  // camera sweeps past (the confirmation window, with a margin).
+  int frames_in_view = 14;
+  double max_speed_dps = 30.0;
+  // The nearest ground range the scan must cover, m (0: down to the point
+  // below the robot).
+  double min_range_m = 0.0;
+};
+
+struct LocateConfig {
+  // Frames to confirm a candidate once the axes have stopped.
+  int max_confirm_frames = 20;
+  FireChoice choice = FireChoice::largest_first;
+  // A candidate within this distance of one already rejected (a steady hot
+  // object, a fire outside the radius) does not stop the scan again, m.
+  double ignore_radius_m = 2.0;
+  // A candidate that did not confirm is tried again after this long: a
+  // small fire may grow into a confirmed one, s.
+  double retry_rejected_after_s = 30.0;
+};
+
+struct CompensateConfig {
+  double move_speed_dps = 30.0;
+  // Both axes within this of their targets count as on aim, degrees.
+  double on_target_tolerance_deg = 0.05;
+  bool use_pump = true;
+  double flow_confirm_timeout_s = 5.0;
+};
+
+struct TrackConfig {
+  // Share of the measured error corrected per step (below 1: the water's
+  // time of flight delays every observation).
+  double gain = 0.6;
+  // After an aim change, wait the predicted time of flight times this, plus
+  // settle_margin_s, before the landing point counts as settled.
+  double flight_time_factor = 1.2;
+  double settle_margin_s = 0.6;
+  // Landing points needed (after settling) for one correction, and the
+  // spread they may show, m.
+  int landing_samples = 5;
+  double max_landing_spread_m = 1.5;
+  // No correction for errors below this, m.
+  double deadband_m = 0.1;
+  // Limits: per correction, and in total away from the open-loop aim, deg.
+  double max_step_deg = 1.5;
+  double max_total_correction_deg = 6.0;
+  double correction_speed_dps = 5.0;
+  // IR checks of the fire while spraying: period and frames per check.
+  double ir_check_period_s = 3.0;
+  int ir_check_frames = 5;
+  // The flame absent on this many consecutive checks: soak.
+  int absent_checks_to_soak = 2;
+  // The flame's base must lie within this distance of the fire being
+  // sprayed to count as the same fire, m.
+  double fire_match_radius_m = 3.0;
+};
+
+struct SoakConfig {
+  double soak_s = 10.0;
+  double verify_s = 4.0;
+};
+
+struct FaultConfig {
+  // No frame for this long is a camera stall.
+  double camera_stall_s = 0.1;
+  // After a filter request, it must have left its end position within
+  // filter_leave_s and arrived within filter_travel_s.
+  double filter_leave_s = 0.1;
+  double filter_travel_s = 0.6;
+  // Frames within this time after the filter arrived are not trusted.
+  double filter_settle_s = 0.05;
+  // While the valve is open, the flow switch may drop for at most this long.
+  double flow_loss_s = 0.1;
+};
+
+struct ControlConfig {
+  double frame_rate_hz = 25.0;  // the camera's, for scan speeds and timeouts
+  InputWiring fire_alarm{true, 0.2};
+  // E-stop wired fail-safe: a healthy (closed) circuit reads high, so an
+  // open circuit or a cut wire means stop.
+  InputWiring estop{false, 0.0};
+  InputWiring water_flow{true, 0.05};
+  bool valve_active_high = true;
+  bool pump_active_high = true;
+  bool relays_active_high = true;
+  ScanConfig scan;
+  LocateConfig locate;
+  CompensateConfig compensate;
+  TrackConfig track;
+  SoakConfig soak;
+  FaultConfig faults;
+  vision::FlameDetectorParams flame;
+  vision::FlameTrackerParams tracker;
+  vision::LandingDetectorParams jet;
+};
+
+// Every problem, one per line; empty when the configuration is usable.
+std::vector<std::string> validate(const ControlConfig& config);
+
+}  // namespace firetrack::control

@@ -1,0 +1,199 @@
+#pragma once
+// The supervisor: one control cycle at a time, paced by the camera, it
+// reads the devices, decides, and writes commands. It sees only hal/
+// interfaces, so the same code runs a robot or the simulator. It never
+// throws from a cycle and never blocks beyond the camera's wait.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firetrack/control/aim_tracker.hpp"
+#include "firetrack/control/control_config.hpp"
+#include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/scan_planner.hpp"
+#include "firetrack/control/supervisor_state.hpp"
+#include "firetrack/geometry/aim_solver.hpp"
+#include "firetrack/geometry/ballistics.hpp"
+#include "firetrack/geometry/localisation.hpp"
+#include "firetrack/hal/devices.hpp"
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/flame_tracker.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+
+namespace firetrack::control {
+
+// What the controller believes about its robot: the configuration's model.
+struct ControlModel {
+  const geometry::GroundLocaliser& localiser;
+  const geometry::AimSolver& aim_solver;
+  const geometry::JetBallistics& jet;
+};
+
+struct TransitionRecord {
+  hal::Timestamp at;
+  SupervisorState from;
+  SupervisorState to;
+  TransitionReason reason;
+  std::string detail;
+};
+
+// A fire the controller has confirmed (inside the radius or not).
+struct KnownFire {
+  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();
+  hal::Timestamp confirmed_at;
+  bool inside_radius = true;
+  bool reachable = true;
+  std::optional<hal::Timestamp> water_at;  // flow confirmed on it
+  bool out = false;                        // verified out
+};
+
+struct ControllerStatus {
+  SupervisorState state = SupervisorState::idle;
+  bool alarm = false;
+  bool estop = false;
+  bool water_flow = false;
+  bool valve_open = false;
+  bool pump_on = false;
+  geometry::JointAngles joints;  // actual, joint angles
+  std::optional<Eigen::Vector2d> target_m;
+  std::optional<Eigen::Vector2d> landing_m;
+  std::optional<double> landing_error_m;
+  // Fire or landing point cannot both be in view at this aim: open loop.
+  bool open_loop = false;
+  int corrections = 0;
+  std::optional<TransitionReason> fault;
+  std::uint64_t cycles = 0;
+  std::uint64_t frames = 0;
+  double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
+};
+
+class Controller {
+ public:
+  // Throws std::invalid_argument where the configuration cannot work (an
+  // impossible scan, bad parameters): found at start, never mid-incident.
+  Controller(const ControlConfig& config, const ControlModel& model, hal::Devices& devices);
+
+  // One cycle: wait for a frame (at most one frame period), then decide.
+  void step();
+
+  // Operator requests, taken at the next cycle.
+  void request_reset() { reset_requested_ = true; }
+  void request_maintenance(bool on) { maintenance_requested_ = on; }
+
+  SupervisorState state() const { return status_.state; }
+  const ControllerStatus& status() const { return status_; }
+  const std::vector<TransitionRecord>& transitions() const { return transitions_; }
+  const std::vector<KnownFire>& fires() const { return fires_; }
+  const ScanPlan& scan_plan() const { return plan_; }
+
+ private:
+  enum class ScanPhase { positioning, sweeping };
+  enum class SprayPhase { watching, ir_check };
+
+  // Cycle parts (controller.cpp).
+  void read_inputs(hal::Timestamp now);
+  std::optional<TransitionReason> detect_fault(hal::Timestamp now, std::string& detail);
+  void write_outputs();
+  bool transition(SupervisorState to, TransitionReason reason, std::string detail = {});
+  void enter_safe_state();
+  bool trusted(const hal::Frame& frame, hal::FilterPosition wanted) const;
+  void request_filter(hal::FilterPosition position, hal::Timestamp now);
+  geometry::JointAngles joints_at(hal::Timestamp captured) const;
+  void move_axes(const geometry::JointAngles& target, double speed_dps);
+  bool axes_on(const geometry::JointAngles& target, double tolerance_deg) const;
+  void halt_axes();
+
+  // States (controller_search.cpp: idle, scan, locate).
+  void run_idle(hal::Timestamp now);
+  void enter_scan(bool resume);
+  void run_scan(hal::Timestamp now, const hal::Frame* frame);
+  void enter_locate(const Eigen::Vector2d& candidate_m);
+  void run_locate(hal::Timestamp now, const hal::Frame* frame);
+  bool ignored(const Eigen::Vector2d& ground_m) const;
+
+  // States (controller_spray.cpp: compensate, spray_track, soak, verify).
+  void enter_compensate(std::size_t fire, hal::Timestamp now);
+  void run_compensate(hal::Timestamp now);
+  void enter_spray(hal::Timestamp now);
+  void run_spray(hal::Timestamp now, const hal::Frame* frame);
+  void run_soak(hal::Timestamp now);
+  void run_verify(hal::Timestamp now, const hal::Frame* frame);
+  void aim_at(const geometry::JointAngles& command, double speed_dps, hal::Timestamp now);
+  void predict_jet(const geometry::JointAngles& command);
+  void observe_landing(const hal::Frame& frame);
+  void ir_check(hal::Timestamp now, const hal::Frame* frame);
+
+  ControlConfig config_;
+  ControlModel model_;
+  hal::Devices& devices_;
+  ScanPlan plan_;
+
+  vision::FlameDetector flame_detector_;
+  vision::FlameTracker flame_tracker_;
+  vision::LandingPointDetector landing_detector_;
+  vision::FlameDetection flame_detection_;
+  vision::JetDetection jet_detection_;
+
+  DebouncedInput alarm_;
+  DebouncedInput estop_;
+  DebouncedInput flow_;
+  ControllerStatus status_;
+  std::vector<TransitionRecord> transitions_;
+  std::vector<KnownFire> fires_;
+  struct IgnoredPlace {
+    Eigen::Vector2d ground_m;
+    hal::Timestamp until;
+  };
+  std::vector<IgnoredPlace> ignored_m_;  // rejected candidates and fires not to spray
+  bool reset_requested_ = false;
+  bool maintenance_requested_ = false;
+  bool output_failed_ = false;
+
+  // Devices as last read.
+  hal::AxisStatus azimuth_;
+  hal::AxisStatus elevation_;
+  hal::FilterStatus filter_;
+  struct JointSample {
+    hal::Timestamp at;
+    geometry::JointAngles joints;
+  };
+  std::vector<JointSample> joint_history_;  // ring
+  std::size_t joint_history_next_ = 0;
+
+  // Timing.
+  hal::Timestamp started_at_;
+  hal::Timestamp state_since_;
+  std::optional<hal::Timestamp> last_frame_at_;
+  std::optional<hal::Timestamp> filter_requested_at_;
+  hal::FilterPosition filter_from_ = hal::FilterPosition::unknown;
+  std::optional<hal::Timestamp> flow_missing_since_;
+  std::optional<hal::Timestamp> valve_opened_at_;
+  bool water_confirmed_ = false;
+
+  // Scan.
+  std::size_t ring_ = 0;
+  bool sweep_forward_ = true;
+  ScanPhase scan_phase_ = ScanPhase::positioning;
+  // Locate.
+  Eigen::Vector2d candidate_m_ = Eigen::Vector2d::Zero();
+  bool locate_aimed_ = false;
+  int locate_frames_ = 0;
+  // Spray.
+  std::size_t target_fire_ = 0;
+  geometry::JointAngles command_;
+  AimTracker aim_tracker_;
+  std::optional<Eigen::Vector2d> nozzle_px_;  // where the jet enters the image
+  double flight_time_s_ = 1.0;
+  double range_slope_m_per_deg_ = 1.0;
+  SprayPhase spray_phase_ = SprayPhase::watching;
+  hal::Timestamp next_ir_check_at_;
+  int ir_frames_ = 0;
+  int ir_hits_ = 0;
+  std::vector<Eigen::Vector2d> ir_fire_m_;
+  int absent_checks_ = 0;
+};
+
+}  // namespace firetrack::control

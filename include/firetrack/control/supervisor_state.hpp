@@ -1,0 +1,53 @@
+#pragma once
+// The supervisor's states and the named reasons for moving between them.
+
+#include <string_view>
+
+namespace firetrack::control {
+
+enum class SupervisorState {
+  idle,         // waiting for the fire alarm
+  scan,         // sweeping the monitoring area with the IR filter in
+  locate,       // stopped on a candidate: confirming and localising it
+  compensate,   // aiming (eq 8 plus eq 9) and opening the water
+  spray_track,  // water on: correcting the aim from the landing point
+  soak,         // the flame is gone: keep spraying for a while
+  verify,       // water off: watching that the fire stays out
+  fault,        // safe state; only a reset leaves it
+  maintenance,  // inhibited by an operator: no automatic action
+};
+inline constexpr int kSupervisorStateCount = 9;
+
+enum class TransitionReason {
+  alarm_raised,
+  alarm_cleared,
+  flame_candidate,      // a flame seen while scanning
+  fire_confirmed,       // confirmed, localised, inside the radius, reachable
+  candidate_rejected,   // not confirmed (a glint, a steady hot object)
+  fire_outside_radius,  // confirmed but beyond the monitoring radius
+  fire_unreachable,     // inside the radius but beyond the joints' reach
+  water_confirmed,      // the flow switch confirms water
+  flame_absent,         // no flame on M consecutive IR checks
+  soak_complete,
+  fire_out,  // verify saw no flame: look for further fires
+  flame_reappeared,
+  maintenance_requested,
+  maintenance_ended,
+  reset,
+  // Faults.
+  estop,
+  camera_stall,
+  camera_failed,
+  axis_fault,
+  axis_communication_lost,
+  filter_not_in_position,
+  no_water_flow,  // the flow switch never confirmed water
+  flow_lost,      // water stopped while spraying
+  output_failed,  // a valve, pump or relay write failed
+};
+
+std::string_view name(SupervisorState state);
+std::string_view name(TransitionReason reason);
+bool is_fault_reason(TransitionReason reason);
+
+}  // namespace firetrack::control

@@ -1,0 +1,294 @@
+// The control cycle: inputs, fault supervision, the state's behaviour,
+// outputs. The states' behaviour is in controller_search.cpp and
+// controller_spray.cpp.
+
+#include "firetrack/control/controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "firetrack/control/transition_table.hpp"
+
+namespace firetrack::control {
+namespace {
+
+constexpr std::size_t kJointHistory = 32;
+
+std::string join(const std::vector<std::string>& lines) {
+  std::ostringstream out;
+  for (const std::string& line : lines) out << line << "\n";
+  return out.str();
+}
+
+ScanPlan make_plan(const ControlConfig& config, const ControlModel& model) {
+  if (const std::vector<std::string> problems = validate(config); !problems.empty()) {
+    throw std::invalid_argument("control configuration: " + join(problems));
+  }
+  auto plan =
+      plan_scan(model.localiser, model.aim_solver.limits(), config.scan, config.frame_rate_hz);
+  if (!plan) throw std::invalid_argument("scan: " + plan.error());
+  return *plan;
+}
+
+}  // namespace
+
+Controller::Controller(const ControlConfig& config, const ControlModel& model,
+                       hal::Devices& devices)
+    : config_(config),
+      model_(model),
+      devices_(devices),
+      plan_(make_plan(config, model)),
+      flame_detector_(config.flame),
+      flame_tracker_(config.tracker),
+      landing_detector_(config.jet),
+      alarm_(config.fire_alarm, false),
+      estop_(config.estop, true),
+      flow_(config.water_flow, false),
+      joint_history_(kJointHistory),
+      aim_tracker_(config.track) {
+  started_at_ = state_since_ = devices_.clock.now();
+  devices_.azimuth.enable();
+  devices_.elevation.enable();
+  request_filter(hal::FilterPosition::ir_in, started_at_);
+  write_outputs();
+}
+
+void Controller::step() {
+  hal::Frame frame;
+  // Half a period of slack, so that a frame a little late is still waited
+  // for, while a stalled camera does not stop the cycle (the e-stop and the
+  // other faults are still watched).
+  const double wait_s = 1.5 / config_.frame_rate_hz;
+  const hal::CameraResult result = devices_.camera.wait_for_frame(hal::from_seconds(wait_s), frame);
+  // The cycle's own work, on the real clock: what the cycle-time budget
+  // and the daemon's overrun count are about.
+  const auto work_started = std::chrono::steady_clock::now();
+  const hal::Timestamp now = devices_.clock.now();
+  ++status_.cycles;
+  const hal::Frame* usable = nullptr;
+  if (result == hal::CameraResult::frame) {
+    last_frame_at_ = now;
+    ++status_.frames;
+    usable = &frame;
+  }
+  read_inputs(now);
+
+  std::string detail;
+  std::optional<TransitionReason> fault;
+  if (result == hal::CameraResult::failed) {
+    fault = TransitionReason::camera_failed;
+    detail = devices_.camera.error();
+  } else {
+    fault = detect_fault(now, detail);
+  }
+  if (fault && status_.state != SupervisorState::fault) {
+    status_.fault = *fault;
+    transition(SupervisorState::fault, *fault, detail);
+  }
+
+  if (maintenance_requested_ && status_.state != SupervisorState::maintenance &&
+      status_.state != SupervisorState::fault) {
+    transition(SupervisorState::maintenance, TransitionReason::maintenance_requested);
+  }
+
+  switch (status_.state) {
+    case SupervisorState::idle:
+      run_idle(now);
+      break;
+    case SupervisorState::scan:
+      run_scan(now, usable);
+      break;
+    case SupervisorState::locate:
+      run_locate(now, usable);
+      break;
+    case SupervisorState::compensate:
+      run_compensate(now);
+      break;
+    case SupervisorState::spray_track:
+      run_spray(now, usable);
+      break;
+    case SupervisorState::soak:
+      run_soak(now);
+      break;
+    case SupervisorState::verify:
+      run_verify(now, usable);
+      break;
+    case SupervisorState::fault:
+      if (reset_requested_ && !fault) {
+        devices_.azimuth.reset_fault();
+        devices_.elevation.reset_fault();
+        devices_.azimuth.enable();
+        devices_.elevation.enable();
+        request_filter(hal::FilterPosition::ir_in, now);
+        status_.fault.reset();
+        transition(SupervisorState::idle, TransitionReason::reset);
+      }
+      break;
+    case SupervisorState::maintenance:
+      if (!maintenance_requested_) {
+        transition(SupervisorState::idle, TransitionReason::maintenance_ended);
+      }
+      break;
+  }
+  reset_requested_ = false;
+  write_outputs();
+  status_.last_cycle_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_started)
+          .count();
+}
+
+void Controller::read_inputs(hal::Timestamp now) {
+  status_.alarm = alarm_.update(devices_.fire_alarm.read(), now);
+  status_.estop = estop_.update(devices_.estop.read(), now);
+  status_.water_flow = flow_.update(devices_.water_flow.read(), now);
+  azimuth_ = devices_.azimuth.status();
+  elevation_ = devices_.elevation.status();
+  filter_ = devices_.filter.status();
+  status_.joints = {azimuth_.position_deg, elevation_.position_deg};
+  joint_history_[joint_history_next_] = {now, status_.joints};
+  joint_history_next_ = (joint_history_next_ + 1) % joint_history_.size();
+}
+
+std::optional<TransitionReason> Controller::detect_fault(hal::Timestamp now, std::string& detail) {
+  if (status_.estop) {
+    detail = "e-stop input asserted (or unreadable)";
+    return TransitionReason::estop;
+  }
+  for (const hal::AxisStatus* axis : {&azimuth_, &elevation_}) {
+    const char* which = axis == &azimuth_ ? "joint 1" : "joint 2";
+    if (axis->fault == hal::AxisFault::communication_lost) {
+      detail = std::string(which) + ": " + axis->fault_detail;
+      return TransitionReason::axis_communication_lost;
+    }
+    if (axis->fault != hal::AxisFault::none) {
+      detail = std::string(which) + ": " + axis->fault_detail;
+      return TransitionReason::axis_fault;
+    }
+  }
+  const hal::Timestamp last_frame = last_frame_at_.value_or(started_at_);
+  if (now - last_frame > hal::from_seconds(config_.faults.camera_stall_s)) {
+    std::ostringstream message;
+    message << "no frame for " << hal::seconds(now - last_frame) << " s";
+    detail = message.str();
+    return TransitionReason::camera_stall;
+  }
+  if (filter_.fault) {
+    detail = "filter: " + *filter_.fault;
+    return TransitionReason::filter_not_in_position;
+  }
+  if (filter_requested_at_) {
+    const hal::Duration elapsed = now - *filter_requested_at_;
+    if (filter_.position == filter_.requested) {
+      filter_requested_at_.reset();
+    } else if (filter_.position == filter_from_ &&
+               elapsed > hal::from_seconds(config_.faults.filter_leave_s)) {
+      detail = "filter did not leave its position";
+      return TransitionReason::filter_not_in_position;
+    } else if (elapsed > hal::from_seconds(config_.faults.filter_travel_s)) {
+      detail = "filter did not reach its position in time";
+      return TransitionReason::filter_not_in_position;
+    }
+  }
+  if (status_.valve_open && water_confirmed_) {
+    if (status_.water_flow) {
+      flow_missing_since_.reset();
+    } else {
+      if (!flow_missing_since_) flow_missing_since_ = now;
+      if (now - *flow_missing_since_ >= hal::from_seconds(config_.faults.flow_loss_s)) {
+        detail = "the flow switch dropped while the valve was open";
+        return TransitionReason::flow_lost;
+      }
+    }
+  }
+  if (output_failed_) {
+    detail = "an output could not be written";
+    return TransitionReason::output_failed;
+  }
+  return std::nullopt;
+}
+
+void Controller::write_outputs() {
+  const bool spraying = status_.valve_open;
+  const bool fire_confirmed = std::any_of(fires_.begin(), fires_.end(), [](const KnownFire& fire) {
+    return fire.inside_radius && !fire.out;
+  });
+  bool ok = true;
+  ok &= devices_.valve.write(status_.valve_open == config_.valve_active_high);
+  ok &= devices_.pump.write(status_.pump_on == config_.pump_active_high);
+  ok &= devices_.fire_confirmed_relay.write(fire_confirmed == config_.relays_active_high);
+  ok &= devices_.spraying_relay.write(spraying == config_.relays_active_high);
+  ok &= devices_.fault_relay.write((status_.state == SupervisorState::fault) ==
+                                   config_.relays_active_high);
+  output_failed_ = !ok;
+}
+
+bool Controller::transition(SupervisorState to, TransitionReason reason, std::string detail) {
+  const SupervisorState from = status_.state;
+  if (!is_legal(from, to, reason)) return false;
+  const hal::Timestamp now = devices_.clock.now();
+  transitions_.push_back({now, from, to, reason, std::move(detail)});
+  status_.state = to;
+  state_since_ = now;
+  if (to == SupervisorState::fault || to == SupervisorState::maintenance ||
+      to == SupervisorState::idle) {
+    enter_safe_state();
+  }
+  return true;
+}
+
+void Controller::enter_safe_state() {
+  status_.valve_open = false;
+  status_.pump_on = false;
+  water_confirmed_ = false;
+  valve_opened_at_.reset();
+  flow_missing_since_.reset();
+  status_.target_m.reset();
+  status_.landing_m.reset();
+  status_.landing_error_m.reset();
+  halt_axes();
+  // Outputs now, not at the end of the cycle: the safe state must not wait.
+  write_outputs();
+}
+
+bool Controller::trusted(const hal::Frame& frame, hal::FilterPosition wanted) const {
+  return frame.filter == wanted && filter_.position == wanted && !filter_requested_at_ &&
+         frame.captured >= filter_.settled_at + hal::from_seconds(config_.faults.filter_settle_s);
+}
+
+void Controller::request_filter(hal::FilterPosition position, hal::Timestamp now) {
+  if (filter_.requested == position && !filter_.fault) return;
+  filter_from_ = filter_.position;
+  filter_requested_at_ = now;
+  devices_.filter.request(position);
+  filter_ = devices_.filter.status();
+}
+
+geometry::JointAngles Controller::joints_at(hal::Timestamp captured) const {
+  // The latest sample at or before the capture: the axes moved on since.
+  const JointSample* best = nullptr;
+  for (const JointSample& sample : joint_history_) {
+    if (sample.at <= captured && (!best || sample.at > best->at)) best = &sample;
+  }
+  return best ? best->joints : status_.joints;
+}
+
+void Controller::move_axes(const geometry::JointAngles& target, double speed_dps) {
+  devices_.azimuth.move_to(target.theta1_deg, speed_dps);
+  devices_.elevation.move_to(target.theta2_deg, speed_dps);
+}
+
+bool Controller::axes_on(const geometry::JointAngles& target, double tolerance_deg) const {
+  return azimuth_.settled && elevation_.settled &&
+         std::abs(azimuth_.position_deg - target.theta1_deg) <= tolerance_deg &&
+         std::abs(elevation_.position_deg - target.theta2_deg) <= tolerance_deg;
+}
+
+void Controller::halt_axes() {
+  devices_.azimuth.halt();
+  devices_.elevation.halt();
+}
+
+}  // namespace firetrack::control

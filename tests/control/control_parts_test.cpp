@@ -1,0 +1,204 @@
+// The supervisor's parts: debounced inputs, the scan plan, the closed
+// loop's correction step.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "firetrack/control/aim_tracker.hpp"
+#include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/scan_planner.hpp"
+
+namespace firetrack::control {
+namespace {
+
+hal::Timestamp at(double seconds) { return hal::Timestamp(hal::from_seconds(seconds)); }
+
+TEST(DebouncedInput, AChangeCountsOnlyOnceItHasLastedTheDebounceTime) {
+  DebouncedInput alarm({true, 0.2}, false);
+  EXPECT_FALSE(alarm.update({false, true}, at(0.0)));
+  EXPECT_FALSE(alarm.update({true, true}, at(0.1)));
+  EXPECT_FALSE(alarm.update({false, true}, at(0.15)));  // a glitch
+  EXPECT_FALSE(alarm.update({true, true}, at(0.2)));
+  EXPECT_FALSE(alarm.update({true, true}, at(0.35)));
+  EXPECT_TRUE(alarm.update({true, true}, at(0.4)));
+  EXPECT_TRUE(alarm.update({false, true}, at(0.5)));
+  EXPECT_FALSE(alarm.update({false, true}, at(0.7)));
+}
+
+TEST(DebouncedInput, TheActiveLevelIsConfigurable) {
+  DebouncedInput active_low({false, 0.0}, false);
+  EXPECT_TRUE(active_low.update({false, true}, at(0.0)));
+  EXPECT_FALSE(active_low.update({true, true}, at(0.1)));
+}
+
+TEST(DebouncedInput, AnUnreadableEStopLineStopsTheRobot) {
+  DebouncedInput estop({false, 0.0}, true);
+  EXPECT_FALSE(estop.update({true, true}, at(0.0)));  // healthy circuit: high
+  EXPECT_TRUE(estop.update({true, false}, at(0.1)));  // line unreadable
+  EXPECT_TRUE(estop.update({false, true}, at(0.2)));  // open circuit
+}
+
+geometry::GroundLocaliser paper_localiser(double pitch_deg) {
+  geometry::RobotGeometry robot;
+  robot.height_m = 25.0;
+  robot.link_m = 0.6;
+  robot.camera_mount.offset_m = {0.0, 0.3, 0.0};
+  robot.camera_mount.pitch_deg = pitch_deg;
+  geometry::CameraIntrinsics camera;
+  camera.width_px = 640;
+  camera.height_px = 360;
+  camera.fx_px = camera.fy_px = 556.6;
+  camera.cx_px = 319.5;
+  camera.cy_px = 179.5;
+  return geometry::GroundLocaliser(geometry::RobotKinematics(robot), geometry::CameraModel(camera));
+}
+
+TEST(ScanPlanner, TwoRingsWhenOneFootprintCannotCoverTheRadius) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  limits.joint2_max_deg = 120.0;
+  ScanConfig config;
+  config.min_range_m = 0.0;
+  const auto plan = plan_scan(localiser, limits, config, 25.0);
+  ASSERT_TRUE(plan) << plan.error();
+  ASSERT_EQ(plan->rings.size(), 2u);
+  EXPECT_LE(plan->rings[0].near_range_m, 0.0 + 1e-6);
+  EXPECT_GE(plan->rings[1].far_range_m, 65.0);
+  // The rings overlap: no ground between them goes unseen.
+  EXPECT_LT(plan->rings[1].near_range_m, plan->rings[0].far_range_m);
+  EXPECT_GT(plan->rings[1].theta2_joint_deg, plan->rings[0].theta2_joint_deg);
+  for (const ScanRing& ring : plan->rings) {
+    EXPECT_GT(ring.sweep_speed_dps, 0.0);
+    EXPECT_LE(ring.sweep_speed_dps, config.max_speed_dps);
+  }
+}
+
+TEST(ScanPlanner, OneSweepWhenTheFootprintCoversTheRadius) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 15.0;
+  const auto plan = plan_scan(localiser, limits, ScanConfig{}, 25.0);
+  ASSERT_TRUE(plan) << plan.error();
+  EXPECT_EQ(plan->rings.size(), 1u);
+}
+
+TEST(ScanPlanner, EveryPointOfARingStaysInViewForTheConfirmationFrames) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  ScanConfig config;
+  config.max_speed_dps = 1000.0;  // only the dwell limits the speed
+  config.frames_in_view = 14;
+  const double fps = 25.0;
+  const auto plan = plan_scan(localiser, limits, config, fps);
+  ASSERT_TRUE(plan) << plan.error();
+  // Sweep joint 1 past a ground point at azimuth 0 at each ring's speed and
+  // count the frames that see it: some ring must see it long enough.
+  for (double range_m = 0.5; range_m <= limits.monitoring_radius_m; range_m += 1.0) {
+    int best_frames = 0;
+    for (const ScanRing& ring : plan->rings) {
+      int frames_seen = 0;
+      for (double theta1 = -120.0; theta1 <= 120.0; theta1 += ring.sweep_speed_dps / fps) {
+        if (localiser.pixel_from_ground({range_m, 0.0}, {theta1, ring.theta2_joint_deg})) {
+          ++frames_seen;
+        }
+      }
+      best_frames = std::max(best_frames, frames_seen);
+    }
+    EXPECT_GE(best_frames, config.frames_in_view) << "range " << range_m << " m";
+  }
+}
+
+TEST(ScanPlanner, AnEmptySectorOrAnUnreachableRadiusIsAnError) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  ScanConfig config;
+  config.azimuth_min_deg = 10.0;
+  config.azimuth_max_deg = 10.0;
+  EXPECT_FALSE(plan_scan(localiser, limits, config, 25.0));
+  limits.joint2_max_deg = 20.0;  // the camera cannot look far enough out
+  EXPECT_FALSE(plan_scan(localiser, limits, ScanConfig{}, 25.0));
+}
+
+TEST(AimTracker, NoCorrectionBeforeTheLandingPointHasSettled) {
+  TrackConfig config;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(2.0));
+  for (int i = 0; i < 10; ++i) tracker.add_landing({30.0, 30.0}, at(1.0 + 0.04 * i));
+  EXPECT_FALSE(tracker.settled_landing());
+  EXPECT_FALSE(tracker.correction({35.0, 35.0}, 1.0));
+}
+
+TEST(AimTracker, CorrectsTowardTheFireWithAGainBelowOneAndWithinLimits) {
+  TrackConfig config;
+  config.gain = 0.5;
+  config.max_step_deg = 10.0;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  for (int i = 0; i < config.landing_samples; ++i) tracker.add_landing({30.0, 30.0}, at(1.0));
+  // The water lands 7.07 m short along the bearing: raise the elevation by
+  // half of 7.07 / 2 m per degree.
+  const auto step = tracker.correction({35.0, 35.0}, 2.0);
+  ASSERT_TRUE(step);
+  EXPECT_NEAR(step->error_m.norm(), std::hypot(5.0, 5.0), 1e-9);
+  EXPECT_NEAR(step->command.theta2_deg, 60.0 + 0.5 * std::hypot(5.0, 5.0) / 2.0, 1e-6);
+  EXPECT_NEAR(step->command.theta1_deg, 45.0, 1e-6);
+  // The next correction waits for fresh, settled points.
+  tracker.aim_changed(at(1.0), 2.0);
+  EXPECT_FALSE(tracker.correction({35.0, 35.0}, 2.0));
+}
+
+TEST(AimTracker, TheTotalCorrectionIsBounded) {
+  TrackConfig config;
+  config.gain = 1.0;
+  config.max_step_deg = 2.0;
+  config.max_total_correction_deg = 3.0;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  for (int round = 0; round < 5; ++round) {
+    for (int i = 0; i < config.landing_samples; ++i) {
+      tracker.add_landing({10.0, 10.0}, at(10.0 * round + 1.0));
+    }
+    const auto step = tracker.correction({35.0, 35.0}, 1.0);
+    ASSERT_TRUE(step);
+    EXPECT_LE(step->command.theta2_deg - 60.0, 3.0 + 1e-9);
+    tracker.aim_changed(at(10.0 * round + 1.0), 0.0);
+  }
+  EXPECT_NEAR(tracker.command().theta2_deg, 63.0, 1e-9);
+}
+
+TEST(AimTracker, ScatteredLandingPointsAreNotSettled) {
+  TrackConfig config;
+  config.max_landing_spread_m = 0.5;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  for (int i = 0; i < config.landing_samples; ++i) {
+    tracker.add_landing({30.0 + 3.0 * (i % 2), 30.0}, at(1.0));
+  }
+  EXPECT_FALSE(tracker.settled_landing());
+}
+
+TEST(AimTracker, WithinTheDeadbandNothingMoves) {
+  TrackConfig config;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  for (int i = 0; i < config.landing_samples; ++i) tracker.add_landing({35.05, 35.0}, at(1.0));
+  EXPECT_FALSE(tracker.correction({35.0, 35.0}, 1.0));
+}
+
+TEST(ControlConfig, TheDefaultsAreValidAndBadValuesAreNamed) {
+  EXPECT_TRUE(validate(ControlConfig{}).empty());
+  ControlConfig config;
+  config.track.gain = 1.5;
+  config.faults.camera_stall_s = 0.0;
+  const auto problems = validate(config);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("track.gain"), std::string::npos);
+  EXPECT_NE(problems[1].find("faults.camera_stall_s"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace firetrack::control
