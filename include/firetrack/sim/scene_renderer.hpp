@@ -1,0 +1,86 @@
+#pragma once
+// Renders what the simulated camera sees, from the world's truth: the
+// textured ground with its distractors, the fires, and the water jet drawn
+// by projecting its 3-D ballistic trajectory through the true camera.
+//
+// IR-filter frames (4.2-4.5 um): flames bright and flickering, background
+// dim, weak sun reflections, hot objects bright but steady. Visible frames:
+// daylight ground texture, distractors, orange flames, and the jet brighter
+// than the ground and colour-consistent, breaking into droplets as it falls
+// and ending in a splash circle. No cue that only a simulator has.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "firetrack/geometry/localisation.hpp"
+#include "firetrack/sim/scenario.hpp"
+
+namespace firetrack::sim {
+
+struct RenderedFire {
+  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();  // centre of the pan
+  double diameter_m = 0.5;
+  double flame_height_m = 1.0;  // at full intensity
+  double intensity = 1.0;       // 0 (out) .. 1 (fully burning); scales height and brightness
+  std::uint32_t index = 0;      // stable per fire: drives its own flicker
+};
+
+struct RenderedJet {
+  bool present = false;  // water in the air this frame
+  // The jet's centreline in the world frame (x, y on the ground, z up), m,
+  // from the outlet to the landing point, densely sampled (a few cm apart
+  // near the outlet is not needed; tens of points overall are enough).
+  std::vector<Eigen::Vector3d> trajectory_m;
+  double outlet_diameter_m = 0.04;
+  // Share of the length after which the jet breaks into droplets.
+  double breakup_fraction = 0.7;
+  Eigen::Vector2d landing_m = Eigen::Vector2d::Zero();
+  double splash_radius_m = 1.0;
+};
+
+// The true camera this frame: its lens and where it is.
+struct RenderedView {
+  const geometry::GroundLocaliser* truth = nullptr;  // true robot and camera
+  geometry::JointAngles joints;                       // true joint angles at exposure
+};
+
+struct RenderSettings {
+  cv::Size size{640, 360};
+  double noise_sigma = 2.0;
+  double visible_ground_level = 95.0;  // mean grey of the ground in daylight
+  double ir_background_level = 18.0;
+  std::uint64_t seed = 1;
+};
+
+class SceneRenderer {
+ public:
+  // The ground texture and distractors are fixed per incident.
+  SceneRenderer(const RenderSettings& settings, std::vector<ScenarioDistractor> distractors);
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // frame_index drives flicker, droplets and noise; out is reused
+  // (CV_8UC3 BGR for visible, CV_8UC1 for IR).
+  void render_visible(const RenderedView& view, const std::vector<RenderedFire>& fires,
+                      const RenderedJet& jet, std::uint64_t frame_index, cv::Mat& out);
+  void render_ir(const RenderedView& view, const std::vector<RenderedFire>& fires,
+                 std::uint64_t frame_index, cv::Mat& out);
+  // A frame exposed while the filter moved: a mix of both renderings,
+  // smeared, that no detector should trust.
+  void render_filter_moving(const RenderedView& view, const std::vector<RenderedFire>& fires,
+                            const RenderedJet& jet, std::uint64_t frame_index, double progress,
+                            cv::Mat& out);
+
+  const RenderSettings& settings() const { return settings_; }
+
+ private:
+  struct Impl;
+  RenderSettings settings_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace firetrack::sim

@@ -1,0 +1,139 @@
+#pragma once
+// The simulated world: the true robot, camera, water jet and fires, stepped
+// on a virtual clock, and the devices through which the controller sees
+// and moves it. The controller's configuration is what it believes; the
+// scenario is what is true.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "firetrack/geometry/ballistics.hpp"
+#include "firetrack/geometry/localisation.hpp"
+#include "firetrack/hal/devices.hpp"
+#include "firetrack/sim/scenario.hpp"
+#include "firetrack/sim/scene_renderer.hpp"
+#include "firetrack/sim/sim_devices.hpp"
+#include "firetrack/sim/virtual_clock.hpp"
+
+namespace firetrack::sim {
+
+// How the devices are wired, as the controller's configuration says: the
+// world must read the same lines the same way.
+struct SimWiring {
+  bool alarm_active_high = true;
+  bool estop_active_high = false;  // a healthy e-stop circuit reads high
+  bool flow_active_high = true;
+  bool valve_active_high = true;
+  bool pump_active_high = true;
+};
+
+struct FireTruth {
+  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();
+  double diameter_m = 0.5;
+  bool burning = false;
+  double dose_s = 0.0;  // water received, seconds of full coverage
+  std::optional<double> out_at_s;
+  double intensity = 0.0;
+};
+
+struct WaterTruth {
+  bool valve_open = false;
+  bool pump_on = false;
+  bool flowing = false;  // water leaves the nozzle
+  bool landing = false;  // water reaches the ground now
+  Eigen::Vector2d landing_m = Eigen::Vector2d::Zero();
+  double splash_radius_m = 0.0;
+  double flight_time_s = 0.0;
+  double pressure_mpa = 0.0;
+};
+
+struct FaultEvent {
+  FaultKind kind;
+  double at_s = 0.0;  // when it took effect (a jammed filter: at the first move it stopped)
+  std::optional<double> end_s;
+};
+
+class SimWorld {
+ public:
+  SimWorld(const Scenario& scenario, const geometry::RobotGeometry& believed_robot,
+           const SimWiring& wiring);
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  // The devices, for the controller.
+  hal::Devices& devices() { return *devices_; }
+
+  // Steps the physics up to `t_s` seconds of simulated time.
+  void advance_to(double t_s);
+  double now_s() const { return now_s_; }
+
+  const std::vector<FireTruth>& fires() const { return fires_; }
+  const WaterTruth& water() const { return water_; }
+  const std::vector<FaultEvent>& faults() const { return fault_events_; }
+  // The safe state: valve closed, pump off, both axes halted.
+  bool in_safe_state() const;
+  const geometry::GroundLocaliser& truth() const { return *truth_; }
+  geometry::JointAngles true_joints() const;
+  const Scenario& scenario() const { return scenario_; }
+  // The last frame rendered, for recording.
+  const cv::Mat& last_frame() const { return frame_; }
+
+ private:
+  class Camera;
+  struct JetSample {
+    double t_s;
+    geometry::JointAngles joints;
+    bool flowing;
+  };
+  void step_devices(double t_s, double dt_s);
+  void step_water(double t_s, double dt_s);
+  void apply_faults(double t_s);
+  bool fault_active(FaultKind kind, double t_s, int axis = 0) const;
+  const JetSample& jet_sample_at(double t_s) const;
+  bool flowing_at(double t_s) const;
+  double pressure_at(double t_s) const;
+  void render_frame(std::uint64_t index);
+  hal::Timestamp stamp(double t_s) const { return hal::Timestamp(hal::from_seconds(t_s)); }
+
+  Scenario scenario_;
+  SimWiring wiring_;
+  geometry::RobotGeometry true_robot_;
+  std::unique_ptr<geometry::GroundLocaliser> truth_;
+  geometry::JetParameters jet_parameters_;
+  VirtualClock clock_;
+  SimAxis azimuth_;
+  SimAxis elevation_;
+  SimFilter filter_;
+  SimDigitalIn alarm_;
+  SimDigitalIn estop_;
+  SimDigitalIn flow_;
+  SimDigitalOut valve_;
+  SimDigitalOut pump_;
+  SimDigitalOut fire_relay_;
+  SimDigitalOut spraying_relay_;
+  SimDigitalOut fault_relay_;
+  std::unique_ptr<Camera> camera_;
+  std::unique_ptr<hal::Devices> devices_;
+  SceneRenderer renderer_;
+
+  double now_s_ = 0.0;
+  double next_water_s_ = 0.0;
+  std::optional<double> valve_opened_s_;
+  std::deque<JetSample> jet_history_;
+  std::vector<FireTruth> fires_;
+  WaterTruth water_;
+  RenderedJet rendered_jet_;
+  std::vector<RenderedFire> rendered_fires_;
+  std::vector<Eigen::Vector3d> trajectory_;
+  std::vector<FaultEvent> fault_events_;
+  std::vector<bool> fault_started_;
+  bool filter_was_requested_ = false;
+  cv::Mat frame_;
+};
+
+}  // namespace firetrack::sim

@@ -1,0 +1,10 @@
+# The simulator: the world's truth (robot, camera, water jet, fires), its
+# rendering, and simulated devices behind the same hal/ interfaces the
+# drivers implement.
+add_subdirectory(scenario)
+add_subdirectory(render)
+
+add_library(firetrack_sim STATIC sim_axis.cpp sim_filter.cpp sim_water.cpp sim_world.cpp)
+target_include_directories(firetrack_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(firetrack_sim PUBLIC firetrack_geometry firetrack_scenario firetrack_sim_render
+                                    PRIVATE firetrack_warnings)

@@ -1,0 +1,31 @@
+#pragma once
+// The water jet in a visible frame, from its 3-D centreline: the coherent
+// stream (bright, bluish white, as wide as the water is at each point's
+// depth), its breakup into ligaments and ever sparser droplets, and the
+// splash on the ground where it lands (a projected circle of spray and
+// mist). Parts outside the view are clipped.
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "camera_view.hpp"
+#include "firetrack/sim/scene_renderer.hpp"
+
+namespace firetrack::sim::render {
+
+// One point of the jet's projected centreline.
+struct JetSample {
+  cv::Point2d pixel_px;
+  double width_px = 0.0;  // the water's image width here
+  double length_m = 0.0;  // distance along the jet from the outlet
+  bool in_view = false;   // false: a break in the projected line
+};
+
+// The centreline sampled a few pixels apart; out is cleared and refilled.
+void sample_jet(const CameraView& view, const RenderedJet& jet, std::vector<JetSample>& out);
+
+void draw_water_jet(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
+                    std::uint64_t frame_index, std::uint64_t seed, std::vector<JetSample>& samples);
+
+}  // namespace firetrack::sim::render

@@ -1,0 +1,218 @@
+// The world's physics: axes, filter and lines every millisecond step, the
+// water and the fires at the camera's rate, faults as scheduled.
+
+#include "firetrack/sim/sim_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "firetrack/geometry/angles.hpp"
+
+namespace firetrack::sim {
+namespace {
+
+constexpr double kDeviceStepS = 0.002;
+constexpr double kWaterStepS = 0.02;
+constexpr double kJetHistoryS = 12.0;
+// Water fills the pipe before the flow switch closes.
+constexpr double kPipeFillS = 0.3;
+
+geometry::CameraIntrinsics true_camera(const ScenarioCamera& camera) {
+  geometry::CameraIntrinsics intrinsics;
+  intrinsics.width_px = camera.width;
+  intrinsics.height_px = camera.height;
+  intrinsics.fx_px = intrinsics.fy_px =
+      0.5 * camera.width / std::tan(geometry::radians_from_degrees(0.5 * camera.hfov_deg));
+  intrinsics.cx_px = 0.5 * (camera.width - 1);
+  intrinsics.cy_px = 0.5 * (camera.height - 1);
+  intrinsics.distortion = {camera.distortion[0], camera.distortion[1], camera.distortion[2],
+                           camera.distortion[3], camera.distortion[4]};
+  return intrinsics;
+}
+
+geometry::RobotGeometry true_geometry(const Scenario& scenario,
+                                      const geometry::RobotGeometry& believed) {
+  geometry::RobotGeometry robot = believed;
+  robot.height_m = scenario.robot.height_m;
+  robot.link_m = scenario.robot.link_m;
+  robot.joint1_zero_offset_deg += scenario.robot.theta1_zero_error_deg;
+  robot.joint2_zero_offset_deg += scenario.robot.theta2_zero_error_deg;
+  robot.camera_mount.roll_deg += scenario.camera.mount_error_deg[0];
+  robot.camera_mount.pitch_deg += scenario.camera.mount_error_deg[1];
+  robot.camera_mount.yaw_deg += scenario.camera.mount_error_deg[2];
+  return robot;
+}
+
+AxisLimits axis_limits(const ScenarioRobot& robot, double min_deg, double max_deg) {
+  AxisLimits limits;
+  limits.max_speed_dps = robot.max_speed_dps;
+  limits.max_acceleration_dps2 = robot.max_acceleration_dps2;
+  limits.encoder_resolution_deg = robot.encoder_resolution_deg;
+  limits.min_deg = min_deg;
+  limits.max_deg = max_deg;
+  return limits;
+}
+
+}  // namespace
+
+// The camera: frames at the scenario's rate, rendered from the world at
+// their capture time and delivered after the capture latency.
+class SimWorld::Camera final : public hal::Camera {
+ public:
+  explicit Camera(SimWorld& world) : world_(world) {}
+
+  hal::CameraResult wait_for_frame(hal::Duration timeout, hal::Frame& frame) override {
+    const double period_s = 1.0 / world_.scenario_.camera.fps;
+    const double latency_s = world_.scenario_.camera.latency_ms / 1000.0;
+    const double deadline_s = world_.now_s_ + hal::seconds(timeout);
+    for (;;) {
+      const double capture_s = static_cast<double>(next_index_) * period_s;
+      const double delivery_s = capture_s + latency_s;
+      if (delivery_s > deadline_s) {
+        world_.advance_to(deadline_s);
+        return hal::CameraResult::timeout;
+      }
+      if (world_.fault_active(FaultKind::camera_stall, capture_s)) {
+        ++next_index_;  // a stalled camera delivers nothing
+        continue;
+      }
+      world_.advance_to(capture_s);
+      world_.render_frame(next_index_);
+      const hal::FilterStatus filter = world_.filter_.status();
+      world_.advance_to(std::max(delivery_s, world_.now_s_));
+      const cv::Mat& image = world_.frame_;
+      frame.data = image.data;
+      frame.width_px = image.cols;
+      frame.height_px = image.rows;
+      frame.stride_bytes = static_cast<int>(image.step);
+      frame.format = image.channels() == 1 ? hal::PixelFormat::grey8 : hal::PixelFormat::bgr8;
+      frame.captured = world_.stamp(capture_s);
+      frame.sequence = next_index_;
+      frame.filter = filter.position;
+      ++next_index_;
+      return hal::CameraResult::frame;
+    }
+  }
+  std::string error() const override { return {}; }
+
+ private:
+  SimWorld& world_;
+  std::uint64_t next_index_ = 0;
+};
+
+SimWorld::SimWorld(const Scenario& scenario, const geometry::RobotGeometry& believed_robot,
+                   const SimWiring& wiring)
+    : scenario_(scenario),
+      wiring_(wiring),
+      true_robot_(true_geometry(scenario, believed_robot)),
+      azimuth_(axis_limits(scenario.robot, -180.0, 180.0), 0.0),
+      elevation_(axis_limits(scenario.robot, 0.0, 120.0), 30.0),
+      filter_(0.3, hal::FilterPosition::visible),
+      renderer_({cv::Size(scenario.camera.width, scenario.camera.height),
+                 scenario.camera.noise_sigma, 95.0, 18.0, scenario.seed},
+                scenario.distractors) {
+  truth_ = std::make_unique<geometry::GroundLocaliser>(
+      geometry::RobotKinematics(true_robot_), geometry::CameraModel(true_camera(scenario.camera)));
+  jet_parameters_.pressure_mpa = scenario.water.pressure_mpa;
+  jet_parameters_.nozzle_velocity_coefficient = scenario.water.nozzle_velocity_coefficient;
+  jet_parameters_.drag_per_m = scenario.water.drag_per_m;
+  jet_parameters_.wind_mps = {scenario.water.wind_mps[0], scenario.water.wind_mps[1]};
+  for (const ScenarioFire& fire : scenario.fires) {
+    FireTruth truth;
+    truth.ground_m = {fire.x_m, fire.y_m};
+    truth.diameter_m = fire.diameter_m;
+    fires_.push_back(truth);
+  }
+  fault_started_.assign(scenario.faults.size(), false);
+  camera_ = std::make_unique<Camera>(*this);
+  devices_ = std::make_unique<hal::Devices>(
+      hal::Devices{clock_, *camera_, filter_, azimuth_, elevation_, alarm_, estop_, flow_, valve_,
+                   pump_, fire_relay_, spraying_relay_, fault_relay_});
+  jet_history_.push_back({0.0, true_joints(), false});
+  step_devices(0.0, 0.0);
+  step_water(0.0, 0.0);
+}
+
+SimWorld::~SimWorld() = default;
+
+geometry::JointAngles SimWorld::true_joints() const {
+  return {azimuth_.true_position_deg(), elevation_.true_position_deg()};
+}
+
+bool SimWorld::in_safe_state() const {
+  return !water_.valve_open && !water_.pump_on && azimuth_.halted() && elevation_.halted();
+}
+
+bool SimWorld::fault_active(FaultKind kind, double t_s, int axis) const {
+  for (const ScenarioFault& fault : scenario_.faults) {
+    if (fault.kind != kind || (axis != 0 && fault.axis != axis)) continue;
+    if (t_s >= fault.at_s && (!fault.duration_s || t_s < fault.at_s + *fault.duration_s)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void SimWorld::apply_faults(double t_s) {
+  for (std::size_t index = 0; index < scenario_.faults.size(); ++index) {
+    const ScenarioFault& fault = scenario_.faults[index];
+    if (fault_started_[index] || t_s < fault.at_s) continue;
+    if (fault.kind == FaultKind::filter_stuck && !filter_was_requested_) continue;
+    fault_started_[index] = true;
+    FaultEvent event{fault.kind, t_s, std::nullopt};
+    if (fault.duration_s) event.end_s = fault.at_s + *fault.duration_s;
+    fault_events_.push_back(event);
+  }
+  const hal::Timestamp now = stamp(t_s);
+  azimuth_.set_communication_lost(fault_active(FaultKind::axis_comm_loss, t_s, 1), now);
+  elevation_.set_communication_lost(fault_active(FaultKind::axis_comm_loss, t_s, 2), now);
+  filter_.set_jammed(fault_active(FaultKind::filter_stuck, t_s));
+}
+
+void SimWorld::advance_to(double t_s) {
+  while (now_s_ + 1e-12 < t_s) {
+    const double dt_s = std::min(kDeviceStepS, t_s - now_s_);
+    now_s_ += dt_s;
+    step_devices(now_s_, dt_s);
+    if (now_s_ + 1e-12 >= next_water_s_) {
+      step_water(now_s_, kWaterStepS);
+      next_water_s_ += kWaterStepS;
+    }
+  }
+  clock_.set(stamp(now_s_));
+}
+
+void SimWorld::step_devices(double t_s, double dt_s) {
+  const hal::Timestamp now = stamp(t_s);
+  clock_.set(now);
+  // A jam shows at the first move it stops: remember that a move was asked.
+  filter_was_requested_ = filter_.status().requested != filter_.status().position &&
+                          filter_.status().position != hal::FilterPosition::moving;
+  apply_faults(t_s);
+  azimuth_.advance(now, dt_s);
+  elevation_.advance(now, dt_s);
+  filter_.advance(now);
+
+  const bool alarm = scenario_.alarm.at_s && t_s >= *scenario_.alarm.at_s &&
+                     (!scenario_.alarm.clear_s || t_s < *scenario_.alarm.clear_s);
+  alarm_.reading.high = alarm == wiring_.alarm_active_high;
+  const bool estop = fault_active(FaultKind::estop, t_s);
+  estop_.reading.high = estop == wiring_.estop_active_high;
+
+  water_.valve_open = valve_.high == wiring_.valve_active_high;
+  water_.pump_on = pump_.high == wiring_.pump_active_high;
+  if (water_.valve_open && !valve_opened_s_) valve_opened_s_ = t_s;
+  if (!water_.valve_open) valve_opened_s_.reset();
+  water_.flowing = water_.valve_open && !fault_active(FaultKind::flow_lost, t_s);
+  const bool flow_switch =
+      water_.flowing && valve_opened_s_ && t_s - *valve_opened_s_ >= kPipeFillS;
+  flow_.reading.high = flow_switch == wiring_.flow_active_high;
+
+  jet_history_.push_back({t_s, true_joints(), water_.flowing});
+  while (jet_history_.size() > 2 && jet_history_.front().t_s < t_s - kJetHistoryS) {
+    jet_history_.pop_front();
+  }
+}
+
+}  // namespace firetrack::sim

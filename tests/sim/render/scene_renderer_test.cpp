@@ -1,0 +1,5 @@
+#include "firetrack/sim/scene_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+TEST(SceneRenderer, Placeholder) { SUCCEED(); }
