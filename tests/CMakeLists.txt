@@ -10,13 +10,20 @@ function(firetrack_add_test name)
   target_compile_definitions(${name} PRIVATE
     FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  set(labels unit ${ARG_LABELS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 120)
+  # Unit tests unless labelled otherwise (hil runs whole incidents).
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
 endfunction()
 
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)
+add_subdirectory(control)
+add_subdirectory(hil)
+add_subdirectory(sim)
 add_subdirectory(tools)
 add_subdirectory(synthetic)
 add_subdirectory(format)

@@ -1,6 +1,7 @@
 add_subdirectory(firetrack-calibrate)
 add_subdirectory(synthetic)
 add_subdirectory(firetrack-detect)
+add_subdirectory(firetrack-sim)
 if(FIRETRACK_BUILD_BENCHMARKS)
   add_subdirectory(firetrack-bench)
 endif()

@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Quick start, first command: set-up, then the main job on simulated hardware.
 #
-# Until the simulator lands, the main job is the paper's test layout (robot at
-# H = 25 m, 0.5 m fire pans at (15,15), (25,25), (35,35), (45,45) m): for each
-# fire, the pixel where the camera sees it from a scan stop, the ground
-# position localised back from that pixel, and the joint command
-# (theta1, theta2 of eq 8, the compensation of eq 9, theta2 + compensation).
+# The paper's test layout (robot at H = 25 m, a 0.5 m fire pan at (45,45) m,
+# 63.6 m out): first the geometry of the layout, then one whole simulated
+# incident through the real control code: alarm, scan, locate, aim with
+# eq 8 and 9, water, the video closed loop, soak, verify.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$("$here/tools/build.sh" release)"
 config="$here/config/sim.toml"
 echo "The paper's layout, H = 25 m, config $config"
-echo "Scan stop: camera at theta2 = 55 deg, theta1 = 3 deg past each fire's azimuth."
+echo "Scan stop: camera at theta2 = 62 deg, theta1 = 3 deg past each fire's azimuth."
 echo
-"$build_dir/bin/firetrack-calibrate" layout --config "$config" --table \
+"$build_dir/bin/firetrack-calibrate" layout --config "$config" --table --scan-theta2 62 \
   --fire 15,15 --fire 25,25 --fire 35,35 --fire 45,45
+echo
+scenario="$here/scenarios/paper_45_45.toml"
+echo "A simulated incident: $scenario (progress below, then the report)"
+"$build_dir/bin/firetrack-sim" --scenario "$scenario" --config "$config" --json

@@ -21,6 +21,8 @@ using firetrack::testing_support::run_process;
 using testing::HasSubstr;
 
 const std::string kSimConfig = std::string(FIRETRACK_SOURCE_DIR) + "/config/sim.toml";
+// The paper's camera (1280 x 720) mounted straight along the nozzle.
+const std::string kPaperConfig = std::string(FIRETRACK_SOURCE_DIR) + "/config/firetrack.toml";
 
 ProcessResult calibrate(std::vector<std::string> arguments) {
   arguments.insert(arguments.begin(), built_executable("firetrack-calibrate"));
@@ -45,7 +47,7 @@ TEST(CalibrateCli, ProjectThenLocateReturnsTheGroundPoint) {
   // Looking straight along the line of sight to (25, 25), the fire sits on
   // the image's centre column (cx = 639.5 for 1280 pixels).
   const std::string theta2 = text_of(degrees(std::atan(std::hypot(25.0, 25.0) / 25.0)));
-  const auto projected = json_of(calibrate({"project", "--config", kSimConfig, "--theta1", "45",
+  const auto projected = json_of(calibrate({"project", "--config", kPaperConfig, "--theta1", "45",
                                             "--theta2", theta2, "--ground", "25,25"}));
   ASSERT_TRUE(projected.at("visible").get<bool>());
   const double u = projected.at("pixel")[0].get<double>();
@@ -56,15 +58,15 @@ TEST(CalibrateCli, ProjectThenLocateReturnsTheGroundPoint) {
   EXPECT_NEAR(v, 359.5, 1e-6);
 
   const auto located =
-      json_of(calibrate({"locate", "--config", kSimConfig, "--theta1", "45", "--theta2", theta2,
+      json_of(calibrate({"locate", "--config", kPaperConfig, "--theta1", "45", "--theta2", theta2,
                          "--pixel", text_of(u) + "," + text_of(v)}));
   EXPECT_NEAR(located.at("ground_m")[0].get<double>(), 25.0, 1e-3);
   EXPECT_NEAR(located.at("ground_m")[1].get<double>(), 25.0, 1e-3);
 }
 
 TEST(CalibrateCli, ProjectBehindTheCameraIsNotVisible) {
-  const auto projected = json_of(calibrate(
-      {"project", "--config", kSimConfig, "--theta1", "0", "--theta2", "60", "--ground", "-30,0"}));
+  const auto projected = json_of(calibrate({"project", "--config", kPaperConfig, "--theta1", "0",
+                                            "--theta2", "60", "--ground", "-30,0"}));
   EXPECT_FALSE(projected.at("visible").get<bool>());
   EXPECT_TRUE(projected.at("pixel").is_null());
 }
@@ -72,7 +74,7 @@ TEST(CalibrateCli, ProjectBehindTheCameraIsNotVisible) {
 TEST(CalibrateCli, LocateAboveTheHorizonExitsWithStatusThree) {
   // With the nozzle level (theta2 = 90), the top row looks above the horizon.
   const ProcessResult result = calibrate(
-      {"locate", "--config", kSimConfig, "--theta1", "0", "--theta2", "90", "--pixel", "640,0"});
+      {"locate", "--config", kPaperConfig, "--theta1", "0", "--theta2", "90", "--pixel", "640,0"});
   EXPECT_EQ(result.exit_status, 3);
   const auto output = nlohmann::json::parse(result.standard_output);
   EXPECT_THAT(output.at("error").get<std::string>(), HasSubstr("horizon"));
@@ -96,7 +98,7 @@ TEST(CalibrateCli, AimBeyondTheMonitoringRadiusIsUnreachable) {
 }
 
 TEST(CalibrateCli, LayoutLocalisesThePapersFiresExactly) {
-  const auto layout = json_of(calibrate({"layout", "--config", kSimConfig, "--fire", "15,15",
+  const auto layout = json_of(calibrate({"layout", "--config", kSimConfig, "--scan-theta2", "62", "--fire", "15,15",
                                          "--fire", "25,25", "--fire", "35,35", "--fire", "45,45"}));
   ASSERT_EQ(layout.at("fires").size(), 4u);
   for (const auto& fire : layout.at("fires")) {

@@ -1,0 +1,78 @@
+#pragma once
+// One simulated incident: the controller (what runs on the robot) against
+// the simulated world, on a virtual clock, with the figures that tell
+// whether it did its job, taken from the world's truth.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/control/control_config.hpp"
+#include "firetrack/sim/scenario.hpp"
+
+namespace firetrack::app {
+
+struct FireReport {
+  Eigen::Vector2d truth_m = Eigen::Vector2d::Zero();
+  bool inside_radius = true;
+  std::optional<Eigen::Vector2d> estimate_m;
+  std::optional<double> localisation_error_m;
+  std::optional<double> detected_s;
+  std::optional<double> water_on_target_s;
+  std::optional<double> first_landing_error_m;
+  std::optional<double> final_landing_error_m;
+  std::optional<double> on_target_fraction;
+  std::optional<double> extinguished_s;
+};
+
+struct FaultReport {
+  std::string kind;
+  double at_s = 0.0;
+  std::optional<double> safe_s;  // from the injection to the safe state
+};
+
+struct TransitionReport {
+  double t_s = 0.0;
+  std::string from;
+  std::string to;
+  std::string reason;
+  std::string detail;
+};
+
+struct IncidentReport {
+  std::string outcome;
+  std::vector<FireReport> fires;
+  double water_released_s = 0.0;
+  double false_spray_s = 0.0;
+  std::vector<FaultReport> faults;
+  std::vector<TransitionReport> transitions;
+  std::uint64_t frames = 0;
+  double cycle_ms_p50 = 0.0;
+  double cycle_ms_p99 = 0.0;
+  double wall_s = 0.0;
+};
+
+struct IncidentOptions {
+  bool realtime = false;
+  // Called with each line of progress for a person (state changes, the
+  // live landing error).
+  std::function<void(const std::string&)> progress;
+  std::optional<std::filesystem::path> record_dir;
+};
+
+// The control configuration the simulator runs with: the defaults with the
+// configuration file's vision parameters.
+control::ControlConfig control_config_for(const FiretrackConfig& config);
+
+IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
+                            const IncidentOptions& options = {});
+
+// The report as firetrack-sim --json prints it. Times are from the alarm.
+nlohmann::json to_json(const IncidentReport& report);
+
+}  // namespace firetrack::app

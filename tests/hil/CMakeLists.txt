@@ -1,0 +1,2 @@
+# Whole incidents through the simulator: label hil (not unit).
+firetrack_add_test(hil_test SOURCES hil_test.cpp LIBRARIES firetrack_sim_incident LABELS hil)

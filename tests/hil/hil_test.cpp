@@ -1,0 +1,134 @@
+// Whole incidents through the real control code against the simulated
+// robot, camera, water jet and fire. Each run asserts its figures.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/app/sim_incident.hpp"
+#include "firetrack/sim/scenario.hpp"
+
+namespace firetrack::app {
+namespace {
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+struct IncidentRun {
+  IncidentReport report;
+  std::string log;  // the transitions, for a failure message
+};
+
+IncidentRun run_scenario(const std::string& scenario_name) {
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / scenario_name);
+  IncidentRun result;
+  result.report = run_incident(config, scenario);
+  result.log = to_json(result.report).dump(1);
+  return result;
+}
+
+// The bounds every spraying run must meet (issue 4): put out, the water
+// on the fire within 30 s of the alarm, the final landing error at most
+// 0.5 m.
+void expect_extinguished(const IncidentRun& run) {
+  const IncidentReport& report = run.report;
+  EXPECT_EQ(report.outcome, "extinguished") << run.log;
+  for (const FireReport& fire : report.fires) {
+    if (!fire.inside_radius) continue;
+    ASSERT_TRUE(fire.water_on_target_s) << run.log;
+    ASSERT_TRUE(fire.final_landing_error_m) << run.log;
+    EXPECT_LE(*fire.final_landing_error_m, 0.5) << run.log;
+    ASSERT_TRUE(fire.extinguished_s) << run.log;
+  }
+  EXPECT_LT(report.false_spray_s, 5.0) << run.log;
+}
+
+void expect_first_water_within_30_s(const IncidentRun& run) {
+  ASSERT_FALSE(run.report.fires.empty());
+  ASSERT_TRUE(run.report.fires.front().water_on_target_s) << run.log;
+  EXPECT_LE(*run.report.fires.front().water_on_target_s, 30.0) << run.log;
+}
+
+class PaperLayout : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PaperLayout, FoundAimedAndExtinguished) {
+  const IncidentRun result = run_scenario(GetParam());
+  expect_extinguished(result);
+  expect_first_water_within_30_s(result);
+}
+
+INSTANTIATE_TEST_SUITE_P(Hil, PaperLayout,
+                         ::testing::Values("paper_15_15.toml", "paper_25_25.toml",
+                                           "paper_35_35.toml", "paper_45_45.toml"));
+
+class Disturbance : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Disturbance, TheClosedLoopStillPutsTheWaterOnTheFire) {
+  const IncidentRun result = run_scenario(GetParam());
+  expect_extinguished(result);
+  expect_first_water_within_30_s(result);
+}
+
+INSTANTIATE_TEST_SUITE_P(Hil, Disturbance,
+                         ::testing::Values("crosswind.toml", "pressure_drift.toml",
+                                           "joint2_zero_error.toml", "mount_error.toml",
+                                           "wrong_pressure.toml"));
+
+class Edge : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Edge, Extinguished) { expect_extinguished(run_scenario(GetParam())); }
+
+INSTANTIATE_TEST_SUITE_P(Hil, Edge,
+                         ::testing::Values("edge_radius_60.toml", "below_robot.toml",
+                                           "centre_column.toml", "two_fires.toml"));
+
+TEST(HilEdge, AFireOutsideTheRadiusIsReportedButNeverSprayed) {
+  const IncidentRun result = run_scenario("outside_radius.toml");
+  EXPECT_EQ(result.report.outcome, "burning") << result.log;
+  EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
+  ASSERT_EQ(result.report.fires.size(), 1u);
+  EXPECT_FALSE(result.report.fires[0].inside_radius);
+  EXPECT_TRUE(result.report.fires[0].detected_s) << result.log;
+}
+
+TEST(HilFalseAlarm, GlareAndReflectionsReleaseNoWater) {
+  const IncidentRun result = run_scenario("false_alarm_glare.toml");
+  EXPECT_EQ(result.report.outcome, "no_fire_found") << result.log;
+  EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
+}
+
+class Fault : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
+  const IncidentRun result = run_scenario(GetParam());
+  ASSERT_EQ(result.report.faults.size(), 1u) << result.log;
+  ASSERT_TRUE(result.report.faults[0].safe_s) << result.log;
+  EXPECT_LE(*result.report.faults[0].safe_s, 0.2) << result.log;
+  // It struck while spraying: water had been released.
+  EXPECT_GT(result.report.water_released_s, 0.0) << result.log;
+  bool faulted = false;
+  for (const TransitionReport& transition : result.report.transitions) {
+    faulted |= transition.to == "fault";
+  }
+  EXPECT_TRUE(faulted) << result.log;
+}
+
+INSTANTIATE_TEST_SUITE_P(Hil, Fault,
+                         ::testing::Values("fault_camera_stall.toml", "fault_axis_comm_loss.toml",
+                                           "fault_filter_stuck.toml", "fault_flow_lost.toml",
+                                           "fault_estop.toml"));
+
+TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
+  IncidentReport first = run_scenario("paper_25_25.toml").report;
+  IncidentReport second = run_scenario("paper_25_25.toml").report;
+  auto without_wall_clock = [](IncidentReport report) {
+    report.wall_s = report.cycle_ms_p50 = report.cycle_ms_p99 = 0.0;
+    return to_json(report).dump();
+  };
+  EXPECT_EQ(without_wall_clock(first), without_wall_clock(second));
+}
+
+}  // namespace
+}  // namespace firetrack::app
