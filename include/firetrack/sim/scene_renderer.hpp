@@ -44,7 +44,7 @@ struct RenderedJet {
 // The true camera this frame: its lens and where it is.
 struct RenderedView {
   const geometry::GroundLocaliser* truth = nullptr;  // true robot and camera
-  geometry::JointAngles joints;                       // true joint angles at exposure
+  geometry::JointAngles joints;                      // true joint angles at exposure
 };
 
 struct RenderSettings {
