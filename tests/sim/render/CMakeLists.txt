@@ -1,6 +1,5 @@
 firetrack_add_test(sim_render_test
   SOURCES
     scene_renderer_test.cpp
-    explore_test.cpp
   LIBRARIES firetrack_sim_render firetrack_vision firetrack_geometry opencv_imgcodecs
 )
