@@ -70,7 +70,8 @@ class SceneRenderer {
   void render_ir(const RenderedView& view, const std::vector<RenderedFire>& fires,
                  std::uint64_t frame_index, cv::Mat& out);
   // A frame exposed while the filter moved: a mix of both renderings,
-  // smeared, that no detector should trust.
+  // smeared, that no detector should trust. progress 0 is the IR filter
+  // fully in (the IR rendering), 1 fully out (the visible one); CV_8UC3.
   void render_filter_moving(const RenderedView& view, const std::vector<RenderedFire>& fires,
                             const RenderedJet& jet, std::uint64_t frame_index, double progress,
                             cv::Mat& out);

@@ -75,7 +75,7 @@ void cast_low(const CameraView& view, GroundBuffers& b) {
         ray.haze = -1.0F;
         ray.sin_elevation = std::isnan(sin_depression) ? 0.0F : -sin_depression;
         double azimuth = std::atan2(static_cast<double>(ry), static_cast<double>(rx));
-        azimuth += azimuth < 0.0 ? kTwoPi : 0.0;
+        azimuth = std::isnan(azimuth) ? 0.0 : azimuth + (azimuth < 0.0 ? kTwoPi : 0.0);
         ray.azimuth_bin =
             std::clamp(static_cast<int>(azimuth / kTwoPi * GroundTextures::kSkylineBins), 0,
                        GroundTextures::kSkylineBins - 1);

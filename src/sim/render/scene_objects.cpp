@@ -59,6 +59,15 @@ bool too_large(const CameraView& view, double size_px) {
   return size_px > 2.0 * std::max(view.size().width, view.size().height);
 }
 
+// The pan's near edge (see project_flame).
+Eigen::Vector3d flame_base_point_m(const CameraView& view, const RenderedFire& fire) {
+  Eigen::Vector2d toward = view.centre_m().head<2>() - fire.ground_m;
+  const double distance = toward.norm();
+  toward = distance > 1e-6 ? Eigen::Vector2d(toward / distance) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d near = fire.ground_m + 0.5 * std::max(fire.diameter_m, 0.0) * toward;
+  return {near.x(), near.y(), 0.0};
+}
+
 }  // namespace
 
 std::optional<synthetic::Distractor> project_distractor(const CameraView& view,
@@ -74,14 +83,6 @@ std::optional<synthetic::Distractor> project_distractor(const CameraView& view,
     return std::nullopt;
   }
   return synthetic::Distractor{generator_kind(d.kind), centre->pixel_px, size_px};
-}
-
-Eigen::Vector3d flame_base_point_m(const CameraView& view, const RenderedFire& fire) {
-  Eigen::Vector2d toward = view.centre_m().head<2>() - fire.ground_m;
-  const double distance = toward.norm();
-  toward = distance > 1e-6 ? Eigen::Vector2d(toward / distance) : Eigen::Vector2d::Zero();
-  const Eigen::Vector2d near = fire.ground_m + 0.5 * std::max(fire.diameter_m, 0.0) * toward;
-  return {near.x(), near.y(), 0.0};
 }
 
 std::optional<synthetic::Flame> project_flame(const CameraView& view, const RenderedFire& fire) {

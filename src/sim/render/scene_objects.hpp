@@ -28,7 +28,6 @@ std::optional<synthetic::Distractor> project_distractor(const CameraView& view,
 // image. Its width is the pan's diameter, its height flame_height_m scaled
 // by the fire's intensity, both projected.
 std::optional<synthetic::Flame> project_flame(const CameraView& view, const RenderedFire& fire);
-Eigen::Vector3d flame_base_point_m(const CameraView& view, const RenderedFire& fire);
 
 void draw_visible_distractors(cv::Mat& frame, const CameraView& view,
                               const std::vector<ScenarioDistractor>& distractors,
