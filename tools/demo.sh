@@ -10,9 +10,9 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$("$here/tools/build.sh" release)"
 config="$here/config/sim.toml"
 echo "The paper's layout, H = 25 m, config $config"
-echo "Scan stop: camera at theta2 = 62 deg, theta1 = 3 deg past each fire's azimuth."
+echo "Scan stop: camera at theta2 = 72 deg, theta1 = 3 deg past each fire's azimuth."
 echo
-"$build_dir/bin/firetrack-calibrate" layout --config "$config" --table --scan-theta2 62 \
+"$build_dir/bin/firetrack-calibrate" layout --config "$config" --table --scan-theta2 72 \
   --fire 15,15 --fire 25,25 --fire 35,35 --fire 45,45
 echo
 scenario="$here/scenarios/paper_45_45.toml"

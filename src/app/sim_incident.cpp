@@ -128,8 +128,9 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
     // Faults: seconds from taking effect to the safe state.
     while (safe_at.size() < world.faults().size()) safe_at.emplace_back();
     for (std::size_t i = 0; i < world.faults().size(); ++i) {
-      if (!safe_at[i] && now_s >= world.faults()[i].at_s && world.in_safe_state()) {
-        safe_at[i] = now_s - world.faults()[i].at_s;
+      const auto safe_since = world.safe_since_s();
+      if (!safe_at[i] && now_s >= world.faults()[i].at_s && safe_since) {
+        safe_at[i] = std::max(*safe_since - world.faults()[i].at_s, 0.0);
       }
     }
 

@@ -62,6 +62,7 @@ std::vector<std::string> validate(const ControlConfig& config) {
   check.non_negative("track.settle_margin_s", config.track.settle_margin_s);
   check.at_least("track.landing_samples", config.track.landing_samples, 1);
   check.positive("track.max_landing_spread_m", config.track.max_landing_spread_m);
+  check.positive("track.landing_gate_m", config.track.landing_gate_m);
   check.non_negative("track.deadband_m", config.track.deadband_m);
   check.positive("track.max_step_deg", config.track.max_step_deg);
   check.non_negative("track.max_total_correction_deg", config.track.max_total_correction_deg);

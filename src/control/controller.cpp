@@ -111,7 +111,7 @@ void Controller::step() {
       run_spray(now, usable);
       break;
     case SupervisorState::soak:
-      run_soak(now);
+      run_soak(now, usable);
       break;
     case SupervisorState::verify:
       run_verify(now, usable);
@@ -193,14 +193,12 @@ std::optional<TransitionReason> Controller::detect_fault(hal::Timestamp now, std
     }
   }
   if (status_.valve_open && water_confirmed_) {
-    if (status_.water_flow) {
-      flow_missing_since_.reset();
-    } else {
-      if (!flow_missing_since_) flow_missing_since_ = now;
-      if (now - *flow_missing_since_ >= hal::from_seconds(config_.faults.flow_loss_s)) {
-        detail = "the flow switch dropped while the valve was open";
-        return TransitionReason::flow_lost;
-      }
+    // Timed from the raw drop, not the debounced one: the debounce only
+    // hides chatter, and stacking both delays would hold the fault back.
+    const auto missing_since = flow_.inactive_since();
+    if (missing_since && now - *missing_since >= hal::from_seconds(config_.faults.flow_loss_s)) {
+      detail = "the flow switch dropped while the valve was open";
+      return TransitionReason::flow_lost;
     }
   }
   if (output_failed_) {
@@ -244,7 +242,6 @@ void Controller::enter_safe_state() {
   status_.pump_on = false;
   water_confirmed_ = false;
   valve_opened_at_.reset();
-  flow_missing_since_.reset();
   status_.target_m.reset();
   status_.landing_m.reset();
   status_.landing_error_m.reset();

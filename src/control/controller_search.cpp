@@ -7,6 +7,7 @@
 
 #include "firetrack/control/controller.hpp"
 #include "firetrack/geometry/angles.hpp"
+#include "firetrack/geometry/flame_base.hpp"
 #include "frame_view.hpp"
 
 namespace firetrack::control {
@@ -36,6 +37,14 @@ bool Controller::ignored(const Eigen::Vector2d& ground_m) const {
     return now < place.until &&
            (place.ground_m - ground_m).norm() <= config_.locate.ignore_radius_m;
   });
+}
+
+std::optional<Eigen::Vector2d> Controller::fire_ground(
+    const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
+  const auto base = geometry::locate_flame_base(
+      model_.localiser, {flame.bottom_px.x, flame.bottom_px.y}, flame.bbox_px.width, at_capture);
+  if (!base) return std::nullopt;
+  return base->centre_m;
 }
 
 void Controller::enter_scan(bool resume) {
@@ -145,8 +154,7 @@ void Controller::run_locate(hal::Timestamp now, const hal::Frame* frame) {
   std::optional<Eigen::Vector2d> chosen_m;
   for (const vision::TrackedFlame& flame : flame_tracker_.flames()) {
     if (!flame.confirmed) continue;
-    const auto ground = model_.localiser.ground_from_pixel(
-        {flame.latest.bottom_px.x, flame.latest.bottom_px.y}, status_.joints);
+    const auto ground = fire_ground(flame.latest, status_.joints);
     if (!ground || ignored(*ground)) continue;
     const bool better = !chosen || (config_.locate.choice == FireChoice::largest_first
                                         ? flame.latest.area_px > chosen->latest.area_px

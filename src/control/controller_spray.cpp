@@ -32,8 +32,10 @@ void Controller::predict_jet(const geometry::JointAngles& command) {
   // the range grows with elevation, from the controller's own jet model.
   std::vector<Eigen::Vector3d> points;
   nozzle_px_.reset();
+  predicted_landing_m_.reset();
   const auto landing = model_.jet.trajectory(command, kTrajectorySampleS, points);
   if (landing) {
+    predicted_landing_m_ = landing->ground_m;
     flight_time_s_ = landing->flight_time_s;
     for (const Eigen::Vector3d& point : points) {
       const auto projection = model_.localiser.project(point, command);
@@ -128,8 +130,30 @@ void Controller::observe_landing(const hal::Frame& frame) {
   const auto landing = model_.localiser.ground_from_pixel(
       {jet_detection_.landing_px.x, jet_detection_.landing_px.y}, joints_at(frame.captured));
   if (!landing) return;
+  if (!predicted_landing_m_ ||
+      (*landing - *predicted_landing_m_).norm() > config_.track.landing_gate_m) {
+    return;
+  }
   status_.landing_m = *landing;
   aim_tracker_.add_landing(*landing, frame.captured);
+}
+
+bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
+  request_filter(hal::FilterPosition::visible, now);
+  const bool steady = axes_on(command_, config_.compensate.on_target_tolerance_deg);
+  if (!frame || !steady || !trusted(*frame, hal::FilterPosition::visible)) return steady;
+  observe_landing(*frame);
+  const Eigen::Vector2d target = fires_[target_fire_].ground_m;
+  if (const auto settled = aim_tracker_.settled_landing()) {
+    status_.landing_error_m = (target - *settled).norm();
+  }
+  if (!status_.open_loop) {
+    if (const auto step = aim_tracker_.correction(target, range_slope_m_per_deg_)) {
+      aim_at(step->command, config_.track.correction_speed_dps, now);
+      status_.corrections = aim_tracker_.corrections();
+    }
+  }
+  return steady;
 }
 
 void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {
@@ -141,21 +165,7 @@ void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {
     ir_check(now, frame);
     return;
   }
-  request_filter(hal::FilterPosition::visible, now);
-  const bool steady = axes_on(command_, config_.compensate.on_target_tolerance_deg);
-  if (frame && steady && trusted(*frame, hal::FilterPosition::visible)) {
-    observe_landing(*frame);
-    const Eigen::Vector2d target = fires_[target_fire_].ground_m;
-    if (const auto settled = aim_tracker_.settled_landing()) {
-      status_.landing_error_m = (target - *settled).norm();
-    }
-    if (!status_.open_loop) {
-      if (const auto step = aim_tracker_.correction(target, range_slope_m_per_deg_)) {
-        aim_at(step->command, config_.track.correction_speed_dps, now);
-        status_.corrections = aim_tracker_.corrections();
-      }
-    }
-  }
+  const bool steady = track_landing(now, frame);
   if (now >= next_ir_check_at_ && steady) {
     spray_phase_ = SprayPhase::ir_check;
     ir_frames_ = 0;
@@ -174,8 +184,7 @@ void Controller::ir_check(hal::Timestamp now, const hal::Frame* frame) {
   const Eigen::Vector2d target = fires_[target_fire_].ground_m;
   const geometry::JointAngles at_capture = joints_at(frame->captured);
   for (const vision::FlameCandidate& candidate : flame_detection_.candidates) {
-    const auto ground = model_.localiser.ground_from_pixel(
-        {candidate.bottom_px.x, candidate.bottom_px.y}, at_capture);
+    const auto ground = fire_ground(candidate, at_capture);
     if (ground && (*ground - target).norm() <= config_.track.fire_match_radius_m) {
       ++ir_hits_;
       ir_fire_m_.push_back(*ground);
@@ -203,12 +212,16 @@ void Controller::ir_check(hal::Timestamp now, const hal::Frame* frame) {
   next_ir_check_at_ = now + hal::from_seconds(config_.track.ir_check_period_s);
 }
 
-void Controller::run_soak(hal::Timestamp now) {
+void Controller::run_soak(hal::Timestamp now, const hal::Frame* frame) {
   if (!status_.alarm) {
     transition(SupervisorState::idle, TransitionReason::alarm_cleared);
     return;
   }
-  if (now - state_since_ < hal::from_seconds(config_.soak.soak_s)) return;
+  if (now - state_since_ < hal::from_seconds(config_.soak.soak_s)) {
+    // Soaking puts the water where the fire was: keep the landing on it.
+    track_landing(now, frame);
+    return;
+  }
   status_.valve_open = false;
   status_.pump_on = false;
   water_confirmed_ = false;
@@ -232,8 +245,7 @@ void Controller::run_verify(hal::Timestamp now, const hal::Frame* frame) {
       flame_tracker_.update(flame_detection_, image.size());
       for (const vision::TrackedFlame& flame : flame_tracker_.flames()) {
         if (!flame.confirmed) continue;
-        const auto ground = model_.localiser.ground_from_pixel(
-            {flame.latest.bottom_px.x, flame.latest.bottom_px.y}, status_.joints);
+        const auto ground = fire_ground(flame.latest, status_.joints);
         if (ground && (*ground - target).norm() <= config_.track.fire_match_radius_m) {
           if (transition(SupervisorState::compensate, TransitionReason::flame_reappeared)) {
             enter_compensate(target_fire_, now);

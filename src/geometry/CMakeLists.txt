@@ -6,6 +6,7 @@ add_library(firetrack_geometry
   camera_model.cpp
   compensation.cpp
   kinematics.cpp
+  flame_base.cpp
   localisation.cpp
 )
 target_include_directories(firetrack_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include)

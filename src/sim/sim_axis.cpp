@@ -71,9 +71,9 @@ void SimAxis::set_communication_lost(bool lost, hal::Timestamp now) {
 void SimAxis::advance(hal::Timestamp now, double dt_s) {
   now_ = now;
   // A drive that has lost its master quick-stops (CiA 402 abort connection).
-  const bool stop =
-      !enabled_ || mode_ == Mode::halt ||
-      (communication_lost_ && now - lost_since_ >= hal::from_seconds(limits_.heartbeat_timeout_s));
+  quick_stopped_ =
+      communication_lost_ && now - lost_since_ >= hal::from_seconds(limits_.heartbeat_timeout_s);
+  const bool stop = !enabled_ || mode_ == Mode::halt || quick_stopped_;
   const double accel = limits_.max_acceleration_dps2;
   double wanted_dps = 0.0;
   if (!stop && mode_ == Mode::jog) {

@@ -209,6 +209,12 @@ void SimWorld::step_devices(double t_s, double dt_s) {
       water_.flowing && valve_opened_s_ && t_s - *valve_opened_s_ >= kPipeFillS;
   flow_.reading.high = flow_switch == wiring_.flow_active_high;
 
+  if (!in_safe_state()) {
+    safe_since_s_.reset();
+  } else if (!safe_since_s_) {
+    safe_since_s_ = t_s;
+  }
+
   jet_history_.push_back({t_s, true_joints(), water_.flowing});
   while (jet_history_.size() > 2 && jet_history_.front().t_s < t_s - kJetHistoryS) {
     jet_history_.pop_front();

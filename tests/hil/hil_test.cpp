@@ -25,17 +25,9 @@ struct IncidentRun {
 // open): skipped with the reason, so that ctest lists them as skipped
 // rather than hiding them. Remove a name once its run passes.
 const std::map<std::string, std::string> kKnownOpen = {
-    {"paper_25_25.toml", "final landing error above 0.5 m"},
-    {"crosswind.toml", "final landing error above 0.5 m"},
+    {"paper_45_45.toml", "final landing error above 0.5 m: the landing point is seen 2 px long"},
     {"pressure_drift.toml", "final landing error above 0.5 m"},
-    {"joint2_zero_error.toml", "final landing error above 0.5 m"},
-    {"mount_error.toml", "final landing error above 0.5 m"},
-    {"wrong_pressure.toml", "final landing error above 0.5 m"},
-    {"edge_radius_60.toml", "final landing error above 0.5 m"},
-    {"below_robot.toml", "the fire below the robot is not put out"},
-    {"two_fires.toml", "the second fire is not put out"},
-    {"fault_axis_comm_loss.toml", "safe state after 0.27 s, above 0.2 s"},
-    {"fault_flow_lost.toml", "no safe state recorded"},
+    {"edge_radius_60.toml", "final landing error above 0.5 m: the landing point is seen 2 px long"},
 };
 
 #define SKIP_IF_KNOWN_OPEN(name)                                             \

@@ -99,7 +99,7 @@ TEST(CalibrateCli, AimBeyondTheMonitoringRadiusIsUnreachable) {
 
 TEST(CalibrateCli, LayoutLocalisesThePapersFiresExactly) {
   const auto layout =
-      json_of(calibrate({"layout", "--config", kSimConfig, "--scan-theta2", "62", "--fire", "15,15",
+      json_of(calibrate({"layout", "--config", kSimConfig, "--scan-theta2", "72", "--fire", "15,15",
                          "--fire", "25,25", "--fire", "35,35", "--fire", "45,45"}));
   ASSERT_EQ(layout.at("fires").size(), 4u);
   for (const auto& fire : layout.at("fires")) {

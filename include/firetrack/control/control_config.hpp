@@ -68,6 +68,9 @@ struct TrackConfig {
   // spread they may show, m.
   int landing_samples = 5;
   double max_landing_spread_m = 1.5;
+  // A landing point farther than this from where the jet model expects the
+  // water is taken for a false detection (a glint, a puddle), m.
+  double landing_gate_m = 8.0;
   // No correction for errors below this, m.
   double deadband_m = 0.1;
   // Limits: per correction, and in total away from the open-loop aim, deg.

@@ -88,6 +88,12 @@ class Controller {
   const std::vector<TransitionRecord>& transitions() const { return transitions_; }
   const std::vector<KnownFire>& fires() const { return fires_; }
   const ScanPlan& scan_plan() const { return plan_; }
+  // The last detections, for recording and a live view: the jet on the last
+  // visible frame used, the flames on the last IR frame used.
+  const vision::JetDetection& last_jet() const { return jet_detection_; }
+  const vision::FlameDetection& last_flames() const { return flame_detection_; }
+  // Where the controller expects the jet to enter the image at its aim.
+  const std::optional<Eigen::Vector2d>& predicted_nozzle_px() const { return nozzle_px_; }
 
  private:
   enum class ScanPhase { positioning, sweeping };
@@ -113,17 +119,22 @@ class Controller {
   void enter_locate(const Eigen::Vector2d& candidate_m);
   void run_locate(hal::Timestamp now, const hal::Frame* frame);
   bool ignored(const Eigen::Vector2d& ground_m) const;
+  // The centre of what burns under a flame candidate, not its near rim.
+  std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
+                                             const geometry::JointAngles& at_capture) const;
 
   // States (controller_spray.cpp: compensate, spray_track, soak, verify).
   void enter_compensate(std::size_t fire, hal::Timestamp now);
   void run_compensate(hal::Timestamp now);
   void enter_spray(hal::Timestamp now);
   void run_spray(hal::Timestamp now, const hal::Frame* frame);
-  void run_soak(hal::Timestamp now);
+  void run_soak(hal::Timestamp now, const hal::Frame* frame);
   void run_verify(hal::Timestamp now, const hal::Frame* frame);
   void aim_at(const geometry::JointAngles& command, double speed_dps, hal::Timestamp now);
   void predict_jet(const geometry::JointAngles& command);
   void observe_landing(const hal::Frame& frame);
+  // The visible-frame part of the closed loop; false while the axes move.
+  bool track_landing(hal::Timestamp now, const hal::Frame* frame);
   void ir_check(hal::Timestamp now, const hal::Frame* frame);
 
   ControlConfig config_;
@@ -169,7 +180,6 @@ class Controller {
   std::optional<hal::Timestamp> last_frame_at_;
   std::optional<hal::Timestamp> filter_requested_at_;
   hal::FilterPosition filter_from_ = hal::FilterPosition::unknown;
-  std::optional<hal::Timestamp> flow_missing_since_;
   std::optional<hal::Timestamp> valve_opened_at_;
   bool water_confirmed_ = false;
 
@@ -185,7 +195,8 @@ class Controller {
   std::size_t target_fire_ = 0;
   geometry::JointAngles command_;
   AimTracker aim_tracker_;
-  std::optional<Eigen::Vector2d> nozzle_px_;  // where the jet enters the image
+  std::optional<Eigen::Vector2d> nozzle_px_;            // where the jet enters the image
+  std::optional<Eigen::Vector2d> predicted_landing_m_;  // by the jet model, at command_
   double flight_time_s_ = 1.0;
   double range_slope_m_per_deg_ = 1.0;
   SprayPhase spray_phase_ = SprayPhase::watching;

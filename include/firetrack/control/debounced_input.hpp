@@ -2,6 +2,8 @@
 // A digital input as the supervisor reads it: the configured active level
 // applied, and a change accepted only once it has lasted the debounce time.
 
+#include <optional>
+
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/hal/clock.hpp"
 #include "firetrack/hal/digital_io.hpp"
@@ -19,6 +21,12 @@ class DebouncedInput {
   bool active() const { return active_; }
   // When the debounced state last changed.
   hal::Timestamp changed_at() const { return changed_at_; }
+  // Since when the raw level has been inactive, before any debounce: how
+  // long a signal has really been missing. Empty while it reads active.
+  std::optional<hal::Timestamp> inactive_since() const {
+    if (!initialised_ || candidate_) return std::nullopt;
+    return candidate_since_;
+  }
 
  private:
   InputWiring wiring_;

@@ -41,7 +41,9 @@ class SimAxis final : public hal::Axis {
   double true_position_deg() const { return position_deg_; }
   double true_velocity_dps() const { return velocity_dps_; }
   // The controller's last command was a halt (or the axis is disabled).
-  bool halted() const { return mode_ == Mode::halt || !enabled_; }
+  // Commanded to stop, disabled, or quick-stopped by the drive itself after
+  // losing its master (CiA 402 abort connection).
+  bool halted() const { return mode_ == Mode::halt || !enabled_ || quick_stopped_; }
 
  private:
   enum class Mode { halt, position, jog };
@@ -54,6 +56,7 @@ class SimAxis final : public hal::Axis {
   double speed_dps_ = 0.0;
   bool communication_lost_ = false;
   hal::Timestamp lost_since_;
+  bool quick_stopped_ = false;
   hal::Timestamp now_;
   hal::AxisStatus frozen_;  // what the controller last heard while communication is lost
 };

@@ -77,6 +77,9 @@ class SimWorld {
   const std::vector<FaultEvent>& faults() const { return fault_events_; }
   // The safe state: valve closed, pump off, both axes halted.
   bool in_safe_state() const;
+  // Since when the world has been in the safe state, to the device step
+  // (2 ms): the outputs take effect at the step after they are written.
+  std::optional<double> safe_since_s() const { return safe_since_s_; }
   const geometry::GroundLocaliser& truth() const { return *truth_; }
   geometry::JointAngles true_joints() const;
   const Scenario& scenario() const { return scenario_; }
@@ -133,6 +136,7 @@ class SimWorld {
   std::vector<FaultEvent> fault_events_;
   std::vector<bool> fault_started_;
   bool filter_was_requested_ = false;
+  std::optional<double> safe_since_s_;
   cv::Mat frame_;
 };
 
