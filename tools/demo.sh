@@ -16,5 +16,13 @@ echo
   --fire 15,15 --fire 25,25 --fire 35,35 --fire 45,45
 echo
 scenario="$here/scenarios/paper_45_45.toml"
+record_dir="$build_dir/demo-record"
 echo "A simulated incident: $scenario (progress below, then the report)"
-"$build_dir/bin/firetrack-sim" --scenario "$scenario" --config "$config" --json
+"$build_dir/bin/firetrack-sim" --scenario "$scenario" --config "$config" --json \
+  --record "$record_dir"
+echo
+echo "Pictures of the incident are in $record_dir:"
+echo "  topdown.png          the fire and where the water landed over time, seen from above"
+echo "  fire1_detected.png   the IR frame when the fire was confirmed"
+echo "  fire1_first_shot.png the visible frame when the first shot had landed"
+echo "  fire1_on_target.png  the visible frame once the water was on the fire"

@@ -4,6 +4,6 @@ target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision PRIVATE firetrack_warnings)
 
 # One simulated incident: the controller against the simulated world.
-add_library(firetrack_sim_incident sim_incident.cpp)
+add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)
 target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_control firetrack_sim
-                                             nlohmann_json::nlohmann_json PRIVATE firetrack_warnings)
+                                             nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)

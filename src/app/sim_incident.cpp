@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "firetrack/app/incident_recorder.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/sim_world.hpp"
 
@@ -18,6 +19,7 @@ namespace {
 // close, m.
 constexpr double kSameFireM = 3.0;
 constexpr double kFinalWindowS = 10.0;
+constexpr double kRecordPeriodS = 0.1;
 
 double percentile(std::vector<double> values, double share) {
   if (values.empty()) return 0.0;
@@ -33,6 +35,59 @@ struct FireTally {
   std::vector<std::pair<double, double>> errors;  // (t, landing error) while spraying it
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
+};
+
+// A ground circle's image: its centre's pixel and its radius in pixels.
+std::optional<FrameMarks::Circle> image_circle(const sim::SimWorld& world,
+                                               const Eigen::Vector2d& centre_m, double radius_m) {
+  const geometry::JointAngles joints = world.true_joints();
+  const auto centre = world.truth().pixel_from_ground(centre_m, joints);
+  if (!centre) return std::nullopt;
+  FrameMarks::Circle circle{{centre->x(), centre->y()}, 0.0};
+  const Eigen::Vector2d along = centre_m.norm() > 1e-6
+                                    ? Eigen::Vector2d(-centre_m.y(), centre_m.x()).normalized()
+                                    : Eigen::Vector2d::UnitX();
+  if (const auto edge = world.truth().pixel_from_ground(centre_m + radius_m * along, joints)) {
+    circle.radius_px = (*edge - *centre).norm();
+  }
+  return circle;
+}
+
+// The last frame annotated with the truth and with the controller's
+// detections of that frame's kind (flames on IR frames, the jet on visible).
+FrameMarks frame_marks(const sim::SimWorld& world, const control::Controller& controller) {
+  FrameMarks marks;
+  for (const sim::FireTruth& fire : world.fires()) {
+    if (!fire.burning) continue;
+    if (auto circle = image_circle(world, fire.ground_m, 0.5 * fire.diameter_m)) {
+      marks.fires_truth.push_back(*circle);
+    }
+  }
+  const sim::WaterTruth& water = world.water();
+  if (water.landing)
+    marks.landing_truth = image_circle(world, water.landing_m, water.splash_radius_m);
+  if (world.last_frame().channels() == 1) {
+    for (const vision::FlameCandidate& flame : controller.last_flames().candidates) {
+      marks.flames_seen.push_back(flame.bbox_px);
+    }
+  } else {
+    const vision::JetDetection& jet = controller.last_jet();
+    if (jet.found) {
+      marks.jet_seen.assign(jet.points.begin(), jet.points.end());
+      marks.landing_seen = jet.landing_px;
+    }
+    if (const auto& nozzle = controller.predicted_nozzle_px()) {
+      marks.nozzle_expected = cv::Point2d(nozzle->x(), nozzle->y());
+    }
+  }
+  return marks;
+}
+
+// A picture to take a little later, once the splash has formed.
+struct PendingShot {
+  double due_s = 0.0;
+  std::string name;
+  std::string caption;
 };
 
 }  // namespace
@@ -75,6 +130,15 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   double previous_s = world.now_s();
   std::size_t reported_transitions = 0;
   double next_progress_s = 0.0;
+  std::optional<IncidentRecorder> recorder;
+  if (options.record_dir) recorder.emplace(*options.record_dir);
+  double next_record_s = 0.0;
+  std::vector<PendingShot> pending_shots;
+  auto take_picture = [&](const std::string& name, const std::string& caption) {
+    if (recorder) {
+      recorder->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
+    }
+  };
 
   while (world.now_s() < scenario.duration_s) {
     controller.step();
@@ -104,7 +168,11 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
                            (water.landing_m - fire.ground_m).norm() <= water.splash_radius_m;
       any_covered |= covered;
       FireReport& out = report.fires[i];
-      if (covered && !out.water_on_target_s) out.water_on_target_s = now_s - alarm_s;
+      if (covered && !out.water_on_target_s) {
+        out.water_on_target_s = now_s - alarm_s;
+        pending_shots.push_back({now_s + 0.5, "fire" + std::to_string(i + 1) + "_on_target",
+                                 "fire " + std::to_string(i + 1) + ": the water on the fire"});
+      }
       if (fire.out_at_s && !out.extinguished_s) out.extinguished_s = *fire.out_at_s - alarm_s;
     }
     if (water.valve_open) {
@@ -116,7 +184,12 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
       const sim::FireTruth& fire = world.fires()[*sprayed];
       const double error_m = (water.landing_m - fire.ground_m).norm();
       FireReport& out = report.fires[*sprayed];
-      if (!out.first_landing_error_m) out.first_landing_error_m = error_m;
+      if (!out.first_landing_error_m) {
+        pending_shots.push_back(
+            {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
+             "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
+        out.first_landing_error_m = error_m;
+      }
       FireTally& tally = tallies[*sprayed];
       tally.errors.emplace_back(now_s, error_m);
       if (out.water_on_target_s && fire.burning) {
@@ -148,7 +221,32 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
              << (transition.detail.empty() ? "" : ": " + transition.detail) << ")";
         options.progress(line.str());
       }
+      if (record.reason == control::TransitionReason::fire_confirmed && sprayed) {
+        std::ostringstream caption;
+        caption.precision(2);
+        caption << std::fixed << "fire " << *sprayed + 1 << " confirmed at t = " << transition.t_s
+                << " s: " << transition.detail;
+        take_picture("fire" + std::to_string(*sprayed + 1) + "_detected", caption.str());
+      }
       report.transitions.push_back(std::move(transition));
+    }
+    if (recorder) {
+      for (auto shot = pending_shots.begin(); shot != pending_shots.end();) {
+        if (now_s < shot->due_s) {
+          ++shot;
+          continue;
+        }
+        take_picture(shot->name, shot->caption);
+        shot = pending_shots.erase(shot);
+      }
+      if (now_s >= next_record_s) {
+        next_record_s = now_s + kRecordPeriodS;
+        const bool spraying = status.state == control::SupervisorState::spray_track ||
+                              status.state == control::SupervisorState::soak;
+        recorder->add_sample({now_s - alarm_s,
+                              water.landing ? std::optional(water.landing_m) : std::nullopt,
+                              water.splash_radius_m, spraying ? status.landing_m : std::nullopt});
+      }
     }
     if (options.progress && now_s >= next_progress_s) {
       next_progress_s = now_s + 5.0;
@@ -216,6 +314,14 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
     report.outcome = "burning";
   } else {
     report.outcome = "no_fire_found";
+  }
+  if (recorder) {
+    std::vector<RecordFire> fires;
+    for (std::size_t i = 0; i < world.fires().size(); ++i) {
+      fires.push_back({world.fires()[i].ground_m, world.fires()[i].diameter_m,
+                       report.fires[i].estimate_m, world.fires()[i].burning});
+    }
+    report.recorded = recorder->finish(fires, "outcome: " + report.outcome);
   }
   report.frames = controller.status().frames;
   report.cycle_ms_p50 = percentile(cycle_ms, 0.5);

@@ -12,3 +12,7 @@ firetrack_add_test(firetrack_detect_tool_tests SOURCES detect_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_synthetic opencv_imgcodecs opencv_videoio
                              nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_detect_tool_tests firetrack-detect)
+
+firetrack_add_test(firetrack_sim_tool_tests SOURCES sim_cli_test.cpp
+                   LIBRARIES firetrack_test_support opencv_imgcodecs nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_sim_tool_tests firetrack-sim)

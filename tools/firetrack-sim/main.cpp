@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -42,6 +44,17 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
 
+  if (!record_dir.empty()) {
+    // A folder that cannot be written is a bad argument, found before the run.
+    std::error_code error;
+    std::filesystem::create_directories(record_dir, error);
+    if (error || !std::filesystem::is_directory(record_dir)) {
+      std::cerr << "firetrack-sim: --record: cannot create the folder " << record_dir
+                << (error ? ": " + error.message() : "") << "\n";
+      return kExitUsage;
+    }
+  }
+
   try {
     const firetrack::app::FiretrackConfig config = firetrack::app::load_config(config_path);
     const firetrack::sim::Scenario scenario = firetrack::sim::load_scenario(scenario_path);
@@ -51,6 +64,20 @@ int main(int argc, char** argv) {
     if (!record_dir.empty()) options.record_dir = record_dir;
     const firetrack::app::IncidentReport report =
         firetrack::app::run_incident(config, scenario, options);
+    if (!record_dir.empty()) {
+      const std::filesystem::path report_path = std::filesystem::path(record_dir) / "report.json";
+      std::ofstream report_file(report_path);
+      report_file << firetrack::app::to_json(report).dump(2) << "\n";
+      if (!report_file) {
+        std::cerr << "firetrack-sim: --record: cannot write " << report_path.string() << "\n";
+        return 1;
+      }
+      std::cerr << "pictures of the incident:\n";
+      for (const std::filesystem::path& picture : report.recorded) {
+        std::cerr << "  " << picture.string() << "\n";
+      }
+      std::cerr << "  " << report_path.string() << " (the report)\n";
+    }
     if (json) {
       std::cout << firetrack::app::to_json(report).dump(2) << "\n";
     } else {

@@ -55,6 +55,7 @@ struct IncidentReport {
   double cycle_ms_p50 = 0.0;
   double cycle_ms_p99 = 0.0;
   double wall_s = 0.0;
+  std::vector<std::filesystem::path> recorded;  // the pictures --record wrote
 };
 
 struct IncidentOptions {
