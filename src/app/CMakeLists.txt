@@ -1,7 +1,8 @@
 # Configuration and wiring: builds the other layers' objects from config.
-add_library(firetrack_app config.cpp vision_config.cpp)
+add_library(firetrack_app config.cpp control_section.cpp vision_config.cpp)
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision PRIVATE firetrack_warnings)
+target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
+                                    PRIVATE firetrack_warnings)
 
 # One simulated incident: the controller against the simulated world.
 add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "firetrack/app/control_section.hpp"
 #include "firetrack/config/toml_reader.hpp"
 
 namespace firetrack::app {
@@ -140,6 +141,15 @@ FiretrackConfig read_config(TomlDocument& document) {
     read_compensation(*compensation, config);
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
   if (auto vision = root.optional_table("vision")) read_vision(*vision, config.vision);
+  if (auto control = root.optional_table("control")) read_control(*control, config.control);
+  config.control.flame = config.vision.flame;
+  config.control.tracker = config.vision.tracker;
+  config.control.jet = config.vision.jet;
+  // Rules across keys and sections (a sector of positive width, enough
+  // frames to confirm a flame): the control layer's own check.
+  for (const std::string& problem : control::validate(config.control)) {
+    root.report("control", problem);
+  }
   root.reject_unknown_keys();
   document.throw_if_issues();
   return config;

@@ -92,13 +92,7 @@ struct PendingShot {
 
 }  // namespace
 
-control::ControlConfig control_config_for(const FiretrackConfig& config) {
-  control::ControlConfig control;
-  control.flame = config.vision.flame;
-  control.tracker = config.vision.tracker;
-  control.jet = config.vision.jet;
-  return control;
-}
+control::ControlConfig control_config_for(const FiretrackConfig& config) { return config.control; }
 
 IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
                             const IncidentOptions& options) {

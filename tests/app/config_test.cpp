@@ -257,3 +257,88 @@ TEST(VisionConfig, UnknownVisionKeyIsReported) {
 }
 
 }  // namespace
+
+// kValid has 17 lines; text appended to it starts at line 18.
+TEST(ControlConfig, DefaultsWhenAbsent) {
+  const auto config = parse_config(kValid, "site.toml");
+  const firetrack::control::ControlConfig defaults;
+  EXPECT_EQ(config.control.fire_alarm.active_high, defaults.fire_alarm.active_high);
+  EXPECT_EQ(config.control.track.gain, defaults.track.gain);
+  EXPECT_EQ(config.control.scan.azimuth_min_deg, -180.0);
+  EXPECT_EQ(config.control.locate.choice, firetrack::control::FireChoice::largest_first);
+}
+
+TEST(ControlConfig, EveryTableIsRead) {
+  const auto config = parse_config(kValid + R"(
+[control]
+frame_rate_hz = 30.0
+[control.fire_alarm]
+active_high = false
+debounce_s = 0.5
+[control.estop]
+debounce_s = 0.01
+[control.outputs]
+valve_active_high = false
+[control.scan]
+azimuth_min_deg = -90.0
+azimuth_max_deg = 120.0
+[control.locate]
+choice = "nearest_first"
+[control.compensate]
+use_pump = false
+[control.track]
+gain = 0.5
+ir_check_period_s = 2
+[control.soak]
+soak_s = 30.0
+[control.faults]
+flow_loss_s = 0.2
+)",
+                                   "site.toml");
+  const firetrack::control::ControlConfig& control = config.control;
+  EXPECT_EQ(control.frame_rate_hz, 30.0);
+  EXPECT_FALSE(control.fire_alarm.active_high);
+  EXPECT_EQ(control.fire_alarm.debounce_s, 0.5);
+  EXPECT_EQ(control.estop.debounce_s, 0.01);
+  EXPECT_FALSE(control.estop.active_high);  // the fail-safe default kept
+  EXPECT_FALSE(control.valve_active_high);
+  EXPECT_EQ(control.scan.azimuth_min_deg, -90.0);
+  EXPECT_EQ(control.scan.azimuth_max_deg, 120.0);
+  EXPECT_EQ(control.locate.choice, firetrack::control::FireChoice::nearest_first);
+  EXPECT_FALSE(control.compensate.use_pump);
+  EXPECT_EQ(control.track.gain, 0.5);
+  EXPECT_EQ(control.track.ir_check_period_s, 2.0);
+  EXPECT_EQ(control.soak.soak_s, 30.0);
+  EXPECT_EQ(control.faults.flow_loss_s, 0.2);
+}
+
+TEST(ControlConfig, BadValuesNameTheirLineAndKey) {
+  const std::string message = error_of(kValid + R"(
+[control.track]
+gain = 1.5
+speed = 3
+[control.locate]
+choice = "biggest"
+)");
+  EXPECT_THAT(message, HasSubstr("site.toml:19: control.track.gain: must be"));
+  EXPECT_THAT(message, HasSubstr("site.toml:20: control.track.speed: unknown key"));
+  EXPECT_THAT(message, HasSubstr("site.toml:22: control.locate.choice: must be one of"));
+}
+
+TEST(ControlConfig, RulesAcrossKeysAreChecked) {
+  const std::string message = error_of(kValid + R"(
+[control.scan]
+azimuth_min_deg = 90.0
+azimuth_max_deg = 10.0
+)");
+  EXPECT_THAT(message,
+              HasSubstr("control: scan.azimuth_max_deg must be above scan.azimuth_min_deg"));
+}
+
+TEST(ControlConfig, TooFewConfirmFramesForTheTrackerWindowIsRefused) {
+  const std::string message = error_of(kValid + R"(
+[control.locate]
+max_confirm_frames = 3
+)");
+  EXPECT_THAT(message, HasSubstr("locate.max_confirm_frames"));
+}

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "firetrack/app/vision_config.hpp"
+#include "firetrack/control/control_config.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
 #include "firetrack/geometry/camera_model.hpp"
@@ -26,7 +27,8 @@ struct FiretrackConfig {
   std::vector<double> compensation_breakpoints_deg;
   std::vector<double> compensation_slopes;
   geometry::JetParameters jet;
-  VisionConfig vision;  // optional [vision] section
+  VisionConfig vision;             // optional [vision] section
+  control::ControlConfig control;  // optional [control] section, with the vision parameters
 };
 
 // Both throw config::ConfigError listing every problem, each with file,
