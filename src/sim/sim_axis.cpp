@@ -19,14 +19,14 @@ void SimAxis::disable() {
 }
 
 void SimAxis::move_to(double position_deg, double speed_dps) {
-  if (communication_lost_ || !enabled_) return;
+  if (communication_lost_ || !enabled_ || drive_faulted_) return;
   mode_ = Mode::position;
   target_deg_ = std::clamp(position_deg, limits_.min_deg, limits_.max_deg);
   speed_dps_ = std::clamp(std::abs(speed_dps), 0.0, limits_.max_speed_dps);
 }
 
 void SimAxis::jog(double speed_dps) {
-  if (communication_lost_ || !enabled_) return;
+  if (communication_lost_ || !enabled_ || drive_faulted_) return;
   mode_ = Mode::jog;
   speed_dps_ = std::clamp(speed_dps, -limits_.max_speed_dps, limits_.max_speed_dps);
 }
@@ -36,7 +36,15 @@ void SimAxis::halt() {
   mode_ = Mode::halt;
 }
 
-void SimAxis::reset_fault() {}
+void SimAxis::reset_fault() {
+  if (communication_lost_) return;
+  if (!drive_fault_cause_) drive_faulted_ = false;
+}
+
+void SimAxis::set_drive_fault(bool active) {
+  drive_fault_cause_ = active;
+  if (active) drive_faulted_ = true;
+}
 
 hal::AxisStatus SimAxis::status() const {
   if (communication_lost_) {
@@ -57,6 +65,10 @@ hal::AxisStatus SimAxis::status() const {
   status.settled = velocity_dps_ == 0.0 &&
                    (mode_ != Mode::position || std::abs(position_deg_ - target_deg_) < 1e-6);
   status.updated = now_;
+  if (drive_faulted_) {
+    status.fault = hal::AxisFault::drive_fault;
+    status.fault_detail = "the drive reports a fault";
+  }
   return status;
 }
 
@@ -73,7 +85,7 @@ void SimAxis::advance(hal::Timestamp now, double dt_s) {
   // A drive that has lost its master quick-stops (CiA 402 abort connection).
   quick_stopped_ =
       communication_lost_ && now - lost_since_ >= hal::from_seconds(limits_.heartbeat_timeout_s);
-  const bool stop = !enabled_ || mode_ == Mode::halt || quick_stopped_;
+  const bool stop = !enabled_ || mode_ == Mode::halt || quick_stopped_ || drive_faulted_;
   const double accel = limits_.max_acceleration_dps2;
   double wanted_dps = 0.0;
   if (!stop && mode_ == Mode::jog) {

@@ -167,6 +167,8 @@ void SimWorld::apply_faults(double t_s) {
   const hal::Timestamp now = stamp(t_s);
   azimuth_.set_communication_lost(fault_active(FaultKind::axis_comm_loss, t_s, 1), now);
   elevation_.set_communication_lost(fault_active(FaultKind::axis_comm_loss, t_s, 2), now);
+  azimuth_.set_drive_fault(fault_active(FaultKind::axis_fault, t_s, 1));
+  elevation_.set_drive_fault(fault_active(FaultKind::axis_fault, t_s, 2));
   filter_.set_jammed(fault_active(FaultKind::filter_stuck, t_s));
 }
 

@@ -139,8 +139,8 @@ TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
 
 INSTANTIATE_TEST_SUITE_P(Hil, Fault,
                          ::testing::Values("fault_camera_stall.toml", "fault_axis_comm_loss.toml",
-                                           "fault_filter_stuck.toml", "fault_flow_lost.toml",
-                                           "fault_estop.toml"));
+                                           "fault_axis_drive.toml", "fault_filter_stuck.toml",
+                                           "fault_flow_lost.toml", "fault_estop.toml"));
 
 TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
   IncidentReport first = run_scenario("paper_25_25.toml").report;

@@ -76,7 +76,7 @@ struct ScenarioDistractor {
   double size_m = 1.0;
 };
 
-enum class FaultKind { camera_stall, axis_comm_loss, filter_stuck, flow_lost, estop };
+enum class FaultKind { camera_stall, axis_comm_loss, filter_stuck, flow_lost, estop, axis_fault };
 std::string_view name(FaultKind kind);
 
 struct ScenarioFault {
@@ -84,7 +84,7 @@ struct ScenarioFault {
   double at_s = 0.0;
   // How long the fault lasts; absent: until the end.
   std::optional<double> duration_s;
-  int axis = 1;  // axis_comm_loss: which joint (1 or 2)
+  int axis = 1;  // axis_comm_loss, axis_fault: which joint (1 or 2)
 };
 
 struct Scenario {

@@ -38,12 +38,17 @@ class SimAxis final : public hal::Axis {
   // Simulation.
   void advance(hal::Timestamp now, double dt_s);
   void set_communication_lost(bool lost, hal::Timestamp now);
+  // The drive's own fault (an overcurrent, a following error): it stops and
+  // reports it until the cause is gone and the fault is reset.
+  void set_drive_fault(bool active);
   double true_position_deg() const { return position_deg_; }
   double true_velocity_dps() const { return velocity_dps_; }
   // The controller's last command was a halt (or the axis is disabled).
   // Commanded to stop, disabled, or quick-stopped by the drive itself after
   // losing its master (CiA 402 abort connection).
-  bool halted() const { return mode_ == Mode::halt || !enabled_ || quick_stopped_; }
+  bool halted() const {
+    return mode_ == Mode::halt || !enabled_ || quick_stopped_ || drive_faulted_;
+  }
 
  private:
   enum class Mode { halt, position, jog };
@@ -57,6 +62,8 @@ class SimAxis final : public hal::Axis {
   bool communication_lost_ = false;
   hal::Timestamp lost_since_;
   bool quick_stopped_ = false;
+  bool drive_fault_cause_ = false;
+  bool drive_faulted_ = false;  // latched until reset_fault with the cause gone
   hal::Timestamp now_;
   hal::AxisStatus frozen_;  // what the controller last heard while communication is lost
 };

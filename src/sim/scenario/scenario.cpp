@@ -28,8 +28,8 @@ constexpr long long kMaxImageSidePx = 4096;
 // same order; name() and the parsers below both use these lists.
 constexpr std::array<std::string_view, 5> kDistractorNames{"sun_glare", "white_shirt", "car",
                                                            "puddle", "hot_object"};
-constexpr std::array<std::string_view, 5> kFaultNames{"camera_stall", "axis_comm_loss",
-                                                      "filter_stuck", "flow_lost", "estop"};
+constexpr std::array<std::string_view, 6> kFaultNames{
+    "camera_stall", "axis_comm_loss", "filter_stuck", "flow_lost", "estop", "axis_fault"};
 
 const NumberRange kTimeRange = NumberRange::between(0.0, kMaxDurationS);
 const NumberRange kCoordinateRange = NumberRange::between(-kMaxCoordinateM, kMaxCoordinateM);
@@ -208,8 +208,9 @@ ScenarioFault read_fault(TableReader& table, const Reading& reading) {
   fault.axis = static_cast<int>(table.integer_or("axis", fault.axis, 1, 2));
   // An axis on any other fault is a mistake in the file, not a detail to
   // ignore: its author expected it to mean something.
-  if (kind && *kind != FaultKind::axis_comm_loss && table.has("axis")) {
-    table.report("axis", "only applies to kind = \"axis_comm_loss\"");
+  if (kind && *kind != FaultKind::axis_comm_loss && *kind != FaultKind::axis_fault &&
+      table.has("axis")) {
+    table.report("axis", "only applies to kind = \"axis_comm_loss\" or \"axis_fault\"");
   }
   table.reject_unknown_keys();
   return fault;

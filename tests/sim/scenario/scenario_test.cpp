@@ -255,7 +255,8 @@ TEST(ScenarioLoading, EveryFaultKindNameParses) {
       {FaultKind::axis_comm_loss, "axis_comm_loss"},
       {FaultKind::filter_stuck, "filter_stuck"},
       {FaultKind::flow_lost, "flow_lost"},
-      {FaultKind::estop, "estop"}};
+      {FaultKind::estop, "estop"},
+      {FaultKind::axis_fault, "axis_fault"}};
   for (const auto& [kind, text] : kinds) {
     EXPECT_EQ(firetrack::sim::name(kind), text);
     const Scenario s = parse_scenario("[[fault]]\nkind = \"" + text + "\"\nat_s = 3.0\n", "s.toml");
@@ -347,8 +348,8 @@ TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
                         "\"white_shirt\", \"car\", \"puddle\", \"hot_object\" (got \"truck\")"));
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"power_cut\"")),
               HasSubstr("s.toml:55: fault[0].kind: must be one of \"camera_stall\", "
-                        "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\" "
-                        "(got \"power_cut\")"));
+                        "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\", "
+                        "\"axis_fault\" (got \"power_cut\")"));
 }
 
 TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
@@ -389,7 +390,8 @@ TEST(ScenarioErrors, OddImageSidesAreRefused) {
 
 TEST(ScenarioErrors, AxisOnAnotherFaultKindIsRefused) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"flow_lost\"")),
-              HasSubstr("s.toml:58: fault[0].axis: only applies to kind = \"axis_comm_loss\""));
+              HasSubstr("s.toml:58: fault[0].axis: only applies to kind = \"axis_comm_loss\" or "
+                        "\"axis_fault\""));
 }
 
 TEST(ScenarioErrors, LinkLongerThanHeightIsRefused) {
