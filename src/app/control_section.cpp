@@ -93,6 +93,8 @@ void read_track(TableReader& table, control::TrackConfig& track) {
   track.ir_check_frames = read_int(table, "ir_check_frames", track.ir_check_frames, 1, 100);
   track.absent_checks_to_soak =
       read_int(table, "absent_checks_to_soak", track.absent_checks_to_soak, 1, 100);
+  track.open_loop_check_after_s =
+      table.number_or("open_loop_check_after_s", track.open_loop_check_after_s, kPositiveSeconds);
   track.fire_match_radius_m = table.number_or("fire_match_radius_m", track.fire_match_radius_m,
                                               NumberRange::positive(50.0));
   table.reject_unknown_keys();

@@ -71,6 +71,7 @@ std::vector<std::string> validate(const ControlConfig& config) {
   check.at_least("track.ir_check_frames", config.track.ir_check_frames, 1);
   check.at_least("track.absent_checks_to_soak", config.track.absent_checks_to_soak, 1);
   check.positive("track.fire_match_radius_m", config.track.fire_match_radius_m);
+  check.positive("track.open_loop_check_after_s", config.track.open_loop_check_after_s);
   check.non_negative("soak.soak_s", config.soak.soak_s);
   check.positive("soak.verify_s", config.soak.verify_s);
   check.positive("faults.camera_stall_s", config.faults.camera_stall_s);

@@ -39,6 +39,25 @@ bool Controller::ignored(const Eigen::Vector2d& ground_m) const {
   });
 }
 
+geometry::JointAngles Controller::view_command(const Eigen::Vector2d& ground_m) const {
+  // Turn so that the point lies on the image's centre column, where
+  // localisation is exact.
+  const geometry::RobotKinematics& kinematics = model_.localiser.kinematics();
+  geometry::JointAngles geometric = kinematics.geometric_from_joint(status_.joints);
+  geometric.theta1_deg = geometry::degrees_from_radians(std::atan2(ground_m.y(), ground_m.x()));
+  // And raise or lower it so that the camera's axis (pitched against the
+  // nozzle by its mounting) looks at the point: seen at an image edge, a
+  // flame may be cut off and never confirm.
+  const double line_of_sight_deg =
+      geometry::degrees_from_radians(std::atan2(ground_m.norm(), kinematics.geometry().height_m));
+  geometric.theta2_deg = line_of_sight_deg - kinematics.geometry().camera_mount.pitch_deg;
+  geometry::JointAngles command = kinematics.joint_from_geometric(geometric);
+  command.theta1_deg = std::clamp(command.theta1_deg, plan_.azimuth_min_deg, plan_.azimuth_max_deg);
+  const geometry::AimLimits& limits = model_.aim_solver.limits();
+  command.theta2_deg = std::clamp(command.theta2_deg, limits.joint2_min_deg, limits.joint2_max_deg);
+  return command;
+}
+
 std::optional<Eigen::Vector2d> Controller::fire_ground(
     const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
   const auto base = geometry::locate_flame_base(
@@ -120,24 +139,7 @@ void Controller::run_locate(hal::Timestamp now, const hal::Frame* frame) {
   request_filter(hal::FilterPosition::ir_in, now);
   if (!locate_aimed_) {
     if (!azimuth_.settled || !elevation_.settled) return;
-    // Turn so that the candidate lies on the image's centre column, where
-    // localisation is exact, keeping the elevation.
-    const geometry::RobotKinematics& kinematics = model_.localiser.kinematics();
-    geometry::JointAngles geometric = kinematics.geometric_from_joint(status_.joints);
-    geometric.theta1_deg =
-        geometry::degrees_from_radians(std::atan2(candidate_m_.y(), candidate_m_.x()));
-    // And raise or lower it so that the camera's axis (pitched against the
-    // nozzle by its mounting) looks at the candidate: seen at an image
-    // edge, a flame may be cut off and never confirm.
-    const double line_of_sight_deg = geometry::degrees_from_radians(
-        std::atan2(candidate_m_.norm(), kinematics.geometry().height_m));
-    geometric.theta2_deg = line_of_sight_deg - kinematics.geometry().camera_mount.pitch_deg;
-    command_ = kinematics.joint_from_geometric(geometric);
-    command_.theta1_deg =
-        std::clamp(command_.theta1_deg, plan_.azimuth_min_deg, plan_.azimuth_max_deg);
-    const geometry::AimLimits& limits = model_.aim_solver.limits();
-    command_.theta2_deg =
-        std::clamp(command_.theta2_deg, limits.joint2_min_deg, limits.joint2_max_deg);
+    command_ = view_command(candidate_m_);
     move_axes(command_, config_.compensate.move_speed_dps);
     locate_aimed_ = true;
     flame_tracker_.reset();

@@ -121,6 +121,7 @@ void Controller::enter_spray(hal::Timestamp now) {
   spray_phase_ = SprayPhase::watching;
   next_ir_check_at_ = now + hal::from_seconds(config_.track.ir_check_period_s);
   absent_checks_ = 0;
+  spray_started_at_ = now;
 }
 
 void Controller::observe_landing(const hal::Frame& frame) {
@@ -166,6 +167,21 @@ void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {
     return;
   }
   const bool steady = track_landing(now, frame);
+  const bool fire_in_view =
+      model_.localiser.pixel_from_ground(fires_[target_fire_].ground_m, status_.joints).has_value();
+  if (!fire_in_view) {
+    // Blind: an IR check could only report the flame absent. Spray on the
+    // open-loop aim for the configured time, then turn and look.
+    if (now - spray_started_at_ >= hal::from_seconds(config_.track.open_loop_check_after_s) &&
+        transition(SupervisorState::verify, TransitionReason::open_loop_check,
+                   "the fire is out of the camera's view at the aim")) {
+      status_.valve_open = false;
+      status_.pump_on = false;
+      water_confirmed_ = false;
+      enter_verify(now);
+    }
+    return;
+  }
   if (now >= next_ir_check_at_ && steady) {
     spray_phase_ = SprayPhase::ir_check;
     ir_frames_ = 0;
@@ -225,9 +241,19 @@ void Controller::run_soak(hal::Timestamp now, const hal::Frame* frame) {
   status_.valve_open = false;
   status_.pump_on = false;
   water_confirmed_ = false;
-  if (transition(SupervisorState::verify, TransitionReason::soak_complete)) {
-    request_filter(hal::FilterPosition::ir_in, now);
-    flame_tracker_.reset();
+  if (transition(SupervisorState::verify, TransitionReason::soak_complete)) enter_verify(now);
+}
+
+void Controller::enter_verify(hal::Timestamp now) {
+  request_filter(hal::FilterPosition::ir_in, now);
+  flame_tracker_.reset();
+  verify_looking_since_.reset();
+  // Look from where the camera sees the fire: at the spraying aim it may
+  // lie outside the view, and a flame out of view is not a flame gone.
+  const Eigen::Vector2d target = fires_[target_fire_].ground_m;
+  if (!model_.localiser.pixel_from_ground(target, status_.joints)) {
+    command_ = view_command(target);
+    move_axes(command_, config_.compensate.move_speed_dps);
   }
 }
 
@@ -238,7 +264,12 @@ void Controller::run_verify(hal::Timestamp now, const hal::Frame* frame) {
   }
   request_filter(hal::FilterPosition::ir_in, now);
   const Eigen::Vector2d target = fires_[target_fire_].ground_m;
-  if (frame && trusted(*frame, hal::FilterPosition::ir_in)) {
+  if (!verify_looking_since_) {
+    if (!azimuth_.settled || !elevation_.settled) return;
+    verify_looking_since_ = now;
+  }
+  if (frame && trusted(*frame, hal::FilterPosition::ir_in) &&
+      frame->captured >= *verify_looking_since_) {
     const cv::Mat image = frame_view(*frame);
     flame_detector_.detect(image, flame_detection_);
     if (flame_detection_.verdict == vision::FrameVerdict::usable) {
@@ -255,7 +286,7 @@ void Controller::run_verify(hal::Timestamp now, const hal::Frame* frame) {
       }
     }
   }
-  if (now - state_since_ >= hal::from_seconds(config_.soak.verify_s)) {
+  if (now - *verify_looking_since_ >= hal::from_seconds(config_.soak.verify_s)) {
     fires_[target_fire_].out = true;
     if (transition(SupervisorState::scan, TransitionReason::fire_out)) enter_scan(false);
   }

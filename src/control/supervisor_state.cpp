@@ -46,6 +46,8 @@ std::string_view name(TransitionReason reason) {
       return "water_confirmed";
     case TransitionReason::flame_absent:
       return "flame_absent";
+    case TransitionReason::open_loop_check:
+      return "open_loop_check";
     case TransitionReason::soak_complete:
       return "soak_complete";
     case TransitionReason::fire_out:

@@ -36,6 +36,7 @@ std::vector<Transition> build_table() {
       {S::spray_track, S::soak, R::flame_absent},
       {S::spray_track, S::fault, R::flow_lost},
       {S::soak, S::verify, R::soak_complete},
+      {S::spray_track, S::verify, R::open_loop_check},
       {S::soak, S::fault, R::flow_lost},
       {S::verify, S::scan, R::fire_out},
       {S::verify, S::compensate, R::flame_reappeared},

@@ -15,6 +15,8 @@ namespace {
 constexpr double kTrajectorySampleS = 0.02;
 constexpr double kOutletDiameterM = 0.04;
 constexpr double kBreakupFraction = 0.7;
+// Water arriving less often than this is no longer a landing jet, s.
+constexpr double kLandingGapS = 0.1;
 
 // The splash circle grows with range (the paper's §6): about 0.8 m at 20 m
 // and 1.7 m at 65 m.
@@ -40,45 +42,74 @@ const SimWorld::JetSample& SimWorld::jet_sample_at(double t_s) const {
 bool SimWorld::flowing_at(double t_s) const { return jet_sample_at(t_s).flowing; }
 
 void SimWorld::step_water(double t_s, double dt_s) {
-  // The water landing now left the nozzle one flight time ago: iterate once
-  // on the flight time, which changes little between steps.
-  geometry::JetParameters parameters = jet_parameters_;
-  const geometry::RobotKinematics kinematics(true_robot_);
-  double flight_s = water_.flight_time_s > 0.0 ? water_.flight_time_s : 1.5;
-  std::optional<geometry::JetLanding> landing;
-  for (int pass = 0; pass < 2; ++pass) {
-    const double exit_s = t_s - flight_s;
-    parameters.pressure_mpa = pressure_at(exit_s);
-    const geometry::JetBallistics jet(kinematics, parameters);
-    const auto result =
-        jet.trajectory(jet_sample_at(exit_s).joints, kTrajectorySampleS, trajectory_);
-    if (!result) break;
-    landing = *result;
-    flight_s = result->flight_time_s;
+  // Water is followed as parcels: each step's water leaves the nozzle with
+  // the joints and the pressure of that moment and lands one time of flight
+  // later. The landing point now is where the latest parcel to arrive came
+  // down, so an aim change reaches the ground a time of flight later, and a
+  // jet just closed still falls.
+  const bool flowing_now = flowing_at(t_s);
+  water_.pressure_mpa = pressure_at(t_s);
+  std::optional<geometry::JetLanding> leaving;
+  if (flowing_now) {
+    geometry::JetParameters parameters = jet_parameters_;
+    parameters.pressure_mpa = water_.pressure_mpa;
+    const geometry::JetBallistics jet(geometry::RobotKinematics(true_robot_), parameters);
+    if (const auto result = jet.trajectory(true_joints(), kTrajectorySampleS, trajectory_)) {
+      leaving = *result;
+      parcels_.push_back({t_s + result->flight_time_s, result->ground_m, result->flight_time_s});
+    }
   }
-  water_.pressure_mpa = parameters.pressure_mpa;
+  // Landing times need not increase with emission (a lowered nozzle's water
+  // overtakes the water still in the air): take the latest to have landed.
+  std::optional<WaterParcel> landed;
+  for (auto parcel = parcels_.begin(); parcel != parcels_.end();) {
+    if (parcel->lands_s > t_s) {
+      ++parcel;
+      continue;
+    }
+    if (!landed || parcel->lands_s >= landed->lands_s) landed = *parcel;
+    parcel = parcels_.erase(parcel);
+  }
+  if (landed) last_landed_ = landed;
+  // Water keeps arriving while parcels land step after step; a gap longer
+  // than a few steps (the stream stretched by a raised nozzle, or the last
+  // water of a closed valve down) ends the landing.
+  water_.landing = last_landed_ && t_s - last_landed_->lands_s <= kLandingGapS;
+  if (last_landed_) {
+    water_.landing_m = last_landed_->landing_m;
+    water_.flight_time_s = last_landed_->flight_s;
+    water_.splash_radius_m = splash_radius_m(last_landed_->landing_m.norm());
+  }
+
   rendered_jet_.present = false;
-  water_.landing = false;
-  if (landing) {
-    water_.flight_time_s = flight_s;
-    water_.landing_m = landing->ground_m;
-    water_.splash_radius_m = splash_radius_m(landing->range_m());
-    water_.landing = flowing_at(t_s - flight_s);
-    // The jet in the air: the trajectory's points whose water left the
-    // nozzle while it was flowing (a jet just opened has not yet landed; a
-    // jet just closed still falls).
+  if (leaving || !parcels_.empty()) {
+    // The jet in the air, drawn along the trajectory leaving now: the points
+    // whose water left the nozzle while it was flowing (a jet just opened
+    // has not yet landed; a jet just closed still falls).
+    if (!leaving) {
+      geometry::JetParameters parameters = jet_parameters_;
+      parameters.pressure_mpa = water_.pressure_mpa;
+      const geometry::JetBallistics jet(geometry::RobotKinematics(true_robot_), parameters);
+      if (const auto result = jet.trajectory(true_joints(), kTrajectorySampleS, trajectory_)) {
+        leaving = *result;
+      }
+    }
     rendered_jet_.trajectory_m.clear();
-    for (std::size_t k = 0; k < trajectory_.size(); ++k) {
-      const double age_s = std::min(static_cast<double>(k) * kTrajectorySampleS, flight_s);
-      if (flowing_at(t_s - age_s)) rendered_jet_.trajectory_m.push_back(trajectory_[k]);
+    if (leaving) {
+      for (std::size_t k = 0; k < trajectory_.size(); ++k) {
+        const double age_s = static_cast<double>(k) * kTrajectorySampleS;
+        if (age_s <= leaving->flight_time_s && flowing_at(t_s - age_s)) {
+          rendered_jet_.trajectory_m.push_back(trajectory_[k]);
+        }
+      }
     }
     rendered_jet_.present = rendered_jet_.trajectory_m.size() >= 2;
     rendered_jet_.outlet_diameter_m = kOutletDiameterM;
     rendered_jet_.breakup_fraction = kBreakupFraction;
-    rendered_jet_.landing_m = water_.landing ? landing->ground_m
-                              : rendered_jet_.trajectory_m.empty()
-                                  ? landing->ground_m
-                                  : rendered_jet_.trajectory_m.back().head<2>();
+    rendered_jet_.landing_m = water_.landing ? water_.landing_m
+                              : rendered_jet_.present
+                                  ? Eigen::Vector2d(rendered_jet_.trajectory_m.back().head<2>())
+                                  : water_.landing_m;
     rendered_jet_.splash_radius_m = water_.landing ? water_.splash_radius_m : 0.0;
   }
 

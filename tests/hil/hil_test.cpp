@@ -142,6 +142,40 @@ INSTANTIATE_TEST_SUITE_P(Hil, Fault,
                                            "fault_axis_drive.toml", "fault_filter_stuck.toml",
                                            "fault_flow_lost.toml", "fault_estop.toml"));
 
+// A camera mounted to look well above the nozzle (15 degrees higher than
+// it) cannot see the fire once the aim is compensated: the controller says
+// so, aims open loop, and turns the camera to the fire to check on it
+// rather than take a flame out of view for a flame gone.
+TEST(HilOpenLoop, WhereTheFireLeavesTheViewTheControllerSaysSoAndLooksBeforeJudging) {
+  FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  config.robot.camera_mount.pitch_deg = 15.0;
+  config.control.track.open_loop_check_after_s = 15.0;
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "paper_25_25.toml");
+  const IncidentReport report = run_incident(config, scenario);
+  const std::string log = to_json(report).dump(1);
+  bool said_open_loop = false;
+  bool looked = false;
+  bool took_absence_for_out = false;
+  for (const TransitionReport& transition : report.transitions) {
+    if (transition.to == "spray_track") {
+      said_open_loop |= transition.detail.find("open loop") != std::string::npos;
+    }
+    looked |= transition.reason == "open_loop_check";
+    took_absence_for_out |= transition.reason == "flame_absent";
+  }
+  EXPECT_TRUE(said_open_loop) << log;
+  EXPECT_FALSE(took_absence_for_out) << log;
+  ASSERT_EQ(report.fires.size(), 1u);
+  ASSERT_TRUE(report.fires[0].first_landing_error_m) << log;
+  // The open-loop aim alone (eq 8 and 9) puts the water on this fire.
+  EXPECT_LE(*report.fires[0].first_landing_error_m, 1.0) << log;
+  EXPECT_EQ(report.outcome, "extinguished") << log;
+  // Put out by the water before the first look, or seen out when looking.
+  if (!looked) {
+    EXPECT_TRUE(report.fires[0].extinguished_s) << log;
+  }
+}
+
 TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
   IncidentReport first = run_scenario("paper_25_25.toml").report;
   IncidentReport second = run_scenario("paper_25_25.toml").report;

@@ -82,6 +82,9 @@ struct TrackConfig {
   int ir_check_frames = 5;
   // The flame absent on this many consecutive checks: soak.
   int absent_checks_to_soak = 2;
+  // Open loop with the fire out of the camera's view, the IR checks cannot
+  // see it: after this long, stop and turn the camera to the fire to look.
+  double open_loop_check_after_s = 20.0;
   // The flame's base must lie within this distance of the fire being
   // sprayed to count as the same fire, m.
   double fire_match_radius_m = 3.0;

@@ -119,6 +119,9 @@ class Controller {
   void enter_locate(const Eigen::Vector2d& candidate_m);
   void run_locate(hal::Timestamp now, const hal::Frame* frame);
   bool ignored(const Eigen::Vector2d& ground_m) const;
+  // The joint command that puts a ground point at the camera's centre.
+  geometry::JointAngles view_command(const Eigen::Vector2d& ground_m) const;
+  void enter_verify(hal::Timestamp now);
   // The centre of what burns under a flame candidate, not its near rim.
   std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
                                              const geometry::JointAngles& at_capture) const;
@@ -205,6 +208,10 @@ class Controller {
   int ir_hits_ = 0;
   std::vector<Eigen::Vector2d> ir_fire_m_;
   int absent_checks_ = 0;
+  hal::Timestamp spray_started_at_;
+  // Verify looks from where the camera sees the fire; it starts counting
+  // once the axes are there.
+  std::optional<hal::Timestamp> verify_looking_since_;
 };
 
 }  // namespace firetrack::control

@@ -31,6 +31,7 @@ enum class TransitionReason {
   soak_complete,
   fire_out,  // verify saw no flame: look for further fires
   flame_reappeared,
+  open_loop_check,  // sprayed blind (fire out of view) for the configured time: look at it
   maintenance_requested,
   maintenance_ended,
   reset,

@@ -128,6 +128,14 @@ class SimWorld {
   double next_water_s_ = 0.0;
   std::optional<double> valve_opened_s_;
   std::deque<JetSample> jet_history_;
+  // Water in the air: where and when each step's water comes down.
+  struct WaterParcel {
+    double lands_s;
+    Eigen::Vector2d landing_m;
+    double flight_s;
+  };
+  std::vector<WaterParcel> parcels_;
+  std::optional<WaterParcel> last_landed_;
   std::vector<FireTruth> fires_;
   WaterTruth water_;
   RenderedJet rendered_jet_;
