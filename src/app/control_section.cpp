@@ -82,6 +82,13 @@ void read_track(TableReader& table, control::TrackConfig& track) {
       table.number_or("landing_gate_m", track.landing_gate_m, NumberRange::positive(100.0));
   track.deadband_m =
       table.number_or("deadband_m", track.deadband_m, NumberRange::between(0.0, 10.0));
+  track.follow_drift = table.boolean_or("follow_drift", track.follow_drift);
+  track.max_drift_mps =
+      table.number_or("max_drift_mps", track.max_drift_mps, NumberRange::between(0.0, 10.0));
+  track.min_drift_mps =
+      table.number_or("min_drift_mps", track.min_drift_mps, NumberRange::between(0.0, 10.0));
+  track.drift_max_aim_change_deg = table.number_or(
+      "drift_max_aim_change_deg", track.drift_max_aim_change_deg, NumberRange::positive(10.0));
   track.max_step_deg =
       table.number_or("max_step_deg", track.max_step_deg, NumberRange::positive(30.0));
   track.max_total_correction_deg = table.number_or(

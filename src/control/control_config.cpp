@@ -64,6 +64,7 @@ std::vector<std::string> validate(const ControlConfig& config) {
   check.positive("track.max_landing_spread_m", config.track.max_landing_spread_m);
   check.positive("track.landing_gate_m", config.track.landing_gate_m);
   check.non_negative("track.deadband_m", config.track.deadband_m);
+  check.non_negative("track.max_drift_mps", config.track.max_drift_mps);
   check.positive("track.max_step_deg", config.track.max_step_deg);
   check.non_negative("track.max_total_correction_deg", config.track.max_total_correction_deg);
   check.positive("track.correction_speed_dps", config.track.correction_speed_dps);

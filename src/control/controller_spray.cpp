@@ -149,7 +149,15 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
     status_.landing_error_m = (target - *settled).norm();
   }
   if (!status_.open_loop) {
-    if (const auto step = aim_tracker_.correction(target, range_slope_m_per_deg_)) {
+    // The next correction's water is measured after the move, the flight
+    // and the settling margin: the lead over which a drift is extrapolated.
+    std::optional<DriftReference> drift;
+    if (predicted_landing_m_) {
+      const double lead_s =
+          config_.track.flight_time_factor * flight_time_s_ + config_.track.settle_margin_s;
+      drift = DriftReference{*predicted_landing_m_, now, lead_s};
+    }
+    if (const auto step = aim_tracker_.correction(target, range_slope_m_per_deg_, drift)) {
       aim_at(step->command, config_.track.correction_speed_dps, now);
       status_.corrections = aim_tracker_.corrections();
     }

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "firetrack/control/aim_tracker.hpp"
 #include "firetrack/control/debounced_input.hpp"
@@ -187,6 +189,62 @@ TEST(AimTracker, WithinTheDeadbandNothingMoves) {
   tracker.start({45.0, 60.0}, at(0.0));
   for (int i = 0; i < config.landing_samples; ++i) tracker.add_landing({35.05, 35.0}, at(1.0));
   EXPECT_FALSE(tracker.correction({35.0, 35.0}, 1.0));
+}
+
+// Windows of settled landing points every 3 s at a fixed aim, landing at
+// `landing(t)`, the model putting the water at (30, 30) all along.
+template <typename Landing>
+std::vector<AimStep> drifting_windows(AimTracker& tracker, int windows, Landing landing) {
+  std::vector<AimStep> steps;
+  const Eigen::Vector2d predicted(30.0, 30.0);
+  for (int window = 0; window < windows; ++window) {
+    const double t0 = 1.0 + 3.0 * window;
+    for (int i = 0; i < 5; ++i) tracker.add_landing(landing(t0 + 0.04 * i), at(t0 + 0.04 * i));
+    // A steep range slope keeps each step far below the aim-change gate.
+    const auto step =
+        tracker.correction({35.0, 35.0}, 500.0, DriftReference{predicted, at(t0 + 0.2), 2.0});
+    EXPECT_TRUE(step) << window;
+    if (step) steps.push_back(*step);
+    tracker.aim_changed(at(t0 + 0.2), 0.0);
+  }
+  return steps;
+}
+
+TEST(AimTracker, ASteadyDriftOfTheWaterIsMeasuredAndLedFor) {
+  TrackConfig config;
+  config.deadband_m = 0.0;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  const Eigen::Vector2d drift(-0.15, -0.1);  // the pressure falling: the water lands shorter
+  const auto steps = drifting_windows(tracker, 6, [&](double t) {
+    return Eigen::Vector2d(Eigen::Vector2d(30.0, 30.0) + drift * t);
+  });
+  ASSERT_EQ(steps.size(), 6u);
+  // Too few windows to tell a drift at first; then it is found.
+  EXPECT_EQ(steps[0].drift_mps.norm(), 0.0);
+  EXPECT_LT((steps.back().drift_mps - drift).norm(), 0.01);
+  // The error it corrects is where the water will be when the next shot is
+  // measured: the last window's landing plus the drift over the lead.
+  const double seen_s = 1.0 + 3.0 * 5 + 0.08;
+  const Eigen::Vector2d last_landing = Eigen::Vector2d(30.0, 30.0) + drift * seen_s;
+  const double lead_s = 0.12 + 2.0;
+  EXPECT_LT(
+      (steps.back().error_m - (Eigen::Vector2d(35.0, 35.0) - last_landing - drift * lead_s)).norm(),
+      0.03);
+}
+
+TEST(AimTracker, ScatterWithoutADriftIsNotFollowed) {
+  TrackConfig config;
+  config.deadband_m = 0.0;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(0.0));
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> scatter(-0.2, 0.2);
+  // Each window's points scattered alike, so that its median wanders too.
+  const auto steps = drifting_windows(tracker, 8, [&](double) {
+    return Eigen::Vector2d(30.0 + scatter(random), 30.0 + scatter(random));
+  });
+  for (const AimStep& step : steps) EXPECT_EQ(step.drift_mps.norm(), 0.0);
 }
 
 TEST(ControlConfig, TheDefaultsAreValidAndBadValuesAreNamed) {

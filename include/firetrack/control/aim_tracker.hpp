@@ -16,8 +16,18 @@
 namespace firetrack::control {
 
 struct AimStep {
-  geometry::JointAngles command;                      // the new joint command
-  Eigen::Vector2d error_m = Eigen::Vector2d::Zero();  // fire minus landing, before the step
+  geometry::JointAngles command;                        // the new joint command
+  Eigen::Vector2d error_m = Eigen::Vector2d::Zero();    // fire minus landing, before the step
+  Eigen::Vector2d drift_mps = Eigen::Vector2d::Zero();  // the water's drift, as estimated
+};
+
+// What the jet model expects, for following a drift: where the current
+// command should land the water, and how long after `now` the water of the
+// next command will be measured (the move, the time of flight, settling).
+struct DriftReference {
+  Eigen::Vector2d predicted_landing_m = Eigen::Vector2d::Zero();
+  hal::Timestamp now;
+  double lead_s = 0.0;
 };
 
 class AimTracker {
@@ -39,7 +49,12 @@ class AimTracker {
 
   // A correction toward the fire, or nothing while unsettled or within the
   // deadband. range_slope_m_per_deg: d(range)/d(theta2) at the aim.
-  std::optional<AimStep> correction(const Eigen::Vector2d& fire_m, double range_slope_m_per_deg);
+  // With `drift`, the offset between where the water lands and where the
+  // model says it should is compared with the previous correction's: a
+  // steady change (the pressure falling, the wind rising) is extrapolated
+  // over the lead time, so that a drifting jet is followed without a lag.
+  std::optional<AimStep> correction(const Eigen::Vector2d& fire_m, double range_slope_m_per_deg,
+                                    const std::optional<DriftReference>& drift = std::nullopt);
 
   const geometry::JointAngles& command() const { return command_; }
   const geometry::JointAngles& open_loop_command() const { return open_loop_; }
@@ -52,7 +67,18 @@ class AimTracker {
   geometry::JointAngles command_;
   hal::Timestamp settled_after_;
   std::vector<Eigen::Vector2d> landings_m_;
+  std::vector<hal::Timestamp> landing_times_;
   int corrections_ = 0;
+  // Where the water landed against where the model put it, window by
+  // window at nearly the same aim, and the drift fitted to them.
+  struct TimedOffset {
+    hal::Timestamp at;
+    Eigen::Vector2d offset_m;
+  };
+  Eigen::Vector2d drift_rate() const;
+  std::vector<TimedOffset> offsets_;
+  geometry::JointAngles offsets_command_;
+  Eigen::Vector2d drift_mps_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace firetrack::control

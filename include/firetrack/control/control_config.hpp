@@ -73,6 +73,17 @@ struct TrackConfig {
   double landing_gate_m = 8.0;
   // No correction for errors below this, m.
   double deadband_m = 0.1;
+  // Follow a steady drift of the water (the pressure or the wind changing):
+  // a line fitted over time to where the water lands against where the jet
+  // model puts it, over the last few windows at nearly the same aim (within
+  // drift_max_aim_change_deg of each other), extrapolated over the time the
+  // next correction's water takes to land. A rate below min_drift_mps, or
+  // not clear of the points' scatter, is taken as noise; at most
+  // max_drift_mps is followed.
+  bool follow_drift = true;
+  double max_drift_mps = 0.5;
+  double min_drift_mps = 0.05;
+  double drift_max_aim_change_deg = 1.0;
   // Limits: per correction, and in total away from the open-loop aim, deg.
   double max_step_deg = 1.5;
   double max_total_correction_deg = 6.0;
