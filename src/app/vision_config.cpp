@@ -89,6 +89,34 @@ void read_jet(TableReader& table, vision::LandingDetectorParams& jet) {
                                             NumberRange::between(1.0, 100.0));
   jet.min_splash_width_px_at_720p = table.number_or(
       "min_splash_width_px_at_720p", jet.min_splash_width_px_at_720p, NumberRange::positive(720.0));
+  // The walk through the droplets and the splash's checks (docs/vision.md).
+  const NumberRange share = NumberRange::between(0.0, 1.0);
+  jet.droplet_contrast_share =
+      table.number_or("droplet_contrast_share", jet.droplet_contrast_share, share);
+  jet.droplet_ground_sigmas = table.number_or("droplet_ground_sigmas", jet.droplet_ground_sigmas,
+                                              NumberRange::between(0.0, 50.0));
+  jet.corridor_growth =
+      table.number_or("corridor_growth", jet.corridor_growth, NumberRange::between(0.0, 2.0));
+  jet.corridor_max_jet_widths = table.number_or(
+      "corridor_max_jet_widths", jet.corridor_max_jet_widths, NumberRange::positive(50.0));
+  jet.walk_gap_jet_widths =
+      table.number_or("walk_gap_jet_widths", jet.walk_gap_jet_widths, NumberRange::positive(100.0));
+  jet.walk_gap_px_at_720p =
+      table.number_or("walk_gap_px_at_720p", jet.walk_gap_px_at_720p, NumberRange::positive(720.0));
+  jet.max_splash_radius_px_at_720p =
+      table.number_or("max_splash_radius_px_at_720p", jet.max_splash_radius_px_at_720p,
+                      NumberRange::positive(720.0));
+  jet.min_splash_contrast_grey = table.number_or(
+      "min_splash_contrast_grey", jet.min_splash_contrast_grey, NumberRange::between(0.0, 254.0));
+  jet.min_splash_coverage = table.number_or("min_splash_coverage", jet.min_splash_coverage, share);
+  jet.max_splash_jet_contrast =
+      table.number_or("max_splash_jet_contrast", jet.max_splash_jet_contrast, share);
+  jet.min_stream_share = table.number_or("min_stream_share", jet.min_stream_share, share);
+  jet.max_stream_share = table.number_or("max_stream_share", jet.max_stream_share, share);
+  jet.min_confidence = table.number_or("min_confidence", jet.min_confidence, share);
+  if (!(jet.max_stream_share > jet.min_stream_share)) {
+    table.report("max_stream_share", "must be greater than min_stream_share");
+  }
   table.reject_unknown_keys();
 }
 

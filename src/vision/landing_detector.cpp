@@ -5,10 +5,29 @@
 #include <opencv2/imgproc.hpp>
 
 #include "grey_frames.hpp"
+#include "landing_path.hpp"
+#include "landing_splash.hpp"
 
 namespace firetrack::vision {
 
 namespace {
+
+// Splash candidates looked at along the walk, nozzle side first.
+constexpr std::size_t kMaxSplashCandidates = 4;
+// A splash candidate: water at least this many jet widths wide across the
+// walk's corridor (less than the splash check's splash_width_factor: the
+// corridor cuts a small splash's chords).
+constexpr double kCandidateWidthFactor = 1.35;
+// The splash's centre may lie off the predicted path by the jet's width
+// plus this share of its radius.
+constexpr double kOffsetRadiusShare = 0.15;
+// The refinement's last move, at most.
+constexpr double kMaxLastShiftPx = 1.0;
+// Beyond a splash (from this many radii past its centre, over a walk gap)
+// at most this share of the walk's steps may hold water: more is the jet
+// going on past whatever was taken for a splash, or something bright there.
+constexpr double kBeyondRadii = 1.3;
+constexpr double kMaxWaterBeyond = 0.2;
 
 // Image coordinates of a trace position given as (scan, cross).
 cv::Point to_image(bool by_rows, int scan, int cross) {
@@ -61,6 +80,9 @@ LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params) 
   params_.along_average_px = std::max(1, params_.along_average_px | 1);
   params_.end_test_step = std::max(1, params_.end_test_step);
   params_.end_confirm_steps = std::max(1, params_.end_confirm_steps);
+  // Below 0.5 a splash that fails a check would be reported.
+  params_.min_confidence = std::clamp(params_.min_confidence, 0.5, 1.0);
+  params_.max_splash_radius_px_at_720p = std::max(1.0, params_.max_splash_radius_px_at_720p);
 }
 
 void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzle_px,
@@ -69,6 +91,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.points.clear();
   detection.confidence = 0.0;
   detection.splash_radius_px = 0.0;
+  detection.status = LandingStatus::no_jet;
   if (!is_supported_frame(frame)) {
     detection.verdict = FrameVerdict::invalid;
     return;
@@ -151,17 +174,36 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   // so that a later, longer trace does not grow them.
   const auto capacity = static_cast<std::size_t>(std::max(scan_size, 2 * band_half_width + 1));
   for (std::vector<double>* buffer :
-       {&water_width_px_, &water_cross_px_, &water_ground_, &band_values_, &band_sorted_}) {
+       {&water_width_px_, &jet_peak_grey_, &water_ground_, &band_values_, &band_sorted_}) {
     buffer->reserve(capacity);
   }
   trace_colours_.reserve(capacity);
-  detection.points.reserve(capacity);
+  // The walk is at most a diagonal long; the trace's points are followed
+  // by the path every 4 px.
+  const auto walk_capacity = static_cast<std::size_t>(diagonal_px) + 2;
+  detection.points.reserve(capacity + walk_capacity / 4 + 1);
+  walk_.offset.reserve(walk_capacity);
+  walk_.width.reserve(walk_capacity);
+  walk_.droplet.reserve(walk_capacity);
+  walk_.band.reserve(static_cast<std::size_t>(band_half_width) + 2);
+  splash_.smoothed.reserve(walk_capacity);
+  splash_.candidates.reserve(kMaxSplashCandidates);
+  // The splash's contrast map is at most this wide (landing_splash.cpp).
+  const auto map_side = static_cast<std::size_t>(
+      2 * (std::ceil(2.0 * params_.max_splash_radius_px_at_720p * rows_scale) + 1) + 2);
+  splash_.map.reserve(map_side * map_side);
+  splash_.samples.reserve((map_side / 3 + 1) * (map_side / 3 + 1));
   water_width_px_.clear();
   water_ground_.clear();
-  water_cross_px_.clear();
+  jet_peak_grey_.clear();
   std::vector<cv::Point2d>& points = detection.points;
   constexpr double kRunTolerance = 6.0;
   int last_water_step = 0;
+  double ground = 0.0;
+  const int end_step = params_.end_test_step;
+  int above = 0;
+  bool end_found = false;
+  std::size_t coherent_end = 0;
   for (int step_index = 0; scan >= 0 && scan < scan_size; scan += step, ++step_index) {
     // M_i: in the window around the previous point, the point of maximum
     // grey (averaged along the scan, so that a gap between droplets does not
@@ -199,7 +241,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
         patch_colour(frame, by_rows, scan, static_cast<int>(std::lround(cross)), along));
 
     // Across the trace: the local ground (the band's median) and how wide
-    // the water is here. The splash is where it widens.
+    // the water is here, for the jet's own width.
     const int band_low = std::max(0, static_cast<int>(std::lround(cross)) - band_half_width);
     const int band_high =
         std::min(cross_size - 1, static_cast<int>(std::lround(cross)) + band_half_width);
@@ -207,12 +249,14 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     for (int c = band_low; c <= band_high; ++c) {
       band_values_.push_back(grey->at<std::uint8_t>(to_image(by_rows, scan, c)));
     }
-    band_sorted_.assign(band_values_.begin(), band_values_.end());
-    auto middle = band_sorted_.begin() + static_cast<std::ptrdiff_t>(band_sorted_.size() / 2);
-    std::nth_element(band_sorted_.begin(), middle, band_sorted_.end());
-    const double ground = *middle;
+    // The ground changes slowly along the jet: its median every 4 steps.
+    if (step_index % 4 == 0) {
+      band_sorted_.assign(band_values_.begin(), band_values_.end());
+      auto middle = band_sorted_.begin() + static_cast<std::ptrdiff_t>(band_sorted_.size() / 2);
+      std::nth_element(band_sorted_.begin(), middle, band_sorted_.end());
+      ground = *middle;
+    }
     double width = 0.0;
-    double cross_sum = 0.0;
     for (int c = band_low; c <= band_high; ++c) {
       if (band_values_[static_cast<std::size_t>(c - band_low)] <
           ground + params_.water_contrast_grey)
@@ -222,31 +266,33 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
         if (pixel[2] - pixel[0] > params_.max_red_over_blue) continue;  // fire-coloured, not water
       }
       width += 1.0;
-      cross_sum += c;
     }
     water_width_px_.push_back(width);
     water_ground_.push_back(ground);
-    water_cross_px_.push_back(width > 0.0 ? cross_sum / width : cross);
+    jet_peak_grey_.push_back(best);
     if (colours.back().grey >= ground + params_.water_contrast_grey) last_water_step = step_index;
+    // Eq 12: T1 = |D(M_i+3) - D(M_i)| + C(M_i+3 - M_i); the coherent jet
+    // ends where T1 reaches Td for end_confirm_steps steps in a row. The
+    // trace stops there: the walk along the path goes on beyond.
+    if (step_index >= end_step && step_index == last_water_step) {
+      const auto i = static_cast<std::size_t>(step_index - end_step);
+      const auto j = static_cast<std::size_t>(step_index);
+      const double t1 = std::abs(colours[j].grey - colours[i].grey) +
+                        chromatic_aberration(colours[j], colours[i]);
+      above = t1 >= params_.end_threshold ? above + 1 : 0;
+      if (above >= params_.end_confirm_steps) {
+        // The change lies between M_i and M_(i+k) of the first step above Td.
+        end_found = true;
+        coherent_end = i + 1 - static_cast<std::size_t>(params_.end_confirm_steps) +
+                       static_cast<std::size_t>(end_step / 2);
+        break;
+      }
+    }
     if (step_index - last_water_step > max_gap_steps) break;
   }
   const std::size_t water_end = static_cast<std::size_t>(last_water_step);
-
-  // Eq 12: T1 = |D(M_i+3) - D(M_i)| + C(M_i+3 - M_i); the coherent jet ends
-  // where T1 reaches Td for end_confirm_steps steps in a row.
-  const std::size_t k = static_cast<std::size_t>(params_.end_test_step);
-  std::size_t coherent_end = water_end;
-  int above = 0;
-  for (std::size_t i = 0; i + k <= water_end; ++i) {
-    const double t1 = std::abs(colours[i + k].grey - colours[i].grey) +
-                      chromatic_aberration(colours[i + k], colours[i]);
-    above = t1 >= params_.end_threshold ? above + 1 : 0;
-    if (above >= params_.end_confirm_steps) {
-      // The change lies between M_i and M_(i+k) of the first step above Td.
-      coherent_end = i + 1 - static_cast<std::size_t>(params_.end_confirm_steps) + k / 2;
-      break;
-    }
-  }
+  if (!end_found) coherent_end = water_end;
+  coherent_end = std::min(coherent_end, water_end);
 
   // Eq 13: least squares cross = a0 + a1 * scan over the coherent jet.
   constexpr std::size_t kMinPoints = 8;
@@ -266,113 +312,159 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.a0 = (sum_ss * sum_c - sum_s * sum_sc) / determinant;
   detection.a1 = (n * sum_sc - sum_s * sum_c) / determinant;
 
-  // The splash: beyond the coherent jet, where the water is widest, if that
-  // is clearly wider than the jet itself.
+  // The coherent jet's own width across it (the scan crosses it obliquely)
+  // and its contrast over the ground.
   std::vector<double>& sorted = band_sorted_;
   sorted.assign(water_width_px_.begin(),
                 water_width_px_.begin() + static_cast<std::ptrdiff_t>(coherent_end + 1));
   auto median_width = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
   std::nth_element(sorted.begin(), median_width, sorted.end());
-  const double splash_min_width = std::max(params_.splash_width_factor * *median_width,
-                                           params_.min_splash_width_px_at_720p * rows_scale);
-  std::size_t widest_step = coherent_end;
-  for (std::size_t i = coherent_end; i <= water_end; ++i) {
-    if (water_width_px_[i] >= water_width_px_[widest_step]) widest_step = i;
-  }
-  const double widest = water_width_px_[widest_step];
-  const bool have_splash = widest >= splash_min_width;
-  // Its core: the steps around the widest at least half as wide (gaps of up
-  // to kMaxGap steps bridged). A circle's chords there are symmetric about
-  // its centre, while the droplets arriving from the nozzle's side, which
-  // would pull a plain centroid back, are narrower.
-  constexpr std::size_t kMaxGap = 2;
-  std::size_t core_first = widest_step;
-  std::size_t core_last = widest_step;
-  for (std::size_t i = widest_step; i-- > coherent_end / 2 && core_first - i <= kMaxGap + 1;) {
-    if (water_width_px_[i] >= 0.5 * widest) core_first = i;
-  }
-  for (std::size_t i = widest_step + 1; i <= water_end && i - core_last <= kMaxGap + 1; ++i) {
-    if (water_width_px_[i] >= 0.5 * widest) core_last = i;
-  }
-
-  double landing_scan = 0.0;
-  double landing_cross = 0.0;
-  if (have_splash) {
-    double weight = 0.0, scan_sum = 0.0, cross_sum = 0.0;
-    for (std::size_t i = core_first; i <= core_last; ++i) {
-      const double w = water_width_px_[i];
-      if (w < 0.5 * widest) continue;
-      weight += w;
-      scan_sum += w * (by_rows ? points[i].y : points[i].x);
-      cross_sum += w * water_cross_px_[i];
-    }
-    landing_scan = scan_sum / weight;
-    landing_cross = cross_sum / weight;
-    detection.splash_radius_px = 0.5 * widest;
-    // Where the jet arrives at an angle to the scan, the droplets just
-    // before the splash share its columns (or rows); a few mean-shift steps
-    // over the water within the splash's radius settle on its centre.
-    const double ground = water_ground_[widest_step];
-    const double radius = std::max(2.0, 1.0 * detection.splash_radius_px);
-    cv::Point2d centre = by_rows ? cv::Point2d(landing_cross, landing_scan)
-                                 : cv::Point2d(landing_scan, landing_cross);
-    for (int iteration = 0; iteration < 4; ++iteration) {
-      const cv::Rect box =
-          cv::Rect(static_cast<int>(centre.x - radius), static_cast<int>(centre.y - radius),
-                   static_cast<int>(2.0 * radius) + 1, static_cast<int>(2.0 * radius) + 1) &
-          cv::Rect(0, 0, frame.cols, frame.rows);
-      double count = 0.0;
-      cv::Point2d sum(0.0, 0.0);
-      for (int row = box.y; row < box.br().y; ++row) {
-        const std::uint8_t* grey_row = grey->ptr<std::uint8_t>(row);
-        for (int column = box.x; column < box.br().x; ++column) {
-          if (grey_row[column] < ground + params_.water_contrast_grey) continue;
-          if (std::hypot(column - centre.x, row - centre.y) > radius) continue;
-          if (frame.channels() == 3) {
-            const cv::Vec3b& pixel = frame.at<cv::Vec3b>(row, column);
-            if (pixel[2] - pixel[0] > params_.max_red_over_blue) continue;
-          }
-          // Weighted by contrast: the spray is densest at the centre.
-          const double weight = grey_row[column] - ground;
-          count += weight;
-          sum += weight * cv::Point2d(column, row);
-        }
-      }
-      if (count <= 0.0) break;
-      centre = sum * (1.0 / count);
-    }
-    landing_scan = by_rows ? centre.y : centre.x;
-    landing_cross = by_rows ? centre.x : centre.y;
-  } else {
-    // No splash to see (small at long range): the water's end on the line.
-    landing_scan = by_rows ? points[water_end].y : points[water_end].x;
-    landing_cross = detection.a0 + detection.a1 * landing_scan;
-  }
-  // Eq 14: where the splash lies on the fitted line (within half the jet's
-  // width), the landing point is the line's point there; a jet bowed by
-  // wind leaves the line, and then the splash's own centre is the better
-  // estimate.
-  const double on_line = detection.a0 + detection.a1 * landing_scan;
-  if (std::abs(landing_cross - on_line) <= 0.5 * *median_width) landing_cross = on_line;
-  detection.landing_px =
-      by_rows ? cv::Point2d(landing_cross, landing_scan) : cv::Point2d(landing_scan, landing_cross);
-  detection.splash_centre_px = detection.landing_px;
-  points.resize(water_end + 1);
-
-  // Confidence: a long coherent jet that fits its line closely, ending in a splash.
-  double squared_residuals = 0.0;
+  const double jet_width_px =
+      std::max(1.5, *median_width / std::sqrt(1.0 + detection.a1 * detection.a1));
+  sorted.clear();
   for (std::size_t i = 0; i <= coherent_end; ++i) {
-    const double s = by_rows ? points[i].y : points[i].x;
-    const double c = by_rows ? points[i].x : points[i].y;
-    const double residual = c - (detection.a0 + detection.a1 * s);
-    squared_residuals += residual * residual;
+    sorted.push_back(jet_peak_grey_[i] - water_ground_[i]);
   }
-  const double rms_px = std::sqrt(squared_residuals / n);
-  const double length_score = std::clamp(n / (0.15 * scan_size), 0.0, 1.0);
-  const double fit_score = std::clamp(1.0 - rms_px / half_window, 0.0, 1.0);
-  const double splash_score = have_splash ? 1.0 : 0.5;
-  detection.confidence = (length_score + fit_score + splash_score) / 3.0;
-  detection.found = true;
+  auto median_contrast = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), median_contrast, sorted.end());
+  const double jet_contrast = *median_contrast;
+
+  // The path beyond: a parabola about eq 13's line through the coherent jet.
+  const cv::Point2d line_direction =
+      by_rows ? cv::Point2d(detection.a1, 1.0) * step : cv::Point2d(1.0, detection.a1) * step;
+  detail::JetPath path;
+  if (!detail::fit_jet_path(points, coherent_end + 1, line_direction, path)) return;
+
+  // The walk through the droplets to the water's end. It starts back inside
+  // the coherent jet: the end test may have fired only past the splash.
+  detail::WalkSettings walk_settings;
+  walk_settings.jet_width_px = jet_width_px;
+  walk_settings.droplet_contrast_grey =
+      std::max(params_.water_contrast_grey, params_.droplet_contrast_share * jet_contrast);
+  walk_settings.droplet_ground_sigmas = params_.droplet_ground_sigmas;
+  walk_settings.water_contrast_grey = params_.water_contrast_grey;
+  walk_settings.max_red_over_blue = params_.max_red_over_blue;
+  walk_settings.band_half_width_px = band_half_width;
+  walk_settings.corridor_growth = params_.corridor_growth;
+  walk_settings.corridor_max_px =
+      std::max(jet_width_px, params_.corridor_max_jet_widths * jet_width_px);
+  walk_settings.max_gap_px = std::max(params_.walk_gap_jet_widths * jet_width_px,
+                                      params_.walk_gap_px_at_720p * rows_scale);
+  walk_settings.max_walk_px = diagonal_px;
+  const double max_radius_px = params_.max_splash_radius_px_at_720p * rows_scale;
+  const double coherent_end_a = path.along_of(points[coherent_end]);
+  const double start_a = std::max(0.5 * coherent_end_a, coherent_end_a - 2.5 * max_radius_px);
+  detail::WalkResult walk;
+  detail::walk_path(frame, *grey, path, start_a, walk_settings, walk_, walk);
+
+  // The splash: the first candidate along the walk that passes its checks.
+  detail::SplashSettings splash_settings;
+  splash_settings.max_radius_px = max_radius_px;
+  splash_settings.min_radius_px =
+      std::min(max_radius_px, std::max(0.5 * params_.min_splash_width_px_at_720p * rows_scale,
+                                       0.5 * params_.splash_width_factor * jet_width_px));
+  splash_settings.min_candidate_width_px = std::max(
+      params_.min_splash_width_px_at_720p * rows_scale, kCandidateWidthFactor * jet_width_px);
+  splash_settings.max_red_over_blue = params_.max_red_over_blue;
+  splash_settings.jet_width_px = jet_width_px;
+  detail::list_splash_candidates(walk, walk_, splash_settings, kMaxSplashCandidates, splash_);
+
+  const auto score = [](double margin, double span) {
+    return std::clamp(0.5 + 0.5 * margin / span, 0.0, 1.0);
+  };
+  detail::SplashFinding best;
+  double best_confidence = -1.0;
+  bool ambiguous = false;
+  for (const detail::SplashCandidate& candidate : splash_.candidates) {
+    detail::SplashFinding splash;
+    detail::find_splash(frame, *grey, path, candidate, splash_settings, splash_, splash);
+    if (!splash.located) continue;
+    // A centre that left its own run of wide water was drawn to water
+    // further on, which is a later candidate's to judge.
+    const double radius = splash.radius_px;
+    if (splash.along_a < candidate.first_a - 0.5 * radius ||
+        splash.along_a > candidate.last_a + 0.5 * radius) {
+      continue;
+    }
+    const double min_radius = splash_settings.min_radius_px;
+    const double max_radius = splash_settings.max_radius_px;
+    const double offset_limit = jet_width_px + kOffsetRadiusShare * radius;
+    const double splash_contrast_limit = params_.max_splash_jet_contrast * jet_contrast;
+    const detail::WaterShares beyond =
+        detail::water_shares(walk, walk_, splash.along_a + kBeyondRadii * radius,
+                             walk_settings.max_gap_px, splash_settings.min_candidate_width_px);
+    const double edge =
+        std::min({splash.centre_px.x, splash.centre_px.y, frame.cols - 1.0 - splash.centre_px.x,
+                  frame.rows - 1.0 - splash.centre_px.y});
+    // Each check scored 1 when passed with a comfortable margin, 0.5 at its
+    // limit and 0 when failed by as much again.
+    const double checks[] = {
+        // Wider than the jet, no wider than the largest splash, and faded
+        // within the search's reach.
+        splash.radius_at_limit ? 0.0 : score(radius - min_radius, 0.5 * min_radius),
+        score(max_radius - radius, 0.25 * max_radius),
+        // Covered with mist and spray, not a run of droplets over ground,
+        score(splash.disc_contrast - params_.min_splash_contrast_grey,
+              params_.min_splash_contrast_grey),
+        score(splash.coverage - params_.min_splash_coverage, 0.5 * params_.min_splash_coverage),
+        // but translucent: fainter than the solid jet.
+        score(splash_contrast_limit - splash.disc_contrast, 0.5 * splash_contrast_limit),
+        // Reached by the stream, and holding far more water than it.
+        score(splash.stream_share - params_.min_stream_share, params_.min_stream_share),
+        score(params_.max_stream_share - splash.stream_share, 0.5 * params_.max_stream_share),
+        // Its centre settled, on the jet's path, whole in the frame.
+        score(kMaxLastShiftPx - splash.last_shift_px, kMaxLastShiftPx),
+        score(offset_limit - std::abs(splash.path_offset_px), 0.5 * offset_limit),
+        score(edge - radius, 0.5 * radius),
+    };
+    const double shape = *std::min_element(std::begin(checks), std::end(checks));
+    // And the water ends there.
+    const double ends = score(kMaxWaterBeyond - beyond.water, 0.5 * kMaxWaterBeyond);
+    const double confidence = std::min(shape, ends);
+    if (confidence > best_confidence) {
+      best_confidence = confidence;
+      best = splash;
+    }
+    if (confidence >= params_.min_confidence) break;
+    // A splash but for water beyond it that is not the stream going on
+    // (which would make it a clump of droplets): either it is the landing
+    // point with something bright beyond, or something bright under the jet
+    // with the landing point further on. Neither is sure.
+    if (shape >= params_.min_confidence && beyond.stream < kMaxWaterBeyond) {
+      ambiguous = true;
+      break;
+    }
+  }
+
+  points.resize(coherent_end + 1);
+  if (best_confidence < 0.0) {
+    detection.landing_px = path.at(walk.last_water_a);
+    detection.splash_centre_px = detection.landing_px;
+    detection.status =
+        walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+    return;
+  }
+  detection.splash_centre_px = best.centre_px;
+  detection.splash_radius_px = best.radius_px;
+  // Across the path, the splash's centroid and the path's own prediction
+  // there err independently and by about as much: their mean. This is eq 14
+  // with the fitted parabola in place of eq 13's line, which a bowed jet
+  // leaves by up to its bow.
+  detection.landing_px = best.centre_px - 0.5 * best.path_offset_px * path.across(best.along_a);
+  for (double a = coherent_end_a + 4.0; a < best.along_a; a += 4.0) points.push_back(path.at(a));
+  detection.confidence = best_confidence;
+  detection.found = detection.confidence >= params_.min_confidence;
+  if (detection.found) {
+    detection.status = LandingStatus::landed;
+  } else if (ambiguous) {
+    detection.status = LandingStatus::ambiguous;
+  } else {
+    const double edge =
+        std::min({best.centre_px.x, best.centre_px.y, frame.cols - 1.0 - best.centre_px.x,
+                  frame.rows - 1.0 - best.centre_px.y});
+    detection.status = walk.left_frame && edge < best.radius_px ? LandingStatus::splash_left_frame
+                                                                : LandingStatus::no_splash;
+  }
 }
 
 }  // namespace firetrack::vision

@@ -246,6 +246,26 @@ TEST(VisionConfig, DefaultsWhenAbsentAndOverridesWhenGiven) {
   EXPECT_DOUBLE_EQ(tuned.vision.jet.end_threshold, 55.0);
 }
 
+TEST(VisionConfig, TheSplashChecksCanBeTunedOnSite) {
+  const FiretrackConfig tuned = parse_config(kValid + R"(
+[vision.jet]
+max_splash_radius_px_at_720p = 60.0
+min_splash_coverage = 0.3
+min_confidence = 0.6
+)",
+                                             "site.toml");
+  EXPECT_EQ(tuned.vision.jet.max_splash_radius_px_at_720p, 60.0);
+  EXPECT_EQ(tuned.vision.jet.min_splash_coverage, 0.3);
+  EXPECT_EQ(tuned.vision.jet.min_confidence, 0.6);
+  const std::string message = error_of(kValid + R"(
+[vision.jet]
+min_stream_share = 0.5
+max_stream_share = 0.2
+)");
+  EXPECT_THAT(message, HasSubstr("site.toml:20: vision.jet.max_stream_share: must be greater than "
+                                 "min_stream_share"));
+}
+
 TEST(VisionConfig, SingleFrameConfirmationIsRefused) {
   const std::string message = error_of(kValid + "\n[vision.tracker]\nconfirm_hits = 1\n");
   EXPECT_THAT(message, HasSubstr("site.toml:19: vision.tracker.confirm_hits: must be at least 2"));
@@ -258,7 +278,7 @@ TEST(VisionConfig, UnknownVisionKeyIsReported) {
 
 }  // namespace
 
-// kValid has 17 lines; text appended to it starts at line 18.
+// Text appended to kValid starts at line 17 (its last line plus one).
 TEST(ControlConfig, DefaultsWhenAbsent) {
   const auto config = parse_config(kValid, "site.toml");
   const firetrack::control::ControlConfig defaults;

@@ -1,11 +1,16 @@
 // The water jet's landing point on synthetic visible frames with known
 // truth: within 1% of the image height on clean jets, 2% with distractors
-// and noise, in any image direction.
+// and noise, in any image direction, over many seed sets. A landing point
+// the detector is not sure of is not reported (found false): every
+// reported one must be within the limit, and at least 98% of the frames
+// must have one.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "firetrack/vision/landing_detector.hpp"
 #include "synthetic/synthetic_frames.hpp"
@@ -56,9 +61,19 @@ std::vector<Entry> entries(cv::Size size) {
 struct ErrorFigures {
   int frames = 0;
   int found = 0;
+  int over_limit = 0;  // found, but farther than the limit
   double worst_px = 0.0;
+
+  ErrorFigures& operator+=(const ErrorFigures& other) {
+    frames += other.frames;
+    found += other.found;
+    over_limit += other.over_limit;
+    worst_px = std::max(worst_px, other.worst_px);
+    return *this;
+  }
 };
 
+// One seed set: 6 rounds of the 7 entry directions.
 ErrorFigures run_jets(bool with_distractors, double noise_sigma, std::uint64_t seed) {
   std::mt19937 rng(static_cast<std::uint32_t>(seed));
   LandingPointDetector detector;
@@ -95,40 +110,77 @@ ErrorFigures run_jets(bool with_distractors, double noise_sigma, std::uint64_t s
       const cv::Mat frame = synthetic::render_visible_frame(scene, round, seed + round, &truth);
       detector.detect(frame, scene.jet.nozzle_px, detection);
       ++figures.frames;
-      if (!detection.found) {
-        ADD_FAILURE() << "no jet found: nozzle " << scene.jet.nozzle_px << " landing "
-                      << truth.landing_px << " bend " << scene.jet.bend_px << " splash "
-                      << scene.jet.splash_radius_px << " width " << scene.jet.width_px
-                      << " brightness " << scene.jet.brightness << " breakup "
-                      << scene.jet.breakup_fraction << " frame " << round << " seed "
-                      << seed + round;
-        continue;
-      }
+      if (!detection.found) continue;
       ++figures.found;
       const double error_px = cv::norm(detection.landing_px - truth.landing_px);
       figures.worst_px = std::max(figures.worst_px, error_px);
       const double limit_px = (with_distractors ? 0.02 : 0.01) * frame.rows;
+      if (error_px > limit_px) ++figures.over_limit;
       EXPECT_LE(error_px, limit_px)
           << "nozzle " << scene.jet.nozzle_px << " truth " << truth.landing_px << " found "
-          << detection.landing_px << " bend " << scene.jet.bend_px << " splash "
-          << scene.jet.splash_radius_px << " width " << scene.jet.width_px << " brightness "
-          << scene.jet.brightness << " breakup " << scene.jet.breakup_fraction << " frame " << round
-          << " seed " << seed + round;
+          << detection.landing_px << " confidence " << detection.confidence << " bend "
+          << scene.jet.bend_px << " splash " << scene.jet.splash_radius_px << " width "
+          << scene.jet.width_px << " brightness " << scene.jet.brightness << " breakup "
+          << scene.jet.breakup_fraction << " frame " << round << " seed " << seed + round;
     }
   }
   return figures;
 }
 
+// Seed sets 100 apart (each uses its seed and the next 5), starting at the
+// two the test began with.
+constexpr int kSeedSets = 20;
+constexpr double kMinFoundShare = 0.98;
+
+ErrorFigures run_seed_sets(bool with_distractors, double noise_sigma, std::uint64_t first_seed) {
+  ErrorFigures figures;
+  for (int set = 0; set < kSeedSets; ++set) {
+    figures +=
+        run_jets(with_distractors, noise_sigma, first_seed + 100 * static_cast<std::uint64_t>(set));
+  }
+  return figures;
+}
+
+void expect_figures(const ErrorFigures& figures) {
+  EXPECT_EQ(figures.over_limit, 0);
+  EXPECT_GE(figures.found, kMinFoundShare * figures.frames)
+      << figures.found << " of " << figures.frames << " frames found";
+  ::testing::Test::RecordProperty("frames", std::to_string(figures.frames));
+  ::testing::Test::RecordProperty("found", std::to_string(figures.found));
+  ::testing::Test::RecordProperty("worst_landing_error_px", std::to_string(figures.worst_px));
+}
+
 TEST(LandingDetection, CleanJetsWithinOnePercentOfImageHeight) {
-  const ErrorFigures figures = run_jets(false, 0.0, 1000);
-  EXPECT_EQ(figures.found, figures.frames);
-  RecordProperty("worst_landing_error_px", std::to_string(figures.worst_px));
+  expect_figures(run_seed_sets(false, 0.0, 1000));
 }
 
 TEST(LandingDetection, JetsAmongDistractorsAndNoiseWithinTwoPercent) {
-  const ErrorFigures figures = run_jets(true, 3.0, 2000);
-  EXPECT_EQ(figures.found, figures.frames);
-  RecordProperty("worst_landing_error_px", std::to_string(figures.worst_px));
+  expect_figures(run_seed_sets(true, 3.0, 2000));
+}
+
+// A jet that runs out of the frame lands where the camera cannot see: no
+// landing point, rather than the last water in view.
+TEST(LandingDetection, JetLeavingTheFrameHasNoLandingPoint) {
+  LandingPointDetector detector;
+  JetDetection detection;
+  std::mt19937 rng(7);
+  int frames = 0;
+  for (const Entry& entry : entries({1280, 720})) {
+    for (int round = 0; round < 3; ++round) {
+      VisibleScene scene;
+      scene.jet = random_jet(rng, entry.nozzle, entry.direction_deg, 1600.0);
+      VisibleFrameTruth truth;
+      const cv::Mat frame = synthetic::render_visible_frame(scene, round, 300 + round, &truth);
+      ASSERT_FALSE(cv::Rect(0, 0, frame.cols, frame.rows).contains(cv::Point(truth.landing_px)));
+      detector.detect(frame, scene.jet.nozzle_px, detection);
+      EXPECT_FALSE(detection.found)
+          << "nozzle " << scene.jet.nozzle_px << " reported " << detection.landing_px
+          << " confidence " << detection.confidence << " round " << round;
+      EXPECT_LT(detection.confidence, detector.params().min_confidence);
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 21);
 }
 
 TEST(LandingDetection, NoJetMeansNotFound) {
@@ -142,6 +194,7 @@ TEST(LandingDetection, NoJetMeansNotFound) {
   detector.detect(synthetic::render_visible_frame(scene, 0, 4), {640.0, 719.0}, detection);
   EXPECT_EQ(detection.verdict, FrameVerdict::usable);
   EXPECT_FALSE(detection.found);
+  EXPECT_EQ(detection.status, LandingStatus::no_jet);
 }
 
 TEST(LandingDetection, ReportsTheFittedLineAndTheSplash) {
@@ -159,8 +212,9 @@ TEST(LandingDetection, ReportsTheFittedLineAndTheSplash) {
   // u = a0 + a1 v through the nozzle and toward the landing point.
   EXPECT_NEAR(detection.a0 + detection.a1 * 719.0, 600.0, 4.0);
   EXPECT_NEAR(detection.a1, (640.0 - 600.0) / (300.0 - 719.0), 0.05);
-  EXPECT_NEAR(detection.splash_radius_px, 24.0, 12.0);
+  EXPECT_NEAR(detection.splash_radius_px, 24.0, 6.0);
   EXPECT_GT(detection.confidence, 0.5);
+  EXPECT_EQ(detection.status, LandingStatus::landed);
   ASSERT_FALSE(detection.points.empty());
   EXPECT_NEAR(detection.points.front().y, 719.0, 1.0);
 }

@@ -4,12 +4,47 @@
 // impurity points, rejection of disturbing regions by the jet's character,
 // the per-step maximum-grey point M_i searched in a window around the
 // previous one, the end test T1 against Td (eq 11, 12), the least-squares
-// line (eq 13) and the landing point by eq 14.
+// line (eq 13) and the landing point by eq 14. Beyond the coherent jet the
+// detector walks along the jet's predicted path through the droplets to
+// the splash, and reports a landing point only where a splash at the end of
+// the water passes its checks (docs/vision.md).
 
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
 #include "firetrack/vision/frame_quality.hpp"
+
+namespace firetrack::vision::detail {
+
+// Buffers of the walk beyond the coherent jet and of the splash search,
+// kept between frames (src/vision/landing_splash.cpp).
+struct WalkBuffers {
+  std::vector<double> offset;         // per step: the water's offset across the path
+  std::vector<double> width;          // per step: how many pixels across are water
+  std::vector<std::uint8_t> droplet;  // per step: 1 where a droplet was seen
+  std::vector<double> band;           // scratch: the band's grey, for the ground's median
+};
+
+// Where along the walk the water widens into a splash.
+struct SplashCandidate {
+  double along_a = 0.0;    // the run's widest step, along the path's line
+  double offset_px = 0.0;  // the water's offset across the path there
+  double first_a = 0.0;    // the run's first and last steps
+  double last_a = 0.0;
+};
+
+struct SplashBuffers {
+  std::vector<double> smoothed;  // the walk's water width, averaged along
+  std::vector<SplashCandidate> candidates;
+  std::vector<float> map;             // contrast over the ground, row-major over `box`
+  std::vector<std::uint8_t> samples;  // scratch: grey samples for the ground's median
+  std::vector<double> ring_sum;
+  std::vector<double> ring_count;
+  cv::Rect box;
+};
+
+}  // namespace firetrack::vision::detail
 
 namespace firetrack::vision {
 
@@ -47,12 +82,55 @@ struct LandingDetectorParams {
   // scan without water (the jet has ended and only ground follows).
   double band_half_width_fraction = 0.05;
   double max_gap_fraction = 0.04;
-  // The splash is where the water, beyond the coherent jet, is widest, if
-  // that is at least splash_width_factor times the coherent jet's width
-  // (and at least min_splash_width_px_at_720p).
+  // Beyond the coherent jet, the walk along its path predicted from the
+  // trace (a parabola about eq 13's line). A droplet is at least
+  // droplet_contrast_share of the jet's own contrast over the ground, at
+  // least droplet_ground_sigmas robust sigmas of the ground's texture, and
+  // at least water_contrast_grey. The corridor searched across the path
+  // starts at the jet's width and widens by corridor_growth per pixel
+  // walked, to at most corridor_max_jet_widths jet widths either side.
+  // walk_gap_jet_widths jet widths (at least walk_gap_px_at_720p) without
+  // water end the walk.
+  double droplet_contrast_share = 0.5;
+  double droplet_ground_sigmas = 4.5;
+  double corridor_growth = 0.1;
+  double corridor_max_jet_widths = 3.0;
+  double walk_gap_jet_widths = 5.0;
+  double walk_gap_px_at_720p = 16.0;
+  // The splash: its diameter at least splash_width_factor times the jet's
+  // width and at least min_splash_width_px_at_720p; its radius at most
+  // max_splash_radius_px_at_720p (larger splashes are not reported).
   double splash_width_factor = 1.5;
   double min_splash_width_px_at_720p = 10.0;
+  double max_splash_radius_px_at_720p = 48.0;
+  // Mist and spray cover it: the mean contrast over its disc (clear of the
+  // arriving stream) at least min_splash_contrast_grey above the ground's
+  // median plus 10, at least min_splash_coverage of the disc above that,
+  // and the mean at most max_splash_jet_contrast of the coherent jet's own
+  // contrast (spray is translucent; a white shirt, a car or glare is not).
+  double min_splash_contrast_grey = 12.0;
+  double min_splash_coverage = 0.4;
+  double max_splash_jet_contrast = 0.7;
+  // The stream arriving in it: between min_stream_share (the jet's water
+  // reaches it) and max_stream_share (it holds far more water than the
+  // stream) of the water within its disc.
+  double min_stream_share = 0.02;
+  double max_stream_share = 0.4;
+  // A landing point is reported (found) only at or above this confidence:
+  // 0.5 is every check passed at its limit, above it with a margin. Values
+  // below 0.5 are raised to it.
+  double min_confidence = 0.5;
   FrameQualityLimits quality{250, 0.30, 25, 0.20};
+};
+
+// Why a landing point was, or was not, reported.
+enum class LandingStatus : std::uint8_t {
+  no_jet,             // the frame is unusable, no jet region at the nozzle, or too short a trace
+  trace_lost,         // no splash located anywhere along the walk: the water was lost
+  no_splash,          // splash candidates, but none passed its checks
+  splash_left_frame,  // the water runs off the frame's edge before any splash passed
+  ambiguous,          // a splash, but water goes on beyond it: something bright there
+  landed,             // found: a splash at the end of the water passed every check
 };
 
 struct JetDetection {
@@ -65,10 +143,20 @@ struct JetDetection {
   double a0 = 0.0;
   double a1 = 0.0;
   bool scanned_by_rows = true;
-  std::vector<cv::Point2d> points;  // the M_i of the coherent jet, nozzle first
+  // The M_i of the coherent jet, nozzle first, then the predicted path
+  // every 4 px to the splash.
+  std::vector<cv::Point2d> points;
+  // The landing point is the splash's centre, moved half way across onto
+  // the predicted path. When not found, landing_px and the splash hold the
+  // best candidate's (for display only), or the water's end.
   cv::Point2d splash_centre_px;
   double splash_radius_px = 0.0;
+  // The least of the splash checks' scores, each 1 when passed with a
+  // comfortable margin, 0.5 exactly at its limit and 0 when failed by as
+  // much again; 0 with no splash candidate. found is confidence >=
+  // params.min_confidence.
   double confidence = 0.0;
+  LandingStatus status = LandingStatus::no_jet;
 };
 
 // Grey and colour of a small patch around a trace point.
@@ -100,10 +188,12 @@ class LandingPointDetector {
   GreyStatistics statistics_;
   std::vector<PatchColour> trace_colours_;
   std::vector<double> water_width_px_;  // per trace step
-  std::vector<double> water_cross_px_;  // per trace step: centre of the water across
+  std::vector<double> jet_peak_grey_;   // per trace step: the grey at M_i
   std::vector<double> water_ground_;    // per trace step: the local ground's grey
   std::vector<double> band_values_;
   std::vector<double> band_sorted_;
+  detail::WalkBuffers walk_;
+  detail::SplashBuffers splash_;
 };
 
 }  // namespace firetrack::vision
