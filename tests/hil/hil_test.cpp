@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <map>
 #include <string>
 
 #include "firetrack/app/config.hpp"
@@ -20,22 +19,6 @@ struct IncidentRun {
   IncidentReport report;
   std::string log;  // the transitions, for a failure message
 };
-
-// Scenarios whose figures the controller does not reach yet (issue 4 is
-// open): skipped with the reason, so that ctest lists them as skipped
-// rather than hiding them. Remove a name once its run passes.
-const std::map<std::string, std::string> kKnownOpen = {
-    {"paper_45_45.toml", "final landing error above 0.5 m: the landing point is seen 2 px long"},
-    {"pressure_drift.toml", "final landing error above 0.5 m"},
-    {"edge_radius_60.toml", "final landing error above 0.5 m: the landing point is seen 2 px long"},
-};
-
-#define SKIP_IF_KNOWN_OPEN(name)                                             \
-  do {                                                                       \
-    if (const auto open = kKnownOpen.find(name); open != kKnownOpen.end()) { \
-      GTEST_SKIP() << "open in issue 4: " << open->second;                   \
-    }                                                                        \
-  } while (false)
 
 IncidentRun run_scenario(const std::string& scenario_name) {
   const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
@@ -70,7 +53,6 @@ void expect_first_water_within_30_s(const IncidentRun& run) {
 class PaperLayout : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PaperLayout, FoundAimedAndExtinguished) {
-  SKIP_IF_KNOWN_OPEN(GetParam());
   const IncidentRun result = run_scenario(GetParam());
   expect_extinguished(result);
   expect_first_water_within_30_s(result);
@@ -83,7 +65,6 @@ INSTANTIATE_TEST_SUITE_P(Hil, PaperLayout,
 class Disturbance : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Disturbance, TheClosedLoopStillPutsTheWaterOnTheFire) {
-  SKIP_IF_KNOWN_OPEN(GetParam());
   const IncidentRun result = run_scenario(GetParam());
   expect_extinguished(result);
   expect_first_water_within_30_s(result);
@@ -96,10 +77,7 @@ INSTANTIATE_TEST_SUITE_P(Hil, Disturbance,
 
 class Edge : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(Edge, Extinguished) {
-  SKIP_IF_KNOWN_OPEN(GetParam());
-  expect_extinguished(run_scenario(GetParam()));
-}
+TEST_P(Edge, Extinguished) { expect_extinguished(run_scenario(GetParam())); }
 
 INSTANTIATE_TEST_SUITE_P(Hil, Edge,
                          ::testing::Values("edge_radius_60.toml", "below_robot.toml",
@@ -123,7 +101,6 @@ TEST(HilFalseAlarm, GlareAndReflectionsReleaseNoWater) {
 class Fault : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
-  SKIP_IF_KNOWN_OPEN(GetParam());
   const IncidentRun result = run_scenario(GetParam());
   ASSERT_EQ(result.report.faults.size(), 1u) << result.log;
   ASSERT_TRUE(result.report.faults[0].safe_s) << result.log;
