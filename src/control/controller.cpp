@@ -238,9 +238,7 @@ bool Controller::transition(SupervisorState to, TransitionReason reason, std::st
 }
 
 void Controller::enter_safe_state() {
-  status_.valve_open = false;
-  status_.pump_on = false;
-  water_confirmed_ = false;
+  stop_water();
   valve_opened_at_.reset();
   status_.target_m.reset();
   status_.landing_m.reset();

@@ -183,9 +183,7 @@ void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {
     if (now - spray_started_at_ >= hal::from_seconds(config_.track.open_loop_check_after_s) &&
         transition(SupervisorState::verify, TransitionReason::open_loop_check,
                    "the fire is out of the camera's view at the aim")) {
-      status_.valve_open = false;
-      status_.pump_on = false;
-      water_confirmed_ = false;
+      stop_water();
       enter_verify(now);
     }
     return;
@@ -246,10 +244,14 @@ void Controller::run_soak(hal::Timestamp now, const hal::Frame* frame) {
     track_landing(now, frame);
     return;
   }
+  stop_water();
+  if (transition(SupervisorState::verify, TransitionReason::soak_complete)) enter_verify(now);
+}
+
+void Controller::stop_water() {
   status_.valve_open = false;
   status_.pump_on = false;
   water_confirmed_ = false;
-  if (transition(SupervisorState::verify, TransitionReason::soak_complete)) enter_verify(now);
 }
 
 void Controller::enter_verify(hal::Timestamp now) {

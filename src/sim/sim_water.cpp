@@ -49,14 +49,18 @@ void SimWorld::step_water(double t_s, double dt_s) {
   // jet just closed still falls.
   const bool flowing_now = flowing_at(t_s);
   water_.pressure_mpa = pressure_at(t_s);
+  // The trajectory leaving now: the next parcel, and the jet drawn in the
+  // air while any water is out. Nothing to fly with the valve long closed.
   std::optional<geometry::JetLanding> leaving;
-  if (flowing_now) {
+  if (flowing_now || !parcels_.empty()) {
     geometry::JetParameters parameters = jet_parameters_;
     parameters.pressure_mpa = water_.pressure_mpa;
     const geometry::JetBallistics jet(geometry::RobotKinematics(true_robot_), parameters);
     if (const auto result = jet.trajectory(true_joints(), kTrajectorySampleS, trajectory_)) {
       leaving = *result;
-      parcels_.push_back({t_s + result->flight_time_s, result->ground_m, result->flight_time_s});
+      if (flowing_now) {
+        parcels_.push_back({t_s + result->flight_time_s, result->ground_m, result->flight_time_s});
+      }
     }
   }
   // Landing times need not increase with emission (a lowered nozzle's water
@@ -82,25 +86,15 @@ void SimWorld::step_water(double t_s, double dt_s) {
   }
 
   rendered_jet_.present = false;
-  if (leaving || !parcels_.empty()) {
+  if (leaving) {
     // The jet in the air, drawn along the trajectory leaving now: the points
     // whose water left the nozzle while it was flowing (a jet just opened
     // has not yet landed; a jet just closed still falls).
-    if (!leaving) {
-      geometry::JetParameters parameters = jet_parameters_;
-      parameters.pressure_mpa = water_.pressure_mpa;
-      const geometry::JetBallistics jet(geometry::RobotKinematics(true_robot_), parameters);
-      if (const auto result = jet.trajectory(true_joints(), kTrajectorySampleS, trajectory_)) {
-        leaving = *result;
-      }
-    }
     rendered_jet_.trajectory_m.clear();
-    if (leaving) {
-      for (std::size_t k = 0; k < trajectory_.size(); ++k) {
-        const double age_s = static_cast<double>(k) * kTrajectorySampleS;
-        if (age_s <= leaving->flight_time_s && flowing_at(t_s - age_s)) {
-          rendered_jet_.trajectory_m.push_back(trajectory_[k]);
-        }
+    for (std::size_t k = 0; k < trajectory_.size(); ++k) {
+      const double age_s = static_cast<double>(k) * kTrajectorySampleS;
+      if (age_s <= leaving->flight_time_s && flowing_at(t_s - age_s)) {
+        rendered_jet_.trajectory_m.push_back(trajectory_[k]);
       }
     }
     rendered_jet_.present = rendered_jet_.trajectory_m.size() >= 2;

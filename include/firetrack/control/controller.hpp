@@ -122,6 +122,8 @@ class Controller {
   // The joint command that puts a ground point at the camera's centre.
   geometry::JointAngles view_command(const Eigen::Vector2d& ground_m) const;
   void enter_verify(hal::Timestamp now);
+  // Valve closed, pump off, the flow no longer expected.
+  void stop_water();
   // The centre of what burns under a flame candidate, not its near rim.
   std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
                                              const geometry::JointAngles& at_capture) const;
