@@ -1,5 +1,7 @@
 #include "firetrack/app/control_section.hpp"
 
+#include "table_integers.hpp"
+
 namespace firetrack::app {
 namespace {
 
@@ -11,10 +13,6 @@ using config::TableReader;
 const NumberRange kSeconds = NumberRange::between(0.0, 600.0);
 const NumberRange kPositiveSeconds = NumberRange::positive(600.0);
 const NumberRange kSpeed = NumberRange::positive(360.0);
-
-int read_int(TableReader& table, std::string_view key, int current, int min, int max) {
-  return static_cast<int>(table.integer_or(key, current, min, max));
-}
 
 void read_input(TableReader& table, control::InputWiring& wiring) {
   wiring.active_high = table.boolean_or("active_high", wiring.active_high);

@@ -1,15 +1,13 @@
 #include "firetrack/app/vision_config.hpp"
 
+#include "table_integers.hpp"
+
 namespace firetrack::app {
 
 namespace {
 
 using config::NumberRange;
 using config::TableReader;
-
-int read_int(TableReader& table, std::string_view key, int current, int min, int max) {
-  return static_cast<int>(table.integer_or(key, current, min, max));
-}
 
 void read_flame(TableReader& table, vision::FlameDetectorParams& flame) {
   flame.reduction = read_int(table, "reduction", flame.reduction, 1, 4);
