@@ -92,12 +92,10 @@ struct PendingShot {
 
 }  // namespace
 
-control::ControlConfig control_config_for(const FiretrackConfig& config) { return config.control; }
-
 IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
                             const IncidentOptions& options) {
   const auto wall_started = std::chrono::steady_clock::now();
-  const control::ControlConfig control_config = control_config_for(config);
+  const control::ControlConfig& control_config = config.control;
   sim::SimWiring wiring;
   wiring.alarm_active_high = control_config.fire_alarm.active_high;
   wiring.estop_active_high = control_config.estop.active_high;

@@ -66,10 +66,6 @@ struct IncidentOptions {
   std::optional<std::filesystem::path> record_dir;
 };
 
-// The control configuration the simulator runs with: the file's [control]
-// section with its [vision] parameters.
-control::ControlConfig control_config_for(const FiretrackConfig& config);
-
 IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
                             const IncidentOptions& options = {});
 
