@@ -111,6 +111,32 @@ void read_soak(TableReader& table, control::SoakConfig& soak) {
   table.reject_unknown_keys();
 }
 
+// One key per fault reason, each naming its safe state; a key that is not
+// a fault's name is left unread and so reported as unknown.
+void read_safe_states(TableReader& table, control::FaultConfig& faults) {
+  for (int index = 0; index <= static_cast<int>(control::TransitionReason::output_failed);
+       ++index) {
+    const auto fault = static_cast<control::TransitionReason>(index);
+    const std::string key(control::name(fault));
+    if (!control::is_fault_reason(fault) || !table.has(key)) continue;
+    const std::string value =
+        table.choice_or(key, "stop", {"stop", "stop_and_disable", "keep_water"});
+    control::SafeState safe_state = control::SafeState::stop;
+    if (value == "stop_and_disable") safe_state = control::SafeState::stop_and_disable;
+    if (value == "keep_water") {
+      if (!control::fail_operational_allowed(fault)) {
+        table.report(key,
+                     "\"keep_water\" is not allowed for this fault: only camera_stall, "
+                     "camera_failed and filter_not_in_position may keep the water on");
+        continue;
+      }
+      safe_state = control::SafeState::keep_water;
+    }
+    faults.safe_state[fault] = safe_state;
+  }
+  table.reject_unknown_keys();
+}
+
 void read_faults(TableReader& table, control::FaultConfig& faults) {
   const NumberRange short_time = NumberRange::positive(10.0);
   faults.camera_stall_s = table.number_or("camera_stall_s", faults.camera_stall_s, short_time);
@@ -119,6 +145,25 @@ void read_faults(TableReader& table, control::FaultConfig& faults) {
   faults.filter_settle_s =
       table.number_or("filter_settle_s", faults.filter_settle_s, NumberRange::between(0.0, 10.0));
   faults.flow_loss_s = table.number_or("flow_loss_s", faults.flow_loss_s, short_time);
+  faults.fail_operational_max_s =
+      table.number_or("fail_operational_max_s", faults.fail_operational_max_s, kPositiveSeconds);
+  if (auto safe_states = table.optional_table("safe_state")) read_safe_states(*safe_states, faults);
+  table.reject_unknown_keys();
+}
+
+void read_incident(TableReader& table, control::IncidentConfig& incident) {
+  const std::string cleared = table.choice_or(
+      "on_alarm_cleared",
+      incident.on_alarm_cleared == control::AlarmClearedAction::stop ? "stop" : "finish",
+      {"stop", "finish"});
+  incident.on_alarm_cleared =
+      cleared == "finish" ? control::AlarmClearedAction::finish : control::AlarmClearedAction::stop;
+  const std::string after = table.choice_or(
+      "after_fires_out",
+      incident.after_fires_out == control::AfterFiresOut::idle ? "idle" : "keep_scanning",
+      {"keep_scanning", "idle"});
+  incident.after_fires_out =
+      after == "idle" ? control::AfterFiresOut::idle : control::AfterFiresOut::keep_scanning;
   table.reject_unknown_keys();
 }
 
@@ -139,6 +184,7 @@ void read_control(TableReader& table, control::ControlConfig& control) {
   if (auto track = table.optional_table("track")) read_track(*track, control.track);
   if (auto soak = table.optional_table("soak")) read_soak(*soak, control.soak);
   if (auto faults = table.optional_table("faults")) read_faults(*faults, control.faults);
+  if (auto incident = table.optional_table("incident")) read_incident(*incident, control.incident);
   table.reject_unknown_keys();
 }
 

@@ -36,6 +36,29 @@ class Checker {
 
 }  // namespace
 
+bool fail_operational_allowed(TransitionReason fault) {
+  switch (fault) {
+    case TransitionReason::camera_stall:
+    case TransitionReason::camera_failed:
+    case TransitionReason::filter_not_in_position:
+      return true;
+    default:
+      // The e-stop always stops; a drive fault or a lost drive may leave the
+      // nozzle moving; without flow there is no water to keep; a failed
+      // output may already have closed the valve or be stuck open.
+      return false;
+  }
+}
+
+SafeState safe_state_for(const FaultConfig& faults, TransitionReason fault) {
+  const auto found = faults.safe_state.find(fault);
+  if (found == faults.safe_state.end()) return SafeState::stop;
+  if (found->second == SafeState::keep_water && !fail_operational_allowed(fault)) {
+    return SafeState::stop;
+  }
+  return found->second;
+}
+
 std::vector<std::string> validate(const ControlConfig& config) {
   Checker check;
   check.positive("frame_rate_hz", config.frame_rate_hz);
@@ -80,6 +103,17 @@ std::vector<std::string> validate(const ControlConfig& config) {
   check.positive("faults.filter_travel_s", config.faults.filter_travel_s);
   check.non_negative("faults.filter_settle_s", config.faults.filter_settle_s);
   check.positive("faults.flow_loss_s", config.faults.flow_loss_s);
+  check.positive("faults.fail_operational_max_s", config.faults.fail_operational_max_s);
+  for (const auto& [fault, safe_state] : config.faults.safe_state) {
+    const std::string key = "faults.safe_state." + std::string(name(fault));
+    if (!is_fault_reason(fault)) {
+      check.problems.push_back(key + ": not a fault");
+    } else if (safe_state == SafeState::keep_water && !fail_operational_allowed(fault)) {
+      check.problems.push_back(key +
+                               " = \"keep_water\": not allowed for this fault (the water "
+                               "cannot be trusted to go where it was aimed, or must stop)");
+    }
+  }
   if (const std::string tracker = vision::validate(config.tracker); !tracker.empty()) {
     check.problems.push_back("tracker: " + tracker);
   }

@@ -76,17 +76,10 @@ void Controller::step() {
   }
   read_inputs(now);
 
-  std::string detail;
-  std::optional<TransitionReason> fault;
-  if (result == hal::CameraResult::failed) {
-    fault = TransitionReason::camera_failed;
-    detail = devices_.camera.error();
-  } else {
-    fault = detect_fault(now, detail);
-  }
-  if (fault && status_.state != SupervisorState::fault) {
-    status_.fault = *fault;
-    transition(SupervisorState::fault, *fault, detail);
+  const std::vector<ActiveFault> faults = active_faults(now, result);
+  if (!faults.empty() && status_.state != SupervisorState::fault) {
+    status_.fault = faults.front().reason;
+    transition(SupervisorState::fault, faults.front().reason, faults.front().detail);
   }
 
   if (maintenance_requested_ && status_.state != SupervisorState::maintenance &&
@@ -117,15 +110,7 @@ void Controller::step() {
       run_verify(now, usable);
       break;
     case SupervisorState::fault:
-      if (reset_requested_ && !fault) {
-        devices_.azimuth.reset_fault();
-        devices_.elevation.reset_fault();
-        devices_.azimuth.enable();
-        devices_.elevation.enable();
-        request_filter(hal::FilterPosition::ir_in, now);
-        status_.fault.reset();
-        transition(SupervisorState::idle, TransitionReason::reset);
-      }
+      run_fault(now, faults);
       break;
     case SupervisorState::maintenance:
       if (!maintenance_requested_) {
@@ -135,6 +120,12 @@ void Controller::step() {
   }
   reset_requested_ = false;
   write_outputs();
+  if (!failed_outputs_.empty() && status_.state != SupervisorState::fault) {
+    // Now, not next cycle: the rest of the safe state must not wait.
+    status_.fault = TransitionReason::output_failed;
+    transition(SupervisorState::fault, TransitionReason::output_failed,
+               "could not write: " + failed_outputs_);
+  }
   status_.last_cycle_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_started)
           .count();
@@ -152,32 +143,45 @@ void Controller::read_inputs(hal::Timestamp now) {
   joint_history_next_ = (joint_history_next_ + 1) % joint_history_.size();
 }
 
-std::optional<TransitionReason> Controller::detect_fault(hal::Timestamp now, std::string& detail) {
+std::vector<Controller::ActiveFault> Controller::active_faults(hal::Timestamp now,
+                                                               hal::CameraResult camera) {
+  std::vector<ActiveFault> faults;
   if (status_.estop) {
-    detail = "e-stop input asserted (or unreadable)";
-    return TransitionReason::estop;
+    faults.push_back({TransitionReason::estop, "e-stop input asserted (or unreadable)"});
   }
   for (const hal::AxisStatus* axis : {&azimuth_, &elevation_}) {
     const char* which = axis == &azimuth_ ? "joint 1" : "joint 2";
     if (axis->fault == hal::AxisFault::communication_lost) {
-      detail = std::string(which) + ": " + axis->fault_detail;
-      return TransitionReason::axis_communication_lost;
+      faults.push_back({TransitionReason::axis_communication_lost,
+                        std::string(which) + ": " + axis->fault_detail});
+    } else if (axis->fault != hal::AxisFault::none) {
+      faults.push_back(
+          {TransitionReason::axis_fault, std::string(which) + ": " + axis->fault_detail});
     }
-    if (axis->fault != hal::AxisFault::none) {
-      detail = std::string(which) + ": " + axis->fault_detail;
-      return TransitionReason::axis_fault;
+  }
+  if (!failed_outputs_.empty()) {
+    faults.push_back({TransitionReason::output_failed, "could not write: " + failed_outputs_});
+  }
+  if (status_.valve_open && water_confirmed_) {
+    // Timed from the raw drop, not the debounced one: the debounce only
+    // hides chatter, and stacking both delays would hold the fault back.
+    const auto missing_since = flow_.inactive_since();
+    if (missing_since && now - *missing_since >= hal::from_seconds(config_.faults.flow_loss_s)) {
+      faults.push_back(
+          {TransitionReason::flow_lost, "the flow switch dropped while the valve was open"});
     }
+  }
+  if (camera == hal::CameraResult::failed) {
+    faults.push_back({TransitionReason::camera_failed, devices_.camera.error()});
   }
   const hal::Timestamp last_frame = last_frame_at_.value_or(started_at_);
   if (now - last_frame > hal::from_seconds(config_.faults.camera_stall_s)) {
     std::ostringstream message;
     message << "no frame for " << hal::seconds(now - last_frame) << " s";
-    detail = message.str();
-    return TransitionReason::camera_stall;
+    faults.push_back({TransitionReason::camera_stall, message.str()});
   }
   if (filter_.fault) {
-    detail = "filter: " + *filter_.fault;
-    return TransitionReason::filter_not_in_position;
+    faults.push_back({TransitionReason::filter_not_in_position, "filter: " + *filter_.fault});
   }
   if (filter_requested_at_) {
     const hal::Duration elapsed = now - *filter_requested_at_;
@@ -185,27 +189,14 @@ std::optional<TransitionReason> Controller::detect_fault(hal::Timestamp now, std
       filter_requested_at_.reset();
     } else if (filter_.position == filter_from_ &&
                elapsed > hal::from_seconds(config_.faults.filter_leave_s)) {
-      detail = "filter did not leave its position";
-      return TransitionReason::filter_not_in_position;
+      faults.push_back(
+          {TransitionReason::filter_not_in_position, "filter did not leave its position"});
     } else if (elapsed > hal::from_seconds(config_.faults.filter_travel_s)) {
-      detail = "filter did not reach its position in time";
-      return TransitionReason::filter_not_in_position;
+      faults.push_back(
+          {TransitionReason::filter_not_in_position, "filter did not reach its position in time"});
     }
   }
-  if (status_.valve_open && water_confirmed_) {
-    // Timed from the raw drop, not the debounced one: the debounce only
-    // hides chatter, and stacking both delays would hold the fault back.
-    const auto missing_since = flow_.inactive_since();
-    if (missing_since && now - *missing_since >= hal::from_seconds(config_.faults.flow_loss_s)) {
-      detail = "the flow switch dropped while the valve was open";
-      return TransitionReason::flow_lost;
-    }
-  }
-  if (output_failed_) {
-    detail = "an output could not be written";
-    return TransitionReason::output_failed;
-  }
-  return std::nullopt;
+  return faults;
 }
 
 void Controller::write_outputs() {
@@ -213,14 +204,18 @@ void Controller::write_outputs() {
   const bool fire_confirmed = std::any_of(fires_.begin(), fires_.end(), [](const KnownFire& fire) {
     return fire.inside_radius && !fire.out;
   });
-  bool ok = true;
-  ok &= devices_.valve.write(status_.valve_open == config_.valve_active_high);
-  ok &= devices_.pump.write(status_.pump_on == config_.pump_active_high);
-  ok &= devices_.fire_confirmed_relay.write(fire_confirmed == config_.relays_active_high);
-  ok &= devices_.spraying_relay.write(spraying == config_.relays_active_high);
-  ok &= devices_.fault_relay.write((status_.state == SupervisorState::fault) ==
-                                   config_.relays_active_high);
-  output_failed_ = !ok;
+  failed_outputs_.clear();
+  const auto write = [this](hal::DigitalOut& output, bool high, const char* what) {
+    if (!output.write(high))
+      failed_outputs_ += failed_outputs_.empty() ? what : std::string(", ") + what;
+  };
+  write(devices_.valve, status_.valve_open == config_.valve_active_high, "valve");
+  write(devices_.pump, status_.pump_on == config_.pump_active_high, "pump");
+  write(devices_.fire_confirmed_relay, fire_confirmed == config_.relays_active_high,
+        "fire-confirmed relay");
+  write(devices_.spraying_relay, spraying == config_.relays_active_high, "spraying relay");
+  write(devices_.fault_relay,
+        (status_.state == SupervisorState::fault) == config_.relays_active_high, "fault relay");
 }
 
 bool Controller::transition(SupervisorState to, TransitionReason reason, std::string detail) {
@@ -230,8 +225,9 @@ bool Controller::transition(SupervisorState to, TransitionReason reason, std::st
   transitions_.push_back({now, from, to, reason, std::move(detail)});
   status_.state = to;
   state_since_ = now;
-  if (to == SupervisorState::fault || to == SupervisorState::maintenance ||
-      to == SupervisorState::idle) {
+  if (to == SupervisorState::fault) {
+    enter_fault_state(reason, now);
+  } else if (to == SupervisorState::maintenance || to == SupervisorState::idle) {
     enter_safe_state();
   }
   return true;
@@ -246,6 +242,74 @@ void Controller::enter_safe_state() {
   halt_axes();
   // Outputs now, not at the end of the cycle: the safe state must not wait.
   write_outputs();
+}
+
+void Controller::enter_fault_state(TransitionReason fault, hal::Timestamp now) {
+  const SafeState safe_state = safe_state_for(config_.faults, fault);
+  if (safe_state == SafeState::keep_water && status_.valve_open && water_confirmed_) {
+    // Fail-operational: the aim holds, the water stays on the fire.
+    halt_axes();
+    kept_water_until_ = now + hal::from_seconds(config_.faults.fail_operational_max_s);
+    status_.water_kept_in_fault = true;
+    write_outputs();
+    return;
+  }
+  enter_safe_state();
+  disable_axes_when_halted_ = safe_state == SafeState::stop_and_disable;
+}
+
+void Controller::run_fault(hal::Timestamp now, const std::vector<ActiveFault>& faults) {
+  if (kept_water_until_) {
+    // Any fault not configured to keep the water, the time running out or
+    // the alarm clearing closes it.
+    bool close = now >= *kept_water_until_ || !status_.alarm;
+    for (const ActiveFault& fault : faults) {
+      close |= safe_state_for(config_.faults, fault.reason) != SafeState::keep_water;
+    }
+    if (close) {
+      kept_water_until_.reset();
+      status_.water_kept_in_fault = false;
+      stop_water();
+      valve_opened_at_.reset();
+      write_outputs();
+    }
+  }
+  for (const ActiveFault& fault : faults) {
+    if (safe_state_for(config_.faults, fault.reason) == SafeState::stop_and_disable) {
+      disable_axes_when_halted_ = true;
+    }
+  }
+  if (disable_axes_when_halted_ && std::abs(azimuth_.velocity_dps) < 0.01 &&
+      std::abs(elevation_.velocity_dps) < 0.01) {
+    devices_.azimuth.disable();
+    devices_.elevation.disable();
+    disable_axes_when_halted_ = false;
+  }
+  if (reset_requested_ && faults.empty()) {
+    devices_.azimuth.reset_fault();
+    devices_.elevation.reset_fault();
+    devices_.azimuth.enable();
+    devices_.elevation.enable();
+    request_filter(hal::FilterPosition::ir_in, now);
+    status_.fault.reset();
+    kept_water_until_.reset();
+    status_.water_kept_in_fault = false;
+    disable_axes_when_halted_ = false;
+    transition(SupervisorState::idle, TransitionReason::reset);
+  }
+}
+
+bool Controller::alarm_cleared_ends_incident() {
+  if (status_.alarm) return false;
+  const bool spraying_a_fire = status_.state == SupervisorState::compensate ||
+                               status_.state == SupervisorState::spray_track ||
+                               status_.state == SupervisorState::soak ||
+                               status_.state == SupervisorState::verify;
+  if (spraying_a_fire && config_.incident.on_alarm_cleared == AlarmClearedAction::finish) {
+    return false;
+  }
+  transition(SupervisorState::idle, TransitionReason::alarm_cleared);
+  return true;
 }
 
 bool Controller::trusted(const hal::Frame& frame, hal::FilterPosition wanted) const {

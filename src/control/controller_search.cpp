@@ -24,7 +24,10 @@ std::string describe_point(const Eigen::Vector2d& point_m) {
 
 void Controller::run_idle(hal::Timestamp now) {
   request_filter(hal::FilterPosition::ir_in, now);
-  if (status_.alarm && transition(SupervisorState::scan, TransitionReason::alarm_raised)) {
+  if (!status_.alarm) await_alarm_release_ = false;
+  if (status_.alarm && !await_alarm_release_ &&
+      transition(SupervisorState::scan, TransitionReason::alarm_raised)) {
+    rings_since_fire_out_.reset();
     fires_.clear();
     ignored_m_.clear();
     enter_scan(false);
@@ -119,6 +122,13 @@ void Controller::run_scan(hal::Timestamp now, const hal::Frame* frame) {
     // start again from the inside while the alarm lasts.
     ring_ = (ring_ + 1) % plan_.rings.size();
     sweep_forward_ = !sweep_forward_;
+    if (rings_since_fire_out_ && ++*rings_since_fire_out_ > plan_.rings.size() &&
+        config_.incident.after_fires_out == AfterFiresOut::idle &&
+        transition(SupervisorState::idle, TransitionReason::fires_out,
+                   "a full scan found no further fire")) {
+      await_alarm_release_ = true;
+      return;
+    }
     enter_scan(true);
   }
 }

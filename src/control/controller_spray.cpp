@@ -72,6 +72,7 @@ void Controller::aim_at(const geometry::JointAngles& command, double speed_dps,
 
 void Controller::enter_compensate(std::size_t fire, hal::Timestamp now) {
   target_fire_ = fire;
+  rings_since_fire_out_.reset();
   const Eigen::Vector2d target = fires_[fire].ground_m;
   status_.target_m = target;
   const geometry::AimSolution aim = model_.aim_solver.aim(target, status_.joints.theta1_deg);
@@ -85,10 +86,7 @@ void Controller::enter_compensate(std::size_t fire, hal::Timestamp now) {
 }
 
 void Controller::run_compensate(hal::Timestamp now) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   if (!valve_opened_at_) {
     if (!axes_on(command_, config_.compensate.on_target_tolerance_deg)) return;
     status_.pump_on = config_.compensate.use_pump;
@@ -166,10 +164,7 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
 }
 
 void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   if (spray_phase_ == SprayPhase::ir_check) {
     ir_check(now, frame);
     return;
@@ -235,10 +230,7 @@ void Controller::ir_check(hal::Timestamp now, const hal::Frame* frame) {
 }
 
 void Controller::run_soak(hal::Timestamp now, const hal::Frame* frame) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   if (now - state_since_ < hal::from_seconds(config_.soak.soak_s)) {
     // Soaking puts the water where the fire was: keep the landing on it.
     track_landing(now, frame);
@@ -268,10 +260,7 @@ void Controller::enter_verify(hal::Timestamp now) {
 }
 
 void Controller::run_verify(hal::Timestamp now, const hal::Frame* frame) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   request_filter(hal::FilterPosition::ir_in, now);
   const Eigen::Vector2d target = fires_[target_fire_].ground_m;
   if (!verify_looking_since_) {
@@ -298,7 +287,10 @@ void Controller::run_verify(hal::Timestamp now, const hal::Frame* frame) {
   }
   if (now - *verify_looking_since_ >= hal::from_seconds(config_.soak.verify_s)) {
     fires_[target_fire_].out = true;
-    if (transition(SupervisorState::scan, TransitionReason::fire_out)) enter_scan(false);
+    if (transition(SupervisorState::scan, TransitionReason::fire_out)) {
+      rings_since_fire_out_ = 0;
+      enter_scan(false);
+    }
   }
 }
 

@@ -52,6 +52,8 @@ std::string_view name(TransitionReason reason) {
       return "soak_complete";
     case TransitionReason::fire_out:
       return "fire_out";
+    case TransitionReason::fires_out:
+      return "fires_out";
     case TransitionReason::flame_reappeared:
       return "flame_reappeared";
     case TransitionReason::maintenance_requested:
@@ -97,6 +99,15 @@ bool is_fault_reason(TransitionReason reason) {
     default:
       return false;
   }
+}
+
+std::optional<TransitionReason> reason_from_name(std::string_view text) {
+  // output_failed is the enum's last member.
+  for (int index = 0; index <= static_cast<int>(TransitionReason::output_failed); ++index) {
+    const auto reason = static_cast<TransitionReason>(index);
+    if (name(reason) == text) return reason;
+  }
+  return std::nullopt;
 }
 
 }  // namespace firetrack::control

@@ -39,6 +39,7 @@ std::vector<Transition> build_table() {
       {S::spray_track, S::verify, R::open_loop_check},
       {S::soak, S::fault, R::flow_lost},
       {S::verify, S::scan, R::fire_out},
+      {S::scan, S::idle, R::fires_out},
       {S::verify, S::compensate, R::flame_reappeared},
       {S::idle, S::maintenance, R::maintenance_requested},
       {S::fault, S::maintenance, R::maintenance_requested},

@@ -77,6 +77,14 @@ class SimWorld::Camera final : public hal::Camera {
         ++next_index_;  // a stalled camera delivers nothing
         continue;
       }
+      if (world_.fault_active(FaultKind::camera_failed, capture_s)) {
+        // The device reports an error where the frame was due, as a V4L2
+        // driver's dequeue fails once the camera has gone.
+        world_.advance_to(std::max(delivery_s, world_.now_s_));
+        ++next_index_;
+        error_ = "simulated camera: VIDIOC_DQBUF failed: Input/output error";
+        return hal::CameraResult::failed;
+      }
       world_.advance_to(capture_s);
       world_.render_frame(next_index_);
       const hal::FilterStatus filter = world_.filter_.status();
@@ -94,10 +102,11 @@ class SimWorld::Camera final : public hal::Camera {
       return hal::CameraResult::frame;
     }
   }
-  std::string error() const override { return {}; }
+  std::string error() const override { return error_; }
 
  private:
   SimWorld& world_;
+  std::string error_;
   std::uint64_t next_index_ = 0;
 };
 
@@ -170,6 +179,25 @@ void SimWorld::apply_faults(double t_s) {
   azimuth_.set_drive_fault(fault_active(FaultKind::axis_fault, t_s, 1));
   elevation_.set_drive_fault(fault_active(FaultKind::axis_fault, t_s, 2));
   filter_.set_jammed(fault_active(FaultKind::filter_stuck, t_s));
+  for (auto [name, output] :
+       {std::pair{"valve", &valve_}, std::pair{"pump", &pump_},
+        std::pair{"fire_confirmed_relay", &fire_relay_},
+        std::pair{"spraying_relay", &spraying_relay_}, std::pair{"fault_relay", &fault_relay_}}) {
+    output->failing = output_fault_active(name, t_s);
+    // A failed output driver de-energises its line: a normally-closed
+    // valve (wired active high, as recommended) closes, a pump stops.
+    if (output->failing) output->high = false;
+  }
+}
+
+bool SimWorld::output_fault_active(std::string_view output, double t_s) const {
+  for (const ScenarioFault& fault : scenario_.faults) {
+    if (fault.kind != FaultKind::output_failed || fault.output != output) continue;
+    if (t_s >= fault.at_s && (!fault.duration_s || t_s < fault.at_s + *fault.duration_s)) {
+      return true;
+    }
+  }
+  return false;
 }
 
 void SimWorld::advance_to(double t_s) {

@@ -345,6 +345,48 @@ choice = "biggest"
   EXPECT_THAT(message, HasSubstr("site.toml:22: control.locate.choice: must be one of"));
 }
 
+TEST(ControlConfig, SafeStatesAndTheIncidentsEndAreRead) {
+  const auto config = parse_config(kValid + R"(
+[control.faults]
+fail_operational_max_s = 30
+[control.faults.safe_state]
+camera_stall = "keep_water"
+estop = "stop_and_disable"
+[control.incident]
+on_alarm_cleared = "finish"
+after_fires_out = "idle"
+)",
+                                   "site.toml");
+  using firetrack::control::SafeState;
+  using firetrack::control::TransitionReason;
+  const firetrack::control::ControlConfig& control = config.control;
+  EXPECT_EQ(control.faults.fail_operational_max_s, 30.0);
+  EXPECT_EQ(safe_state_for(control.faults, TransitionReason::camera_stall), SafeState::keep_water);
+  EXPECT_EQ(safe_state_for(control.faults, TransitionReason::estop), SafeState::stop_and_disable);
+  EXPECT_EQ(safe_state_for(control.faults, TransitionReason::flow_lost), SafeState::stop);
+  EXPECT_EQ(control.incident.on_alarm_cleared, firetrack::control::AlarmClearedAction::finish);
+  EXPECT_EQ(control.incident.after_fires_out, firetrack::control::AfterFiresOut::idle);
+}
+
+TEST(ControlConfig, KeepingTheWaterOnIsRefusedWhereItCannotBeTrusted) {
+  const std::string message = error_of(kValid + R"(
+[control.faults.safe_state]
+estop = "keep_water"
+flow_lost = "keep_water"
+camera_stal = "stop"
+filter_not_in_position = "hold"
+)");
+  EXPECT_THAT(message, HasSubstr("site.toml:19: control.faults.safe_state.estop: \"keep_water\" "
+                                 "is not allowed for this fault"));
+  EXPECT_THAT(message,
+              HasSubstr("site.toml:20: control.faults.safe_state.flow_lost: \"keep_water\""));
+  EXPECT_THAT(message,
+              HasSubstr("site.toml:21: control.faults.safe_state.camera_stal: unknown key"));
+  EXPECT_THAT(
+      message,
+      HasSubstr("site.toml:22: control.faults.safe_state.filter_not_in_position: must be one of"));
+}
+
 TEST(ControlConfig, RulesAcrossKeysAreChecked) {
   const std::string message = error_of(kValid + R"(
 [control.scan]

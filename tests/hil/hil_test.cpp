@@ -8,6 +8,7 @@
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/sim_incident.hpp"
+#include "firetrack/control/control_config.hpp"
 #include "firetrack/sim/scenario.hpp"
 
 namespace firetrack::app {
@@ -98,26 +99,113 @@ TEST(HilFalseAlarm, GlareAndReflectionsReleaseNoWater) {
   EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
 }
 
-class Fault : public ::testing::TestWithParam<const char*> {};
+struct FaultCase {
+  const char* scenario;
+  const char* reason;  // the supervisor's fault reason
+};
+
+class Fault : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
-  const IncidentRun result = run_scenario(GetParam());
+  const IncidentRun result = run_scenario(GetParam().scenario);
   ASSERT_EQ(result.report.faults.size(), 1u) << result.log;
   ASSERT_TRUE(result.report.faults[0].safe_s) << result.log;
   EXPECT_LE(*result.report.faults[0].safe_s, 0.2) << result.log;
   // It struck while spraying: water had been released.
   EXPECT_GT(result.report.water_released_s, 0.0) << result.log;
-  bool faulted = false;
+  std::string fault_reason;
   for (const TransitionReport& transition : result.report.transitions) {
-    faulted |= transition.to == "fault";
+    if (transition.to == "fault") fault_reason = transition.reason;
   }
-  EXPECT_TRUE(faulted) << result.log;
+  EXPECT_EQ(fault_reason, GetParam().reason) << result.log;
 }
 
-INSTANTIATE_TEST_SUITE_P(Hil, Fault,
-                         ::testing::Values("fault_camera_stall.toml", "fault_axis_comm_loss.toml",
-                                           "fault_axis_drive.toml", "fault_filter_stuck.toml",
-                                           "fault_flow_lost.toml", "fault_estop.toml"));
+INSTANTIATE_TEST_SUITE_P(
+    Hil, Fault,
+    ::testing::Values(FaultCase{"fault_camera_stall.toml", "camera_stall"},
+                      FaultCase{"fault_camera_failed.toml", "camera_failed"},
+                      FaultCase{"fault_axis_comm_loss.toml", "axis_communication_lost"},
+                      FaultCase{"fault_axis_drive.toml", "axis_fault"},
+                      FaultCase{"fault_filter_stuck.toml", "filter_not_in_position"},
+                      FaultCase{"fault_flow_lost.toml", "flow_lost"},
+                      FaultCase{"fault_estop.toml", "estop"},
+                      FaultCase{"fault_output_failed.toml", "output_failed"}),
+    [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(info.param.reason); });
+
+// Configured fail-operational, a camera stall leaves the water on the fire
+// at the held aim for fail_operational_max_s, then closes it; any other
+// fault closes it at once.
+TEST(HilFailOperational, ACameraStallKeepsTheWaterOnForTheConfiguredTimeOnly) {
+  const sim::Scenario scenario =
+      sim::load_scenario(kSource / "scenarios" / "fault_camera_stall.toml");
+  const FiretrackConfig stopping = load_config(kSource / "config" / "sim.toml");
+  FiretrackConfig keeping = stopping;
+  keeping.control.faults.safe_state[control::TransitionReason::camera_stall] =
+      control::SafeState::keep_water;
+  keeping.control.faults.fail_operational_max_s = 15.0;
+
+  const IncidentReport stopped = run_incident(stopping, scenario);
+  const IncidentReport kept = run_incident(keeping, scenario);
+  const std::string log = to_json(kept).dump(1);
+  ASSERT_EQ(kept.faults.size(), 1u) << log;
+  ASSERT_TRUE(kept.faults[0].safe_s) << log;
+  // The water closes, and the axes are halted, once the kept time is over.
+  EXPECT_NEAR(*kept.faults[0].safe_s, 15.0, 0.3) << log;
+  EXPECT_NEAR(kept.water_released_s - stopped.water_released_s, 15.0, 0.5) << log;
+
+  sim::Scenario then_estop = scenario;
+  then_estop.faults.push_back({sim::FaultKind::estop, 45.0, std::nullopt, 1, "valve"});
+  const IncidentReport estopped = run_incident(keeping, then_estop);
+  const std::string estop_log = to_json(estopped).dump(1);
+  ASSERT_EQ(estopped.faults.size(), 2u) << estop_log;
+  ASSERT_EQ(estopped.faults[1].kind, "estop") << estop_log;
+  ASSERT_TRUE(estopped.faults[1].safe_s) << estop_log;
+  EXPECT_LE(*estopped.faults[1].safe_s, 0.2) << estop_log;
+}
+
+// The alarm cleared while spraying a fire that is hard to put out: by
+// default the water stops; configured to finish, the fire is put out first.
+TEST(HilIncidentEnd, TheAlarmClearingStopsTheWaterOrLetsTheFireBeFinished) {
+  sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "fault_camera_stall.toml");
+  scenario.faults.clear();
+  scenario.alarm.clear_s = 30.0;
+  FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+
+  const IncidentReport stopped = run_incident(config, scenario);
+  const std::string stopped_log = to_json(stopped).dump(1);
+  EXPECT_EQ(stopped.outcome, "burning") << stopped_log;
+  ASSERT_FALSE(stopped.transitions.empty());
+  EXPECT_EQ(stopped.transitions.back().from, "spray_track") << stopped_log;
+  EXPECT_EQ(stopped.transitions.back().reason, "alarm_cleared") << stopped_log;
+
+  config.control.incident.on_alarm_cleared = control::AlarmClearedAction::finish;
+  const IncidentReport finished = run_incident(config, scenario);
+  const std::string finished_log = to_json(finished).dump(1);
+  EXPECT_EQ(finished.outcome, "extinguished") << finished_log;
+  ASSERT_FALSE(finished.transitions.empty());
+  EXPECT_EQ(finished.transitions.back().to, "idle") << finished_log;
+  EXPECT_GT(finished.water_released_s, stopped.water_released_s + 20.0) << finished_log;
+}
+
+// Configured to idle after the fires are out, one full scan after the last
+// fire looks for others; then the robot waits for a new alarm although this
+// one is still raised.
+TEST(HilIncidentEnd, AfterTheFiresAreOutOneFullScanThenIdleIfConfigured) {
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "paper_25_25.toml");
+  FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  config.control.incident.after_fires_out = control::AfterFiresOut::idle;
+  const IncidentReport report = run_incident(config, scenario);
+  const std::string log = to_json(report).dump(1);
+  EXPECT_EQ(report.outcome, "extinguished") << log;
+  ASSERT_GE(report.transitions.size(), 2u) << log;
+  const TransitionReport& last = report.transitions.back();
+  EXPECT_EQ(last.reason, "fires_out") << log;
+  EXPECT_EQ(last.to, "idle") << log;
+  const TransitionReport& before = report.transitions[report.transitions.size() - 2];
+  EXPECT_EQ(before.reason, "fire_out") << log;
+  // The scan in between covered every ring once (the first from where it started).
+  EXPECT_GT(last.t_s - before.t_s, 20.0) << log;
+}
 
 // A camera mounted to look well above the nozzle (15 degrees higher than
 // it) cannot see the fire once the aim is compensated: the controller says

@@ -3,9 +3,11 @@
 // timings, scan pattern, closed-loop gains and safe states. Plain values;
 // app/ fills them from the configuration file's [control] and [io] tables.
 
+#include <map>
 #include <string>
 #include <vector>
 
+#include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/flame_tracker.hpp"
 #include "firetrack/vision/landing_detector.hpp"
@@ -106,6 +108,13 @@ struct SoakConfig {
   double verify_s = 4.0;
 };
 
+// What the outputs and axes do when a fault strikes.
+enum class SafeState {
+  stop,              // valve closed, pump off, axes halted and holding
+  stop_and_disable,  // valve closed, pump off, axes halted and then powered off
+  keep_water,        // fail-operational: water already on a fire stays on at the held aim
+};
+
 struct FaultConfig {
   // No frame for this long is a camera stall.
   double camera_stall_s = 0.1;
@@ -117,6 +126,34 @@ struct FaultConfig {
   double filter_settle_s = 0.05;
   // While the valve is open, the flow switch may drop for at most this long.
   double flow_loss_s = 0.1;
+  // The safe state per fault (a fault reason); any fault not listed: stop.
+  // keep_water is allowed only where the water can still be trusted to
+  // go where it was aimed (fail_operational_allowed); with it, the water
+  // stays on for at most fail_operational_max_s, and any other fault, the
+  // alarm clearing or the flow dropping closes it.
+  std::map<TransitionReason, SafeState> safe_state;
+  double fail_operational_max_s = 60.0;
+};
+
+// Faults after which water may be kept on: the aim holds and the water
+// still flows; only the watching has stopped.
+bool fail_operational_allowed(TransitionReason fault);
+SafeState safe_state_for(const FaultConfig& faults, TransitionReason fault);
+
+// What an incident does when the alarm clears, and when the fires are out.
+enum class AlarmClearedAction {
+  stop,    // water off, back to idle at once
+  finish,  // a fire being sprayed is put out (soak, verify) first, then idle
+};
+enum class AfterFiresOut {
+  keep_scanning,  // scan for further fires for as long as the alarm lasts
+  idle,  // after one full scan finds no further fire: idle until the alarm clears and is raised
+         // again
+};
+
+struct IncidentConfig {
+  AlarmClearedAction on_alarm_cleared = AlarmClearedAction::stop;
+  AfterFiresOut after_fires_out = AfterFiresOut::keep_scanning;
 };
 
 struct ControlConfig {
@@ -135,6 +172,7 @@ struct ControlConfig {
   TrackConfig track;
   SoakConfig soak;
   FaultConfig faults;
+  IncidentConfig incident;
   vision::FlameDetectorParams flame;
   vision::FlameTrackerParams tracker;
   vision::LandingDetectorParams jet;

@@ -65,6 +65,8 @@ struct ControllerStatus {
   bool open_loop = false;
   int corrections = 0;
   std::optional<TransitionReason> fault;
+  // In fault with the water kept on (a fault configured fail-operational).
+  bool water_kept_in_fault = false;
   std::uint64_t cycles = 0;
   std::uint64_t frames = 0;
   double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
@@ -101,10 +103,21 @@ class Controller {
 
   // Cycle parts (controller.cpp).
   void read_inputs(hal::Timestamp now);
-  std::optional<TransitionReason> detect_fault(hal::Timestamp now, std::string& detail);
+  struct ActiveFault {
+    TransitionReason reason;
+    std::string detail;
+  };
+  // Every fault present now, the most severe first.
+  std::vector<ActiveFault> active_faults(hal::Timestamp now, hal::CameraResult camera);
   void write_outputs();
   bool transition(SupervisorState to, TransitionReason reason, std::string detail = {});
   void enter_safe_state();
+  // The configured safe state for the fault that caused the transition.
+  void enter_fault_state(TransitionReason fault, hal::Timestamp now);
+  void run_fault(hal::Timestamp now, const std::vector<ActiveFault>& faults);
+  // The alarm has cleared and, as configured, that ends the incident now:
+  // true after the transition to idle.
+  bool alarm_cleared_ends_incident();
   bool trusted(const hal::Frame& frame, hal::FilterPosition wanted) const;
   void request_filter(hal::FilterPosition position, hal::Timestamp now);
   geometry::JointAngles joints_at(hal::Timestamp captured) const;
@@ -165,8 +178,14 @@ class Controller {
   };
   std::vector<IgnoredPlace> ignored_m_;  // rejected candidates and fires not to spray
   bool reset_requested_ = false;
+  // After going idle with fires out (after_fires_out = idle), a new
+  // incident needs the alarm to clear and be raised again.
+  bool await_alarm_release_ = false;
+  // Fault: until when kept water may flow; axes to power off once halted.
+  std::optional<hal::Timestamp> kept_water_until_;
+  bool disable_axes_when_halted_ = false;
   bool maintenance_requested_ = false;
-  bool output_failed_ = false;
+  std::string failed_outputs_;  // by the last write_outputs, for the fault record
 
   // Devices as last read.
   hal::AxisStatus azimuth_;
@@ -192,6 +211,9 @@ class Controller {
   std::size_t ring_ = 0;
   bool sweep_forward_ = true;
   ScanPhase scan_phase_ = ScanPhase::positioning;
+  // Rings swept since the last fire was verified out: one more than there
+  // are rings covers the whole area (the first one starts part way).
+  std::optional<std::size_t> rings_since_fire_out_;
   // Locate.
   Eigen::Vector2d candidate_m_ = Eigen::Vector2d::Zero();
   bool locate_aimed_ = false;

@@ -1,6 +1,7 @@
 #pragma once
 // The supervisor's states and the named reasons for moving between them.
 
+#include <optional>
 #include <string_view>
 
 namespace firetrack::control {
@@ -29,7 +30,8 @@ enum class TransitionReason {
   water_confirmed,      // the flow switch confirms water
   flame_absent,         // no flame on M consecutive IR checks
   soak_complete,
-  fire_out,  // verify saw no flame: look for further fires
+  fire_out,   // verify saw no flame: look for further fires
+  fires_out,  // a full scan after the last fire found no further one (configured to idle then)
   flame_reappeared,
   open_loop_check,  // sprayed blind (fire out of view) for the configured time: look at it
   maintenance_requested,
@@ -44,11 +46,13 @@ enum class TransitionReason {
   filter_not_in_position,
   no_water_flow,  // the flow switch never confirmed water
   flow_lost,      // water stopped while spraying
-  output_failed,  // a valve, pump or relay write failed
+  output_failed,  // a valve, pump or relay write failed (keep it last: reason_from_name)
 };
 
 std::string_view name(SupervisorState state);
 std::string_view name(TransitionReason reason);
 bool is_fault_reason(TransitionReason reason);
+// The reason whose name() is `text`, for configuration files.
+std::optional<TransitionReason> reason_from_name(std::string_view text);
 
 }  // namespace firetrack::control

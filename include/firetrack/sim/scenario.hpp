@@ -76,7 +76,16 @@ struct ScenarioDistractor {
   double size_m = 1.0;
 };
 
-enum class FaultKind { camera_stall, axis_comm_loss, filter_stuck, flow_lost, estop, axis_fault };
+enum class FaultKind {
+  camera_stall,
+  axis_comm_loss,
+  filter_stuck,
+  flow_lost,
+  estop,
+  axis_fault,
+  camera_failed,
+  output_failed,
+};
 std::string_view name(FaultKind kind);
 
 struct ScenarioFault {
@@ -85,6 +94,9 @@ struct ScenarioFault {
   // How long the fault lasts; absent: until the end.
   std::optional<double> duration_s;
   int axis = 1;  // axis_comm_loss, axis_fault: which joint (1 or 2)
+  // output_failed: which output ("valve", "pump", "fire_confirmed_relay",
+  // "spraying_relay", "fault_relay").
+  std::string output = "valve";
 };
 
 struct Scenario {

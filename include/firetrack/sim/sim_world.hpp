@@ -9,6 +9,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "firetrack/geometry/ballistics.hpp"
@@ -97,6 +98,7 @@ class SimWorld {
   void step_water(double t_s, double dt_s);
   void apply_faults(double t_s);
   bool fault_active(FaultKind kind, double t_s, int axis = 0) const;
+  bool output_fault_active(std::string_view output, double t_s) const;
   const JetSample& jet_sample_at(double t_s) const;
   bool flowing_at(double t_s) const;
   double pressure_at(double t_s) const;

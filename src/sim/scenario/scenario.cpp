@@ -28,8 +28,9 @@ constexpr long long kMaxImageSidePx = 4096;
 // same order; name() and the parsers below both use these lists.
 constexpr std::array<std::string_view, 5> kDistractorNames{"sun_glare", "white_shirt", "car",
                                                            "puddle", "hot_object"};
-constexpr std::array<std::string_view, 6> kFaultNames{
-    "camera_stall", "axis_comm_loss", "filter_stuck", "flow_lost", "estop", "axis_fault"};
+constexpr std::array<std::string_view, 8> kFaultNames{
+    "camera_stall", "axis_comm_loss", "filter_stuck",  "flow_lost",
+    "estop",        "axis_fault",     "camera_failed", "output_failed"};
 
 const NumberRange kTimeRange = NumberRange::between(0.0, kMaxDurationS);
 const NumberRange kCoordinateRange = NumberRange::between(-kMaxCoordinateM, kMaxCoordinateM);
@@ -211,6 +212,12 @@ ScenarioFault read_fault(TableReader& table, const Reading& reading) {
   if (kind && *kind != FaultKind::axis_comm_loss && *kind != FaultKind::axis_fault &&
       table.has("axis")) {
     table.report("axis", "only applies to kind = \"axis_comm_loss\" or \"axis_fault\"");
+  }
+  fault.output =
+      table.choice_or("output", fault.output,
+                      {"valve", "pump", "fire_confirmed_relay", "spraying_relay", "fault_relay"});
+  if (kind && *kind != FaultKind::output_failed && table.has("output")) {
+    table.report("output", "only applies to kind = \"output_failed\"");
   }
   table.reject_unknown_keys();
   return fault;

@@ -349,7 +349,8 @@ TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"power_cut\"")),
               HasSubstr("s.toml:55: fault[0].kind: must be one of \"camera_stall\", "
                         "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\", "
-                        "\"axis_fault\" (got \"power_cut\")"));
+                        "\"axis_fault\", \"camera_failed\", \"output_failed\" (got "
+                        "\"power_cut\")"));
 }
 
 TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
@@ -392,6 +393,22 @@ TEST(ScenarioErrors, AxisOnAnotherFaultKindIsRefused) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"flow_lost\"")),
               HasSubstr("s.toml:58: fault[0].axis: only applies to kind = \"axis_comm_loss\" or "
                         "\"axis_fault\""));
+}
+
+TEST(ScenarioErrors, AnOutputIsNamedOnlyOnAnOutputFault) {
+  const firetrack::sim::Scenario scenario = parse_scenario(
+      replaced(kFull, "kind = \"axis_comm_loss\"\nat_s = 40.0\nduration_s = 5.0\naxis = 2",
+               "kind = \"output_failed\"\nat_s = 40.0\noutput = \"pump\""),
+      "s.toml");
+  ASSERT_EQ(scenario.faults.size(), 1u);
+  EXPECT_EQ(scenario.faults[0].output, "pump");
+  EXPECT_THAT(message_of(replaced(kFull, "axis = 2", "output = \"valve\"")),
+              HasSubstr("fault[0].output: only applies to kind = \"output_failed\""));
+  EXPECT_THAT(message_of(replaced(kFull,
+                                  "kind = \"axis_comm_loss\"\nat_s = 40.0\nduration_s = "
+                                  "5.0\naxis = 2",
+                                  "kind = \"output_failed\"\nat_s = 40.0\noutput = \"siren\"")),
+              HasSubstr("fault[0].output: must be one of \"valve\", \"pump\""));
 }
 
 TEST(ScenarioErrors, LinkLongerThanHeightIsRefused) {

@@ -1,0 +1,235 @@
+// The supervisor's safety paths against plain fake devices: the safe state
+// per fault, what leaves fault, and faults named with their cause.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/control/controller.hpp"
+
+namespace firetrack::control {
+namespace {
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+class FakeClock final : public hal::Clock {
+ public:
+  hal::Timestamp now() const override { return now_; }
+  void advance(double seconds_value) { now_ += hal::from_seconds(seconds_value); }
+
+ private:
+  hal::Timestamp now_{hal::from_seconds(100.0)};
+};
+
+class FakeFilter final : public hal::FilterSwitch {
+ public:
+  explicit FakeFilter(FakeClock& clock) : clock_(clock) {}
+  void request(hal::FilterPosition position) override {
+    status_.requested = status_.position = position;
+    status_.settled_at = clock_.now();
+  }
+  hal::FilterStatus status() const override { return status_; }
+
+ private:
+  FakeClock& clock_;
+  hal::FilterStatus status_;
+};
+
+// An empty scene at 25 fps, or an error from the device.
+class FakeCamera final : public hal::Camera {
+ public:
+  FakeCamera(FakeClock& clock, const FakeFilter& filter)
+      : clock_(clock), filter_(filter), image_(360, 640, CV_8UC1, cv::Scalar(20)) {}
+  hal::CameraResult wait_for_frame(hal::Duration, hal::Frame& frame) override {
+    clock_.advance(0.04);
+    if (failing) return hal::CameraResult::failed;
+    frame.data = image_.data;
+    frame.width_px = image_.cols;
+    frame.height_px = image_.rows;
+    frame.stride_bytes = static_cast<int>(image_.step);
+    frame.format = hal::PixelFormat::grey8;
+    frame.captured = clock_.now();
+    frame.sequence = sequence_++;
+    frame.filter = filter_.status().position;
+    return hal::CameraResult::frame;
+  }
+  std::string error() const override { return "VIDIOC_DQBUF: No such device"; }
+  bool failing = false;
+
+ private:
+  FakeClock& clock_;
+  const FakeFilter& filter_;
+  cv::Mat image_;
+  std::uint64_t sequence_ = 0;
+};
+
+class FakeAxis final : public hal::Axis {
+ public:
+  FakeAxis() { status_.settled = true; }
+  void enable() override { status_.enabled = true; }
+  void disable() override { status_.enabled = false; }
+  void move_to(double position_deg, double) override { status_.target_deg = position_deg; }
+  void jog(double) override {}
+  void halt() override { ++halts; }
+  void reset_fault() override {}
+  hal::AxisStatus status() const override { return status_; }
+  int halts = 0;
+
+ private:
+  hal::AxisStatus status_;
+};
+
+class FakeIn final : public hal::DigitalIn {
+ public:
+  explicit FakeIn(bool high) { reading.high = high; }
+  hal::InputReading read() const override { return reading; }
+  hal::InputReading reading;
+};
+
+class FakeOut final : public hal::DigitalOut {
+ public:
+  bool write(bool level_high) override {
+    if (failing) return false;
+    high = level_high;
+    return true;
+  }
+  bool high = true;  // not yet written: as if energised, so that a write shows
+  bool failing = false;
+};
+
+class ControllerSafety : public ::testing::Test {
+ protected:
+  ControllerSafety()
+      : config_(app::load_config(kSource / "config" / "sim.toml")),
+        geometry_(config_),
+        model_{geometry_.localiser, geometry_.aim_solver, geometry_.jet} {}
+
+  Controller& start() {
+    controller_.emplace(config_.control, model_, devices_);
+    return *controller_;
+  }
+  void run(Controller& controller, double seconds_value) {
+    for (int cycle = 0; cycle < static_cast<int>(seconds_value * 25.0); ++cycle) {
+      controller.step();
+    }
+  }
+  void press_estop() { estop_.reading.high = false; }  // wired fail-safe: low is stop
+  void release_estop() { estop_.reading.high = true; }
+
+  app::FiretrackConfig config_;
+  app::GeometryModel geometry_;
+  ControlModel model_;
+  FakeClock clock_;
+  FakeFilter filter_{clock_};
+  FakeCamera camera_{clock_, filter_};
+  FakeAxis azimuth_;
+  FakeAxis elevation_;
+  FakeIn alarm_{false};
+  FakeIn estop_{true};
+  FakeIn flow_{false};
+  FakeOut valve_;
+  FakeOut pump_;
+  FakeOut fire_relay_;
+  FakeOut spraying_relay_;
+  FakeOut fault_relay_;
+  hal::Devices devices_{clock_, camera_, filter_, azimuth_,    elevation_,      alarm_,      estop_,
+                        flow_,  valve_,  pump_,   fire_relay_, spraying_relay_, fault_relay_};
+  std::optional<Controller> controller_;
+};
+
+TEST_F(ControllerSafety, TheEStopStopsEverythingAndOnlyAResetWithItReleasedLeavesFault) {
+  Controller& controller = start();
+  run(controller, 0.5);
+  ASSERT_EQ(controller.state(), SupervisorState::idle);
+  press_estop();
+  controller.step();
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::estop);
+  EXPECT_FALSE(valve_.high);  // wired active high: low is closed
+  EXPECT_FALSE(pump_.high);
+  EXPECT_TRUE(fault_relay_.high);
+  EXPECT_GT(azimuth_.halts, 0);
+  EXPECT_GT(elevation_.halts, 0);
+  // Halted, still powered: the default safe state holds the joints.
+  EXPECT_TRUE(azimuth_.status().enabled);
+
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "reset with the e-stop still pressed";
+  release_estop();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "released, but nobody reset";
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_FALSE(controller.status().fault);
+  EXPECT_FALSE(fault_relay_.high);
+}
+
+TEST_F(ControllerSafety, StopAndDisablePowersTheJointsOffOnceHalted) {
+  config_.control.faults.safe_state[TransitionReason::estop] = SafeState::stop_and_disable;
+  Controller& controller = start();
+  run(controller, 0.2);
+  press_estop();
+  run(controller, 0.1);
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_FALSE(azimuth_.status().enabled);
+  EXPECT_FALSE(elevation_.status().enabled);
+  EXPECT_FALSE(valve_.high);
+  release_estop();
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_TRUE(azimuth_.status().enabled);  // a reset powers them again
+}
+
+TEST_F(ControllerSafety, ACameraErrorIsAFaultNamingTheDevicesOwnMessage) {
+  Controller& controller = start();
+  run(controller, 0.2);
+  camera_.failing = true;
+  controller.step();
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::camera_failed);
+  ASSERT_FALSE(controller.transitions().empty());
+  EXPECT_EQ(controller.transitions().back().detail, "VIDIOC_DQBUF: No such device");
+  // Still failing: a reset is refused; recovered, it is taken.
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::fault);
+  camera_.failing = false;
+  controller.step();
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+}
+
+TEST_F(ControllerSafety, AnOutputThatCannotBeWrittenIsAFaultNamingIt) {
+  Controller& controller = start();
+  run(controller, 0.2);
+  pump_.failing = true;
+  run(controller, 0.1);
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::output_failed);
+  EXPECT_EQ(controller.transitions().back().detail, "could not write: pump");
+  EXPECT_FALSE(valve_.high);
+}
+
+TEST_F(ControllerSafety, KeepingTheWaterIsRefusedForFaultsThatMustStopIt) {
+  FaultConfig faults;
+  faults.safe_state[TransitionReason::estop] = SafeState::keep_water;
+  faults.safe_state[TransitionReason::camera_stall] = SafeState::keep_water;
+  ControlConfig config;
+  config.faults = faults;
+  const auto problems = validate(config);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("faults.safe_state.estop"), std::string::npos);
+  // Even unvalidated, the e-stop stops.
+  EXPECT_EQ(safe_state_for(faults, TransitionReason::estop), SafeState::stop);
+  EXPECT_EQ(safe_state_for(faults, TransitionReason::camera_stall), SafeState::keep_water);
+}
+
+}  // namespace
+}  // namespace firetrack::control
