@@ -132,6 +132,19 @@ INSTANTIATE_TEST_SUITE_P(
                       FaultCase{"fault_output_failed.toml", "output_failed"}),
     [](const ::testing::TestParamInfo<FaultCase>& info) { return std::string(info.param.reason); });
 
+// The flow switch never confirms water: the valve is closed again once the
+// configured time for the water to arrive has passed.
+TEST(HilFault, NoWaterAtAllClosesTheValveAfterTheFlowConfirmTimeout) {
+  const IncidentRun result = run_scenario("fault_no_water.toml");
+  EXPECT_EQ(result.report.outcome, "fault") << result.log;
+  ASSERT_FALSE(result.report.transitions.empty());
+  EXPECT_EQ(result.report.transitions.back().reason, "no_water_flow") << result.log;
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  EXPECT_GT(result.report.water_released_s, 0.0) << result.log;
+  EXPECT_LE(result.report.water_released_s, config.control.compensate.flow_confirm_timeout_s + 0.2)
+      << result.log;
+}
+
 // Configured fail-operational, a camera stall leaves the water on the fire
 // at the held aim for fail_operational_max_s, then closes it; any other
 // fault closes it at once.
