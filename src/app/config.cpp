@@ -131,10 +131,8 @@ void read_jet(TableReader& table, FiretrackConfig& config) {
   table.reject_unknown_keys();
 }
 
-FiretrackConfig read_config(TomlDocument& document) {
+FiretrackConfig read_root(TableReader& root) {
   FiretrackConfig config;
-  if (!document.parsed()) document.throw_if_issues();
-  TableReader root = document.root();
   if (auto robot = root.required_table("robot")) read_robot(*robot, config);
   if (auto camera = root.required_table("camera")) read_camera(*camera, config);
   if (auto compensation = root.required_table("compensation"))
@@ -150,8 +148,6 @@ FiretrackConfig read_config(TomlDocument& document) {
   for (const std::string& problem : control::validate(config.control)) {
     root.report("control", problem);
   }
-  root.reject_unknown_keys();
-  document.throw_if_issues();
   return config;
 }
 
@@ -166,14 +162,14 @@ geometry::ElevationCompensation build_compensation(const FiretrackConfig& config
 
 FiretrackConfig load_config(const std::filesystem::path& path) {
   TomlDocument document = TomlDocument::load(path);
-  FiretrackConfig config = read_config(document);
+  FiretrackConfig config = config::read_document(document, read_root);
   config.source = path.string();
   return config;
 }
 
 FiretrackConfig parse_config(std::string_view toml_text, std::string source_name) {
   TomlDocument document = TomlDocument::parse(toml_text, source_name);
-  FiretrackConfig config = read_config(document);
+  FiretrackConfig config = config::read_document(document, read_root);
   config.source = std::move(source_name);
   return config;
 }

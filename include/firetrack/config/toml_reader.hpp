@@ -121,4 +121,17 @@ class TableReader {
   std::set<std::string, std::less<>> read_keys_;
 };
 
+// Reads a whole document: `read_root(TableReader&)` reads the root table's
+// keys into a value; then every key left unread is reported, and
+// ConfigError thrown listing every issue of the document, if any.
+template <typename ReadRoot>
+auto read_document(TomlDocument& document, ReadRoot read_root) {
+  if (!document.parsed()) document.throw_if_issues();
+  TableReader root = document.root();
+  auto value = read_root(root);
+  root.reject_unknown_keys();
+  document.throw_if_issues();
+  return value;
+}
+
 }  // namespace firetrack::config

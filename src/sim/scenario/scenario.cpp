@@ -223,9 +223,7 @@ ScenarioFault read_fault(TableReader& table, const Reading& reading) {
   return fault;
 }
 
-Scenario read_scenario(TomlDocument& document) {
-  if (!document.parsed()) document.throw_if_issues();
-  TableReader root = document.root();
+Scenario read_root(TableReader& root) {
   Reading reading;
   Scenario& scenario = reading.scenario;
 
@@ -250,8 +248,6 @@ Scenario read_scenario(TomlDocument& document) {
   for (TableReader& fault : root.table_array("fault")) {
     scenario.faults.push_back(read_fault(fault, reading));
   }
-  root.reject_unknown_keys();
-  document.throw_if_issues();
   return scenario;
 }
 
@@ -267,14 +263,14 @@ std::string_view name(FaultKind kind) {
 
 Scenario load_scenario(const std::filesystem::path& path) {
   TomlDocument document = TomlDocument::load(path);
-  Scenario scenario = read_scenario(document);
+  Scenario scenario = config::read_document(document, read_root);
   scenario.source = path.string();
   return scenario;
 }
 
 Scenario parse_scenario(std::string_view toml_text, std::string source_name) {
   TomlDocument document = TomlDocument::parse(toml_text, source_name);
-  Scenario scenario = read_scenario(document);
+  Scenario scenario = config::read_document(document, read_root);
   scenario.source = std::move(source_name);
   return scenario;
 }
