@@ -285,12 +285,19 @@ void Controller::run_fault(hal::Timestamp now, const std::vector<ActiveFault>& f
     devices_.elevation.disable();
     disable_axes_when_halted_ = false;
   }
-  if (reset_requested_ && faults.empty()) {
+  // A filter fault only shows whether it has cleared when the filter is
+  // tried again: a reset retries the move, and a filter still stuck is a
+  // fault again within filter_leave_s.
+  const bool cleared_but_the_filter =
+      std::all_of(faults.begin(), faults.end(), [](const ActiveFault& fault) {
+        return fault.reason == TransitionReason::filter_not_in_position;
+      });
+  if (reset_requested_ && cleared_but_the_filter) {
     devices_.azimuth.reset_fault();
     devices_.elevation.reset_fault();
     devices_.azimuth.enable();
     devices_.elevation.enable();
-    request_filter(hal::FilterPosition::ir_in, now);
+    request_filter(hal::FilterPosition::ir_in, now, true);
     status_.fault.reset();
     kept_water_until_.reset();
     status_.water_kept_in_fault = false;
@@ -317,8 +324,8 @@ bool Controller::trusted(const hal::Frame& frame, hal::FilterPosition wanted) co
          frame.captured >= filter_.settled_at + hal::from_seconds(config_.faults.filter_settle_s);
 }
 
-void Controller::request_filter(hal::FilterPosition position, hal::Timestamp now) {
-  if (filter_.requested == position && !filter_.fault) return;
+void Controller::request_filter(hal::FilterPosition position, hal::Timestamp now, bool retry) {
+  if (filter_.requested == position && !filter_.fault && !retry) return;
   filter_from_ = filter_.position;
   filter_requested_at_ = now;
   devices_.filter.request(position);

@@ -28,9 +28,12 @@ class FakeFilter final : public hal::FilterSwitch {
  public:
   explicit FakeFilter(FakeClock& clock) : clock_(clock) {}
   void request(hal::FilterPosition position) override {
-    status_.requested = status_.position = position;
+    status_.requested = position;
+    if (jammed) return;  // stays where it is
+    status_.position = position;
     status_.settled_at = clock_.now();
   }
+  bool jammed = false;
   hal::FilterStatus status() const override { return status_; }
 
  private:
@@ -215,6 +218,25 @@ TEST_F(ControllerSafety, AnOutputThatCannotBeWrittenIsAFaultNamingIt) {
   EXPECT_EQ(controller.status().fault, TransitionReason::output_failed);
   EXPECT_EQ(controller.transitions().back().detail, "could not write: pump");
   EXPECT_FALSE(valve_.high);
+}
+
+TEST_F(ControllerSafety, AResetRetriesAStuckFilterAndFaultsAgainWhileItIsStillStuck) {
+  filter_.jammed = true;
+  Controller& controller = start();
+  run(controller, 0.4);
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::filter_not_in_position);
+  controller.request_reset();
+  run(controller, 0.4);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "still stuck: faulted again";
+  ASSERT_GE(controller.transitions().size(), 3u);
+  EXPECT_EQ(controller.transitions().end()[-2].reason, TransitionReason::reset);
+
+  filter_.jammed = false;  // freed
+  controller.request_reset();
+  run(controller, 0.4);
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_EQ(filter_.status().position, hal::FilterPosition::ir_in);
 }
 
 TEST_F(ControllerSafety, KeepingTheWaterIsRefusedForFaultsThatMustStopIt) {

@@ -119,7 +119,9 @@ class Controller {
   // true after the transition to idle.
   bool alarm_cleared_ends_incident();
   bool trusted(const hal::Frame& frame, hal::FilterPosition wanted) const;
-  void request_filter(hal::FilterPosition position, hal::Timestamp now);
+  // `retry`: ask again although this position is already requested (after
+  // a filter fault, trying is the only way to know whether it is cleared).
+  void request_filter(hal::FilterPosition position, hal::Timestamp now, bool retry = false);
   geometry::JointAngles joints_at(hal::Timestamp captured) const;
   void move_axes(const geometry::JointAngles& target, double speed_dps);
   bool axes_on(const geometry::JointAngles& target, double tolerance_deg) const;
