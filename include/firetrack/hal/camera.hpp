@@ -21,7 +21,9 @@ struct Frame {
   int height_px = 0;
   int stride_bytes = 0;
   PixelFormat format = PixelFormat::grey8;
-  Timestamp captured;          // middle of the exposure, on the monotonic clock
+  // The device's capture time, on the monotonic clock (V4L2's buffer
+  // timestamp: for UVC cameras the start of the frame's exposure).
+  Timestamp captured;
   std::uint64_t sequence = 0;  // consecutive; a gap is a dropped frame
   // The filter position the camera believes was in during the exposure.
   // The control code trusts only frames captured after the filter's last
@@ -44,6 +46,10 @@ class Camera {
   virtual CameraResult wait_for_frame(Duration timeout, Frame& frame) = 0;
   // Why the last call failed, for the fault record.
   virtual std::string error() const = 0;
+  // Closes and opens the device again (after it was unplugged, say);
+  // false where it still cannot be opened, or where the camera has nothing
+  // to reopen.
+  virtual bool reopen() { return false; }
 };
 
 }  // namespace firetrack::hal
