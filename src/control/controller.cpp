@@ -285,19 +285,30 @@ void Controller::run_fault(hal::Timestamp now, const std::vector<ActiveFault>& f
     devices_.elevation.disable();
     disable_axes_when_halted_ = false;
   }
-  // A filter fault only shows whether it has cleared when the filter is
-  // tried again: a reset retries the move, and a filter still stuck is a
-  // fault again within filter_leave_s.
-  const bool cleared_but_the_filter =
-      std::all_of(faults.begin(), faults.end(), [](const ActiveFault& fault) {
-        return fault.reason == TransitionReason::filter_not_in_position;
+  if (!reset_requested_) return;
+  // Some causes only show whether they have cleared when tried again: a
+  // reset retries the filter's move and reopens a camera that failed or
+  // stalled; one still broken is a fault again within its deadline.
+  const bool camera_at_fault =
+      std::any_of(faults.begin(), faults.end(), [](const ActiveFault& fault) {
+        return fault.reason == TransitionReason::camera_failed ||
+               fault.reason == TransitionReason::camera_stall;
       });
-  if (reset_requested_ && cleared_but_the_filter) {
+  const bool camera_reopened = camera_at_fault && devices_.camera.reopen();
+  const bool cleared = std::all_of(faults.begin(), faults.end(), [&](const ActiveFault& fault) {
+    return fault.reason == TransitionReason::filter_not_in_position ||
+           (camera_reopened && (fault.reason == TransitionReason::camera_failed ||
+                                fault.reason == TransitionReason::camera_stall));
+  });
+  if (cleared) {
     devices_.azimuth.reset_fault();
     devices_.elevation.reset_fault();
     devices_.azimuth.enable();
     devices_.elevation.enable();
     request_filter(hal::FilterPosition::ir_in, now, true);
+    // The camera's stall deadline runs from now: a reopened camera needs a
+    // frame's time to deliver.
+    last_frame_at_ = now;
     status_.fault.reset();
     kept_water_until_.reset();
     status_.water_kept_in_fault = false;

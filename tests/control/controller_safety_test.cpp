@@ -60,7 +60,14 @@ class FakeCamera final : public hal::Camera {
     return hal::CameraResult::frame;
   }
   std::string error() const override { return "VIDIOC_DQBUF: No such device"; }
+  bool reopen() override {
+    ++reopens;
+    if (plugged_back) failing = false;
+    return plugged_back;
+  }
   bool failing = false;
+  bool plugged_back = false;
+  int reopens = 0;
 
  private:
   FakeClock& clock_;
@@ -206,6 +213,23 @@ TEST_F(ControllerSafety, ACameraErrorIsAFaultNamingTheDevicesOwnMessage) {
   controller.step();
   controller.request_reset();
   controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+}
+
+TEST_F(ControllerSafety, AResetReopensAFailedCamera) {
+  Controller& controller = start();
+  run(controller, 0.2);
+  camera_.failing = true;
+  run(controller, 0.2);
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(camera_.reopens, 1);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "the camera could not be reopened";
+  camera_.plugged_back = true;
+  controller.request_reset();
+  run(controller, 0.4);
+  EXPECT_EQ(camera_.reopens, 2);
   EXPECT_EQ(controller.state(), SupervisorState::idle);
 }
 
