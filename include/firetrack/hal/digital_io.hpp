@@ -20,6 +20,9 @@ class DigitalIn {
  public:
   virtual ~DigitalIn() = default;
   virtual InputReading read() const = 0;
+  // Why the line could not be read last, for the fault record; empty when
+  // it could.
+  virtual std::string error() const { return {}; }
 };
 
 class DigitalOut {
@@ -27,6 +30,8 @@ class DigitalOut {
   virtual ~DigitalOut() = default;
   // Drives the line high or low; returns false where the write failed.
   virtual bool write(bool high) = 0;
+  // Why the last write failed, for the fault record.
+  virtual std::string error() const { return {}; }
 };
 
 }  // namespace firetrack::hal

@@ -1,0 +1,15 @@
+# The GPIO driver through its seam (fake chips, fake clock), and on real
+# lines of a gpio-sim chip where the kernel offers one (label hardware).
+add_library(drivers_gpio_test_support STATIC fake_gpio.cpp)
+target_link_libraries(drivers_gpio_test_support PUBLIC firetrack_driver_gpio spdlog::spdlog
+                                                PRIVATE firetrack_warnings)
+
+firetrack_add_test(drivers_gpio_test
+  SOURCES gpio_config_test.cpp gpio_input_test.cpp gpio_output_test.cpp filter_sequencer_test.cpp
+          gpio_filter_switch_test.cpp gpio_devices_test.cpp libgpiod_line_provider_test.cpp
+  LIBRARIES drivers_gpio_test_support firetrack_config)
+
+firetrack_add_test(drivers_gpio_hardware_test
+  SOURCES gpio_sim_test.cpp gpio_sim_chip.cpp
+  LIBRARIES firetrack_driver_gpio spdlog::spdlog
+  LABELS hardware)
