@@ -147,7 +147,9 @@ std::vector<Controller::ActiveFault> Controller::active_faults(hal::Timestamp no
                                                                hal::CameraResult camera) {
   std::vector<ActiveFault> faults;
   if (status_.estop) {
-    faults.push_back({TransitionReason::estop, "e-stop input asserted (or unreadable)"});
+    const std::string why = devices_.estop.error();
+    faults.push_back({TransitionReason::estop,
+                      why.empty() ? "e-stop input asserted" : "e-stop input unreadable: " + why});
   }
   for (const hal::AxisStatus* axis : {&azimuth_, &elevation_}) {
     const char* which = axis == &azimuth_ ? "joint 1" : "joint 2";
@@ -206,8 +208,10 @@ void Controller::write_outputs() {
   });
   failed_outputs_.clear();
   const auto write = [this](hal::DigitalOut& output, bool high, const char* what) {
-    if (!output.write(high))
-      failed_outputs_ += failed_outputs_.empty() ? what : std::string(", ") + what;
+    if (output.write(high)) return;
+    if (!failed_outputs_.empty()) failed_outputs_ += "; ";
+    failed_outputs_ += what;
+    if (const std::string why = output.error(); !why.empty()) failed_outputs_ += " (" + why + ")";
   };
   write(devices_.valve, status_.valve_open == config_.valve_active_high, "valve");
   write(devices_.pump, status_.pump_on == config_.pump_active_high, "pump");

@@ -106,6 +106,7 @@ class FakeOut final : public hal::DigitalOut {
     high = level_high;
     return true;
   }
+  std::string error() const override { return failing ? "line gone" : ""; }
   bool high = true;  // not yet written: as if energised, so that a write shows
   bool failing = false;
 };
@@ -240,7 +241,7 @@ TEST_F(ControllerSafety, AnOutputThatCannotBeWrittenIsAFaultNamingIt) {
   run(controller, 0.1);
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, TransitionReason::output_failed);
-  EXPECT_EQ(controller.transitions().back().detail, "could not write: pump");
+  EXPECT_EQ(controller.transitions().back().detail, "could not write: pump (line gone)");
   EXPECT_FALSE(valve_.high);
 }
 
