@@ -131,7 +131,7 @@ void read_jet(TableReader& table, FiretrackConfig& config) {
   table.reject_unknown_keys();
 }
 
-FiretrackConfig read_root(TableReader& root) {
+FiretrackConfig read_root(TableReader& root, const std::filesystem::path& folder) {
   FiretrackConfig config;
   if (auto robot = root.required_table("robot")) read_robot(*robot, config);
   if (auto camera = root.required_table("camera")) read_camera(*camera, config);
@@ -140,6 +140,19 @@ FiretrackConfig read_root(TableReader& root) {
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
   if (auto vision = root.optional_table("vision")) read_vision(*vision, config.vision);
   if (auto control = root.optional_table("control")) read_control(*control, config.control);
+  if (auto devices = root.optional_table("devices")) {
+    config.devices = read_devices(*devices, folder);
+    // The camera must deliver the images the camera model describes.
+    const auto& v4l2 = config.devices->v4l2;
+    if (v4l2 && config.devices->camera == CameraBackend::v4l2 &&
+        (v4l2->width_px != config.camera.width_px || v4l2->height_px != config.camera.height_px)) {
+      devices->report("v4l2", "width_px x height_px (" + std::to_string(v4l2->width_px) + "x" +
+                                  std::to_string(v4l2->height_px) +
+                                  ") must match [camera] width_px x height_px (" +
+                                  std::to_string(config.camera.width_px) + "x" +
+                                  std::to_string(config.camera.height_px) + ")");
+    }
+  }
   config.control.flame = config.vision.flame;
   config.control.tracker = config.vision.tracker;
   config.control.jet = config.vision.jet;
@@ -162,14 +175,16 @@ geometry::ElevationCompensation build_compensation(const FiretrackConfig& config
 
 FiretrackConfig load_config(const std::filesystem::path& path) {
   TomlDocument document = TomlDocument::load(path);
-  FiretrackConfig config = config::read_document(document, read_root);
+  FiretrackConfig config = config::read_document(
+      document, [&](TableReader& root) { return read_root(root, path.parent_path()); });
   config.source = path.string();
   return config;
 }
 
 FiretrackConfig parse_config(std::string_view toml_text, std::string source_name) {
   TomlDocument document = TomlDocument::parse(toml_text, source_name);
-  FiretrackConfig config = config::read_document(document, read_root);
+  FiretrackConfig config = config::read_document(
+      document, [](TableReader& root) { return read_root(root, std::filesystem::current_path()); });
   config.source = std::move(source_name);
   return config;
 }

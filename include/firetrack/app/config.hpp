@@ -4,10 +4,12 @@
 // documents every key) and validated completely before anything uses it.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "firetrack/app/devices_config.hpp"
 #include "firetrack/app/vision_config.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
@@ -29,6 +31,9 @@ struct FiretrackConfig {
   geometry::JetParameters jet;
   VisionConfig vision;             // optional [vision] section
   control::ControlConfig control;  // optional [control] section, with the vision parameters
+  // The [devices] section: what the daemon drives. Absent in configs used
+  // only by the simulator and the tools.
+  std::optional<DevicesConfig> devices;
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

@@ -1,6 +1,7 @@
 # The GPIO driver through its seam (fake chips, fake clock), and on real
 # lines of a gpio-sim chip where the kernel offers one (label hardware).
 add_library(drivers_gpio_test_support STATIC fake_gpio.cpp)
+target_include_directories(drivers_gpio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drivers_gpio_test_support PUBLIC firetrack_driver_gpio spdlog::spdlog
                                                 PRIVATE firetrack_warnings)
 
