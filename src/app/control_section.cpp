@@ -25,6 +25,8 @@ void read_outputs(TableReader& table, control::ControlConfig& control) {
   control.valve_active_high = table.boolean_or("valve_active_high", control.valve_active_high);
   control.pump_active_high = table.boolean_or("pump_active_high", control.pump_active_high);
   control.relays_active_high = table.boolean_or("relays_active_high", control.relays_active_high);
+  control.fault_relay_active_high =
+      table.boolean_or("fault_relay_active_high", control.fault_relay_active_high);
   table.reject_unknown_keys();
 }
 

@@ -219,7 +219,7 @@ void Controller::write_outputs() {
         "fire-confirmed relay");
   write(devices_.spraying_relay, spraying == config_.relays_active_high, "spraying relay");
   write(devices_.fault_relay,
-        (status_.state == SupervisorState::fault) == config_.relays_active_high, "fault relay");
+        (status_.state == SupervisorState::fault) == config_.fault_relay_active_high, "fault relay");
 }
 
 bool Controller::transition(SupervisorState to, TransitionReason reason, std::string detail) {

@@ -233,13 +233,13 @@ axes = "sim"
   EXPECT_EQ(controller.state(), control::SupervisorState::idle);
   EXPECT_GT(controller.status().frames, 0u);
   EXPECT_FALSE(gpio->level(line(3)));  // valve closed
-  EXPECT_FALSE(gpio->level(line(7)));  // no fault
+  EXPECT_TRUE(gpio->level(line(7)));  // the fault relay energised: healthy
 
   gpio->set_level(line(1), false);  // the e-stop pressed
   controller.step();
   EXPECT_EQ(controller.state(), control::SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, control::TransitionReason::estop);
-  EXPECT_TRUE(gpio->level(line(7)));  // the fault relay tells the panel
+  EXPECT_FALSE(gpio->level(line(7)));  // the fault relay drops: the panel sees the fault
 }
 
 }  // namespace

@@ -161,7 +161,7 @@ TEST_F(ControllerSafety, TheEStopStopsEverythingAndOnlyAResetWithItReleasedLeave
   EXPECT_EQ(controller.status().fault, TransitionReason::estop);
   EXPECT_FALSE(valve_.high);  // wired active high: low is closed
   EXPECT_FALSE(pump_.high);
-  EXPECT_TRUE(fault_relay_.high);
+  EXPECT_FALSE(fault_relay_.high);  // de-energised: the panel sees the fault
   EXPECT_GT(azimuth_.halts, 0);
   EXPECT_GT(elevation_.halts, 0);
   // Halted, still powered: the default safe state holds the joints.
@@ -177,7 +177,7 @@ TEST_F(ControllerSafety, TheEStopStopsEverythingAndOnlyAResetWithItReleasedLeave
   controller.step();
   EXPECT_EQ(controller.state(), SupervisorState::idle);
   EXPECT_FALSE(controller.status().fault);
-  EXPECT_FALSE(fault_relay_.high);
+  EXPECT_TRUE(fault_relay_.high);  // energised again: healthy
 }
 
 TEST_F(ControllerSafety, StopAndDisablePowersTheJointsOffOnceHalted) {

@@ -165,7 +165,10 @@ struct ControlConfig {
   InputWiring water_flow{true, 0.05};
   bool valve_active_high = true;
   bool pump_active_high = true;
-  bool relays_active_high = true;
+  bool relays_active_high = true;  // fire confirmed, spraying
+  // The fault relay is energised while healthy (active low), so that a
+  // controller that is dead, unpowered or cut off shows as a fault too.
+  bool fault_relay_active_high = false;
   ScanConfig scan;
   LocateConfig locate;
   CompensateConfig compensate;
