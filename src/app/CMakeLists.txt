@@ -16,3 +16,11 @@ target_link_libraries(firetrack_devices PUBLIC firetrack_app firetrack_sim firet
 add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)
 target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_control firetrack_sim
                                              nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
+
+# Beside the control loop in the daemon: the BMS status server and the
+# durable incident records, each its own library.
+foreach(part bms records)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
