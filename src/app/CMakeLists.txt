@@ -1,5 +1,6 @@
 # Configuration and wiring: builds the other layers' objects from config.
-add_library(firetrack_app config.cpp control_section.cpp devices_section.cpp vision_config.cpp)
+add_library(firetrack_app config.cpp control_section.cpp devices_section.cpp vision_config.cpp
+                          daemon/daemon_section.cpp)
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
                                            firetrack_driver_v4l2 firetrack_driver_gpio
@@ -16,6 +17,12 @@ target_link_libraries(firetrack_devices PUBLIC firetrack_app firetrack_sim firet
 add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)
 target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_control firetrack_sim
                                              nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
+
+# The daemon's loop and its ties to systemd and the journal.
+add_library(firetrack_daemon STATIC daemon/cycle_stats.cpp daemon/daemon.cpp daemon/journal_log.cpp
+                                    daemon/systemd_notifier.cpp)
+target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_control spdlog::spdlog
+                                       PRIVATE PkgConfig::SYSTEMD firetrack_warnings)
 
 # Beside the control loop in the daemon: the BMS status server and the
 # durable incident records, each its own library.

@@ -140,6 +140,7 @@ FiretrackConfig read_root(TableReader& root, const std::filesystem::path& folder
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
   if (auto vision = root.optional_table("vision")) read_vision(*vision, config.vision);
   if (auto control = root.optional_table("control")) read_control(*control, config.control);
+  if (auto daemon = root.optional_table("daemon")) config.daemon = read_daemon_config(*daemon);
   if (auto devices = root.optional_table("devices")) {
     config.devices = read_devices(*devices, folder);
     // The camera must deliver the images the camera model describes.

@@ -28,6 +28,7 @@ void read_sim(TableReader& table, SimDevicesConfig& sim, const std::filesystem::
     const std::filesystem::path scenario = table.required_string("scenario");
     sim.scenario = scenario.is_absolute() ? scenario : folder / scenario;
   }
+  sim.speed = table.number_or("speed", sim.speed, config::NumberRange::between(0.0, 1000.0));
   sim.axis_max_speed_dps =
       table.number_or("axis_max_speed_dps", sim.axis_max_speed_dps, NumberRange::positive(360.0));
   sim.axis_acceleration_dps2 = table.number_or("axis_acceleration_dps2", sim.axis_acceleration_dps2,

@@ -75,6 +75,10 @@ void Controller::step() {
     usable = &frame;
   }
   read_inputs(now);
+  if (shut_down_) {
+    write_outputs();
+    return;
+  }
 
   const std::vector<ActiveFault> faults = active_faults(now, result);
   if (!faults.empty() && status_.state != SupervisorState::fault) {
@@ -129,6 +133,11 @@ void Controller::step() {
   status_.last_cycle_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_started)
           .count();
+}
+
+void Controller::shut_down() {
+  shut_down_ = true;
+  enter_safe_state();
 }
 
 void Controller::read_inputs(hal::Timestamp now) {
@@ -219,7 +228,8 @@ void Controller::write_outputs() {
         "fire-confirmed relay");
   write(devices_.spraying_relay, spraying == config_.relays_active_high, "spraying relay");
   write(devices_.fault_relay,
-        (status_.state == SupervisorState::fault) == config_.fault_relay_active_high, "fault relay");
+        (status_.state == SupervisorState::fault) == config_.fault_relay_active_high,
+        "fault relay");
 }
 
 bool Controller::transition(SupervisorState to, TransitionReason reason, std::string detail) {

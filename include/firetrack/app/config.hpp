@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "firetrack/app/daemon/daemon_config.hpp"
 #include "firetrack/app/devices_config.hpp"
 #include "firetrack/app/vision_config.hpp"
 #include "firetrack/control/control_config.hpp"
@@ -34,6 +35,7 @@ struct FiretrackConfig {
   // The [devices] section: what the daemon drives. Absent in configs used
   // only by the simulator and the tools.
   std::optional<DevicesConfig> devices;
+  DaemonConfig daemon;  // optional [daemon] section
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

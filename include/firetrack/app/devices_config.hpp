@@ -31,6 +31,9 @@ struct SimDevicesConfig {
   // Every class simulated: the scenario whose world they belong to
   // (relative paths from the configuration file's folder).
   std::optional<std::filesystem::path> scenario;
+  // The daemon on that world: simulated seconds per wall-clock second
+  // (1: real time, for a BMS or a person to watch); 0: as fast as it runs.
+  double speed = 1.0;
   // A bench's simulated parts beside real ones.
   double axis_max_speed_dps = 30.0;
   double axis_acceleration_dps2 = 60.0;

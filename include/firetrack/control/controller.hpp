@@ -84,6 +84,9 @@ class Controller {
   // Operator requests, taken at the next cycle.
   void request_reset() { reset_requested_ = true; }
   void request_maintenance(bool on) { maintenance_requested_ = on; }
+  // The daemon is stopping: valve closed, pump off, axes halted, now; the
+  // cycles after this keep them so.
+  void shut_down();
 
   SupervisorState state() const { return status_.state; }
   const ControllerStatus& status() const { return status_; }
@@ -180,6 +183,7 @@ class Controller {
   };
   std::vector<IgnoredPlace> ignored_m_;  // rejected candidates and fires not to spray
   bool reset_requested_ = false;
+  bool shut_down_ = false;
   // After going idle with fires out (after_fires_out = idle), a new
   // incident needs the alarm to clear and be raised again.
   bool await_alarm_release_ = false;

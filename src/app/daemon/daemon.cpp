@@ -1,0 +1,145 @@
+#include "firetrack/app/daemon/daemon.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <spdlog/spdlog.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
+#include <thread>
+
+#include "firetrack/app/daemon/systemd_notifier.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::app {
+namespace {
+
+constexpr std::chrono::seconds kSummaryPeriod{1};
+// Enough for every observer to write out what it holds, and still exit
+// within the second systemd and the issue allow.
+constexpr std::chrono::milliseconds kStopDeadline{600};
+// The window of the cycle-time figures: a minute at 25 fps.
+constexpr std::size_t kCycleWindow = 1500;
+
+double budget_us(const FiretrackConfig& config) {
+  const double budget_ms = config.daemon.cycle_budget_ms > 0.0
+                               ? config.daemon.cycle_budget_ms
+                               : 1000.0 / config.control.frame_rate_hz;
+  return budget_ms * 1000.0;
+}
+
+}  // namespace
+
+Daemon::Daemon(const FiretrackConfig& config, DeviceSet& devices, DaemonOptions options)
+    : config_(config),
+      devices_(devices),
+      options_(options),
+      model_(config),
+      controller_(config.control, {model_.localiser, model_.aim_solver, model_.jet},
+                  devices.devices()),
+      cycle_stats_(budget_us(config), kCycleWindow) {}
+
+void Daemon::apply_scheduling() {
+  // After every other thread has started, so that none inherits the
+  // control thread's priority.
+  if (config_.daemon.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    spdlog::warn("mlockall refused ({}): carrying on with pageable memory", std::strerror(errno));
+  }
+  if (config_.daemon.realtime_priority > 0) {
+    sched_param parameters{};
+    parameters.sched_priority = config_.daemon.realtime_priority;
+    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters);
+        error != 0) {
+      spdlog::warn(
+          "SCHED_FIFO priority {} refused ({}; the service needs CAP_SYS_NICE): carrying "
+          "on with normal scheduling",
+          config_.daemon.realtime_priority, std::strerror(error));
+    } else {
+      spdlog::info("control thread: SCHED_FIFO priority {}", config_.daemon.realtime_priority);
+    }
+  }
+}
+
+void Daemon::pace_simulation() {
+  // The simulated world runs on its own clock, which the camera's wait
+  // advances at once; a person or a BMS watching wants it at wall speed.
+  sim::SimWorld* world = devices_.world();
+  if (!world || !config_.devices || config_.devices->sim.speed <= 0.0) return;
+  const auto due =
+      started_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(world->now_s() / config_.devices->sim.speed));
+  std::this_thread::sleep_until(due);
+}
+
+void Daemon::track_incident() {
+  const bool idle = controller_.state() == control::SupervisorState::idle;
+  if (!status_.in_incident && controller_.status().alarm && !idle) {
+    status_.in_incident = true;
+    spdlog::info("incident {}: the fire alarm is raised", status_.incidents + 1);
+  } else if (status_.in_incident && idle) {
+    status_.in_incident = false;
+    ++status_.incidents;
+    incident_ended_ = true;
+    spdlog::info("incident {} ended: back in idle", status_.incidents);
+  }
+}
+
+int Daemon::run(DaemonSignals& signals) {
+  SystemdNotifier notifier;
+  started_ = std::chrono::steady_clock::now();
+  for (const std::string& line : devices_.description()) spdlog::info("{}", line);
+  apply_scheduling();
+  notifier.ready();
+  spdlog::info("ready: {}", control::name(controller_.state()));
+
+  std::size_t transitions_logged = 0;
+  auto next_summary = started_ + kSummaryPeriod;
+  while (!signals.stop.load(std::memory_order_relaxed)) {
+    if (signals.reload.exchange(false)) {
+      spdlog::warn(
+          "SIGHUP: reloading the configuration while running is not supported; restart "
+          "the service to apply a new one");
+    }
+    controller_.step();
+    cycle_stats_.record(controller_.status().last_cycle_ms * 1000.0);
+    notifier.progress(controller_.state());
+
+    const auto& transitions = controller_.transitions();
+    for (; transitions_logged < transitions.size(); ++transitions_logged) {
+      const control::TransitionRecord& record = transitions[transitions_logged];
+      const bool fault = record.to == control::SupervisorState::fault;
+      spdlog::log(fault ? spdlog::level::err : spdlog::level::info, "{} -> {} ({}){}{}",
+                  control::name(record.from), control::name(record.to),
+                  control::name(record.reason), record.detail.empty() ? "" : ": ", record.detail);
+    }
+    track_incident();
+    const auto now = std::chrono::steady_clock::now();
+    status_.uptime_s = std::chrono::duration<double>(now - started_).count();
+    if (now >= next_summary) {
+      status_.cycles = cycle_stats_.summary();
+      next_summary = now + kSummaryPeriod;
+    }
+    for (CycleObserver* observer : observers_) observer->after_cycle(controller_, status_);
+
+    if (options_.exit_after_incident) {
+      const sim::SimWorld* world = devices_.world();
+      const bool time_up = world && world->now_s() >= world->scenario().duration_s;
+      if (incident_ended_ || time_up) break;
+    }
+    pace_simulation();
+  }
+
+  controller_.shut_down();
+  notifier.stopping();
+  const CycleSummary summary = cycle_stats_.summary();
+  spdlog::info(
+      "stopping: valve closed, axes halted; {} cycles, p50 {:.0f} us, p99 {:.0f} us, max "
+      "{:.0f} us, {} overruns",
+      summary.cycles, summary.p50_us, summary.p99_us, summary.max_us, summary.overruns);
+  const auto deadline = std::chrono::steady_clock::now() + kStopDeadline;
+  for (CycleObserver* observer : observers_) observer->stopping(controller_, deadline);
+  return 0;
+}
+
+}  // namespace firetrack::app

@@ -1,0 +1,21 @@
+#include "firetrack/app/daemon/daemon_config.hpp"
+
+namespace firetrack::app {
+
+DaemonConfig read_daemon_config(config::TableReader& table) {
+  using config::NumberRange;
+  DaemonConfig daemon;
+  daemon.realtime_priority =
+      static_cast<int>(table.integer_or("realtime_priority", daemon.realtime_priority, 0, 99));
+  daemon.lock_memory = table.boolean_or("lock_memory", daemon.lock_memory);
+  daemon.cycle_budget_ms = table.number_or("cycle_budget_ms", daemon.cycle_budget_ms,
+                                           NumberRange::between(0.0, 10000.0));
+  daemon.log_level =
+      table.choice_or("log_level", daemon.log_level, {"debug", "info", "warning", "error"});
+  daemon.log_repeat_window_s = table.number_or("log_repeat_window_s", daemon.log_repeat_window_s,
+                                               NumberRange::between(0.0, 3600.0));
+  table.reject_unknown_keys();
+  return daemon;
+}
+
+}  // namespace firetrack::app

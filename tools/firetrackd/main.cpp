@@ -1,0 +1,105 @@
+// firetrackd: the firefighting robot's controller, run by systemd. It opens
+// the devices the configuration names (real, or the simulated world), then
+// runs the control loop until SIGTERM or SIGINT, leaving the valve closed
+// and the axes halted.
+//
+// Exit status: 0 stopped as asked (or --check-config found the file good),
+// 2 a bad command line or configuration, 1 devices that cannot be opened or
+// an unexpected error (systemd restarts it).
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstring>
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/app/daemon/daemon.hpp"
+#include "firetrack/app/daemon/journal_log.hpp"
+#include "firetrack/app/device_factory.hpp"
+#include "firetrack/config/config_error.hpp"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+firetrack::app::DaemonSignals g_signals;
+
+void on_stop_signal(int) { g_signals.stop.store(true); }
+void on_reload_signal(int) { g_signals.reload.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  sigemptyset(&action.sa_mask);
+  // No SA_RESTART: a wait in progress returns at once, so the loop sees the
+  // request within one cycle.
+  action.sa_handler = on_stop_signal;
+  sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGINT, &action, nullptr);
+  action.sa_handler = on_reload_signal;
+  sigaction(SIGHUP, &action, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"firetrackd: the firefighting robot's controller"};
+  std::string config_path = "/etc/firetrack/firetrack.toml";
+  bool check_config = false;
+  bool exit_after_incident = false;
+  app.add_option("--config", config_path, "the configuration file")->capture_default_str();
+  app.add_flag("--check-config", check_config,
+               "check the configuration, print every problem, exit");
+  app.add_flag("--exit-after-incident", exit_after_incident,
+               "stop once one incident has ended (for demonstrations and tests)");
+  app.set_version_flag("--version", std::string("firetrackd ") + FIRETRACK_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == 0) return app.exit(error);
+    std::cerr << "firetrackd: " << error.what() << "\n\n" << app.help();
+    return kExitUsage;
+  }
+
+  firetrack::app::FiretrackConfig config;
+  try {
+    config = firetrack::app::load_config(config_path);
+  } catch (const firetrack::config::ConfigError& error) {
+    std::cerr << error.what();
+    if (std::string_view(error.what()).back() != '\n') std::cerr << "\n";
+    return kExitUsage;
+  }
+  if (check_config) {
+    if (!config.devices) {
+      std::cerr << config_path
+                << ": no [devices] section: firetrackd would have nothing to drive\n";
+      return kExitUsage;
+    }
+    std::cout << config_path << ": configuration OK\n";
+    return 0;
+  }
+
+  install_signal_handlers();
+  firetrack::app::start_journal_logging(config.daemon);
+  int status = kExitFailure;
+  try {
+    spdlog::info("firetrackd {} starting with {}", FIRETRACK_VERSION, config_path);
+    firetrack::app::DeviceSet devices(config);
+    firetrack::app::Daemon daemon(config, devices, {exit_after_incident});
+    status = daemon.run(g_signals);
+  } catch (const firetrack::app::DeviceError& error) {
+    for (const std::string& problem : error.problems()) spdlog::error("{}", problem);
+    spdlog::critical("cannot start: {} device problem(s)", error.problems().size());
+  } catch (const firetrack::config::ConfigError& error) {
+    spdlog::critical("{}", error.what());
+    status = kExitUsage;
+  } catch (const std::exception& error) {
+    spdlog::critical("unexpected error: {}", error.what());
+  }
+  firetrack::app::stop_journal_logging();
+  return status;
+}
