@@ -25,11 +25,14 @@ using ::testing::HasSubstr;
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
+// config/sim.toml without its own [devices] section (its last), so that
+// each test writes the one it is about.
 std::string sim_config_text() {
   std::ifstream file(kSource / "config" / "sim.toml");
   std::stringstream text;
   text << file.rdbuf();
-  return text.str() + "\n";
+  const std::string whole = text.str();
+  return whole.substr(0, whole.find("\n[devices]")) + "\n";
 }
 
 std::string error_of(const std::string& text) {
@@ -164,7 +167,7 @@ TEST(DevicesConfig, TheWorldsScenarioIsFoundFromTheConfigurationsFolder) {
 }
 
 TEST(DeviceFactory, NoDevicesSectionIsAClearError) {
-  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  const FiretrackConfig config = parse_config(sim_config_text(), "site.toml");
   try {
     DeviceSet devices(config);
     FAIL() << "opened without a [devices] section";
@@ -175,7 +178,7 @@ TEST(DeviceFactory, NoDevicesSectionIsAClearError) {
 
 TEST(DeviceFactory, EverythingSimulatedIsTheScenariosWorld) {
   FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
-  config.devices = DevicesConfig{};
+  ASSERT_TRUE(config.devices && config.devices->all_simulated());
   config.devices->sim.scenario = kSource / "scenarios" / "paper_25_25.toml";
   DeviceSet set(config);
   ASSERT_NE(set.world(), nullptr);
@@ -233,7 +236,7 @@ axes = "sim"
   EXPECT_EQ(controller.state(), control::SupervisorState::idle);
   EXPECT_GT(controller.status().frames, 0u);
   EXPECT_FALSE(gpio->level(line(3)));  // valve closed
-  EXPECT_TRUE(gpio->level(line(7)));  // the fault relay energised: healthy
+  EXPECT_TRUE(gpio->level(line(7)));   // the fault relay energised: healthy
 
   gpio->set_level(line(1), false);  // the e-stop pressed
   controller.step();

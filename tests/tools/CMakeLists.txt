@@ -1,4 +1,5 @@
-add_library(firetrack_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp)
+add_library(firetrack_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
+                                          ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp)
 target_include_directories(firetrack_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(firetrack_test_support PRIVATE FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
 target_link_libraries(firetrack_test_support PRIVATE firetrack_warnings)
@@ -16,3 +17,7 @@ add_dependencies(firetrack_detect_tool_tests firetrack-detect)
 firetrack_add_test(firetrack_sim_tool_tests SOURCES sim_cli_test.cpp
                    LIBRARIES firetrack_test_support opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_sim_tool_tests firetrack-sim)
+
+firetrack_add_test(firetrackd_tool_tests SOURCES firetrackd_cli_test.cpp
+                   LIBRARIES firetrack_test_support)
+add_dependencies(firetrackd_tool_tests firetrackd)

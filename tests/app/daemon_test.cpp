@@ -1,0 +1,135 @@
+// The daemon's loop in-process, on the simulated world as fast as it runs:
+// a whole incident, a stop while spraying, the cycle-time figures.
+
+#include "firetrack/app/daemon/daemon.hpp"
+
+#include <gtest/gtest.h>
+#include <spdlog/logger.h>
+
+#include <set>
+
+#include "firetrack/app/daemon/cycle_stats.hpp"
+#include "firetrack/app/daemon/journal_log.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::app {
+namespace {
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+FiretrackConfig simulated(const char* scenario) {
+  FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  config.devices->sim.scenario = kSource / "scenarios" / scenario;
+  config.devices->sim.speed = 0.0;  // as fast as it runs
+  return config;
+}
+
+class StateLog final : public CycleObserver {
+ public:
+  explicit StateLog(DaemonSignals& signals) : signals_(signals) {}
+  void after_cycle(control::Controller& controller, const DaemonStatus& status) override {
+    states.insert(controller.state());
+    last = status;
+    if (stop_in && controller.state() == *stop_in) signals_.stop.store(true);
+  }
+  void stopping(const control::Controller& controller,
+                std::chrono::steady_clock::time_point) override {
+    valve_open_when_stopping = controller.status().valve_open;
+    stopped = true;
+  }
+  std::set<control::SupervisorState> states;
+  DaemonStatus last;
+  std::optional<control::SupervisorState> stop_in;
+  bool stopped = false;
+  bool valve_open_when_stopping = true;
+
+ private:
+  DaemonSignals& signals_;
+};
+
+TEST(Daemon, RunsAWholeIncidentAndStopsWhenItEnds) {
+  FiretrackConfig config = simulated("paper_25_25.toml");
+  config.control.incident.after_fires_out = control::AfterFiresOut::idle;
+  DeviceSet devices(config);
+  Daemon daemon(config, devices, {.exit_after_incident = true});
+  DaemonSignals signals;
+  StateLog log(signals);
+  daemon.add_observer(log);
+  EXPECT_EQ(daemon.run(signals), 0);
+  using S = control::SupervisorState;
+  for (S state : {S::idle, S::scan, S::locate, S::compensate, S::spray_track, S::soak, S::verify}) {
+    EXPECT_TRUE(log.states.count(state)) << control::name(state);
+  }
+  EXPECT_EQ(daemon.status().incidents, 1u);
+  // It stopped at the incident's end, not at the scenario's.
+  EXPECT_LT(devices.world()->now_s(), devices.world()->scenario().duration_s);
+  EXPECT_TRUE(log.stopped);
+  EXPECT_GT(log.last.cycles.cycles, 100u);
+  EXPECT_GT(log.last.cycles.p99_us, 0.0);
+}
+
+TEST(Daemon, AStopWhileSprayingClosesTheValveAndHaltsTheAxes) {
+  const FiretrackConfig config = simulated("fault_estop.toml");  // a fire hard to put out
+  DeviceSet devices(config);
+  Daemon daemon(config, devices, {});
+  DaemonSignals signals;
+  StateLog log(signals);
+  log.stop_in = control::SupervisorState::spray_track;
+  daemon.add_observer(log);
+  EXPECT_EQ(daemon.run(signals), 0);
+  ASSERT_TRUE(log.states.count(control::SupervisorState::spray_track));
+  EXPECT_FALSE(log.valve_open_when_stopping);
+  sim::SimWorld& world = *devices.world();
+  world.advance_to(world.now_s() + 0.01);  // the outputs take effect at the next device step
+  EXPECT_FALSE(world.water().valve_open);
+  EXPECT_TRUE(world.in_safe_state());
+}
+
+TEST(CycleStats, MedianPercentileMaximumAndOverruns) {
+  CycleStats stats(1000.0, 100);
+  for (int i = 1; i <= 100; ++i) stats.record(static_cast<double>(i) * 20.0);  // 20 .. 2000 us
+  const CycleSummary summary = stats.summary();
+  EXPECT_NEAR(summary.p50_us, 1010.0, 20.0);
+  EXPECT_NEAR(summary.p99_us, 1980.0, 20.0);
+  EXPECT_EQ(summary.max_us, 2000.0);
+  EXPECT_EQ(summary.overruns, 50u);  // 1020 .. 2000 us
+  EXPECT_EQ(summary.cycles, 100u);
+  // The window forgets; the overrun count does not.
+  for (int i = 0; i < 100; ++i) stats.record(10.0);
+  EXPECT_EQ(stats.summary().max_us, 10.0);
+  EXPECT_EQ(stats.summary().overruns, 50u);
+}
+
+TEST(JournalSink, PriorityPrefixesAndRepeatsCountedNotPrinted) {
+  std::vector<std::string> lines;
+  auto now = std::chrono::steady_clock::time_point{};
+  auto sink = std::make_shared<JournalSink>(
+      std::chrono::seconds(10), [&](const std::string& line) { lines.push_back(line); },
+      [&] { return now; });
+  spdlog::logger logger("test", sink);
+  logger.set_level(spdlog::level::debug);
+  logger.error("valve: write failed");
+  logger.info("scan -> locate");
+  for (int i = 0; i < 5; ++i) logger.error("valve: write failed");
+  now += std::chrono::seconds(11);
+  logger.error("valve: write failed");
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "<3>valve: write failed\n");
+  EXPECT_EQ(lines[1], "<6>scan -> locate\n");
+  EXPECT_EQ(lines[2], "<3>valve: write failed (and 5 times more before)\n");
+}
+
+TEST(DaemonConfig, KeysAreReadAndCheckedWithTheirLines) {
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  EXPECT_EQ(config.daemon.realtime_priority, 0);
+  config::TomlDocument document = config::TomlDocument::parse(
+      "[daemon]\nrealtime_priority = 120\nlog_level = \"loud\"\n", "d.toml");
+  auto table = document.root().required_table("daemon");
+  read_daemon_config(*table);
+  ASSERT_EQ(document.issues().size(), 2u);
+  EXPECT_EQ(document.issues()[0].to_string().rfind("d.toml:2: daemon.realtime_priority", 0), 0u);
+  EXPECT_EQ(document.issues()[1].to_string().rfind("d.toml:3: daemon.log_level", 0), 0u);
+}
+
+}  // namespace
+}  // namespace firetrack::app

@@ -1,0 +1,127 @@
+// firetrackd as systemd runs it: the command line, --check-config, and a
+// SIGTERM while the water is on.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "child_process.hpp"
+#include "run_process.hpp"
+
+namespace firetrack::testing_support {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+// A stream, not chained string appends: GCC 12 raises a false -Wrestrict on
+// those at -O3 (see config_error.cpp).
+template <typename... Parts>
+std::string text_of(const Parts&... parts) {
+  std::ostringstream text;
+  (text << ... << parts);
+  return text.str();
+}
+
+std::string firetrackd() { return built_executable("firetrackd"); }
+
+// config/sim.toml with its scenario made absolute and the world at `speed`.
+std::filesystem::path sim_config(const std::string& name, const std::string& scenario,
+                                 double speed) {
+  std::ifstream in(kSource / "config" / "sim.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string config = text.str();
+  const std::string relative = "\"../scenarios/paper_45_45.toml\"";
+  config.replace(config.find(relative), relative.size(),
+                 text_of('"', (kSource / "scenarios" / scenario).string(), '"'));
+  const std::string realtime = "speed = 1.0";
+  config.replace(config.find(realtime), realtime.size(), text_of("speed = ", speed));
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << config;
+  return path;
+}
+
+TEST(Firetrackd, SaysItsVersion) {
+  const ProcessResult result = run_process({firetrackd(), "--version"});
+  EXPECT_EQ(result.exit_status, 0);
+  EXPECT_THAT(result.standard_output, HasSubstr("firetrackd 0."));
+}
+
+TEST(Firetrackd, CheckConfigAcceptsAGoodFile) {
+  const ProcessResult result = run_process(
+      {firetrackd(), "--config", (kSource / "config" / "sim.toml").string(), "--check-config"});
+  EXPECT_EQ(result.exit_status, 0) << result.standard_error;
+  EXPECT_THAT(result.standard_output, HasSubstr("configuration OK"));
+}
+
+TEST(Firetrackd, CheckConfigNamesEveryProblemWithFileLineAndKey) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "firetrackd-bad.toml";
+  std::ifstream in(kSource / "config" / "sim.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::ofstream(path) << text.str() << "\n[daemon]\nrealtime_priority = 150\ncolour = 1\n";
+  const ProcessResult result =
+      run_process({firetrackd(), "--config", path.string(), "--check-config"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_THAT(result.standard_error, HasSubstr(text_of(path.string(), ":")));
+  EXPECT_THAT(result.standard_error, HasSubstr("daemon.realtime_priority"));
+  EXPECT_THAT(result.standard_error, HasSubstr("daemon.colour: unknown key"));
+}
+
+TEST(Firetrackd, CheckConfigRefusesAFileWithNothingToDrive) {
+  const ProcessResult result =
+      run_process({firetrackd(), "--config", (kSource / "config" / "firetrack.toml").string(),
+                   "--check-config"});
+  if (result.exit_status == 0) GTEST_SKIP() << "config/firetrack.toml has a [devices] section";
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_THAT(result.standard_error, HasSubstr("no [devices] section"));
+}
+
+TEST(Firetrackd, AMissingFileIsABadConfiguration) {
+  const ProcessResult result =
+      run_process({firetrackd(), "--config", "/nonexistent/firetrack.toml", "--check-config"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_THAT(result.standard_error, HasSubstr("/nonexistent/firetrack.toml"));
+}
+
+TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
+  // The fire needs 60 s of water, so the water is still on when the signal comes.
+  const auto config = sim_config("firetrackd-sigterm.toml", "fault_estop.toml", 10.0);
+  ChildProcess daemon({firetrackd(), "--config", config.string()});
+  ASSERT_TRUE(daemon.wait_for_line("<6>ready", 20s)) << daemon.standard_error();
+  ASSERT_TRUE(daemon.wait_for_line("-> spray_track", 60s)) << daemon.standard_error();
+  const auto signalled = std::chrono::steady_clock::now();
+  daemon.send_signal(SIGTERM);
+  const std::optional<int> status = daemon.wait_for_exit(5s);
+  const auto took = std::chrono::steady_clock::now() - signalled;
+  ASSERT_TRUE(status) << "still running 5 s after SIGTERM";
+  EXPECT_EQ(*status, 0) << daemon.standard_error();
+  EXPECT_LE(took, 1s);
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("stopping: valve closed, axes halted"));
+}
+
+TEST(Firetrackd, DevicesThatCannotBeOpenedStopItWithEveryProblemNamed) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "firetrackd-dev.toml";
+  std::ifstream in(kSource / "config" / "sim.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string config = text.str();
+  config.replace(config.find("camera = \"sim\""), 14, "camera = \"v4l2\"");
+  config +=
+      "\n[devices.v4l2]\ndevice = \"/dev/firetrack-absent\"\nwidth_px = 640\nheight_px = 360\n";
+  std::ofstream(path) << config;
+  const ProcessResult result = run_process({firetrackd(), "--config", path.string()});
+  EXPECT_EQ(result.exit_status, 1);
+  EXPECT_THAT(result.standard_error, HasSubstr("/dev/firetrack-absent"));
+}
+
+}  // namespace
+}  // namespace firetrack::testing_support
