@@ -13,6 +13,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(FIRETRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FIRETRACK_BUILD_BENCHMARKS "Build firetrack-bench (Google Benchmark)" ON)
 
+# A system service: /usr unless told otherwise, so that the unit's paths
+# (configured now) are the installed ones.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix" FORCE)
+endif()
+include(GNUInstallDirs)
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(FiretrackDependencies)
 include(FiretrackWarnings)
@@ -24,3 +31,14 @@ if(FIRETRACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# What `cmake --install` puts on the controller: the programs, the systemd
+# unit and its user, the example configuration (to /etc/firetrack, whatever
+# the prefix, where the unit looks for it), the docs and the site examples.
+add_subdirectory(systemd)
+install(TARGETS firetrackd firetrack-sim firetrack-detect firetrack-calibrate
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/firetrack.toml DESTINATION /etc/firetrack)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES config/udev/99-firetrack.rules config/network/80-firetrack-can.network config/sim.toml
+        DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)

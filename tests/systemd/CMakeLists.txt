@@ -1,0 +1,15 @@
+# The unit passes systemd's own check, and `cmake --install` puts every
+# file where the unit and the docs say.
+find_program(SYSTEMD_ANALYZE systemd-analyze)
+if(SYSTEMD_ANALYZE)
+  add_test(NAME systemd.unit_verifies
+           COMMAND ${CMAKE_COMMAND} -DSYSTEMD_ANALYZE=${SYSTEMD_ANALYZE}
+                   -DUNIT=${CMAKE_BINARY_DIR}/systemd/build-tree/firetrackd.service
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.cmake)
+  set_tests_properties(systemd.unit_verifies PROPERTIES LABELS unit)
+endif()
+add_test(NAME install.puts_every_file_in_place
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSTAGE=${CMAKE_CURRENT_BINARY_DIR}/install-stage
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
+set_tests_properties(install.puts_every_file_in_place PROPERTIES LABELS unit)
