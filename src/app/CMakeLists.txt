@@ -4,14 +4,14 @@ add_library(firetrack_app config.cpp control_section.cpp devices_section.cpp vis
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
                                            firetrack_driver_v4l2 firetrack_driver_gpio
-                                           firetrack_driver_modbus
+                                           firetrack_driver_modbus firetrack_driver_cia402
                                     PRIVATE firetrack_warnings)
 
 # The device factory: real drivers or simulated devices, per device class.
 add_library(firetrack_devices STATIC device_factory.cpp)
 target_link_libraries(firetrack_devices PUBLIC firetrack_app firetrack_sim firetrack_driver_v4l2
                                                firetrack_driver_gpio firetrack_driver_modbus
-                                        PRIVATE firetrack_warnings)
+                                               firetrack_driver_cia402 PRIVATE firetrack_warnings)
 
 # One simulated incident: the controller against the simulated world.
 add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)

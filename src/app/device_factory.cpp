@@ -6,6 +6,7 @@
 #include <optional>
 #include <sstream>
 
+#include "firetrack/drivers/cia402/cia402_axis.hpp"
 #include "firetrack/drivers/gpio/gpio_devices.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera.hpp"
@@ -47,6 +48,8 @@ struct DeviceSet::Parts {
   std::unique_ptr<hal::FilterSwitch> filter;
   std::unique_ptr<hal::Camera> camera;
   std::unique_ptr<drivers::ModbusBus> modbus;
+  std::unique_ptr<drivers::Cia402Axis> cia402_azimuth;
+  std::unique_ptr<drivers::Cia402Axis> cia402_elevation;
   std::unique_ptr<hal::Axis> bench_azimuth;
   std::unique_ptr<hal::Axis> bench_elevation;
   hal::Axis* azimuth = nullptr;
@@ -137,6 +140,26 @@ void open_camera(DeviceSet::Parts& parts, const FiretrackConfig& config, const D
 void open_axes(DeviceSet::Parts& parts, const FiretrackConfig& config,
                std::vector<std::string>& problems) {
   const DevicesConfig& devices = *config.devices;
+  if (devices.axes == AxesBackend::cia402) {
+    const DevicesConfig::Cia402& cia402 = *devices.cia402;
+    const auto open = [&](const drivers::Cia402AxisConfig& axis, const char* joint,
+                          std::unique_ptr<drivers::Cia402Axis>& into) {
+      auto opened = drivers::open_cia402_axis(axis);
+      if (!opened) {
+        problems.push_back(std::string("axes: cia402 ") + joint + ": " + opened.error());
+        return;
+      }
+      into = std::move(opened.value());
+    };
+    open(cia402.azimuth, "azimuth", parts.cia402_azimuth);
+    open(cia402.elevation, "elevation", parts.cia402_elevation);
+    parts.azimuth = parts.cia402_azimuth.get();
+    parts.elevation = parts.cia402_elevation.get();
+    parts.description.push_back("axes: cia402 on " + cia402.azimuth.interface + " nodes " +
+                                std::to_string(cia402.azimuth.node_id) + " and " +
+                                std::to_string(cia402.elevation.node_id));
+    return;
+  }
   if (devices.axes == AxesBackend::modbus) {
     const DevicesConfig::Modbus& modbus = *devices.modbus;
     try {

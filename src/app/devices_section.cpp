@@ -51,7 +51,14 @@ std::string_view name(FilterBackend backend) {
 }
 std::string_view name(IoBackend backend) { return backend == IoBackend::gpio ? "gpio" : "sim"; }
 std::string_view name(AxesBackend backend) {
-  return backend == AxesBackend::modbus ? "modbus" : "sim";
+  switch (backend) {
+    case AxesBackend::cia402:
+      return "cia402";
+    case AxesBackend::modbus:
+      return "modbus";
+    default:
+      return "sim";
+  }
 }
 
 DevicesConfig read_devices(TableReader& table, const std::filesystem::path& config_folder) {
@@ -61,7 +68,8 @@ DevicesConfig read_devices(TableReader& table, const std::filesystem::path& conf
   devices.filter =
       read_backend(table, "filter", std::array{FilterBackend::sim, FilterBackend::gpio});
   devices.io = read_backend(table, "io", std::array{IoBackend::sim, IoBackend::gpio});
-  devices.axes = read_backend(table, "axes", std::array{AxesBackend::sim, AxesBackend::modbus});
+  devices.axes = read_backend(
+      table, "axes", std::array{AxesBackend::sim, AxesBackend::cia402, AxesBackend::modbus});
 
   // A driver's table is read (and checked) wherever it is written, so that
   // switching a class between "sim" and its driver needs no other edit.
@@ -82,6 +90,26 @@ DevicesConfig read_devices(TableReader& table, const std::filesystem::path& conf
   if (devices.filter == FilterBackend::gpio && devices.io != IoBackend::gpio) {
     // The GPIO configuration names the inputs' and outputs' lines too.
     table.report("filter", "\"gpio\" needs io = \"gpio\" as well");
+  }
+  if (auto cia402 = table.optional_table("cia402")) {
+    DevicesConfig::Cia402 read;
+    if (auto azimuth = cia402->required_table("azimuth")) {
+      read.azimuth = drivers::read_cia402_axis_config(*azimuth);
+    }
+    if (auto elevation = cia402->required_table("elevation")) {
+      read.elevation = drivers::read_cia402_axis_config(*elevation);
+    }
+    if (read.azimuth.interface == read.elevation.interface &&
+        read.azimuth.node_id == read.elevation.node_id) {
+      cia402->report("elevation", "node_id " + std::to_string(read.elevation.node_id) + " on " +
+                                      read.elevation.interface +
+                                      " is joint 1's already: each joint needs its own node");
+    }
+    cia402->reject_unknown_keys();
+    devices.cia402 = read;
+  } else if (devices.axes == AxesBackend::cia402) {
+    table.report("axes",
+                 "\"cia402\" needs [devices.cia402.azimuth] and [devices.cia402.elevation]");
   }
   if (auto modbus = table.optional_table("modbus")) {
     DevicesConfig::Modbus read;

@@ -166,6 +166,53 @@ TEST(DevicesConfig, TheWorldsScenarioIsFoundFromTheConfigurationsFolder) {
                         "scenario"));
 }
 
+const char* const kCia402 = R"(
+[devices.cia402.azimuth]
+interface = "firetrack-can9"
+node_id = 1
+counts_per_deg = 1000
+[devices.cia402.elevation]
+interface = "firetrack-can9"
+node_id = 2
+counts_per_deg = 1000
+)";
+
+TEST(DevicesConfig, CiA402AxesAreOneNodeEach) {
+  const FiretrackConfig config =
+      parse_config(sim_config_text() +
+                       "[devices]\ncamera = \"v4l2\"\nfilter = \"gpio\"\nio = "
+                       "\"gpio\"\naxes = \"cia402\"\n" +
+                       kV4l2 + kGpio + kCia402,
+                   "site.toml");
+  ASSERT_TRUE(config.devices && config.devices->cia402);
+  EXPECT_EQ(config.devices->axes, AxesBackend::cia402);
+  EXPECT_EQ(config.devices->cia402->elevation.node_id, 2);
+  std::string same_node = kCia402;
+  same_node.replace(same_node.find("node_id = 2"), 11, "node_id = 1");
+  EXPECT_THAT(error_of(sim_config_text() + "[devices]\naxes = \"cia402\"\n" + same_node),
+              HasSubstr("devices.cia402.elevation: node_id 1 on firetrack-can9 is joint 1's "
+                        "already"));
+}
+
+TEST(DeviceFactory, AMissingCanInterfaceIsNamed) {
+  drivers::testing::FakeV4l2Device camera;
+  auto gpio = std::make_shared<drivers::testing::FakeGpio>();
+  gpio->add_chip("gpiochip0", std::vector<std::string>(9, ""));
+  const FiretrackConfig config = parse_config(
+      sim_config_text() +
+          "[devices]\ncamera = \"v4l2\"\nfilter = \"gpio\"\nio = \"gpio\"\naxes = \"cia402\"\n" +
+          kV4l2 + kGpio + kCia402,
+      "site.toml");
+  try {
+    DeviceSet devices(config, {&camera, gpio});
+    FAIL() << "opened a CAN interface that does not exist";
+  } catch (const DeviceError& error) {
+    ASSERT_EQ(error.problems().size(), 2u) << error.what();
+    EXPECT_THAT(error.problems()[0], HasSubstr("axes: cia402 azimuth"));
+    EXPECT_THAT(error.problems()[0], HasSubstr("firetrack-can9"));
+  }
+}
+
 TEST(DeviceFactory, NoDevicesSectionIsAClearError) {
   const FiretrackConfig config = parse_config(sim_config_text(), "site.toml");
   try {

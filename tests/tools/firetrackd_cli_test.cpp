@@ -76,11 +76,22 @@ TEST(Firetrackd, CheckConfigNamesEveryProblemWithFileLineAndKey) {
   EXPECT_THAT(result.standard_error, HasSubstr("daemon.colour: unknown key"));
 }
 
-TEST(Firetrackd, CheckConfigRefusesAFileWithNothingToDrive) {
+TEST(Firetrackd, CheckConfigAcceptsTheRobotsExampleConfiguration) {
   const ProcessResult result =
       run_process({firetrackd(), "--config", (kSource / "config" / "firetrack.toml").string(),
                    "--check-config"});
-  if (result.exit_status == 0) GTEST_SKIP() << "config/firetrack.toml has a [devices] section";
+  EXPECT_EQ(result.exit_status, 0) << result.standard_error;
+}
+
+TEST(Firetrackd, CheckConfigRefusesAFileWithNothingToDrive) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "firetrackd-no-devices.toml";
+  std::ifstream in(kSource / "config" / "sim.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::ofstream(path) << text.str().substr(0, text.str().find("\n[devices]"));
+  const ProcessResult result =
+      run_process({firetrackd(), "--config", path.string(), "--check-config"});
   EXPECT_EQ(result.exit_status, 2);
   EXPECT_THAT(result.standard_error, HasSubstr("no [devices] section"));
 }

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "firetrack/config/toml_reader.hpp"
+#include "firetrack/drivers/cia402/cia402_config.hpp"
 #include "firetrack/drivers/gpio/gpio_config.hpp"
 #include "firetrack/drivers/modbus/modbus_config.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
@@ -19,7 +20,7 @@ namespace firetrack::app {
 enum class CameraBackend { sim, v4l2 };
 enum class FilterBackend { sim, gpio };
 enum class IoBackend { sim, gpio };  // inputs, outputs and relays
-enum class AxesBackend { sim, modbus };
+enum class AxesBackend { sim, cia402, modbus };
 
 std::string_view name(CameraBackend backend);
 std::string_view name(FilterBackend backend);
@@ -57,6 +58,13 @@ struct DevicesConfig {
     drivers::ModbusAxisConfig elevation;
   };
   std::optional<Modbus> modbus;
+  // [devices.cia402.azimuth] and [devices.cia402.elevation]: one CANopen
+  // node each.
+  struct Cia402 {
+    drivers::Cia402AxisConfig azimuth;
+    drivers::Cia402AxisConfig elevation;
+  };
+  std::optional<Cia402> cia402;
   SimDevicesConfig sim;
 
   bool all_simulated() const {
