@@ -16,6 +16,9 @@ namespace firetrack::app {
 namespace {
 
 constexpr std::chrono::seconds kSummaryPeriod{1};
+// The cycle-time figures in the log: often enough to see a trend, rarely
+// enough for months of journal.
+constexpr std::chrono::minutes kLogSummaryPeriod{10};
 // Enough for every observer to write out what it holds, and still exit
 // within the second systemd and the issue allow.
 constexpr std::chrono::milliseconds kStopDeadline{600};
@@ -95,6 +98,7 @@ int Daemon::run(DaemonSignals& signals) {
 
   std::size_t transitions_logged = 0;
   auto next_summary = started_ + kSummaryPeriod;
+  auto next_logged_summary = started_ + kLogSummaryPeriod;
   while (!signals.stop.load(std::memory_order_relaxed)) {
     if (signals.reload.exchange(false)) {
       spdlog::warn(
@@ -119,6 +123,14 @@ int Daemon::run(DaemonSignals& signals) {
     if (now >= next_summary) {
       status_.cycles = cycle_stats_.summary();
       next_summary = now + kSummaryPeriod;
+      if (now >= next_logged_summary) {
+        spdlog::info(
+            "cycle time over the last minute: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us; "
+            "{} overruns since start",
+            status_.cycles.p50_us, status_.cycles.p99_us, status_.cycles.max_us,
+            status_.cycles.overruns);
+        next_logged_summary = now + kLogSummaryPeriod;
+      }
     }
     for (CycleObserver* observer : observers_) observer->after_cycle(controller_, status_);
 
