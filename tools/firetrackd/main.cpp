@@ -14,6 +14,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include "firetrack/app/config.hpp"
@@ -51,11 +52,16 @@ int main(int argc, char** argv) {
   std::string config_path = "/etc/firetrack/firetrack.toml";
   bool check_config = false;
   bool exit_after_incident = false;
+  std::optional<double> sim_speed;
   app.add_option("--config", config_path, "the configuration file")->capture_default_str();
   app.add_flag("--check-config", check_config,
                "check the configuration, print every problem, exit");
   app.add_flag("--exit-after-incident", exit_after_incident,
                "stop once one incident has ended (for demonstrations and tests)");
+  app.add_option(
+         "--sim-speed", sim_speed,
+         "the simulated world's speed against the wall clock (overrides [devices.sim] speed)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.set_version_flag("--version", std::string("firetrackd ") + FIRETRACK_VERSION);
   try {
     app.parse(argc, argv);
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
     if (std::string_view(error.what()).back() != '\n') std::cerr << "\n";
     return kExitUsage;
   }
+  if (sim_speed && config.devices) config.devices->sim.speed = *sim_speed;
   if (check_config) {
     if (!config.devices) {
       std::cerr << config_path
