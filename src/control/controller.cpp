@@ -57,7 +57,8 @@ Controller::Controller(const ControlConfig& config, const ControlModel& model,
 }
 
 void Controller::step() {
-  hal::Frame frame;
+  hal::Frame& frame = frame_;
+  frame_delivered_ = false;
   // Half a period of slack, so that a frame a little late is still waited
   // for, while a stalled camera does not stop the cycle (the e-stop and the
   // other faults are still watched).
@@ -71,6 +72,7 @@ void Controller::step() {
   const hal::Frame* usable = nullptr;
   if (result == hal::CameraResult::frame) {
     last_frame_at_ = now;
+    frame_delivered_ = true;
     ++status_.frames;
     usable = &frame;
   }

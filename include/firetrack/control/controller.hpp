@@ -97,6 +97,11 @@ class Controller {
   // visible frame used, the flames on the last IR frame used.
   const vision::JetDetection& last_jet() const { return jet_detection_; }
   const vision::FlameDetection& last_flames() const { return flame_detection_; }
+  // This cycle's frame, for recording: valid until the next step(); null
+  // where the camera delivered none.
+  const hal::Frame* last_frame() const { return frame_delivered_ ? &frame_ : nullptr; }
+  // The joint command being followed (the aim while spraying).
+  const geometry::JointAngles& command() const { return command_; }
   // Where the controller expects the jet to enter the image at its aim.
   const std::optional<Eigen::Vector2d>& predicted_nozzle_px() const { return nozzle_px_; }
 
@@ -162,6 +167,8 @@ class Controller {
 
   ControlConfig config_;
   ControlModel model_;
+  hal::Frame frame_;
+  bool frame_delivered_ = false;
   hal::Devices& devices_;
   ScanPlan plan_;
 
