@@ -69,6 +69,7 @@ void Controller::step() {
   const auto work_started = std::chrono::steady_clock::now();
   const hal::Timestamp now = devices_.clock.now();
   ++status_.cycles;
+  status_.cycle_at = now;
   const hal::Frame* usable = nullptr;
   if (result == hal::CameraResult::frame) {
     last_frame_at_ = now;

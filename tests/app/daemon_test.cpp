@@ -6,10 +6,14 @@
 #include <gtest/gtest.h>
 #include <spdlog/logger.h>
 
+#include <algorithm>
+#include <fstream>
 #include <set>
 
 #include "firetrack/app/daemon/cycle_stats.hpp"
+#include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
+#include "firetrack/app/records/event_reader.hpp"
 #include "firetrack/sim/sim_world.hpp"
 
 namespace firetrack::app {
@@ -83,6 +87,53 @@ TEST(Daemon, AStopWhileSprayingClosesTheValveAndHaltsTheAxes) {
   world.advance_to(world.now_s() + 0.01);  // the outputs take effect at the next device step
   EXPECT_FALSE(world.water().valve_open);
   EXPECT_TRUE(world.in_safe_state());
+}
+
+TEST(Daemon, RecordsTheIncidentsEventsSnapshotsAndSummary) {
+  FiretrackConfig config = simulated("paper_25_25.toml");
+  config.control.incident.after_fires_out = control::AfterFiresOut::idle;
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / "firetrack-daemon-records";
+  std::filesystem::remove_all(folder);
+  config.records.directory = folder;
+  config.records.snapshot_period_s = 2.0;
+  nlohmann::json summary;
+  std::vector<std::string> kinds;
+  std::size_t snapshots = 0;
+  {
+    records::IncidentLog log(config.records);
+    IncidentRecording recording(log, config.records.snapshot_period_s);
+    DeviceSet devices(config);
+    Daemon daemon(config, devices, {.exit_after_incident = true});
+    daemon.add_observer(recording);
+    DaemonSignals signals;
+    ASSERT_EQ(daemon.run(signals), 0);
+  }
+  std::vector<std::filesystem::path> incidents;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    incidents.push_back(entry.path());
+  }
+  ASSERT_EQ(incidents.size(), 1u);
+  const records::EventsRead read = records::read_events(incidents[0] / "events.jsonl");
+  ASSERT_TRUE(read.error.empty()) << read.error;
+  EXPECT_FALSE(read.torn_tail_discarded);
+  for (const std::string& line : read.lines) {
+    kinds.push_back(nlohmann::json::parse(line).at("kind").get<std::string>());
+  }
+  for (const char* kind :
+       {"incident_begin", "alarm", "transition", "detection", "aim", "location_estimate",
+        "valve_open", "correction", "flame_out", "valve_closed", "snapshot", "incident_end"}) {
+    EXPECT_NE(std::find(kinds.begin(), kinds.end(), kind), kinds.end()) << kind;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(incidents[0])) {
+    snapshots += entry.path().filename().string().rfind("snapshot-", 0) == 0;
+  }
+  EXPECT_GE(snapshots, 3u);  // at detection and every 2 s of spraying
+  std::ifstream file(incidents[0] / "summary.json");
+  summary = nlohmann::json::parse(file);
+  EXPECT_EQ(summary.at("outcome"), "extinguished");
+  EXPECT_GT(summary.at("water_released_s").get<double>(), 3.0);
+  EXPECT_EQ(summary.at("fires").size(), 1u);
 }
 
 TEST(CycleStats, MedianPercentileMaximumAndOverruns) {

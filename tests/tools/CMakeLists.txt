@@ -19,5 +19,5 @@ firetrack_add_test(firetrack_sim_tool_tests SOURCES sim_cli_test.cpp
 add_dependencies(firetrack_sim_tool_tests firetrack-sim)
 
 firetrack_add_test(firetrackd_tool_tests SOURCES firetrackd_cli_test.cpp
-                   LIBRARIES firetrack_test_support)
+                   LIBRARIES firetrack_test_support firetrack_records nlohmann_json::nlohmann_json)
 add_dependencies(firetrackd_tool_tests firetrackd)

@@ -8,9 +8,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "child_process.hpp"
+#include "firetrack/app/records/event_reader.hpp"
 #include "run_process.hpp"
 
 namespace firetrack::testing_support {
@@ -103,10 +106,17 @@ TEST(Firetrackd, AMissingFileIsABadConfiguration) {
   EXPECT_THAT(result.standard_error, HasSubstr("/nonexistent/firetrack.toml"));
 }
 
+std::filesystem::path fresh_folder(const std::string& name) {
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(folder);
+  return folder;
+}
+
 TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
   // The fire needs 60 s of water, so the water is still on when the signal comes.
   const auto config = sim_config("firetrackd-sigterm.toml", "fault_estop.toml", 10.0);
-  ChildProcess daemon({firetrackd(), "--config", config.string()});
+  const auto records = fresh_folder("firetrackd-sigterm-records");
+  ChildProcess daemon({firetrackd(), "--config", config.string(), "--records", records.string()});
   ASSERT_TRUE(daemon.wait_for_line("<6>ready", 20s)) << daemon.standard_error();
   ASSERT_TRUE(daemon.wait_for_line("-> spray_track", 60s)) << daemon.standard_error();
   const auto signalled = std::chrono::steady_clock::now();
@@ -117,6 +127,33 @@ TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
   EXPECT_EQ(*status, 0) << daemon.standard_error();
   EXPECT_LE(took, 1s);
   EXPECT_THAT(daemon.standard_error(), HasSubstr("stopping: valve closed, axes halted"));
+  // The incident was closed as interrupted, its summary written.
+  std::ifstream summary(std::filesystem::directory_iterator(records)->path() / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(summary).at("outcome"), "interrupted");
+}
+
+TEST(Firetrackd, KilledMidIncidentItLeavesRecordsThatStillParse) {
+  const auto config = sim_config("firetrackd-kill.toml", "fault_estop.toml", 10.0);
+  const auto records = fresh_folder("firetrackd-kill-records");
+  ChildProcess daemon({firetrackd(), "--config", config.string(), "--records", records.string()});
+  ASSERT_TRUE(daemon.wait_for_line("-> spray_track", 60s)) << daemon.standard_error();
+  // Past the group-commit window, so the valve's opening is on the disk.
+  std::this_thread::sleep_for(300ms);
+  daemon.send_signal(SIGKILL);
+  ASSERT_TRUE(daemon.wait_for_exit(5s));
+  const auto incident = std::filesystem::directory_iterator(records)->path();
+  const firetrack::app::records::EventsRead read =
+      firetrack::app::records::read_events(incident / "events.jsonl");
+  ASSERT_TRUE(read.error.empty()) << read.error;
+  std::vector<std::string> kinds;
+  for (const std::string& line : read.lines) {
+    const nlohmann::json event = nlohmann::json::parse(line);  // throws on a broken line
+    kinds.push_back(event.at("kind").get<std::string>());
+  }
+  for (const char* kind : {"incident_begin", "alarm", "aim", "valve_open"}) {
+    EXPECT_NE(std::find(kinds.begin(), kinds.end(), kind), kinds.end()) << kind;
+  }
+  EXPECT_FALSE(std::filesystem::exists(incident / "summary.json"));
 }
 
 TEST(Firetrackd, DevicesThatCannotBeOpenedStopItWithEveryProblemNamed) {

@@ -19,6 +19,7 @@
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
+#include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/device_factory.hpp"
 #include "firetrack/config/config_error.hpp"
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
   bool check_config = false;
   bool exit_after_incident = false;
   std::optional<double> sim_speed;
+  std::string records_directory;
   app.add_option("--config", config_path, "the configuration file")->capture_default_str();
   app.add_flag("--check-config", check_config,
                "check the configuration, print every problem, exit");
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
          "--sim-speed", sim_speed,
          "the simulated world's speed against the wall clock (overrides [devices.sim] speed)")
       ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--records", records_directory,
+                 "the incident records' folder (overrides [records] directory)");
   app.set_version_flag("--version", std::string("firetrackd ") + FIRETRACK_VERSION);
   try {
     app.parse(argc, argv);
@@ -80,6 +84,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (sim_speed && config.devices) config.devices->sim.speed = *sim_speed;
+  if (!records_directory.empty()) config.records.directory = records_directory;
   if (check_config) {
     if (!config.devices) {
       std::cerr << config_path
@@ -95,8 +100,13 @@ int main(int argc, char** argv) {
   int status = kExitFailure;
   try {
     spdlog::info("firetrackd {} starting with {}", FIRETRACK_VERSION, config_path);
+    // The records first: they are written while the devices are opened and
+    // flushed after the loop has left the outputs safe.
+    firetrack::app::records::IncidentLog incident_log(config.records);
+    firetrack::app::IncidentRecording recording(incident_log, config.records.snapshot_period_s);
     firetrack::app::DeviceSet devices(config);
     firetrack::app::Daemon daemon(config, devices, {exit_after_incident});
+    daemon.add_observer(recording);
     status = daemon.run(g_signals);
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);

@@ -11,6 +11,7 @@
 
 #include "firetrack/app/daemon/daemon_config.hpp"
 #include "firetrack/app/devices_config.hpp"
+#include "firetrack/app/records/records_config.hpp"
 #include "firetrack/app/vision_config.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
@@ -35,7 +36,8 @@ struct FiretrackConfig {
   // The [devices] section: what the daemon drives. Absent in configs used
   // only by the simulator and the tools.
   std::optional<DevicesConfig> devices;
-  DaemonConfig daemon;  // optional [daemon] section
+  DaemonConfig daemon;             // optional [daemon] section
+  records::RecordsConfig records;  // optional [records] section
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

@@ -68,6 +68,7 @@ struct ControllerStatus {
   // In fault with the water kept on (a fault configured fail-operational).
   bool water_kept_in_fault = false;
   std::uint64_t cycles = 0;
+  hal::Timestamp cycle_at;  // when the last cycle began, on the devices' clock
   std::uint64_t frames = 0;
   double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
 };
