@@ -3,8 +3,10 @@
 #
 # The paper's test layout (robot at H = 25 m, a 0.5 m fire pan at (45,45) m,
 # 63.6 m out): first the geometry of the layout, then one whole simulated
-# incident through the real control code: alarm, scan, locate, aim with
-# eq 8 and 9, water, the video closed loop, soak, verify.
+# incident through the real control code (alarm, scan, locate, aim with
+# eq 8 and 9, water, the video closed loop, soak, verify) measured against
+# the simulator's truth, and then the product itself: firetrackd on the
+# simulated hardware through one incident, with its incident records.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$("$here/tools/build.sh" release)"
@@ -26,3 +28,18 @@ echo "  topdown.png          the fire and where the water landed over time, seen
 echo "  fire1_detected.png   the IR frame when the fire was confirmed"
 echo "  fire1_first_shot.png the visible frame when the first shot had landed"
 echo "  fire1_on_target.png  the visible frame once the water was on the fire"
+echo
+records_dir="$build_dir/demo-incidents"
+rm -rf "$records_dir"
+echo "firetrackd on simulated hardware ($config), the same incident at 4 times real time;"
+echo "its log (journald's form) below:"
+"$build_dir/bin/firetrackd" --config "$config" --exit-after-incident --sim-speed 4 \
+  --records "$records_dir"
+incident="$(find "$records_dir" -mindepth 1 -maxdepth 1 -type d | sort | tail -n 1)"
+echo
+echo "Its incident record is $incident:"
+echo "  events.jsonl    every event, one JSON object a line: alarm, detection, aim, valve, corrections"
+echo "  summary.json    the outcome:"
+sed 's/^/    /' "$incident/summary.json"
+echo "  snapshot-*.png  the camera at detection and every few seconds of spraying, annotated:"
+ls "$incident" | grep '^snapshot-' | sed 's/^/    /'
