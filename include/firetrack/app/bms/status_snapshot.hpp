@@ -1,0 +1,111 @@
+#pragma once
+// What the building management system (BMS) sees of the robot: one value per
+// register of the Modbus map (docs/modbus.md), already in the map's units
+// and types (cm, 0.01 degree, microseconds), so that the server only packs
+// words. The control thread fills one each cycle (snapshot_fill.hpp) and
+// publishes it; it is trivially copyable so that the publisher can copy it
+// without locks.
+
+#include <cstdint>
+#include <limits>
+#include <type_traits>
+
+#include "firetrack/control/supervisor_state.hpp"
+
+namespace firetrack::app::bms {
+
+// Raised whenever a register changes meaning, moves or disappears; adding
+// registers at the end of the status block keeps the version.
+inline constexpr std::uint16_t kBmsMapVersion = 1;
+
+// The state register's numbers: control::SupervisorState in its order.
+enum class StateCode : std::uint16_t {
+  idle = 0,
+  scan = 1,
+  locate = 2,
+  compensate = 3,
+  spray_track = 4,
+  soak = 5,
+  verify = 6,
+  fault = 7,
+  maintenance = 8,
+};
+
+// Written to an absent position or error, so that no real value reads as one.
+inline constexpr std::int16_t kAbsentInt16 = std::numeric_limits<std::int16_t>::min();
+inline constexpr std::uint16_t kAbsentUint16 = std::numeric_limits<std::uint16_t>::max();
+
+// The command register's values (docs/modbus.md).
+enum class CommandCode : std::uint16_t {
+  none = 0,
+  reset_fault = 1,
+  maintenance_on = 2,
+  maintenance_off = 3,
+  acknowledge = 4,
+};
+
+// What became of the last command an allowed client wrote.
+enum class CommandResult : std::uint16_t {
+  none = 0,       // no command since the server started
+  pending = 1,    // accepted, not yet taken by the control loop
+  delivered = 2,  // taken by the control loop and handed to the controller
+  bad_value = 3,  // refused: not a command code (answered "illegal data value")
+};
+
+struct StatusSnapshot {
+  static constexpr std::uint16_t map_version = kBmsMapVersion;
+
+  bool published = false;       // false until the control loop has published once
+  std::uint64_t heartbeat = 0;  // control cycles so far; the map carries its low 32 bits
+  StateCode state = StateCode::idle;
+  std::uint16_t fault_bits = 0;  // fault_bit(reason) for the fault that holds the robot
+  bool alarm = false;            // the fire alarm input, debounced, as its meaning
+  bool estop = false;            // the emergency stop input, debounced, as its meaning
+  bool maintenance = false;      // in maintenance (inhibited)
+  bool valve_open = false;
+  bool pump_on = false;
+  bool water_flow = false;
+  bool water_kept_in_fault = false;
+  std::uint16_t fires_confirmed = 0;
+  std::uint16_t fires_out = 0;
+
+  // Ground positions, cm, x and y as the robot's ground frame; absent ones
+  // hold kAbsentInt16 and their flag is false.
+  bool fire_valid = false;
+  std::int16_t fire_x_cm = kAbsentInt16;
+  std::int16_t fire_y_cm = kAbsentInt16;
+  bool landing_valid = false;
+  std::int16_t landing_x_cm = kAbsentInt16;
+  std::int16_t landing_y_cm = kAbsentInt16;
+  bool landing_error_valid = false;
+  std::uint16_t landing_error_cm = kAbsentUint16;
+
+  std::int32_t theta1_cdeg = 0;  // joint angles, 0.01 degree
+  std::int32_t theta2_cdeg = 0;
+
+  std::uint32_t cycle_p50_us = 0;
+  std::uint32_t cycle_p99_us = 0;
+  std::uint32_t cycle_max_us = 0;
+  std::uint32_t overruns = 0;
+  std::uint32_t uptime_s = 0;
+  std::uint32_t incidents = 0;
+
+  // Filled by the server when it answers, from its configuration and
+  // BmsCommands, so that a client reading right after its write sees it.
+  bool commands_enabled = false;
+  CommandCode last_command = CommandCode::none;
+  CommandResult last_command_result = CommandResult::none;
+  std::uint16_t command_sequence = 0;  // accepted commands, wrapping
+};
+static_assert(std::is_trivially_copyable_v<StatusSnapshot>);
+
+inline constexpr StateCode state_code(control::SupervisorState state) {
+  return static_cast<StateCode>(static_cast<std::uint16_t>(state));
+}
+
+// The fault bitmask's bit for a fault reason: the reasons for which
+// control::is_fault_reason() holds, numbered from 0 in the enum's order
+// (estop 0 ... output_failed 8); 0 for any other reason.
+std::uint16_t fault_bit(control::TransitionReason reason);
+
+}  // namespace firetrack::app::bms
