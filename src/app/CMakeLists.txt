@@ -5,7 +5,7 @@ target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
                                            firetrack_driver_v4l2 firetrack_driver_gpio
                                            firetrack_driver_modbus firetrack_driver_cia402
-                                           firetrack_records
+                                           firetrack_records firetrack_bms
                                     PRIVATE firetrack_warnings)
 
 # The device factory: real drivers or simulated devices, per device class.
@@ -20,10 +20,11 @@ target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_cont
                                              nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
 
 # The daemon's loop and its ties to systemd and the journal.
-add_library(firetrack_daemon STATIC daemon/cycle_stats.cpp daemon/daemon.cpp
+add_library(firetrack_daemon STATIC daemon/bms_link.cpp daemon/cycle_stats.cpp daemon/daemon.cpp
                                     daemon/incident_recording.cpp daemon/journal_log.cpp
                                     daemon/systemd_notifier.cpp)
 target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_control firetrack_records
+                                              firetrack_bms
                                               spdlog::spdlog
                                        PRIVATE PkgConfig::SYSTEMD firetrack_warnings)
 

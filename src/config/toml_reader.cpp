@@ -256,6 +256,32 @@ std::string TableReader::string_or(std::string_view key, std::string default_val
   return node->value<std::string>().value_or(default_value);
 }
 
+std::vector<std::string> TableReader::strings_or(std::string_view key,
+                                                 std::vector<std::string> default_value) {
+  const toml::node* node = take(key);
+  if (node == nullptr) return default_value;
+  if (!node->is_array()) {
+    report(key, "must be an array of strings, not " + std::string(type_name(*node)));
+    return default_value;
+  }
+  std::vector<std::string> values;
+  bool all_valid = true;
+  const toml::array& array = *node->as_array();
+  for (std::size_t index = 0; index < array.size(); ++index) {
+    const toml::node& element = *array.get(index);
+    if (!element.is_string()) {
+      const int element_line = line_of_node(element) > 0 ? line_of_node(element) : line_of(key);
+      report_at(element_line, key,
+                "element " + std::to_string(index + 1) + " must be a string, not " +
+                    std::string(type_name(element)));
+      all_valid = false;
+      continue;
+    }
+    values.push_back(element.value<std::string>().value_or(std::string()));
+  }
+  return all_valid ? values : default_value;
+}
+
 std::string TableReader::required_string(std::string_view key) {
   if (!has(key)) {
     report_at(line(), key, "required key is missing");

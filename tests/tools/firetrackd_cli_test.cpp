@@ -1,14 +1,22 @@
 // firetrackd as systemd runs it: the command line, --check-config, and a
 // SIGTERM while the water is on.
 
+#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <modbus/modbus.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <array>
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -35,9 +43,23 @@ std::string text_of(const Parts&... parts) {
 
 std::string firetrackd() { return built_executable("firetrackd"); }
 
-// config/sim.toml with its scenario made absolute and the world at `speed`.
-std::filesystem::path sim_config(const std::string& name, const std::string& scenario,
-                                 double speed) {
+// A TCP port nobody listens on now, for this test's BMS server.
+int free_port() {
+  const int socket_fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  bind(socket_fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  socklen_t length = sizeof address;
+  getsockname(socket_fd, reinterpret_cast<sockaddr*>(&address), &length);
+  close(socket_fd);
+  return ntohs(address.sin_port);
+}
+
+// config/sim.toml with its scenario made absolute, the world at `speed`, and
+// its BMS server on a port of the test's own.
+std::filesystem::path sim_config(const std::string& name, const std::string& scenario, double speed,
+                                 int bms_port = free_port()) {
   std::ifstream in(kSource / "config" / "sim.toml");
   std::stringstream text;
   text << in.rdbuf();
@@ -47,6 +69,8 @@ std::filesystem::path sim_config(const std::string& name, const std::string& sce
                  text_of('"', (kSource / "scenarios" / scenario).string(), '"'));
   const std::string realtime = "speed = 1.0";
   config.replace(config.find(realtime), realtime.size(), text_of("speed = ", speed));
+  const std::string port = "port = 1502";
+  config.replace(config.find(port), port.size(), text_of("port = ", bms_port));
   const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
   std::ofstream(path) << config;
   return path;
@@ -154,6 +178,48 @@ TEST(Firetrackd, KilledMidIncidentItLeavesRecordsThatStillParse) {
     EXPECT_NE(std::find(kinds.begin(), kinds.end(), kind), kinds.end()) << kind;
   }
   EXPECT_FALSE(std::filesystem::exists(incident / "summary.json"));
+}
+
+// A BMS polls the daemon through a whole simulated incident, as a building
+// management system would.
+TEST(Firetrackd, ABmsClientWatchesAWholeIncident) {
+  const int port = free_port();
+  const auto config = sim_config("firetrackd-bms.toml", "paper_25_25.toml", 10.0, port);
+  const auto records = fresh_folder("firetrackd-bms-records");
+  ChildProcess daemon({firetrackd(), "--config", config.string(), "--records", records.string()});
+  ASSERT_TRUE(daemon.wait_for_line("BMS status server: Modbus TCP on 127.0.0.1", 20s))
+      << daemon.standard_error();
+  modbus_t* client = modbus_new_tcp("127.0.0.1", port);
+  ASSERT_NE(client, nullptr);
+  ASSERT_EQ(modbus_connect(client), 0) << modbus_strerror(errno);
+  std::vector<int> states;
+  std::set<std::uint32_t> heartbeats;
+  bool landing_error_seen = false;
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < until) {
+    std::array<std::uint16_t, 41> registers{};
+    if (modbus_read_input_registers(client, 0, 41, registers.data()) != 41) break;  // it stopped
+    ASSERT_EQ(registers[0], 1) << "map version";
+    const int state = registers[4];
+    if (states.empty() || states.back() != state) states.push_back(state);
+    const bool sprayed = std::find(states.begin(), states.end(), 4) != states.end();
+    heartbeats.insert((std::uint32_t{registers[2]} << 16) | registers[3]);
+    landing_error_seen |= (registers[6] & 8) != 0;
+    if (sprayed && state == 0) break;  // the incident is over: back in idle
+    std::this_thread::sleep_for(20ms);
+  }
+  modbus_close(client);
+  modbus_free(client);
+  daemon.send_signal(SIGTERM);
+  ASSERT_TRUE(daemon.wait_for_exit(10s)) << daemon.standard_error();
+  // idle 0, scan 1, locate 2, compensate 3, spray_track 4, and back to idle 0.
+  for (int state : {1, 2, 3, 4}) {
+    EXPECT_NE(std::find(states.begin(), states.end(), state), states.end()) << state;
+  }
+  ASSERT_FALSE(states.empty());
+  EXPECT_EQ(states.back(), 0);
+  EXPECT_GT(heartbeats.size(), 20u) << "the heartbeat must change every cycle";
+  EXPECT_TRUE(landing_error_seen);
 }
 
 TEST(Firetrackd, DevicesThatCannotBeOpenedStopItWithEveryProblemNamed) {

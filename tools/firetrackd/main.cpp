@@ -18,6 +18,7 @@
 #include <string>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/app/daemon/bms_link.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
 #include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
@@ -107,6 +108,8 @@ int main(int argc, char** argv) {
     firetrack::app::DeviceSet devices(config);
     firetrack::app::Daemon daemon(config, devices, {exit_after_incident});
     daemon.add_observer(recording);
+    firetrack::app::BmsLink bms(config.bms);
+    daemon.add_observer(bms);
     status = daemon.run(g_signals);
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);

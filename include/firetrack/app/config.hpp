@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "firetrack/app/bms/bms_config.hpp"
 #include "firetrack/app/daemon/daemon_config.hpp"
 #include "firetrack/app/devices_config.hpp"
 #include "firetrack/app/records/records_config.hpp"
@@ -38,6 +39,7 @@ struct FiretrackConfig {
   std::optional<DevicesConfig> devices;
   DaemonConfig daemon;             // optional [daemon] section
   records::RecordsConfig records;  // optional [records] section
+  bms::BmsServerConfig bms;        // optional [bms] section
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

@@ -83,6 +83,8 @@ class TableReader {
 
   std::string required_string(std::string_view key);
   std::string string_or(std::string_view key, std::string default_value);
+  // An array of strings (it may be empty).
+  std::vector<std::string> strings_or(std::string_view key, std::vector<std::string> default_value);
   // A string that must be one of `allowed`.
   std::string choice_or(std::string_view key, std::string default_value,
                         const std::vector<std::string>& allowed);

@@ -19,22 +19,11 @@ std::string trimmed(std::string_view text) {
   return std::string(text.substr(first, last - first + 1));
 }
 
-// A comma-separated list in one string: the configuration reader has no
-// array of strings (yet), and one line reads well for a handful of entries.
+// IPv4 addresses or networks, each checked.
 std::vector<std::string> read_allowed_clients(TableReader& table) {
   std::vector<std::string> clients;
-  const std::string text = table.string_or("allowed_clients", "");
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string entry = trimmed(std::string_view(text).substr(start, comma - start));
-    start = comma + 1;
-    if (entry.empty()) {
-      if (comma < text.size() || !clients.empty()) {
-        table.report("allowed_clients", "has an empty entry (between commas or at an end)");
-      }
-      continue;
-    }
+  for (const std::string& written : table.strings_or("allowed_clients", {})) {
+    const std::string entry = trimmed(written);
     if (!parse_ipv4_network(entry)) {
       table.report(
           "allowed_clients",

@@ -69,7 +69,7 @@ max_clients = 3
 idle_timeout_s = 15
 frame_timeout_s = 0.5
 commands_enabled = true
-allowed_clients = "10.0.0.7, 192.168.10.0/24,172.16.0.1/32"
+allowed_clients = ["10.0.0.7", "192.168.10.0/24", "172.16.0.1/32"]
 )");
   EXPECT_TRUE(result.issues.empty()) << all(result.issues);
   EXPECT_TRUE(result.bms.enabled);
@@ -112,8 +112,9 @@ TEST(BmsConfig, PortZeroIsForTestsOnly) {
 }
 
 TEST(BmsConfig, BadAllowedClientsAreEachNamed) {
-  const Read result =
-      read("[bms]\nallowed_clients = \"10.0.0.300, 10.0.0.0/33, 10.1, 10.0.0.1/x, 10.0.0.2\"\n");
+  const Read result = read(
+      "[bms]\nallowed_clients = [\"10.0.0.300\", \"10.0.0.0/33\", \"10.1\", \"10.0.0.1/x\", "
+      "\"10.0.0.2\"]\n");
   EXPECT_EQ(result.issues.size(), 4U) << all(result.issues);
   for (const ConfigIssue& issue : result.issues) {
     EXPECT_EQ(issue.key, "bms.allowed_clients");
@@ -125,12 +126,15 @@ TEST(BmsConfig, BadAllowedClientsAreEachNamed) {
 }
 
 TEST(BmsConfig, EmptyEntriesAndWrongTypesAreReported) {
-  EXPECT_EQ(read("[bms]\nallowed_clients = \"10.0.0.1,,10.0.0.2\"\n").issues.size(), 1U);
-  EXPECT_EQ(read("[bms]\nallowed_clients = \"10.0.0.1,\"\n").issues.size(), 1U);
-  const Read array = read("[bms]\nallowed_clients = [\"10.0.0.1\"]\n");
-  EXPECT_NE(issue_at(array.issues, "bms.allowed_clients").message.find("string"),
+  EXPECT_EQ(read("[bms]\nallowed_clients = [\"10.0.0.1\", \"\"]\n").issues.size(), 1U);
+  const Read text = read("[bms]\nallowed_clients = \"10.0.0.1\"\n");
+  EXPECT_NE(issue_at(text.issues, "bms.allowed_clients").message.find("array of strings"),
             std::string::npos);
-  EXPECT_TRUE(read("[bms]\nallowed_clients = \"\"\n").issues.empty());
+  const Read number = read("[bms]\nallowed_clients = [\"10.0.0.1\", 7]\n");
+  EXPECT_NE(
+      issue_at(number.issues, "bms.allowed_clients").message.find("element 2 must be a string"),
+      std::string::npos);
+  EXPECT_TRUE(read("[bms]\nallowed_clients = []\n").issues.empty());
 }
 
 TEST(BmsConfig, UnknownKeysAreReported) {
