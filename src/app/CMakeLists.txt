@@ -30,7 +30,7 @@ target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_contro
 
 # Beside the control loop in the daemon: the BMS status server and the
 # durable incident records, each its own library.
-foreach(part bms records)
+foreach(part bms records calibration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

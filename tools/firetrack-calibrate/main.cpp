@@ -15,6 +15,7 @@
 #include "firetrack/app/config.hpp"
 #include "firetrack/config/config_error.hpp"
 #include "geometry_commands.hpp"
+#include "subcommand_registry.hpp"
 
 namespace {
 
@@ -90,6 +91,11 @@ int main(int argc, char** argv) {
                      "how far past the fire's azimuth the scan stops, degrees");
   layout->add_flag("--table", table, "print a table for a person instead of JSON");
 
+  std::vector<std::pair<CLI::App*, firetrack::tools::Subcommand*>> commissioning;
+  for (const auto& command : firetrack::tools::registered_subcommands()) {
+    commissioning.emplace_back(command->add(app), command.get());
+  }
+
   Eigen::Vector2d point_input = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> fires;
   try {
@@ -107,6 +113,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& error) {
     const CLI::App* failed = app.get_subcommands().empty() ? &app : app.get_subcommands().front();
     return usage_error(*failed, error);
+  }
+
+  for (const auto& [parsed, command] : commissioning) {
+    if (parsed->parsed()) return command->run();
   }
 
   std::optional<firetrack::app::GeometryModel> model;

@@ -1,0 +1,6 @@
+# The commissioning parts, each tested on its own.
+foreach(part intrinsics shots)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
