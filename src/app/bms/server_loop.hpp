@@ -22,8 +22,8 @@
 #include "firetrack/app/bms/bms_server.hpp"
 #include "firetrack/app/bms/ipv4_network.hpp"
 #include "firetrack/app/bms/status_publisher.hpp"
+#include "firetrack/common/log_throttle.hpp"
 #include "frame_buffer.hpp"
-#include "log_throttle.hpp"
 
 namespace firetrack::app::bms {
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "firetrack/app/records/incident_log.hpp"
-#include "log_throttle.hpp"
+#include "firetrack/common/log_throttle.hpp"
 
 namespace firetrack::app::records::detail {
 

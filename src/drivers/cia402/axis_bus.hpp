@@ -9,13 +9,13 @@
 
 #include "axis_shared.hpp"
 #include "drive_setup.hpp"
+#include "firetrack/common/log_throttle.hpp"
 #include "firetrack/drivers/cia402/can_transport.hpp"
 #include "firetrack/drivers/cia402/canopen.hpp"
 #include "firetrack/drivers/cia402/cia402_config.hpp"
 #include "firetrack/drivers/cia402/power_state.hpp"
 #include "firetrack/drivers/cia402/profile_position.hpp"
 #include "firetrack/drivers/cia402/sdo_client.hpp"
-#include "log_throttle.hpp"
 #include "velocity_estimator.hpp"
 
 namespace firetrack::drivers {

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <mutex>
 
+#include "firetrack/common/log_throttle.hpp"
 #include "firetrack/drivers/cia402/cia402_axis.hpp"
 #include "firetrack/drivers/cia402/profile_position.hpp"
 #include "firetrack/hal/axis.hpp"
-#include "log_throttle.hpp"
 
 namespace firetrack::drivers {
 

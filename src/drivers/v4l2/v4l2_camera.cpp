@@ -8,8 +8,8 @@
 #include <thread>
 
 #include "errno_text.hpp"
+#include "firetrack/common/log_throttle.hpp"
 #include "frame_converter.hpp"
-#include "log_throttle.hpp"
 #include "v4l2_session.hpp"
 
 namespace firetrack::drivers {
@@ -49,8 +49,8 @@ V4l2Camera::V4l2Camera(V4l2CameraConfig config, const hal::FilterSwitch& filter,
     : config_(std::move(config)),
       filter_(filter),
       syscalls_(syscalls),
-      drop_log_(std::make_unique<v4l2_detail::LogThrottle>(kDropLogInterval)),
-      failure_log_(std::make_unique<v4l2_detail::LogThrottle>(kDropLogInterval)) {
+      drop_log_(std::make_unique<LogThrottle>(kDropLogInterval)),
+      failure_log_(std::make_unique<LogThrottle>(kDropLogInterval)) {
   open_session();
 }
 

@@ -15,6 +15,7 @@
 #include <set>
 #include <string>
 
+#include "firetrack/common/log_throttle.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
 #include "firetrack/drivers/v4l2/v4l2_syscalls.hpp"
 #include "firetrack/hal/camera.hpp"
@@ -52,7 +53,6 @@ struct V4l2StreamInfo {
 namespace v4l2_detail {
 class V4l2Session;
 class FrameConverter;
-class LogThrottle;
 struct DequeuedBuffer;
 }  // namespace v4l2_detail
 
@@ -104,8 +104,8 @@ class V4l2Camera final : public hal::Camera {
   // Owned by the thread that calls wait_for_frame().
   std::unique_ptr<v4l2_detail::V4l2Session> session_;
   std::unique_ptr<v4l2_detail::FrameConverter> converter_;
-  std::unique_ptr<v4l2_detail::LogThrottle> drop_log_;
-  std::unique_ptr<v4l2_detail::LogThrottle> failure_log_;
+  std::unique_ptr<LogThrottle> drop_log_;
+  std::unique_ptr<LogThrottle> failure_log_;
   std::optional<std::uint32_t> held_buffer_;  // the zero-copy frame handed out last
   hal::FilterPosition profile_applied_for_ = hal::FilterPosition::unknown;
   std::optional<std::uint32_t> last_kernel_sequence_;  // this session's last
