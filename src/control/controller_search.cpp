@@ -88,10 +88,7 @@ void Controller::enter_scan(bool resume) {
 }
 
 void Controller::run_scan(hal::Timestamp now, const hal::Frame* frame) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   request_filter(hal::FilterPosition::ir_in, now);
   const ScanRing& ring = plan_.rings[ring_];
   const double end_deg = sweep_forward_ ? plan_.azimuth_max_deg : plan_.azimuth_min_deg;
@@ -142,10 +139,7 @@ void Controller::enter_locate(const Eigen::Vector2d& candidate_m) {
 }
 
 void Controller::run_locate(hal::Timestamp now, const hal::Frame* frame) {
-  if (!status_.alarm) {
-    transition(SupervisorState::idle, TransitionReason::alarm_cleared);
-    return;
-  }
+  if (alarm_cleared_ends_incident()) return;
   request_filter(hal::FilterPosition::ir_in, now);
   if (!locate_aimed_) {
     if (!azimuth_.settled || !elevation_.settled) return;
