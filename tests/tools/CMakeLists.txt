@@ -22,3 +22,7 @@ firetrack_add_test(firetrackd_tool_tests SOURCES firetrackd_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_records nlohmann_json::nlohmann_json
                              PkgConfig::MODBUS)
 add_dependencies(firetrackd_tool_tests firetrackd)
+
+firetrack_add_test(firetrack_shots_tool_tests SOURCES shots_cli_test.cpp
+                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_shots_tool_tests firetrack-calibrate)

@@ -1,0 +1,202 @@
+// The compensation fit from test shots: checks each shot against the
+// configuration, hands the samples to geometry::fit_compensation_slopes (the
+// one least-squares fit of eq 9) and turns its residuals into metres.
+
+#include "firetrack/app/calibration/shots_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+#include "firetrack/geometry/angles.hpp"
+#include "firetrack/geometry/compensation.hpp"
+
+namespace firetrack::app::calibration {
+
+namespace {
+
+// config.cpp accepts slopes in this range (read_compensation).
+constexpr double kMaxAbsSlope = 5.0;
+
+std::string shot_name(const TestShot& shot, std::size_t index) {
+  return "shot " + std::to_string(index + 1) + " (line " + std::to_string(shot.line) + ")";
+}
+
+std::string number_text(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6f", value);
+  std::string text = buffer;
+  // Trim trailing zeros but keep one decimal, so that TOML reads a float.
+  while (text.size() > 1 && text.back() == '0' && text[text.size() - 2] != '.') text.pop_back();
+  return text;
+}
+
+std::string list_text(const std::vector<double>& values) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += number_text(values[i]);
+  }
+  return text + "]";
+}
+
+// Which slope governs a line of sight: segment i spans breakpoints i to
+// i + 1, the last one continues without end; below the first, none (-1).
+int segment_of(const std::vector<double>& breakpoints_deg, double line_of_sight_deg) {
+  const int segment_count = static_cast<int>(breakpoints_deg.size()) - 1;
+  if (line_of_sight_deg < breakpoints_deg.front()) return -1;
+  for (int segment = 0; segment + 1 < segment_count; ++segment) {
+    if (line_of_sight_deg < breakpoints_deg[static_cast<std::size_t>(segment) + 1]) return segment;
+  }
+  return segment_count - 1;
+}
+
+std::string check_shot(const TestShot& shot, std::size_t index, const FiretrackConfig& config,
+                       const ShotsFitOptions& options) {
+  const std::string name = shot_name(shot, index);
+  if (!std::isfinite(shot.theta1_deg) || !std::isfinite(shot.theta2_deg) ||
+      !std::isfinite(shot.range_m) || (shot.landing_m && !shot.landing_m->allFinite())) {
+    return name + ": a value is not finite";
+  }
+  const geometry::AimLimits& limits = config.limits;
+  if (shot.theta2_deg < limits.joint2_min_deg || shot.theta2_deg > limits.joint2_max_deg) {
+    std::ostringstream message;
+    message << name << ": theta2_deg " << shot.theta2_deg << " is outside joint 2's limits ("
+            << limits.joint2_min_deg << " to " << limits.joint2_max_deg << " deg), not reachable";
+    return message.str();
+  }
+  if (shot.theta1_deg < limits.joint1_min_deg || shot.theta1_deg > limits.joint1_max_deg) {
+    std::ostringstream message;
+    message << name << ": theta1_deg " << shot.theta1_deg << " is outside joint 1's limits ("
+            << limits.joint1_min_deg << " to " << limits.joint1_max_deg << " deg), not reachable";
+    return message.str();
+  }
+  if (shot.landing_m && shot.range_m >= options.min_range_for_bearing_m) {
+    const geometry::RobotKinematics kinematics(config.robot);
+    const double azimuth_deg =
+        kinematics.geometric_from_joint({shot.theta1_deg, shot.theta2_deg}).theta1_deg;
+    const double bearing_deg =
+        geometry::degrees_from_radians(std::atan2(shot.landing_m->y(), shot.landing_m->x()));
+    const double off_deg = std::remainder(bearing_deg - azimuth_deg, 360.0);
+    if (std::abs(off_deg) > options.max_bearing_error_deg) {
+      std::ostringstream message;
+      message << name << ": the landing point lies at bearing " << bearing_deg << " deg, "
+              << off_deg << " deg from the commanded azimuth " << azimuth_deg << " deg (more than "
+              << options.max_bearing_error_deg
+              << "): not in front of the nozzle; wrong shot or wrong joint 1 zero?";
+      return message.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string compensation_fragment(const std::vector<double>& breakpoints_deg,
+                                  const std::vector<double>& slopes) {
+  return "[compensation]\nbreakpoints_deg = " + list_text(breakpoints_deg) +
+         "\nslopes = " + list_text(slopes) + "\n";
+}
+
+Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& shots,
+                                                const FiretrackConfig& config,
+                                                const ShotsFitOptions& options) {
+  const std::vector<double> breakpoints_deg = options.breakpoints_deg.empty()
+                                                  ? config.compensation_breakpoints_deg
+                                                  : options.breakpoints_deg;
+  if (breakpoints_deg.size() < 2) return unexpected(std::string("needs at least two breakpoints"));
+  for (std::size_t i = 0; i < breakpoints_deg.size(); ++i) {
+    if (!std::isfinite(breakpoints_deg[i]) ||
+        (i > 0 && !(breakpoints_deg[i] > breakpoints_deg[i - 1]))) {
+      return unexpected("breakpoints must be finite and increase strictly (breakpoint " +
+                        std::to_string(i + 1) + ")");
+    }
+  }
+  const std::size_t slope_count = breakpoints_deg.size() - 1;
+  if (shots.size() < slope_count) {
+    return unexpected("fewer shots (" + std::to_string(shots.size()) + ") than slopes to fit (" +
+                      std::to_string(slope_count) + ")");
+  }
+  const double height_m = config.robot.height_m;
+  const geometry::RobotKinematics kinematics(config.robot);
+  std::vector<geometry::CompensationShot> samples;
+  std::vector<double> line_of_sight_deg;
+  std::vector<int> shots_in_segment(slope_count, 0);
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    if (std::string problem = check_shot(shots[i], i, config, options); !problem.empty()) {
+      return unexpected(problem);
+    }
+    const double command_deg =
+        kinematics.geometric_from_joint({shots[i].theta1_deg, shots[i].theta2_deg}).theta2_deg;
+    samples.push_back({command_deg, shots[i].range_m});
+    // Eq 8 from the pivot height, as the aim solver sees the fire.
+    line_of_sight_deg.push_back(
+        geometry::degrees_from_radians(std::atan(shots[i].range_m / height_m)));
+    const int segment = segment_of(breakpoints_deg, line_of_sight_deg.back());
+    if (segment >= 0) ++shots_in_segment[static_cast<std::size_t>(segment)];
+  }
+  // A slope is a slope only where shots fall inside its segment; shots
+  // beyond it alone would fix it through an offset, which is not a fit.
+  for (std::size_t segment = 0; segment < slope_count; ++segment) {
+    if (shots_in_segment[segment] > 0) continue;
+    const auto [low, high] =
+        std::minmax_element(line_of_sight_deg.begin(), line_of_sight_deg.end());
+    std::ostringstream message;
+    message << "segment " << (segment + 1) << " (slope k" << (segment + 1) << ", line of sight "
+            << breakpoints_deg[segment];
+    if (segment + 1 == slope_count) {
+      message << " deg and beyond";
+    } else {
+      message << " to " << breakpoints_deg[segment + 1] << " deg";
+    }
+    message << ") has no shot; the shots' lines of sight span " << *low << " to " << *high
+            << " deg: add shots there or drop the breakpoint (--breakpoints)";
+    return unexpected(message.str());
+  }
+
+  const auto fit = geometry::fit_compensation_slopes(samples, height_m, breakpoints_deg);
+  if (!fit) return unexpected(fit.error());
+  for (std::size_t i = 0; i < fit->slopes.size(); ++i) {
+    if (std::abs(fit->slopes[i]) > kMaxAbsSlope) {
+      return unexpected("fitted slope k" + std::to_string(i + 1) + " = " +
+                        number_text(fit->slopes[i]) +
+                        " lies outside the -5 to 5 the configuration accepts; check the shots");
+    }
+  }
+  const auto compensation = geometry::ElevationCompensation::create(breakpoints_deg, fit->slopes);
+  if (!compensation) return unexpected(compensation.error());
+
+  ShotsFitResult result;
+  result.breakpoints_deg = breakpoints_deg;
+  result.slopes = fit->slopes;
+  double sum_squares_m = 0.0;
+  for (std::size_t i = 0; i < shots.size(); ++i) {
+    ShotResidual residual;
+    residual.line = shots[i].line;
+    residual.command_theta2_deg = samples[i].command_theta2_deg;
+    residual.line_of_sight_deg = line_of_sight_deg[i];
+    residual.observed_compensation_deg = samples[i].command_theta2_deg - line_of_sight_deg[i];
+    residual.fitted_compensation_deg = compensation->compensation_deg(line_of_sight_deg[i]);
+    residual.residual_deg = fit->residuals_deg[i];
+    const int segment = segment_of(breakpoints_deg, line_of_sight_deg[i]);
+    const double local_slope = segment < 0 ? 0.0 : fit->slopes[static_cast<std::size_t>(segment)];
+    const double cosine = std::cos(geometry::radians_from_degrees(line_of_sight_deg[i]));
+    // A command changed by d moves the line of sight by d / (1 + k); where
+    // the fitted command does not rise with the line of sight there is no
+    // first-order answer, and the metres are left at the steepest figure.
+    const double gain = std::max(1.0 + local_slope, 0.05);
+    residual.residual_m =
+        geometry::radians_from_degrees(residual.residual_deg) / gain * height_m / (cosine * cosine);
+    sum_squares_m += residual.residual_m * residual.residual_m;
+    result.max_abs_residual_m = std::max(result.max_abs_residual_m, std::abs(residual.residual_m));
+    result.shots.push_back(residual);
+  }
+  result.rms_residual_deg = fit->rms_residual_deg;
+  result.rms_residual_m = std::sqrt(sum_squares_m / static_cast<double>(shots.size()));
+  result.config_fragment = compensation_fragment(result.breakpoints_deg, result.slopes);
+  return result;
+}
+
+}  // namespace firetrack::app::calibration

@@ -1,0 +1,149 @@
+// `firetrack-calibrate fit-compensation`: the eq 9 slopes fitted to test
+// shots (firetrack_calibration_shots does the work), printed as one JSON
+// object with the residuals and the [compensation] fragment for the config.
+
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/cli_values.hpp"
+#include "firetrack/app/calibration/shots_fit.hpp"
+#include "firetrack/app/config.hpp"
+#include "firetrack/config/config_error.hpp"
+#include "subcommand_registry.hpp"
+
+namespace firetrack::tools {
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+// "a,b,c" as finite numbers, or nullopt.
+std::optional<std::vector<double>> parse_list(std::string_view text) {
+  std::vector<double> values;
+  while (true) {
+    const std::size_t comma = text.find(',');
+    const auto value = parse_number(text.substr(0, comma));
+    if (!value) return std::nullopt;
+    values.push_back(*value);
+    if (comma == std::string_view::npos) return values;
+    text.remove_prefix(comma + 1);
+  }
+}
+
+// "WxH" in pixels, or nullopt.
+std::optional<std::array<int, 2>> parse_size(std::string_view text) {
+  const std::size_t cross = text.find('x');
+  if (cross == std::string_view::npos) return std::nullopt;
+  const auto width = parse_number(text.substr(0, cross));
+  const auto height = parse_number(text.substr(cross + 1));
+  if (!width || !height || *width != std::floor(*width) || *height != std::floor(*height)) {
+    return std::nullopt;
+  }
+  return std::array<int, 2>{static_cast<int>(*width), static_cast<int>(*height)};
+}
+
+int fail(const std::string& message) {
+  std::cerr << "firetrack-calibrate fit-compensation: " << message << '\n';
+  return kExitBadInput;
+}
+
+class FitCompensationCommand : public Subcommand {
+ public:
+  CLI::App* add(CLI::App& app) override {
+    CLI::App* command = app.add_subcommand(
+        "fit-compensation",
+        "eq 9 slopes fitted to test shots: slopes, residuals, the [compensation] fragment");
+    command->add_option("--shots", shots_path_, "TOML file of [[shot]] tables")->required();
+    command->add_option("--config", config_path_, "firetrack TOML configuration")->required();
+    command->add_option("--breakpoints", breakpoints_text_,
+                        "line-of-sight breakpoints a,b,c in degrees (default: the config's)");
+    command->add_option("--write-fragment", fragment_path_,
+                        "write the [compensation] section to this file");
+    command->add_option("--plot", plot_path_, "draw shots and fitted curve to this PNG");
+    command->add_option("--plot-size", plot_size_text_,
+                        "plot size WxH in pixels (default 900x600)");
+    return command;
+  }
+
+  int run() override {
+    app::calibration::ShotsFitOptions options;
+    if (!breakpoints_text_.empty()) {
+      const auto breakpoints = parse_list(breakpoints_text_);
+      if (!breakpoints) {
+        return fail("--breakpoints: expected numbers separated by commas, got '" +
+                    breakpoints_text_ + "'");
+      }
+      options.breakpoints_deg = *breakpoints;
+    }
+    const auto plot_size = parse_size(plot_size_text_);
+    if (!plot_size)
+      return fail("--plot-size: expected WxH in pixels, got '" + plot_size_text_ + "'");
+
+    std::optional<app::FiretrackConfig> config;
+    try {
+      config.emplace(app::load_config(config_path_));
+    } catch (const config::ConfigError& error) {
+      return fail(error.what());
+    }
+    const auto shots = app::calibration::load_shots(shots_path_);
+    if (!shots) return fail(shots.error());
+    std::cerr << "fitting " << shots->size() << " shots from " << shots_path_ << '\n';
+    const auto fit = app::calibration::fit_shots(*shots, *config, options);
+    if (!fit) return fail(shots_path_ + ": " + fit.error());
+
+    nlohmann::json output = {
+        {"shots_file", shots_path_},
+        {"breakpoints_deg", fit->breakpoints_deg},
+        {"slopes", fit->slopes},
+        {"rms_residual_deg", fit->rms_residual_deg},
+        {"rms_residual_m", fit->rms_residual_m},
+        {"max_abs_residual_m", fit->max_abs_residual_m},
+        {"config_fragment", fit->config_fragment},
+    };
+    nlohmann::json per_shot = nlohmann::json::array();
+    for (const auto& shot : fit->shots) {
+      per_shot.push_back({{"line", shot.line},
+                          {"command_theta2_deg", shot.command_theta2_deg},
+                          {"line_of_sight_deg", shot.line_of_sight_deg},
+                          {"observed_compensation_deg", shot.observed_compensation_deg},
+                          {"fitted_compensation_deg", shot.fitted_compensation_deg},
+                          {"residual_deg", shot.residual_deg},
+                          {"residual_m", shot.residual_m}});
+    }
+    output["shots"] = std::move(per_shot);
+
+    if (!fragment_path_.empty()) {
+      std::ofstream file(fragment_path_);
+      file << fit->config_fragment;
+      if (!file.flush()) return fail("cannot write the fragment to " + fragment_path_);
+      output["fragment_file"] = fragment_path_;
+    }
+    if (!plot_path_.empty()) {
+      const auto plotted =
+          app::calibration::write_fit_plot(*fit, plot_path_, (*plot_size)[0], (*plot_size)[1]);
+      if (!plotted) return fail(plotted.error());
+      output["plot_file"] = plot_path_;
+    }
+    std::cout << output.dump() << '\n';
+    return 0;
+  }
+
+ private:
+  std::string shots_path_;
+  std::string config_path_;
+  std::string breakpoints_text_;
+  std::string fragment_path_;
+  std::string plot_path_;
+  std::string plot_size_text_ = "900x600";
+};
+
+static RegisterSubcommand<FitCompensationCommand> registered;
+
+}  // namespace
+
+}  // namespace firetrack::tools
