@@ -7,6 +7,7 @@ add_library(firetrack_geometry
   compensation.cpp
   kinematics.cpp
   flame_base.cpp
+  install_calibration.cpp
   localisation.cpp
 )
 target_include_directories(firetrack_geometry PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -16,3 +16,10 @@ firetrack_add_test(firetrack_geometry_tests
     paper_test_points_test.cpp
   LIBRARIES firetrack_geometry opencv_core opencv_calib3d
 )
+
+# Installation calibration (firetrack-calibrate install): fits simulated
+# sightings, so it runs on its own and quickly.
+firetrack_add_test(firetrack_install_calibration_tests
+  SOURCES install_calibration_test.cpp
+  LIBRARIES firetrack_geometry
+)

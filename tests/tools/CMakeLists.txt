@@ -26,3 +26,7 @@ add_dependencies(firetrackd_tool_tests firetrackd)
 firetrack_add_test(firetrack_shots_tool_tests SOURCES shots_cli_test.cpp
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_shots_tool_tests firetrack-calibrate)
+
+firetrack_add_test(firetrack_install_tool_tests SOURCES install_cli_test.cpp
+                   LIBRARIES firetrack_test_support firetrack_app nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_install_tool_tests firetrack-calibrate)

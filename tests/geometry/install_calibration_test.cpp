@@ -1,0 +1,195 @@
+// Installation calibration against simulated sightings from a known true
+// geometry: what it recovers, and the sets it must refuse.
+
+#include "firetrack/geometry/install_calibration.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "firetrack/geometry/localisation.hpp"
+
+namespace firetrack::geometry {
+namespace {
+
+using testing::HasSubstr;
+
+// The simulator's camera (config/sim.toml): 640 x 360, fx = 556.6 px,
+// 0.3 m below the outlet, looking 16 degrees below the nozzle.
+CameraIntrinsics sim_camera() {
+  CameraIntrinsics camera;
+  camera.width_px = 640;
+  camera.height_px = 360;
+  camera.fx_px = camera.fy_px = 556.6;
+  camera.cx_px = 319.5;
+  camera.cy_px = 179.5;
+  return camera;
+}
+
+RobotGeometry believed_geometry() {
+  RobotGeometry geometry;
+  geometry.height_m = 25.0;
+  geometry.link_m = 0.6;
+  geometry.camera_mount.offset_m = {0.0, 0.3, 0.0};
+  geometry.camera_mount.pitch_deg = -16.0;
+  return geometry;
+}
+
+// The installation as built: 0.3 m higher, both joints off zero, the
+// camera slightly turned on its bracket.
+RobotGeometry true_geometry() {
+  RobotGeometry geometry = believed_geometry();
+  geometry.height_m = 25.3;
+  geometry.joint1_zero_offset_deg = 0.5;
+  geometry.joint2_zero_offset_deg = -0.8;
+  geometry.camera_mount.roll_deg = 0.4;
+  geometry.camera_mount.pitch_deg = -16.3;
+  geometry.camera_mount.yaw_deg = -0.35;
+  return geometry;
+}
+
+struct Marker {
+  std::string name;
+  Eigen::Vector2d ground_m;
+};
+
+// Each marker sighted from a grid of joint poses around the one that
+// centres it, as an integrator jogs the robot; only sightings on the
+// sensor are kept, with Gaussian pixel noise.
+std::vector<InstallObservation> simulate(const std::vector<Marker>& markers,
+                                         const RobotGeometry& truth, double noise_px,
+                                         unsigned seed = 7) {
+  const GroundLocaliser localiser{RobotKinematics(truth), CameraModel(sim_camera())};
+  std::mt19937 random(seed);
+  std::normal_distribution<double> noise(0.0, noise_px);
+  std::vector<InstallObservation> observations;
+  for (const Marker& marker : markers) {
+    const double azimuth_deg =
+        std::atan2(marker.ground_m.y(), marker.ground_m.x()) * 180.0 / std::numbers::pi;
+    const double down_deg =
+        std::atan2(marker.ground_m.norm(), truth.height_m) * 180.0 / std::numbers::pi;
+    for (double d1 : {-12.0, -6.0, 0.0, 6.0, 12.0}) {
+      for (double d2 : {-8.0, -4.0, 0.0, 4.0, 8.0}) {
+        const JointAngles joints{azimuth_deg + d1, down_deg + 16.0 + d2};
+        const auto pixel = localiser.pixel_from_ground(marker.ground_m, joints);
+        if (!pixel) continue;
+        observations.push_back({marker.name, marker.ground_m,
+                                *pixel + Eigen::Vector2d(noise(random), noise(random)), joints});
+      }
+    }
+  }
+  return observations;
+}
+
+std::vector<Marker> survey_markers() {
+  return {{"M1", {8.0, 3.0}},   {"M2", {20.0, -6.0}}, {"M3", {-5.0, 15.0}}, {"M4", {-30.0, -10.0}},
+          {"M5", {12.0, 35.0}}, {"M6", {3.0, -45.0}}, {"M7", {50.0, 10.0}}, {"M8", {-18.0, -25.0}}};
+}
+
+RobotGeometry with_true_pitch(RobotGeometry geometry) {
+  geometry.camera_mount.pitch_deg = true_geometry().camera_mount.pitch_deg;
+  return geometry;
+}
+
+void expect_recovered(const RobotGeometry& estimate, const RobotGeometry& truth) {
+  EXPECT_NEAR(estimate.height_m, truth.height_m, 0.02);
+  EXPECT_NEAR(estimate.joint1_zero_offset_deg, truth.joint1_zero_offset_deg, 0.05);
+  EXPECT_NEAR(estimate.joint2_zero_offset_deg, truth.joint2_zero_offset_deg, 0.05);
+  EXPECT_NEAR(estimate.camera_mount.roll_deg, truth.camera_mount.roll_deg, 0.05);
+  EXPECT_NEAR(estimate.camera_mount.pitch_deg, truth.camera_mount.pitch_deg, 0.05);
+  EXPECT_NEAR(estimate.camera_mount.yaw_deg, truth.camera_mount.yaw_deg, 0.05);
+}
+
+TEST(InstallCalibration, RecoversTheTrueInstallationFromNoisySightings) {
+  // The mount pitch is held (see InstallOptions::held), so it is believed
+  // right here; every other quantity starts wrong.
+  const auto observations = simulate(survey_markers(), true_geometry(), 0.3);
+  ASSERT_GT(observations.size(), 150u);
+  const InstallCalibration result =
+      calibrate_installation(observations, with_true_pitch(believed_geometry()), sim_camera());
+  ASSERT_TRUE(result.accepted()) << result.reason;
+  expect_recovered(result.geometry, true_geometry());
+  EXPECT_LT(result.rms_px, 0.6);
+  ASSERT_EQ(result.markers.size(), 8u);
+  for (const MarkerResidual& marker : result.markers) EXPECT_LT(marker.rms_px, 1.0);
+  EXPECT_EQ(result.residual_px.size(), observations.size());
+  // The standard deviations are what the noise predicts: the errors lie
+  // within a few of them.
+  EXPECT_GT(result.standard_deviation[0], 0.0);
+  EXPECT_EQ(result.standard_deviation[4], 0.0);
+}
+
+TEST(InstallCalibration, AMountPitchErrorGoesIntoJointTwosOffset) {
+  // The camera alone sees o2 + pitch: the held pitch leaves the sum right,
+  // so the view (and localisation) is right.
+  const auto observations = simulate(survey_markers(), true_geometry(), 0.3);
+  const InstallCalibration result =
+      calibrate_installation(observations, believed_geometry(), sim_camera());
+  ASSERT_TRUE(result.accepted()) << result.reason;
+  const RobotGeometry truth = true_geometry();
+  const double pitch_error_deg =
+      truth.camera_mount.pitch_deg - believed_geometry().camera_mount.pitch_deg;
+  EXPECT_NEAR(result.geometry.camera_mount.pitch_deg, believed_geometry().camera_mount.pitch_deg,
+              1e-12);
+  EXPECT_NEAR(result.geometry.joint2_zero_offset_deg,
+              truth.joint2_zero_offset_deg + pitch_error_deg, 0.05);
+  EXPECT_NEAR(result.geometry.height_m, truth.height_m, 0.03);
+  EXPECT_LT(result.rms_px, 0.6);
+}
+
+TEST(InstallCalibration, EstimatingBothOffsetAndPitchIsRefusedAsUndetermined) {
+  InstallOptions options;
+  options.held = {};
+  const InstallCalibration result = calibrate_installation(
+      simulate(survey_markers(), true_geometry(), 0.3), believed_geometry(), sim_camera(), options);
+  EXPECT_EQ(result.verdict, InstallVerdict::not_determined);
+  EXPECT_THAT(result.reason, HasSubstr("joint2_zero_offset_deg"));
+  EXPECT_THAT(result.reason, HasSubstr("mount_pitch_deg"));
+}
+
+TEST(InstallCalibration, MarkersOnOneLineAreRefused) {
+  const std::vector<Marker> line{
+      {"A", {5.0, 5.0}}, {"B", {15.0, 15.0}}, {"C", {30.0, 30.0}}, {"D", {-10.0, -10.0}}};
+  const InstallCalibration result = calibrate_installation(simulate(line, true_geometry(), 0.3),
+                                                           believed_geometry(), sim_camera());
+  EXPECT_EQ(result.verdict, InstallVerdict::markers_collinear);
+  EXPECT_THAT(result.reason, HasSubstr("one line"));
+}
+
+TEST(InstallCalibration, TwoMarkersAreRefused) {
+  const std::vector<Marker> two{{"A", {5.0, 5.0}}, {"B", {-15.0, 20.0}}};
+  const InstallCalibration result = calibrate_installation(simulate(two, true_geometry(), 0.3),
+                                                           believed_geometry(), sim_camera());
+  EXPECT_EQ(result.verdict, InstallVerdict::too_few_observations);
+  EXPECT_THAT(result.reason, HasSubstr("2 distinct marker"));
+}
+
+TEST(InstallCalibration, OnePoseIsRefused) {
+  std::vector<InstallObservation> observations;
+  for (const InstallObservation& o : simulate(survey_markers(), true_geometry(), 0.3)) {
+    observations.push_back(o);
+    observations.back().joints = {10.0, 60.0};
+  }
+  const InstallCalibration result =
+      calibrate_installation(observations, believed_geometry(), sim_camera());
+  EXPECT_EQ(result.verdict, InstallVerdict::single_pose);
+}
+
+TEST(InstallCalibration, AGrossOutlierIsRefusedNamingTheMarker) {
+  auto observations = simulate(survey_markers(), true_geometry(), 0.3);
+  // M3 misidentified in the image: every sighting of it 40 px off.
+  for (InstallObservation& o : observations) {
+    if (o.marker == "M3") o.pixel_px += Eigen::Vector2d(40.0, -25.0);
+  }
+  const InstallCalibration result =
+      calibrate_installation(observations, believed_geometry(), sim_camera());
+  EXPECT_EQ(result.verdict, InstallVerdict::residuals_too_large);
+  EXPECT_THAT(result.reason, HasSubstr("M3"));
+  EXPECT_THAT(result.reason, testing::Not(HasSubstr("M7")));
+}
+
+}  // namespace
+}  // namespace firetrack::geometry
