@@ -113,6 +113,22 @@ void read_soak(TableReader& table, control::SoakConfig& soak) {
   table.reject_unknown_keys();
 }
 
+void read_aim_map(TableReader& table, control::AimMapConfig& aim_map) {
+  aim_map.enabled = table.boolean_or("enabled", aim_map.enabled);
+  aim_map.azimuth_bin_deg =
+      table.number_or("azimuth_bin_deg", aim_map.azimuth_bin_deg, NumberRange::positive(180.0));
+  aim_map.range_bin_m =
+      table.number_or("range_bin_m", aim_map.range_bin_m, NumberRange::positive(100.0));
+  aim_map.max_correction_deg = table.number_or("max_correction_deg", aim_map.max_correction_deg,
+                                               NumberRange::between(0.0, 10.0));
+  aim_map.min_samples = read_int(table, "min_samples", aim_map.min_samples, 1, 1000);
+  aim_map.max_weight_samples =
+      read_int(table, "max_weight_samples", aim_map.max_weight_samples, 1, 1000);
+  aim_map.learn_within_m =
+      table.number_or("learn_within_m", aim_map.learn_within_m, NumberRange::positive(10.0));
+  table.reject_unknown_keys();
+}
+
 // One key per fault reason, each naming its safe state; a key that is not
 // a fault's name is left unread and so reported as unknown.
 void read_safe_states(TableReader& table, control::FaultConfig& faults) {
@@ -185,6 +201,7 @@ void read_control(TableReader& table, control::ControlConfig& control) {
   }
   if (auto track = table.optional_table("track")) read_track(*track, control.track);
   if (auto soak = table.optional_table("soak")) read_soak(*soak, control.soak);
+  if (auto aim_map = table.optional_table("aim_map")) read_aim_map(*aim_map, control.aim_map);
   if (auto faults = table.optional_table("faults")) read_faults(*faults, control.faults);
   if (auto incident = table.optional_table("incident")) read_incident(*incident, control.incident);
   table.reject_unknown_keys();

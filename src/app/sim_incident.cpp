@@ -106,6 +106,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   const GeometryModel model(config);
   control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
                                  world.devices());
+  if (options.aim_map) controller.aim_map() = *options.aim_map;
 
   IncidentReport report;
   const double alarm_s = scenario.alarm.at_s.value_or(0.0);
@@ -315,6 +316,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
     }
     report.recorded = recorder->finish(fires, "outcome: " + report.outcome);
   }
+  if (options.aim_map) *options.aim_map = controller.aim_map();
   report.frames = controller.status().frames;
   report.cycle_ms_p50 = percentile(cycle_ms, 0.5);
   report.cycle_ms_p99 = percentile(cycle_ms, 0.99);

@@ -1,6 +1,7 @@
 # The supervisor state machine, scan planner and closed-loop aim: geometry,
 # vision and hal interfaces only, no drivers, no simulator, no files.
 add_library(firetrack_control STATIC
+  aim_map.cpp
   aim_tracker.cpp
   control_config.cpp
   controller.cpp

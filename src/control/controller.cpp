@@ -48,7 +48,8 @@ Controller::Controller(const ControlConfig& config, const ControlModel& model,
       estop_(config.estop, true),
       flow_(config.water_flow, false),
       joint_history_(kJointHistory),
-      aim_tracker_(config.track) {
+      aim_tracker_(config.track),
+      aim_map_(config.aim_map) {
   started_at_ = state_since_ = devices_.clock.now();
   devices_.azimuth.enable();
   devices_.elevation.enable();

@@ -62,6 +62,7 @@ void Controller::aim_at(const geometry::JointAngles& command, double speed_dps,
   const double travel_deg = std::max(std::abs(command.theta1_deg - status_.joints.theta1_deg),
                                      std::abs(command.theta2_deg - status_.joints.theta2_deg));
   command_ = command;
+  aim_learned_ = false;
   move_axes(command_, speed_dps);
   predict_jet(command_);
   const double settle_s = travel_deg / speed_dps +
@@ -77,6 +78,14 @@ void Controller::enter_compensate(std::size_t fire, hal::Timestamp now) {
   status_.target_m = target;
   const geometry::AimSolution aim = model_.aim_solver.aim(target, status_.joints.theta1_deg);
   command_ = aim.command;
+  // The site's learned correction (bounded by the map itself): what the
+  // closed loop had to add here before, added before the first shot.
+  if (!aim.failure) {
+    const geometry::JointAngles learned = aim_map_.lookup(target);
+    command_.theta1_deg += learned.theta1_deg;
+    command_.theta2_deg += learned.theta2_deg;
+  }
+  aim_learned_ = false;
   move_axes(command_, config_.compensate.move_speed_dps);
   predict_jet(command_);
   request_filter(hal::FilterPosition::visible, now);
@@ -145,6 +154,7 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
   const Eigen::Vector2d target = fires_[target_fire_].ground_m;
   if (const auto settled = aim_tracker_.settled_landing()) {
     status_.landing_error_m = (target - *settled).norm();
+    learn_aim(*settled, target);
   }
   if (!status_.open_loop) {
     // The next correction's water is measured after the move, the flight
@@ -161,6 +171,23 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
     }
   }
   return steady;
+}
+
+void Controller::learn_aim(const Eigen::Vector2d& settled_landing_m,
+                           const Eigen::Vector2d& target_m) {
+  if (aim_learned_ || (settled_landing_m - target_m).norm() > config_.aim_map.learn_within_m) {
+    return;
+  }
+  // The pair (command, observed landing point): what the model's aim for
+  // that very point lacks is the correction the site needs there. Taken at
+  // the landing point rather than the fire, it holds however far the loop
+  // still is from the fire.
+  const geometry::AimSolution model_aim =
+      model_.aim_solver.aim(settled_landing_m, command_.theta1_deg);
+  if (model_aim.failure) return;
+  aim_map_.learn(settled_landing_m, {command_.theta1_deg - model_aim.command.theta1_deg,
+                                     command_.theta2_deg - model_aim.command.theta2_deg});
+  aim_learned_ = true;
 }
 
 void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {

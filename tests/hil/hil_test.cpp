@@ -3,11 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/sim_incident.hpp"
+#include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/sim/scenario.hpp"
 
@@ -262,6 +268,93 @@ TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
     return to_json(report).dump();
   };
   EXPECT_EQ(without_wall_clock(first), without_wall_clock(second));
+}
+
+// The aim map (docs/aim-map.md): with the compensation calibrated for the
+// wrong pressure, the first incident's closed loop teaches the map, and the
+// second incident's first shot in the same area lands at most half as far
+// from the fire as the first incident's did.
+TEST(HilAimMap, TheSecondIncidentsFirstShotLearnsFromTheFirst) {
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
+  control::AimMap map(config.control.aim_map);
+  IncidentOptions options;
+  options.aim_map = &map;
+  const IncidentReport first = run_incident(config, scenario, options);
+  ASSERT_FALSE(map.empty()) << to_json(first).dump(1);
+  const IncidentReport second = run_incident(config, scenario, options);
+  ASSERT_EQ(first.fires.size(), 1u);
+  ASSERT_EQ(second.fires.size(), 1u);
+  ASSERT_TRUE(first.fires[0].first_landing_error_m) << to_json(first).dump(1);
+  ASSERT_TRUE(second.fires[0].first_landing_error_m) << to_json(second).dump(1);
+  std::printf("aim map: first-shot landing error %.3f m, then %.3f m\n",
+              *first.fires[0].first_landing_error_m, *second.fires[0].first_landing_error_m);
+  EXPECT_LE(*second.fires[0].first_landing_error_m, 0.5 * *first.fires[0].first_landing_error_m)
+      << to_json(second).dump(1);
+  EXPECT_EQ(second.outcome, "extinguished") << to_json(second).dump(1);
+}
+
+// A map that went wrong (here 8 deg off in both joints around the fire)
+// moves the first shot by at most max_correction_deg per joint from the
+// model's aim; the closed loop then brings the water onto the fire and the
+// map learns the right correction back.
+TEST(HilAimMap, AWrongMapMovesTheFirstShotByAtMostTheBound) {
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
+  const double bound_deg = config.control.aim_map.max_correction_deg;
+  control::AimMap map(config.control.aim_map);
+  std::vector<control::AimMapBin> wrong;
+  for (int azimuth_index = 20; azimuth_index <= 24; ++azimuth_index) {
+    for (int range_index = 8; range_index <= 11; ++range_index) {
+      wrong.push_back({azimuth_index, range_index, -8.0, 8.0, 3});
+    }
+  }
+  map.restore(wrong);
+  IncidentOptions options;
+  options.aim_map = &map;
+  const IncidentReport report = run_incident(config, scenario, options);
+  const std::string log = to_json(report).dump(1);
+  ASSERT_EQ(report.fires.size(), 1u);
+  ASSERT_TRUE(report.fires[0].estimate_m) << log;
+  // The first shot's command, as the water_confirmed transition reports it.
+  std::optional<geometry::JointAngles> first_shot;
+  for (const TransitionReport& transition : report.transitions) {
+    if (transition.reason != "water_confirmed") continue;
+    std::istringstream detail(transition.detail);
+    std::string word;
+    geometry::JointAngles command;
+    detail >> word >> word >> command.theta1_deg >> word >> command.theta2_deg;
+    ASSERT_TRUE(detail) << transition.detail;
+    first_shot = command;
+    break;
+  }
+  ASSERT_TRUE(first_shot) << log;
+  const GeometryModel model(config);
+  const geometry::AimSolution aim =
+      model.aim_solver.aim(*report.fires[0].estimate_m, first_shot->theta1_deg);
+  // The fire's estimate moves a little while spraying: a small allowance.
+  constexpr double kEstimateMovesDeg = 0.3;
+  EXPECT_LE(std::abs(first_shot->theta1_deg - aim.command.theta1_deg),
+            bound_deg + kEstimateMovesDeg)
+      << log;
+  EXPECT_LE(std::abs(first_shot->theta2_deg - aim.command.theta2_deg),
+            bound_deg + kEstimateMovesDeg)
+      << log;
+  EXPECT_GE(std::abs(first_shot->theta2_deg - aim.command.theta2_deg),
+            bound_deg - kEstimateMovesDeg)
+      << log;
+  EXPECT_EQ(report.outcome, "extinguished") << log;
+  // And the shot taught the map: the bin the water settled in moved from
+  // the wrong correction toward the right one (by the running mean's weight).
+  const auto taught = std::find_if(map.bins().begin(), map.bins().end(),
+                                   [](const control::AimMapBin& bin) { return bin.samples > 3; });
+  ASSERT_NE(taught, map.bins().end());
+  EXPECT_LT(taught->delta_theta2_deg, 8.0 - 1.0);
+  std::printf(
+      "wrong map: first shot %+.2f/%+.2f deg from the model; the taught bin now %+.2f/%+.2f\n",
+      first_shot->theta1_deg - aim.command.theta1_deg,
+      first_shot->theta2_deg - aim.command.theta2_deg, taught->delta_theta1_deg,
+      taught->delta_theta2_deg);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/sim/scenario.hpp"
 
@@ -64,6 +65,10 @@ struct IncidentOptions {
   // live landing error).
   std::function<void(const std::string&)> progress;
   std::optional<std::filesystem::path> record_dir;
+  // The site's aim map, carried from incident to incident: the controller
+  // starts with it and it holds what the controller learned at the end.
+  // Null: the controller starts with an empty map, which is then lost.
+  control::AimMap* aim_map = nullptr;
 };
 
 IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,

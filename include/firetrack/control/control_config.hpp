@@ -103,6 +103,24 @@ struct TrackConfig {
   double fire_match_radius_m = 3.0;
 };
 
+// The per-site first-shot correction learned from settled shots
+// (control::AimMap, docs/aim-map.md).
+struct AimMapConfig {
+  bool enabled = true;
+  double azimuth_bin_deg = 10.0;
+  double range_bin_m = 5.0;
+  // The map never moves the first shot further than this from the model's
+  // aim, per joint, deg.
+  double max_correction_deg = 3.0;
+  // A bin is used once this many shots taught it.
+  int min_samples = 1;
+  // The running mean's weight never falls below 1 / max_weight_samples.
+  int max_weight_samples = 5;
+  // A shot is learned once its settled landing point lies this close to
+  // the fire: the loop has done its work, m.
+  double learn_within_m = 0.5;
+};
+
 struct SoakConfig {
   double soak_s = 10.0;
   double verify_s = 4.0;
@@ -174,6 +192,7 @@ struct ControlConfig {
   CompensateConfig compensate;
   TrackConfig track;
   SoakConfig soak;
+  AimMapConfig aim_map;
   FaultConfig faults;
   IncidentConfig incident;
   vision::FlameDetectorParams flame;

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/aim_tracker.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/control/debounced_input.hpp"
@@ -105,6 +106,11 @@ class Controller {
   const geometry::JointAngles& command() const { return command_; }
   // Where the controller expects the jet to enter the image at its aim.
   const std::optional<Eigen::Vector2d>& predicted_nozzle_px() const { return nozzle_px_; }
+  // The site's first-shot corrections, learned from every settled shot:
+  // the app loads it before the first incident and saves it after each
+  // (app::AimMapStore). Replace or reset it only between cycles.
+  AimMap& aim_map() { return aim_map_; }
+  const AimMap& aim_map() const { return aim_map_; }
 
  private:
   enum class ScanPhase { positioning, sweeping };
@@ -165,6 +171,8 @@ class Controller {
   // The visible-frame part of the closed loop; false while the axes move.
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
   void ir_check(hal::Timestamp now, const hal::Frame* frame);
+  // A settled landing point close enough to the fire teaches the map.
+  void learn_aim(const Eigen::Vector2d& settled_landing_m, const Eigen::Vector2d& target_m);
 
   ControlConfig config_;
   ControlModel model_;
@@ -236,6 +244,9 @@ class Controller {
   std::size_t target_fire_ = 0;
   geometry::JointAngles command_;
   AimTracker aim_tracker_;
+  AimMap aim_map_;
+  // The current aim has taught the map already: one sample per settled aim.
+  bool aim_learned_ = false;
   std::optional<Eigen::Vector2d> nozzle_px_;            // where the jet enters the image
   std::optional<Eigen::Vector2d> predicted_landing_m_;  // by the jet model, at command_
   double flight_time_s_ = 1.0;

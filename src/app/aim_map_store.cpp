@@ -1,0 +1,150 @@
+#include "firetrack/app/aim_map_store.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+namespace firetrack::app {
+namespace {
+
+constexpr const char* kFormat = "firetrack-aim-map";
+constexpr int kVersion = 1;
+
+nlohmann::json to_json(const control::AimMap& map) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (const control::AimMapBin& bin : map.bins()) {
+    bins.push_back({{"azimuth_index", bin.azimuth_index},
+                    {"range_index", bin.range_index},
+                    {"delta_theta1_deg", bin.delta_theta1_deg},
+                    {"delta_theta2_deg", bin.delta_theta2_deg},
+                    {"samples", bin.samples}});
+  }
+  return {{"format", kFormat},
+          {"version", kVersion},
+          {"azimuth_bin_deg", map.config().azimuth_bin_deg},
+          {"range_bin_m", map.config().range_bin_m},
+          {"bins", std::move(bins)}};
+}
+
+bool same_size(double stored, double configured) {
+  return std::abs(stored - configured) <= 1e-9 * std::max(1.0, std::abs(configured));
+}
+
+// The map a parsed file holds; throws std::exception with the reason.
+control::AimMap from_json(const nlohmann::json& json, const control::AimMapConfig& config) {
+  if (!json.is_object() || json.value("format", std::string()) != kFormat) {
+    throw std::invalid_argument("not an aim map (\"format\" is not \"firetrack-aim-map\")");
+  }
+  if (json.at("version").get<int>() != kVersion) {
+    throw std::invalid_argument("version " + json.at("version").dump() + " is not " +
+                                std::to_string(kVersion));
+  }
+  const double azimuth_bin_deg = json.at("azimuth_bin_deg").get<double>();
+  const double range_bin_m = json.at("range_bin_m").get<double>();
+  if (!same_size(azimuth_bin_deg, config.azimuth_bin_deg) ||
+      !same_size(range_bin_m, config.range_bin_m)) {
+    std::ostringstream reason;
+    reason << "its bins (" << azimuth_bin_deg << " deg, " << range_bin_m
+           << " m) are not the configured ones (" << config.azimuth_bin_deg << " deg, "
+           << config.range_bin_m << " m)";
+    throw std::invalid_argument(reason.str());
+  }
+  std::vector<control::AimMapBin> bins;
+  for (const nlohmann::json& entry : json.at("bins")) {
+    bins.push_back({entry.at("azimuth_index").get<int>(), entry.at("range_index").get<int>(),
+                    entry.at("delta_theta1_deg").get<double>(),
+                    entry.at("delta_theta2_deg").get<double>(), entry.at("samples").get<int>()});
+  }
+  control::AimMap map(config);
+  map.restore(std::move(bins));
+  return map;
+}
+
+[[noreturn]] void fail(const std::string& step, const std::filesystem::path& path, int error) {
+  throw std::runtime_error("aim map: " + step + " " + path.string() + ": " + std::strerror(error));
+}
+
+void write_all(int fd, const std::string& data, const std::filesystem::path& path) {
+  std::size_t written = 0;
+  while (written < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      fail("cannot write", path, error);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
+AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig& config)
+    : path_(std::move(path)), config_(config) {}
+
+LoadedAimMap AimMapStore::load() const {
+  std::error_code error;
+  if (!std::filesystem::exists(path_, error)) {
+    return {control::AimMap(config_), std::nullopt};
+  }
+  try {
+    std::ifstream in(path_, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot be opened");
+    const nlohmann::json json = nlohmann::json::parse(in);
+    return {from_json(json, config_), std::nullopt};
+  } catch (const std::exception& failure) {
+    return {control::AimMap(config_), "the aim map " + path_.string() +
+                                          " is not used, the first shots aim by the model "
+                                          "alone: " +
+                                          failure.what()};
+  }
+}
+
+void AimMapStore::save(const control::AimMap& map) const {
+  const std::string data = to_json(map).dump(1) + "\n";
+  const std::filesystem::path folder =
+      path_.parent_path().empty() ? std::filesystem::path(".") : path_.parent_path();
+  const std::filesystem::path temporary = path_.string() + ".tmp";
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create", temporary, errno);
+  write_all(fd, data, temporary);
+  if (::fsync(fd) != 0) {
+    const int error = errno;
+    ::close(fd);
+    fail("cannot fsync", temporary, error);
+  }
+  if (::close(fd) != 0) fail("cannot close", temporary, errno);
+  if (::rename(temporary.c_str(), path_.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(temporary.c_str());
+    fail("cannot rename " + temporary.string() + " to", path_, error);
+  }
+  // The rename lives in the folder: fsync it too, or a power cut may undo it.
+  const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (folder_fd < 0) fail("cannot open the folder", folder, errno);
+  const int synced = ::fsync(folder_fd);
+  const int error = errno;
+  ::close(folder_fd);
+  if (synced != 0) fail("cannot fsync the folder", folder, error);
+}
+
+void AimMapStore::reset() const {
+  std::error_code error;
+  std::filesystem::remove(path_, error);
+  if (error) {
+    throw std::runtime_error("aim map: cannot remove " + path_.string() + ": " + error.message());
+  }
+}
+
+}  // namespace firetrack::app
