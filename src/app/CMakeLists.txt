@@ -20,7 +20,7 @@ target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_cont
                                              nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
 
 # The daemon's loop and its ties to systemd and the journal.
-add_library(firetrack_daemon STATIC daemon/bms_link.cpp daemon/cycle_stats.cpp daemon/daemon.cpp
+add_library(firetrack_daemon STATIC daemon/aim_map_keeper.cpp daemon/bms_link.cpp daemon/cycle_stats.cpp daemon/daemon.cpp
                                     daemon/incident_recording.cpp daemon/journal_log.cpp
                                     daemon/systemd_notifier.cpp)
 target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_control firetrack_records

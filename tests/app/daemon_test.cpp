@@ -10,6 +10,7 @@
 #include <fstream>
 #include <set>
 
+#include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/cycle_stats.hpp"
 #include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
@@ -136,6 +137,46 @@ TEST(Daemon, RecordsTheIncidentsEventsSnapshotsAndSummary) {
   EXPECT_EQ(summary.at("fires").size(), 1u);
 }
 
+// The map learned in one run is on disk after it, and the next run starts
+// from it.
+TEST(Daemon, KeepsTheLearnedAimMapAcrossRuns) {
+  FiretrackConfig config = simulated("wrong_pressure.toml");
+  config.control.incident.after_fires_out = control::AfterFiresOut::idle;
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "firetrack-daemon-aim-map.json";
+  std::filesystem::remove(file);
+  const AimMapStore store(file, config.control.aim_map);
+  {
+    DeviceSet devices(config);
+    Daemon daemon(config, devices, {.exit_after_incident = true});
+    AimMapKeeper keeper(store);
+    daemon.add_observer(keeper);
+    DaemonSignals signals;
+    ASSERT_EQ(daemon.run(signals), 0);
+  }
+  const LoadedAimMap saved = store.load();
+  ASSERT_FALSE(saved.warning) << *saved.warning;
+  ASSERT_FALSE(saved.map.empty());
+
+  class FirstCycle final : public CycleObserver {
+   public:
+    void after_cycle(control::Controller& controller, const DaemonStatus&) override {
+      if (!seen) bins = controller.aim_map().bins().size();
+      seen = true;
+    }
+    bool seen = false;
+    std::size_t bins = 0;
+  } first_cycle;
+  DeviceSet devices(config);
+  Daemon daemon(config, devices, {.exit_after_incident = true});
+  AimMapKeeper keeper(store);
+  daemon.add_observer(keeper);  // before the probe: it loads at the first cycle
+  daemon.add_observer(first_cycle);
+  DaemonSignals signals;
+  ASSERT_EQ(daemon.run(signals), 0);
+  EXPECT_EQ(first_cycle.bins, saved.map.bins().size());
+}
+
 TEST(CycleStats, MedianPercentileMaximumAndOverruns) {
   CycleStats stats(1000.0, 100);
   for (int i = 1; i <= 100; ++i) stats.record(static_cast<double>(i) * 20.0);  // 20 .. 2000 us
@@ -176,7 +217,7 @@ TEST(DaemonConfig, KeysAreReadAndCheckedWithTheirLines) {
   config::TomlDocument document = config::TomlDocument::parse(
       "[daemon]\nrealtime_priority = 120\nlog_level = \"loud\"\n", "d.toml");
   auto table = document.root().required_table("daemon");
-  read_daemon_config(*table);
+  read_daemon_config(*table, ".");
   ASSERT_EQ(document.issues().size(), 2u);
   EXPECT_EQ(document.issues()[0].to_string().rfind("d.toml:2: daemon.realtime_priority", 0), 0u);
   EXPECT_EQ(document.issues()[1].to_string().rfind("d.toml:3: daemon.log_level", 0), 0u);

@@ -69,6 +69,11 @@ std::filesystem::path sim_config(const std::string& name, const std::string& sce
                  text_of('"', (kSource / "scenarios" / scenario).string(), '"'));
   const std::string realtime = "speed = 1.0";
   config.replace(config.find(realtime), realtime.size(), text_of("speed = ", speed));
+  const std::string aim_map = "\"../records/aim_map.json\"";
+  config.replace(
+      config.find(aim_map), aim_map.size(),
+      text_of('"', (std::filesystem::temp_directory_path() / (name + ".aim_map.json")).string(),
+              '"'));
   const std::string port = "port = 1502";
   config.replace(config.find(port), port.size(), text_of("port = ", bms_port));
   const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
@@ -94,7 +99,10 @@ TEST(Firetrackd, CheckConfigNamesEveryProblemWithFileLineAndKey) {
   std::ifstream in(kSource / "config" / "sim.toml");
   std::stringstream text;
   text << in.rdbuf();
-  std::ofstream(path) << text.str() << "\n[daemon]\nrealtime_priority = 150\ncolour = 1\n";
+  std::string config = text.str();
+  // Two bad keys in config/sim.toml's own [daemon] table.
+  config.replace(config.find("[daemon]\n"), 9, "[daemon]\nrealtime_priority = 150\ncolour = 1\n");
+  std::ofstream(path) << config;
   const ProcessResult result =
       run_process({firetrackd(), "--config", path.string(), "--check-config"});
   EXPECT_EQ(result.exit_status, 2);

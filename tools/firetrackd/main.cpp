@@ -18,6 +18,7 @@
 #include <string>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/bms_link.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
 #include "firetrack/app/daemon/incident_recording.hpp"
@@ -110,6 +111,9 @@ int main(int argc, char** argv) {
     daemon.add_observer(recording);
     firetrack::app::BmsLink bms(config.bms);
     daemon.add_observer(bms);
+    firetrack::app::AimMapKeeper aim_map(
+        firetrack::app::AimMapStore(config.daemon.aim_map_file, config.control.aim_map));
+    daemon.add_observer(aim_map);
     status = daemon.run(g_signals);
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);

@@ -2,7 +2,8 @@
 
 namespace firetrack::app {
 
-DaemonConfig read_daemon_config(config::TableReader& table) {
+DaemonConfig read_daemon_config(config::TableReader& table,
+                                const std::filesystem::path& config_folder) {
   using config::NumberRange;
   DaemonConfig daemon;
   daemon.realtime_priority =
@@ -14,6 +15,10 @@ DaemonConfig read_daemon_config(config::TableReader& table) {
       table.choice_or("log_level", daemon.log_level, {"debug", "info", "warning", "error"});
   daemon.log_repeat_window_s = table.number_or("log_repeat_window_s", daemon.log_repeat_window_s,
                                                NumberRange::between(0.0, 3600.0));
+  if (table.has("aim_map_file")) {
+    const std::filesystem::path file = table.required_string("aim_map_file");
+    daemon.aim_map_file = file.is_absolute() ? file : config_folder / file;
+  }
   table.reject_unknown_keys();
   return daemon;
 }

@@ -2,6 +2,7 @@
 // The daemon's own settings ([daemon]): scheduling, memory locking, the
 // cycle-time budget and logging.
 
+#include <filesystem>
 #include <string>
 
 #include "firetrack/config/toml_reader.hpp"
@@ -20,8 +21,12 @@ struct DaemonConfig {
   std::string log_level = "info";  // "debug", "info", "warning", "error"
   // The same message again within this window is counted, not printed, s.
   double log_repeat_window_s = 10.0;
+  // Where the aim map the controller learns is kept (relative paths from
+  // the configuration file's folder).
+  std::filesystem::path aim_map_file = "/var/lib/firetrack/aim_map.json";
 };
 
-DaemonConfig read_daemon_config(config::TableReader& table);
+DaemonConfig read_daemon_config(config::TableReader& table,
+                                const std::filesystem::path& config_folder);
 
 }  // namespace firetrack::app

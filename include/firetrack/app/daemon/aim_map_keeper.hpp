@@ -1,0 +1,40 @@
+#pragma once
+// Keeps the controller's aim map on disk: loaded before the first cycle,
+// saved after each incident (a copy, written by a thread of its own, so
+// the fsyncs never hold up a cycle) and once more when the daemon stops.
+
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "firetrack/app/aim_map_store.hpp"
+#include "firetrack/app/daemon/daemon.hpp"
+
+namespace firetrack::app {
+
+class AimMapKeeper final : public CycleObserver {
+ public:
+  explicit AimMapKeeper(AimMapStore store);
+  ~AimMapKeeper() override;
+
+  void after_cycle(control::Controller& controller, const DaemonStatus& status) override;
+  void stopping(const control::Controller& controller,
+                std::chrono::steady_clock::time_point deadline) override;
+
+ private:
+  void run();
+  void stop_writer();
+  void save(const control::AimMap& map);
+
+  AimMapStore store_;
+  bool loaded_ = false;
+  bool was_in_incident_ = false;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<control::AimMap> pending_;
+  bool stop_ = false;
+  std::thread writer_;
+};
+
+}  // namespace firetrack::app

@@ -1,0 +1,78 @@
+#include "firetrack/app/daemon/aim_map_keeper.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace firetrack::app {
+
+AimMapKeeper::AimMapKeeper(AimMapStore store)
+    : store_(std::move(store)), writer_([this] { run(); }) {}
+
+AimMapKeeper::~AimMapKeeper() { stop_writer(); }
+
+void AimMapKeeper::stop_writer() {
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+    pending_.reset();
+  }
+  wake_.notify_all();
+  if (writer_.joinable()) writer_.join();
+}
+
+void AimMapKeeper::save(const control::AimMap& map) {
+  try {
+    store_.save(map);
+    spdlog::info("aim map saved: {} bins in {}", map.bins().size(), store_.path().string());
+  } catch (const std::exception& error) {
+    spdlog::error("aim map not saved: {}", error.what());
+  }
+}
+
+void AimMapKeeper::run() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
+    if (!pending_) return;
+    const control::AimMap map = std::move(*pending_);
+    pending_.reset();
+    lock.unlock();
+    save(map);
+    lock.lock();
+  }
+}
+
+void AimMapKeeper::after_cycle(control::Controller& controller, const DaemonStatus& status) {
+  if (!loaded_) {
+    // Before the first incident can aim: the first cycle is idle.
+    loaded_ = true;
+    LoadedAimMap loaded = store_.load();
+    if (loaded.warning) spdlog::warn("aim map: {}", *loaded.warning);
+    if (!loaded.map.empty()) {
+      try {
+        controller.aim_map().restore(loaded.map.bins());
+        spdlog::info("aim map: {} learned bins from {}", loaded.map.bins().size(),
+                     store_.path().string());
+      } catch (const std::exception& error) {
+        spdlog::warn("aim map: {} not used: {}", store_.path().string(), error.what());
+      }
+    }
+  }
+  if (was_in_incident_ && !status.in_incident) {
+    {
+      const std::lock_guard lock(mutex_);
+      pending_ = controller.aim_map();
+    }
+    wake_.notify_all();
+  }
+  was_in_incident_ = status.in_incident;
+}
+
+void AimMapKeeper::stopping(const control::Controller& controller,
+                            std::chrono::steady_clock::time_point) {
+  // The loop has stopped: writing here delays nothing that matters, once
+  // the writer has finished what it was doing.
+  stop_writer();
+  if (loaded_) save(controller.aim_map());
+}
+
+}  // namespace firetrack::app
