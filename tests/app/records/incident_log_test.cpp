@@ -17,6 +17,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
+using testing::begin_now;
 using testing::config_in;
 using testing::events_in;
 using testing::FakeRecordFiles;
@@ -24,11 +25,6 @@ using testing::FileOp;
 using testing::of_kind;
 using testing::TempDir;
 using testing::wait_until;
-
-std::string begin_now(IncidentLog& log) {
-  const RecordTime now = RecordTime::now();
-  return log.begin_incident(now.monotonic, now.wall);
-}
 
 TEST(IncidentLog, AnEventReachesTheDiskWithoutAnyFlush) {
   TempDir dir;

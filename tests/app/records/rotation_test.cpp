@@ -15,6 +15,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using nlohmann::json;
+using testing::begin_now;
 using testing::config_in;
 using testing::TempDir;
 using testing::wait_until;
@@ -25,11 +26,6 @@ fs::path old_incident(const fs::path& directory, const std::string& name, std::s
   fs::create_directories(directory / name);
   testing::write_text(directory / name / "events.jsonl", std::string(bytes, 'x'));
   return directory / name;
-}
-
-std::string begin_now(IncidentLog& log) {
-  const RecordTime now = RecordTime::now();
-  return log.begin_incident(now.monotonic, now.wall);
 }
 
 TEST(Rotation, BeyondMaxIncidentsTheOldestGo) {

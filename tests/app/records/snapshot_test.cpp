@@ -16,16 +16,12 @@ namespace firetrack::app::records {
 namespace {
 
 using namespace std::chrono_literals;
+using testing::begin_now;
 using testing::config_in;
 using testing::FakeRecordFiles;
 using testing::FileOp;
 using testing::TempDir;
 using testing::wait_until;
-
-std::string begin_now(IncidentLog& log) {
-  const RecordTime now = RecordTime::now();
-  return log.begin_incident(now.monotonic, now.wall);
-}
 
 TEST(Snapshots, AJpegIsWrittenAndNamedInTheEvents) {
   TempDir dir;

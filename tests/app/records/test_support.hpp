@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "firetrack/app/records/event_reader.hpp"
+#include "firetrack/app/records/incident_log.hpp"
 #include "firetrack/app/records/records_config.hpp"
 
 namespace firetrack::app::records::testing {
@@ -80,6 +81,12 @@ inline RecordsConfig config_in(const std::filesystem::path& directory) {
   RecordsConfig config;
   config.directory = directory;
   return config;
+}
+
+// Opens an incident now, on both clocks.
+inline std::string begin_now(IncidentLog& log) {
+  const RecordTime now = RecordTime::now();
+  return log.begin_incident(now.monotonic, now.wall);
 }
 
 }  // namespace firetrack::app::records::testing
