@@ -34,6 +34,9 @@ firetrack_find_package(nlohmann_json nlohmann-json3-dev 3.11)
 firetrack_pkg_check(GPIODCXX libgpiodcxx>=1.6 libgpiod-dev)
 firetrack_pkg_check(MODBUS libmodbus>=3.1 libmodbus-dev)
 firetrack_pkg_check(SYSTEMD libsystemd libsystemd-dev)
+# cpp-httplib (the live view): Debian ships it as a library with a
+# pkg-config file, whose flags turn on its OpenSSL, zlib and brotli parts.
+firetrack_pkg_check(HTTPLIB cpp-httplib>=0.11 libcpp-httplib-dev)
 
 if(FIRETRACK_BUILD_TESTS)
   firetrack_find_package(GTest "libgtest-dev and libgmock-dev")

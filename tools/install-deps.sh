@@ -10,6 +10,7 @@ packages=(
   libgpiod-dev libmodbus-dev libsystemd-dev
   libtomlplusplus-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcpp-httplib-dev chromium chromium-driver
 )
 
 missing=()

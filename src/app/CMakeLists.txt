@@ -5,7 +5,7 @@ target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
                                            firetrack_driver_v4l2 firetrack_driver_gpio
                                            firetrack_driver_modbus firetrack_driver_cia402
-                                           firetrack_records firetrack_bms
+                                           firetrack_records firetrack_bms firetrack_liveview_config
                                     PRIVATE firetrack_warnings nlohmann_json::nlohmann_json)
 
 # The device factory: real drivers or simulated devices, per device class.
@@ -28,9 +28,9 @@ target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_contro
                                               spdlog::spdlog
                                        PRIVATE PkgConfig::SYSTEMD firetrack_warnings)
 
-# Beside the control loop in the daemon: the BMS status server and the
-# durable incident records, each its own library.
-foreach(part bms records calibration)
+# Beside the control loop in the daemon: the BMS status server, the
+# durable incident records and the live view, each its own library.
+foreach(part bms records calibration liveview)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -143,6 +143,9 @@ FiretrackConfig read_root(TableReader& root, const std::filesystem::path& folder
   if (auto daemon = root.optional_table("daemon"))
     config.daemon = read_daemon_config(*daemon, folder);
   if (auto table = root.optional_table("bms")) config.bms = bms::read_bms_config(*table);
+  if (auto table = root.optional_table("liveview")) {
+    config.liveview = liveview::read_liveview_config(*table);
+  }
   if (auto table = root.optional_table("records")) {
     config.records = records::read_records_config(*table, folder);
   }

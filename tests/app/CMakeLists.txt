@@ -2,7 +2,7 @@ firetrack_add_test(firetrack_app_tests SOURCES config_test.cpp LIBRARIES firetra
 firetrack_add_test(app_devices_test SOURCES devices_test.cpp
                    LIBRARIES firetrack_devices firetrack_control firetrack_v4l2_fake
                              drivers_gpio_test_support)
-foreach(part bms records calibration)
+foreach(part bms records calibration liveview)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -35,3 +35,13 @@ firetrack_add_test(firetrack_intrinsics_tool_tests SOURCES intrinsics_cli_test.c
                    LIBRARIES firetrack_test_support firetrack_synthetic_chessboard opencv_imgcodecs
                              nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_intrinsics_tool_tests firetrack-calibrate)
+
+# The live view in headless Chromium (Debian's chromium and chromium-driver),
+# driven through chromedriver's W3C WebDriver API; skipped where they are
+# not installed. It leaves its screenshot in this build folder.
+firetrack_add_test(firetrack_liveview_browser_tests SOURCES liveview_browser_test.cpp
+                   LIBRARIES firetrack_test_support PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+                   LABELS browser unit)
+target_compile_definitions(firetrack_liveview_browser_tests PRIVATE
+                           LIVEVIEW_BROWSER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(firetrack_liveview_browser_tests firetrackd)

@@ -24,6 +24,7 @@
 #include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/device_factory.hpp"
+#include "firetrack/app/liveview/live_view.hpp"
 #include "firetrack/config/config_error.hpp"
 
 namespace {
@@ -114,6 +115,8 @@ int main(int argc, char** argv) {
     firetrack::app::AimMapKeeper aim_map(
         firetrack::app::AimMapStore(config.daemon.aim_map_file, config.control.aim_map));
     daemon.add_observer(aim_map);
+    firetrack::app::liveview::LiveView live_view(config);
+    daemon.add_observer(live_view);
     status = daemon.run(g_signals);
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);

@@ -12,6 +12,7 @@
 #include "firetrack/app/bms/bms_config.hpp"
 #include "firetrack/app/daemon/daemon_config.hpp"
 #include "firetrack/app/devices_config.hpp"
+#include "firetrack/app/liveview/liveview_config.hpp"
 #include "firetrack/app/records/records_config.hpp"
 #include "firetrack/app/vision_config.hpp"
 #include "firetrack/control/control_config.hpp"
@@ -40,6 +41,8 @@ struct FiretrackConfig {
   DaemonConfig daemon;             // optional [daemon] section
   records::RecordsConfig records;  // optional [records] section
   bms::BmsServerConfig bms;        // optional [bms] section
+  // optional [liveview] section
+  liveview::LiveViewConfig liveview;
 };
 
 // Both throw config::ConfigError listing every problem, each with file,

@@ -1,0 +1,113 @@
+// The live view's parts by themselves: the token and Host checks, the
+// one-slot mailbox, the latest frame and the stream client limit.
+
+#include <gtest/gtest.h>
+
+#include <future>
+#include <thread>
+
+#include "access_token.hpp"
+#include "cycle_mailbox.hpp"
+#include "latest_view.hpp"
+#include "loopback_host.hpp"
+#include "stream_clients.hpp"
+
+namespace firetrack::app::liveview {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(AccessToken, SameTokenOnlyWhenEqual) {
+  EXPECT_TRUE(same_token("0123456789abcdef", "0123456789abcdef"));
+  EXPECT_FALSE(same_token("0123456789abcdeF", "0123456789abcdef"));
+  EXPECT_FALSE(same_token("0123456789abcde", "0123456789abcdef"));
+  EXPECT_FALSE(same_token("0123456789abcdef0", "0123456789abcdef"));
+  // A repetition of the token is not the token.
+  EXPECT_FALSE(same_token("0123456789abcdef0123456789abcdef", "0123456789abcdef"));
+  EXPECT_FALSE(same_token("", "0123456789abcdef"));
+}
+
+TEST(AccessToken, BearerHeader) {
+  EXPECT_EQ(bearer_token("Bearer abc"), "abc");
+  EXPECT_EQ(bearer_token("bearer  abc "), "abc");
+  EXPECT_EQ(bearer_token("BEARER abc"), "abc");
+  EXPECT_FALSE(bearer_token("Basic YWJjOmRlZg=="));
+  EXPECT_FALSE(bearer_token("Bearer"));
+}
+
+TEST(LoopbackHost, OnlyLoopbackNamesWithOrWithoutAPort) {
+  for (const char* host : {"127.0.0.1", "127.0.0.1:8081", "localhost", "localhost:8080", "[::1]",
+                           "[::1]:8080", "127.3.4.5:1"}) {
+    EXPECT_TRUE(is_loopback_host(host)) << host;
+  }
+  for (const char* host : {"evil.example", "evil.example:8081", "10.0.0.7:8080", "[::2]:80",
+                           "127.0.0.1.evil.example", "[::1", ""}) {
+    EXPECT_FALSE(is_loopback_host(host)) << host;
+  }
+}
+
+TEST(CycleMailbox, PostsReplacesAndRefusesWhileTheEncoderHoldsTheSlot) {
+  CycleMailbox mailbox;
+  EXPECT_EQ(mailbox.post([](CycleCopy& copy) { copy.frame_sequence = 1; }),
+            CycleMailbox::Posted::posted);
+  EXPECT_EQ(mailbox.post([](CycleCopy& copy) { copy.frame_sequence = 2; }),
+            CycleMailbox::Posted::replaced);
+
+  std::promise<void> holding;
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::uint64_t taken = 0;
+  std::thread encoder([&] {
+    mailbox.take([&](CycleCopy& copy) {
+      taken = copy.frame_sequence;
+      holding.set_value();
+      released.wait();
+    });
+  });
+  holding.get_future().wait();
+  const auto before = std::chrono::steady_clock::now();
+  EXPECT_EQ(mailbox.post([](CycleCopy& copy) { copy.frame_sequence = 3; }),
+            CycleMailbox::Posted::busy);
+  EXPECT_LT(std::chrono::steady_clock::now() - before, 50ms) << "post must not wait";
+  release.set_value();
+  encoder.join();
+  EXPECT_EQ(taken, 2u);
+  EXPECT_EQ(mailbox.post([](CycleCopy&) {}), CycleMailbox::Posted::posted);
+  mailbox.stop();
+  EXPECT_FALSE(mailbox.take([](CycleCopy&) {}));
+}
+
+TEST(StreamClients, AtMostMaxClients) {
+  StreamClients clients(2);
+  auto first = clients.try_add("127.0.0.1:1");
+  auto second = clients.try_add("127.0.0.1:2");
+  ASSERT_TRUE(first && second);
+  EXPECT_FALSE(clients.try_add("127.0.0.1:3"));
+  EXPECT_EQ(clients.count(), 2);
+  second->frames_sent = 7;
+  EXPECT_EQ(clients.describe().at(1).at("frames_sent"), 7);
+  clients.remove(first);
+  EXPECT_EQ(clients.count(), 1);
+  EXPECT_TRUE(clients.try_add("127.0.0.1:4"));
+}
+
+TEST(LatestView, AReaderGetsOnlyNewerFramesAndIsWokenByStop) {
+  LatestView latest;
+  EXPECT_FALSE(latest.frame_after(0, 1ms));
+  latest.publish_frame({1, 2, 3});
+  const auto frame = latest.frame_after(0, 1ms);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->number, 1u);
+  EXPECT_FALSE(latest.frame_after(frame->number, 1ms));
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(20ms);
+    latest.stop();
+  });
+  const auto before = std::chrono::steady_clock::now();
+  EXPECT_FALSE(latest.frame_after(frame->number, 5s));
+  EXPECT_LT(std::chrono::steady_clock::now() - before, 2s);
+  stopper.join();
+}
+
+}  // namespace
+}  // namespace firetrack::app::liveview
