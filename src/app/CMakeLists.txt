@@ -1,5 +1,5 @@
 # Configuration and wiring: builds the other layers' objects from config.
-add_library(firetrack_app aim_map_store.cpp config.cpp control_section.cpp devices_section.cpp vision_config.cpp
+add_library(firetrack_app aim_map_store.cpp durable_file.cpp config.cpp control_section.cpp devices_section.cpp vision_config.cpp
                           daemon/daemon_section.cpp)
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
@@ -21,6 +21,7 @@ target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_cont
 
 # The daemon's loop and its ties to systemd and the journal.
 add_library(firetrack_daemon STATIC daemon/aim_map_keeper.cpp daemon/bms_link.cpp daemon/cycle_stats.cpp daemon/daemon.cpp
+                                    daemon/test_shot_writer.cpp daemon/local_test_shots.cpp
                                     daemon/incident_recording.cpp daemon/journal_log.cpp
                                     daemon/systemd_notifier.cpp)
 target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_control firetrack_records

@@ -1,11 +1,6 @@
 #include "firetrack/app/aim_map_store.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,6 +8,8 @@
 #include <system_error>
 #include <utility>
 #include <vector>
+
+#include "firetrack/app/durable_file.hpp"
 
 namespace firetrack::app {
 namespace {
@@ -70,24 +67,6 @@ control::AimMap from_json(const nlohmann::json& json, const control::AimMapConfi
   return map;
 }
 
-[[noreturn]] void fail(const std::string& step, const std::filesystem::path& path, int error) {
-  throw std::runtime_error("aim map: " + step + " " + path.string() + ": " + std::strerror(error));
-}
-
-void write_all(int fd, const std::string& data, const std::filesystem::path& path) {
-  std::size_t written = 0;
-  while (written < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const int error = errno;
-      ::close(fd);
-      fail("cannot write", path, error);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-}
-
 }  // namespace
 
 AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig& config)
@@ -112,31 +91,11 @@ LoadedAimMap AimMapStore::load() const {
 }
 
 void AimMapStore::save(const control::AimMap& map) const {
-  const std::string data = to_json(map).dump(1) + "\n";
-  const std::filesystem::path folder =
-      path_.parent_path().empty() ? std::filesystem::path(".") : path_.parent_path();
-  const std::filesystem::path temporary = path_.string() + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("cannot create", temporary, errno);
-  write_all(fd, data, temporary);
-  if (::fsync(fd) != 0) {
-    const int error = errno;
-    ::close(fd);
-    fail("cannot fsync", temporary, error);
+  try {
+    write_file_durably(path_, to_json(map).dump(1) + "\n");
+  } catch (const std::runtime_error& error) {
+    throw std::runtime_error(std::string("aim map: ") + error.what());
   }
-  if (::close(fd) != 0) fail("cannot close", temporary, errno);
-  if (::rename(temporary.c_str(), path_.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(temporary.c_str());
-    fail("cannot rename " + temporary.string() + " to", path_, error);
-  }
-  // The rename lives in the folder: fsync it too, or a power cut may undo it.
-  const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (folder_fd < 0) fail("cannot open the folder", folder, errno);
-  const int synced = ::fsync(folder_fd);
-  const int error = errno;
-  ::close(folder_fd);
-  if (synced != 0) fail("cannot fsync the folder", folder, error);
 }
 
 void AimMapStore::reset() const {

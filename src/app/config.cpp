@@ -139,7 +139,8 @@ FiretrackConfig read_root(TableReader& root, const std::filesystem::path& folder
     read_compensation(*compensation, config);
   if (auto jet = root.required_table("jet")) read_jet(*jet, config);
   if (auto vision = root.optional_table("vision")) read_vision(*vision, config.vision);
-  if (auto control = root.optional_table("control")) read_control(*control, config.control);
+  if (auto control = root.optional_table("control"))
+    read_control(*control, config.control, config.limits);
   if (auto daemon = root.optional_table("daemon"))
     config.daemon = read_daemon_config(*daemon, folder);
   if (auto table = root.optional_table("bms")) config.bms = bms::read_bms_config(*table);

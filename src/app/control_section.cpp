@@ -1,5 +1,7 @@
 #include "firetrack/app/control_section.hpp"
 
+#include <sstream>
+
 #include "table_integers.hpp"
 
 namespace firetrack::app {
@@ -187,7 +189,37 @@ void read_incident(TableReader& table, control::IncidentConfig& incident) {
 
 }  // namespace
 
-void read_control(TableReader& table, control::ControlConfig& control) {
+void read_test_shots(TableReader& table, control::TestShotsConfig& shots,
+                     const geometry::AimLimits& limits) {
+  shots.enabled = table.boolean_or("enabled", shots.enabled);
+  const NumberRange any_angle = NumberRange::between(-360.0, 360.0);
+  shots.azimuths_deg = table.numbers_or("azimuths_deg", shots.azimuths_deg, 0, any_angle);
+  shots.elevations_deg = table.numbers_or("elevations_deg", shots.elevations_deg, 0, any_angle);
+  shots.max_spray_s = table.number_or("max_spray_s", shots.max_spray_s, kPositiveSeconds);
+  shots.pause_s = table.number_or("pause_s", shots.pause_s, kSeconds);
+  if (shots.enabled && (shots.azimuths_deg.empty() || shots.elevations_deg.empty())) {
+    table.report(shots.azimuths_deg.empty() ? "azimuths_deg" : "elevations_deg",
+                 "enabled test shots need at least one azimuth and one elevation");
+  }
+  const auto outside = [&table](const char* key, const std::vector<double>& angles, double min_deg,
+                                double max_deg, const char* joint) {
+    for (const double angle : angles) {
+      if (angle >= min_deg && angle <= max_deg) continue;
+      std::ostringstream message;
+      message << angle << " deg is outside " << joint << "'s limits " << min_deg << " .. "
+              << max_deg << " deg ([robot])";
+      table.report(key, message.str());
+    }
+  };
+  outside("azimuths_deg", shots.azimuths_deg, limits.joint1_min_deg, limits.joint1_max_deg,
+          "joint 1");
+  outside("elevations_deg", shots.elevations_deg, limits.joint2_min_deg, limits.joint2_max_deg,
+          "joint 2");
+  table.reject_unknown_keys();
+}
+
+void read_control(TableReader& table, control::ControlConfig& control,
+                  const geometry::AimLimits& limits) {
   control.frame_rate_hz =
       table.number_or("frame_rate_hz", control.frame_rate_hz, NumberRange::positive(1000.0));
   if (auto input = table.optional_table("fire_alarm")) read_input(*input, control.fire_alarm);
@@ -202,6 +234,9 @@ void read_control(TableReader& table, control::ControlConfig& control) {
   if (auto track = table.optional_table("track")) read_track(*track, control.track);
   if (auto soak = table.optional_table("soak")) read_soak(*soak, control.soak);
   if (auto aim_map = table.optional_table("aim_map")) read_aim_map(*aim_map, control.aim_map);
+  if (auto shots = table.optional_table("test_shots")) {
+    read_test_shots(*shots, control.test_shots, limits);
+  }
   if (auto faults = table.optional_table("faults")) read_faults(*faults, control.faults);
   if (auto incident = table.optional_table("incident")) read_incident(*incident, control.incident);
   table.reject_unknown_keys();

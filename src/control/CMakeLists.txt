@@ -7,6 +7,7 @@ add_library(firetrack_control STATIC
   controller.cpp
   controller_search.cpp
   controller_spray.cpp
+  controller_test_shots.cpp
   debounced_input.cpp
   scan_planner.cpp
   supervisor_state.cpp

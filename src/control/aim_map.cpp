@@ -77,6 +77,7 @@ void AimMap::learn(const Eigen::Vector2d& ground_m, const geometry::JointAngles&
   bin->delta_theta1_deg += weight * (correction.theta1_deg - bin->delta_theta1_deg);
   bin->delta_theta2_deg += weight * (correction.theta2_deg - bin->delta_theta2_deg);
   ++bin->samples;
+  ++revision_;
 }
 
 geometry::JointAngles AimMap::lookup(const Eigen::Vector2d& ground_m) const {
@@ -131,6 +132,7 @@ void AimMap::restore(std::vector<AimMapBin> bins) {
     }
   }
   bins_ = std::move(bins);
+  ++revision_;
 }
 
 }  // namespace firetrack::control

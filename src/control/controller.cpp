@@ -121,12 +121,13 @@ void Controller::step() {
       run_fault(now, faults);
       break;
     case SupervisorState::maintenance:
-      if (!maintenance_requested_) {
-        transition(SupervisorState::idle, TransitionReason::maintenance_ended);
-      }
+      run_maintenance(now, usable);
       break;
   }
   reset_requested_ = false;
+  // Taken only where they apply (maintenance): elsewhere they lapse.
+  test_shots_requested_ = false;
+  aim_map_reset_requested_ = false;
   write_outputs();
   if (!failed_outputs_.empty() && status_.state != SupervisorState::fault) {
     // Now, not next cycle: the rest of the safe state must not wait.
@@ -202,8 +203,10 @@ std::vector<Controller::ActiveFault> Controller::active_faults(hal::Timestamp no
     const hal::Duration elapsed = now - *filter_requested_at_;
     if (filter_.position == filter_.requested) {
       filter_requested_at_.reset();
-    } else if (filter_.position == filter_from_ &&
+    } else if (filter_.position == filter_from_ && filter_from_ != hal::FilterPosition::moving &&
                elapsed > hal::from_seconds(config_.faults.filter_leave_s)) {
+      // (Asked again while moving, it has no end position to leave: only
+      // the travel time is checked.)
       faults.push_back(
           {TransitionReason::filter_not_in_position, "filter did not leave its position"});
     } else if (elapsed > hal::from_seconds(config_.faults.filter_travel_s)) {
@@ -239,6 +242,12 @@ void Controller::write_outputs() {
 bool Controller::transition(SupervisorState to, TransitionReason reason, std::string detail) {
   const SupervisorState from = status_.state;
   if (!is_legal(from, to, reason)) return false;
+  if (test_run_.phase == TestShotPhase::running) {
+    // Leaving maintenance ends the sequence first, so that no state after
+    // it (not even a fail-operational fault) finds the test water on.
+    end_test_shots(TestShotPhase::aborted,
+                   std::string(name(reason)) + (detail.empty() ? "" : ": " + detail));
+  }
   const hal::Timestamp now = devices_.clock.now();
   transitions_.push_back({now, from, to, reason, std::move(detail)});
   status_.state = to;

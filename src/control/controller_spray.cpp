@@ -50,8 +50,12 @@ void Controller::predict_jet(const geometry::JointAngles& command) {
   }
   // The closed loop needs the fire and the landing point in view at once;
   // where they cannot be, aim open loop rather than chase nothing.
-  const Eigen::Vector2d target = fires_[target_fire_].ground_m;
-  const bool fire_in_view = model_.localiser.pixel_from_ground(target, command).has_value();
+  // Test shots (maintenance) have no fire: only the landing point counts.
+  const bool aiming_at_fire =
+      status_.state != SupervisorState::maintenance && target_fire_ < fires_.size();
+  const bool fire_in_view =
+      !aiming_at_fire ||
+      model_.localiser.pixel_from_ground(fires_[target_fire_].ground_m, command).has_value();
   const bool landing_in_view =
       landing && model_.localiser.pixel_from_ground(landing->ground_m, command).has_value();
   status_.open_loop = !fire_in_view || !landing_in_view || !nozzle_px_;
@@ -178,16 +182,20 @@ void Controller::learn_aim(const Eigen::Vector2d& settled_landing_m,
   if (aim_learned_ || (settled_landing_m - target_m).norm() > config_.aim_map.learn_within_m) {
     return;
   }
+  teach_aim_map(settled_landing_m);
+  aim_learned_ = true;
+}
+
+void Controller::teach_aim_map(const Eigen::Vector2d& settled_landing_m) {
   // The pair (command, observed landing point): what the model's aim for
   // that very point lacks is the correction the site needs there. Taken at
   // the landing point rather than the fire, it holds however far the loop
-  // still is from the fire.
+  // still is from the fire, and for test shots aimed at no fire at all.
   const geometry::AimSolution model_aim =
       model_.aim_solver.aim(settled_landing_m, command_.theta1_deg);
   if (model_aim.failure) return;
   aim_map_.learn(settled_landing_m, {command_.theta1_deg - model_aim.command.theta1_deg,
                                      command_.theta2_deg - model_aim.command.theta2_deg});
-  aim_learned_ = true;
 }
 
 void Controller::run_spray(hal::Timestamp now, const hal::Frame* frame) {

@@ -44,6 +44,9 @@ std::vector<Transition> build_table() {
       {S::idle, S::maintenance, R::maintenance_requested},
       {S::fault, S::maintenance, R::maintenance_requested},
       {S::maintenance, S::idle, R::maintenance_ended},
+      // Test shots (maintenance) release water too.
+      {S::maintenance, S::fault, R::no_water_flow},
+      {S::maintenance, S::fault, R::flow_lost},
       {S::fault, S::idle, R::reset},
   };
   for (S state : kIncidentStates) {

@@ -404,3 +404,43 @@ max_confirm_frames = 3
 )");
   EXPECT_THAT(message, HasSubstr("locate.max_confirm_frames"));
 }
+
+namespace {
+
+TEST(ConfigTestShots, AimsAreReadAndCheckedAgainstTheJointLimits) {
+  const FiretrackConfig config = parse_config(kValid + R"(
+[control.test_shots]
+enabled = true
+azimuths_deg = [30.0, 60.0]
+elevations_deg = [40.0, 50.0, 60.0]
+max_spray_s = 20.0
+pause_s = 1.0
+)",
+                                              "site.toml");
+  EXPECT_TRUE(config.control.test_shots.enabled);
+  EXPECT_EQ(config.control.test_shots.azimuths_deg, (std::vector<double>{30.0, 60.0}));
+  EXPECT_EQ(config.control.test_shots.elevations_deg.size(), 3u);
+  EXPECT_DOUBLE_EQ(config.control.test_shots.max_spray_s, 20.0);
+  EXPECT_DOUBLE_EQ(config.control.test_shots.pause_s, 1.0);
+
+  // kValid's joint 2 goes to 120 degrees by default.
+  const std::string beyond = error_of(kValid + R"(
+[control.test_shots]
+enabled = true
+azimuths_deg = [30.0]
+elevations_deg = [40.0, 125.0]
+)");
+  EXPECT_THAT(beyond, HasSubstr("control.test_shots.elevations_deg: 125 deg is "
+                                "outside joint 2's limits 0 .. 120 deg"));
+  const std::string empty = error_of(kValid + R"(
+[control.test_shots]
+enabled = true
+elevations_deg = [40.0]
+)");
+  EXPECT_THAT(empty, HasSubstr("control.test_shots.azimuths_deg: enabled test shots need at "
+                               "least one azimuth and one elevation"));
+  EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nmax_spray_s = 0.0\n"),
+              HasSubstr("control.test_shots.max_spray_s"));
+}
+
+}  // namespace

@@ -19,9 +19,9 @@ firetrack_add_test(firetrack_sim_tool_tests SOURCES sim_cli_test.cpp
 add_dependencies(firetrack_sim_tool_tests firetrack-sim)
 
 firetrack_add_test(firetrackd_tool_tests SOURCES firetrackd_cli_test.cpp
-                   LIBRARIES firetrack_test_support firetrack_records nlohmann_json::nlohmann_json
-                             PkgConfig::MODBUS)
-add_dependencies(firetrackd_tool_tests firetrackd)
+                   LIBRARIES firetrack_test_support firetrack_records firetrack_app
+                             nlohmann_json::nlohmann_json PkgConfig::MODBUS)
+add_dependencies(firetrackd_tool_tests firetrackd firetrack-calibrate)
 
 firetrack_add_test(firetrack_shots_tool_tests SOURCES shots_cli_test.cpp
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)

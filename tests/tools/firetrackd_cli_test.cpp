@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "firetrack/app/config.hpp"
 #include "firetrack/app/records/event_reader.hpp"
 #include "run_process.hpp"
 
@@ -243,6 +244,77 @@ TEST(Firetrackd, DevicesThatCannotBeOpenedStopItWithEveryProblemNamed) {
   const ProcessResult result = run_process({firetrackd(), "--config", path.string()});
   EXPECT_EQ(result.exit_status, 1);
   EXPECT_THAT(result.standard_error, HasSubstr("/dev/firetrack-absent"));
+}
+
+// firetrackd --test-shots, as the installer runs it at the robot: the
+// sequence in maintenance, the shots file written, the aim map saved, exit
+// 0; and fit-compensation takes the file as it is.
+TEST(Firetrackd, TestShotsWriteAShotsFileThatFitCompensationReads) {
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / "firetrackd-test-shots";
+  std::filesystem::remove_all(folder);
+  const std::filesystem::path aim_map =
+      std::filesystem::temp_directory_path() / "firetrackd-shots.toml.aim_map.json";
+  std::filesystem::remove(aim_map);
+  const std::filesystem::path path =
+      sim_config("firetrackd-shots.toml", "commissioning_shots.toml", 25.0);
+  // Elevations the model says reach these ranges: two or more in each of
+  // sim.toml's compensation segments (lines of sight from 25 m).
+  const app::FiretrackConfig base = app::load_config(kSource / "config" / "sim.toml");
+  const app::GeometryModel model(base);
+  std::ostringstream elevations;
+  const std::vector<double> ranges_m = {10.0, 15.0, 20.0, 25.0, 31.0, 34.0, 38.0, 42.0, 46.0, 50.0};
+  for (const double range_m : ranges_m) {
+    const double azimuth_rad = 30.0 * M_PI / 180.0;
+    const Eigen::Vector2d ground(range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad));
+    elevations << (range_m > ranges_m.front() ? ", " : "")
+               << model.aim_solver.aim(ground, 30.0).command.theta2_deg;
+  }
+  std::ofstream(path, std::ios::app) << "\n[control.test_shots]\nenabled = true\n"
+                                     << "azimuths_deg = [30.0]\n"
+                                     << "elevations_deg = [" << elevations.str() << "]\n";
+
+  ChildProcess daemon({firetrackd(), "--config", path.string(), "--test-shots",
+                       "--test-shots-directory", folder.string(), "--records",
+                       (folder / "records").string()});
+  const std::optional<int> exit_status = daemon.wait_for_exit(60s);
+  ASSERT_TRUE(exit_status) << daemon.standard_error();
+  ASSERT_EQ(*exit_status, 0) << daemon.standard_error();
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("sequence 1 complete, 10 shots"));
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() == ".toml") files.push_back(entry.path());
+  }
+  ASSERT_EQ(files.size(), 1u);
+  std::ifstream shots_in(files[0]);
+  std::stringstream shots_text;
+  shots_text << shots_in.rdbuf();
+  EXPECT_THAT(shots_text.str(), HasSubstr("sequence 1: complete"));
+  std::size_t headers = 0;
+  for (std::size_t at = shots_text.str().find("[[shot]]"); at != std::string::npos;
+       at = shots_text.str().find("[[shot]]", at + 1)) {
+    ++headers;
+  }
+  EXPECT_EQ(headers, ranges_m.size()) << shots_text.str();
+  std::ifstream map_in(aim_map);
+  ASSERT_TRUE(map_in) << "the aim map was not saved";
+  const nlohmann::json map = nlohmann::json::parse(map_in);
+  EXPECT_FALSE(map.at("bins").empty());
+
+  const ProcessResult fit =
+      run_process({built_executable("firetrack-calibrate"), "fit-compensation", "--config",
+                   (kSource / "config" / "sim.toml").string(), "--shots", files[0].string()});
+  ASSERT_EQ(fit.exit_status, 0) << fit.standard_error;
+  const nlohmann::json fitted = nlohmann::json::parse(fit.standard_output);
+  EXPECT_FALSE(fitted.at("slopes").empty());
+}
+
+// --test-shots on a configuration without them is refused at once.
+TEST(Firetrackd, TestShotsNeedThemConfigured) {
+  const ProcessResult result = run_process(
+      {firetrackd(), "--config", (kSource / "config" / "sim.toml").string(), "--test-shots"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_THAT(result.standard_error, HasSubstr("[control.test_shots] enabled = true"));
 }
 
 }  // namespace

@@ -3,9 +3,10 @@
 // runs the control loop until SIGTERM or SIGINT, leaving the valve closed
 // and the axes halted.
 //
-// Exit status: 0 stopped as asked (or --check-config found the file good),
-// 2 a bad command line or configuration, 1 devices that cannot be opened or
-// an unexpected error (systemd restarts it).
+// Exit status: 0 stopped as asked (or --check-config found the file good,
+// or --test-shots fired every shot), 2 a bad command line or configuration,
+// 1 devices that cannot be opened or an unexpected error (systemd restarts
+// it), 3 --test-shots ended early (the journal says why).
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +24,8 @@
 #include "firetrack/app/daemon/daemon.hpp"
 #include "firetrack/app/daemon/incident_recording.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
+#include "firetrack/app/daemon/local_test_shots.hpp"
+#include "firetrack/app/daemon/test_shot_writer.hpp"
 #include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/liveview/live_view.hpp"
 #include "firetrack/config/config_error.hpp"
@@ -31,6 +34,7 @@ namespace {
 
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
+constexpr int kExitTestShotsAborted = 3;
 
 firetrack::app::DaemonSignals g_signals;
 
@@ -58,6 +62,8 @@ int main(int argc, char** argv) {
   bool exit_after_incident = false;
   std::optional<double> sim_speed;
   std::string records_directory;
+  bool test_shots = false;
+  std::string test_shots_directory;
   app.add_option("--config", config_path, "the configuration file")->capture_default_str();
   app.add_flag("--check-config", check_config,
                "check the configuration, print every problem, exit");
@@ -69,6 +75,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--records", records_directory,
                  "the incident records' folder (overrides [records] directory)");
+  app.add_flag("--test-shots", test_shots,
+               "fire the [control.test_shots] sequence in maintenance, write its shots file, "
+               "exit (a fire alarm aborts it and the daemon carries on as the fire controller)");
+  app.add_option("--test-shots-directory", test_shots_directory,
+                 "where the shots files go (overrides [daemon] test_shots_directory)");
   app.set_version_flag("--version", std::string("firetrackd ") + FIRETRACK_VERSION);
   try {
     app.parse(argc, argv);
@@ -88,6 +99,13 @@ int main(int argc, char** argv) {
   }
   if (sim_speed && config.devices) config.devices->sim.speed = *sim_speed;
   if (!records_directory.empty()) config.records.directory = records_directory;
+  if (!test_shots_directory.empty()) config.daemon.test_shots_directory = test_shots_directory;
+  if (test_shots && !config.control.test_shots.enabled) {
+    std::cerr << config_path
+              << ": --test-shots needs [control.test_shots] enabled = true, with azimuths_deg "
+                 "and elevations_deg\n";
+    return kExitUsage;
+  }
   if (check_config) {
     if (!config.devices) {
       std::cerr << config_path
@@ -117,7 +135,15 @@ int main(int argc, char** argv) {
     daemon.add_observer(aim_map);
     firetrack::app::liveview::LiveView live_view(config);
     daemon.add_observer(live_view);
+    firetrack::app::TestShotWriter shots_writer(config.daemon.test_shots_directory);
+    daemon.add_observer(shots_writer);
+    firetrack::app::LocalTestShots local_shots(g_signals.stop);
+    if (test_shots) daemon.add_observer(local_shots);
     status = daemon.run(g_signals);
+    if (test_shots && status == 0 &&
+        local_shots.outcome() == firetrack::app::LocalTestShotsOutcome::aborted) {
+      status = kExitTestShotsAborted;
+    }
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);
     spdlog::critical("cannot start: {} device problem(s)", error.problems().size());

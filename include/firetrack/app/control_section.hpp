@@ -7,9 +7,12 @@
 
 #include "firetrack/config/toml_reader.hpp"
 #include "firetrack/control/control_config.hpp"
+#include "firetrack/geometry/aim_solver.hpp"
 
 namespace firetrack::app {
 
-void read_control(config::TableReader& table, control::ControlConfig& control);
+// `limits`: the joints' limits from [robot], which test-shot aims must keep.
+void read_control(config::TableReader& table, control::ControlConfig& control,
+                  const geometry::AimLimits& limits);
 
 }  // namespace firetrack::app

@@ -7,6 +7,7 @@
 // shot there. Pure: the app stores it (app::AimMapStore).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "firetrack/control/control_config.hpp"
@@ -41,9 +42,15 @@ class AimMap {
   // is disabled.
   geometry::JointAngles lookup(const Eigen::Vector2d& ground_m) const;
 
-  void reset() { bins_.clear(); }
+  void reset() {
+    bins_.clear();
+    ++revision_;
+  }
   bool empty() const { return bins_.empty(); }
   const AimMapConfig& config() const { return config_; }
+  // Changes with every learn, reset and restore: what tells the app the
+  // map needs saving, without comparing bins.
+  std::uint64_t revision() const { return revision_; }
 
   // For storage: the bins, sorted by (azimuth_index, range_index).
   const std::vector<AimMapBin>& bins() const { return bins_; }
@@ -58,6 +65,7 @@ class AimMap {
 
   AimMapConfig config_;
   std::vector<AimMapBin> bins_;
+  std::uint64_t revision_ = 0;
 };
 
 }  // namespace firetrack::control

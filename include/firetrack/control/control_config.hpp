@@ -121,6 +121,23 @@ struct AimMapConfig {
   double learn_within_m = 0.5;
 };
 
+// A commissioning sequence in maintenance mode (docs/commissioning-shots.md):
+// each aim of azimuths x elevations in turn, the water on until the landing
+// point settles, recorded for fit-compensation and taught to the aim map.
+struct TestShotsConfig {
+  bool enabled = false;
+  // Joint commands (the joints' own angles), deg: every elevation at each
+  // azimuth, in the order given.
+  std::vector<double> azimuths_deg;
+  std::vector<double> elevations_deg;
+  // The water stays on at most this long per shot, waiting for the landing
+  // point to settle, s.
+  double max_spray_s = 12.0;
+  // Valve closed between shots, so that the jet's tail has landed before
+  // the next aim, s.
+  double pause_s = 2.0;
+};
+
 struct SoakConfig {
   double soak_s = 10.0;
   double verify_s = 4.0;
@@ -193,6 +210,7 @@ struct ControlConfig {
   TrackConfig track;
   SoakConfig soak;
   AimMapConfig aim_map;
+  TestShotsConfig test_shots;
   FaultConfig faults;
   IncidentConfig incident;
   vision::FlameDetectorParams flame;

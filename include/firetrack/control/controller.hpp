@@ -16,6 +16,7 @@
 #include "firetrack/control/debounced_input.hpp"
 #include "firetrack/control/scan_planner.hpp"
 #include "firetrack/control/supervisor_state.hpp"
+#include "firetrack/control/test_shots.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
 #include "firetrack/geometry/localisation.hpp"
@@ -86,6 +87,13 @@ class Controller {
   // Operator requests, taken at the next cycle.
   void request_reset() { reset_requested_ = true; }
   void request_maintenance(bool on) { maintenance_requested_ = on; }
+  // In maintenance only, with [control.test_shots] enabled and the fire
+  // alarm quiet: fire the configured test shots (test_shots() says what
+  // became of the request). Any transition out of maintenance, or the fire
+  // alarm, aborts the sequence at once.
+  void request_test_shots() { test_shots_requested_ = true; }
+  // In maintenance only (elsewhere ignored): forget the learned aim map.
+  void request_aim_map_reset() { aim_map_reset_requested_ = true; }
   // The daemon is stopping: valve closed, pump off, axes halted, now; the
   // cycles after this keep them so.
   void shut_down();
@@ -111,6 +119,8 @@ class Controller {
   // (app::AimMapStore). Replace or reset it only between cycles.
   AimMap& aim_map() { return aim_map_; }
   const AimMap& aim_map() const { return aim_map_; }
+  // The last test-shot sequence (docs/commissioning-shots.md).
+  const TestShotRun& test_shots() const { return test_run_; }
 
  private:
   enum class ScanPhase { positioning, sweeping };
@@ -173,6 +183,17 @@ class Controller {
   void ir_check(hal::Timestamp now, const hal::Frame* frame);
   // A settled landing point close enough to the fire teaches the map.
   void learn_aim(const Eigen::Vector2d& settled_landing_m, const Eigen::Vector2d& target_m);
+  // The map learns what the model's aim for that landing point lacked at
+  // the current command.
+  void teach_aim_map(const Eigen::Vector2d& settled_landing_m);
+
+  // Maintenance and its test shots (controller_test_shots.cpp).
+  void run_maintenance(hal::Timestamp now, const hal::Frame* frame);
+  void start_test_shots(hal::Timestamp now);
+  void aim_test_shot(hal::Timestamp now);
+  void run_test_shot(hal::Timestamp now, const hal::Frame* frame);
+  // Water off, axes halted, the run marked ended.
+  void end_test_shots(TestShotPhase phase, std::string reason);
 
   ControlConfig config_;
   ControlModel model_;
@@ -207,6 +228,15 @@ class Controller {
   std::optional<hal::Timestamp> kept_water_until_;
   bool disable_axes_when_halted_ = false;
   bool maintenance_requested_ = false;
+  bool test_shots_requested_ = false;
+  bool aim_map_reset_requested_ = false;
+  // Test shots.
+  enum class TestShotStep { aiming, watering, pausing };
+  TestShotRun test_run_;
+  std::vector<geometry::JointAngles> test_plan_;
+  std::size_t test_index_ = 0;
+  TestShotStep test_step_ = TestShotStep::aiming;
+  hal::Timestamp test_step_since_;
   std::string failed_outputs_;  // by the last write_outputs, for the fault record
 
   // Devices as last read.

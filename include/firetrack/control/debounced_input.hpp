@@ -21,6 +21,9 @@ class DebouncedInput {
   bool active() const { return active_; }
   // When the debounced state last changed.
   hal::Timestamp changed_at() const { return changed_at_; }
+  // The raw level as last read, before any debounce: for what must react
+  // at once and can only make things safer (aborting test shots).
+  bool raw_active() const { return initialised_ && candidate_; }
   // Since when the raw level has been inactive, before any debounce: how
   // long a signal has really been missing. Empty while it reads active.
   std::optional<hal::Timestamp> inactive_since() const {

@@ -7,6 +7,8 @@ constexpr std::uint64_t kReset = 1U << 0;
 constexpr std::uint64_t kAcknowledge = 1U << 1;
 constexpr std::uint64_t kMaintenanceOn = 1U << 2;
 constexpr std::uint64_t kMaintenanceOff = 1U << 3;
+constexpr std::uint64_t kStartTestShots = 1U << 4;
+constexpr std::uint64_t kResetAimMap = 1U << 5;
 
 // The pending bits after `code` is posted on top of `bits`.
 std::uint64_t merged(std::uint64_t bits, CommandCode code) {
@@ -19,6 +21,10 @@ std::uint64_t merged(std::uint64_t bits, CommandCode code) {
       return (bits & ~kMaintenanceOff) | kMaintenanceOn;
     case CommandCode::maintenance_off:
       return (bits & ~kMaintenanceOn) | kMaintenanceOff;
+    case CommandCode::start_test_shots:
+      return bits | kStartTestShots;
+    case CommandCode::reset_aim_map:
+      return bits | kResetAimMap;
     case CommandCode::none:
       break;
   }
@@ -49,6 +55,8 @@ BmsRequests BmsCommands::take() noexcept {
   requests.acknowledge = (bits & kAcknowledge) != 0;
   if ((bits & kMaintenanceOn) != 0) requests.maintenance = true;
   if ((bits & kMaintenanceOff) != 0) requests.maintenance = false;
+  requests.start_test_shots = (bits & kStartTestShots) != 0;
+  requests.reset_aim_map = (bits & kResetAimMap) != 0;
   delivered_.store(word >> kRequestBits, std::memory_order_release);
   return requests;
 }

@@ -59,6 +59,10 @@ StatusRegisters encode_status_registers(const StatusSnapshot& snapshot) {
   registers[reg::last_command] = static_cast<std::uint16_t>(snapshot.last_command);
   registers[reg::last_command_result] = static_cast<std::uint16_t>(snapshot.last_command_result);
   registers[reg::command_sequence] = snapshot.command_sequence;
+  registers[reg::test_shot_phase] = snapshot.test_shot_phase;
+  registers[reg::test_shots_fired] = snapshot.test_shots_fired;
+  registers[reg::test_shots_planned] = snapshot.test_shots_planned;
+  registers[reg::aim_map_bins] = snapshot.aim_map_bins;
   return registers;
 }
 

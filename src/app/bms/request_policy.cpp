@@ -33,7 +33,7 @@ bool inside_status(int address, int count) {
 
 bool valid_command(int value) {
   return value >= static_cast<int>(CommandCode::reset_fault) &&
-         value <= static_cast<int>(CommandCode::acknowledge);
+         value <= static_cast<int>(kLastCommandCode);
 }
 
 RequestDecision decide_read(std::span<const std::uint8_t> pdu, bool holding) {

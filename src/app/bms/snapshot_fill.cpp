@@ -86,6 +86,11 @@ void fill_status_snapshot(const control::Controller& controller, LoopFigures fig
     if (fire.out) ++figures.fires_out;
   }
   fill_status_snapshot(controller.status(), figures, snapshot);
+  const control::TestShotRun& shots = controller.test_shots();
+  snapshot.test_shot_phase = static_cast<std::uint16_t>(shots.phase);
+  snapshot.test_shots_fired = clamped_count<std::uint16_t>(shots.shots.size());
+  snapshot.test_shots_planned = clamped_count<std::uint16_t>(shots.planned);
+  snapshot.aim_map_bins = clamped_count<std::uint16_t>(controller.aim_map().bins().size());
 }
 
 }  // namespace firetrack::app::bms

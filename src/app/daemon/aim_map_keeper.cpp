@@ -56,15 +56,20 @@ void AimMapKeeper::after_cycle(control::Controller& controller, const DaemonStat
         spdlog::warn("aim map: {} not used: {}", store_.path().string(), error.what());
       }
     }
+    // What is on disk needs no saving.
+    saved_revision_ = controller.aim_map().revision();
   }
-  if (was_in_incident_ && !status.in_incident) {
+  // Mid-incident the map changes with each settled shot; once is enough,
+  // after it.
+  const control::AimMap& map = controller.aim_map();
+  if (map.revision() != saved_revision_ && !status.in_incident) {
+    saved_revision_ = map.revision();
     {
       const std::lock_guard lock(mutex_);
-      pending_ = controller.aim_map();
+      pending_ = map;
     }
     wake_.notify_all();
   }
-  was_in_incident_ = status.in_incident;
 }
 
 void AimMapKeeper::stopping(const control::Controller& controller,

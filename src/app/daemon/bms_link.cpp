@@ -48,6 +48,14 @@ void BmsLink::after_cycle(control::Controller& controller, const DaemonStatus& s
     controller.request_maintenance(maintenance_);
   }
   if (requests.acknowledge) spdlog::info("BMS: acknowledged");
+  if (requests.start_test_shots) {
+    spdlog::info("BMS: test shots requested");
+    controller.request_test_shots();
+  }
+  if (requests.reset_aim_map) {
+    spdlog::info("BMS: aim map reset requested");
+    controller.request_aim_map_reset();
+  }
 }
 
 void BmsLink::stopping(const control::Controller& controller,

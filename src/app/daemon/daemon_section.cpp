@@ -19,6 +19,10 @@ DaemonConfig read_daemon_config(config::TableReader& table,
     const std::filesystem::path file = table.required_string("aim_map_file");
     daemon.aim_map_file = file.is_absolute() ? file : config_folder / file;
   }
+  if (table.has("test_shots_directory")) {
+    const std::filesystem::path folder = table.required_string("test_shots_directory");
+    daemon.test_shots_directory = folder.is_absolute() ? folder : config_folder / folder;
+  }
   table.reject_unknown_keys();
   return daemon;
 }

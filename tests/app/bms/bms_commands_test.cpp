@@ -32,6 +32,22 @@ TEST(BmsCommands, EachCommandArrivesOnce) {
   EXPECT_EQ(commands.delivered(), 2U);
 }
 
+TEST(BmsCommands, TestShotsAndAimMapResetArriveAsTheirOwnRequests) {
+  BmsCommands commands;
+  commands.post(CommandCode::start_test_shots);
+  BmsRequests requests = commands.take();
+  EXPECT_TRUE(requests.start_test_shots);
+  EXPECT_FALSE(requests.reset_aim_map);
+  EXPECT_FALSE(requests.reset_fault);
+  commands.post(CommandCode::reset_aim_map);
+  commands.post(CommandCode::reset_aim_map);  // twice is one reset
+  requests = commands.take();
+  EXPECT_TRUE(requests.reset_aim_map);
+  EXPECT_FALSE(requests.start_test_shots);
+  EXPECT_EQ(commands.delivered(), 3U);
+  EXPECT_FALSE(commands.take().any());
+}
+
 TEST(BmsCommands, MaintenanceTheLastOneWins) {
   BmsCommands commands;
   commands.post(CommandCode::maintenance_on);

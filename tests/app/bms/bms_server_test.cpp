@@ -188,10 +188,13 @@ TEST_F(BmsServerTest, WritesWhenCommandsAreDisabledAreIllegalFunctions) {
   config_.allowed_clients = {"127.0.0.1"};  // allowed, but commands are off
   start();
   ModbusClient client(port());
-  EXPECT_FALSE(client.write_register(reg::command, 1));
-  EXPECT_EQ(client.error(), EMBXILFUN);
-  EXPECT_FALSE(client.write_registers(reg::command, {2}));
-  EXPECT_EQ(client.error(), EMBXILFUN);
+  // Every command, by both write functions.
+  for (int code = 1; code <= static_cast<int>(kLastCommandCode); ++code) {
+    EXPECT_FALSE(client.write_register(reg::command, code)) << code;
+    EXPECT_EQ(client.error(), EMBXILFUN) << code;
+    EXPECT_FALSE(client.write_registers(reg::command, {static_cast<std::uint16_t>(code)})) << code;
+    EXPECT_EQ(client.error(), EMBXILFUN) << code;
+  }
   EXPECT_FALSE(commands_.take().any());
   EXPECT_EQ(read_all(client)[reg::commands_enabled], 0);
 }
@@ -226,6 +229,13 @@ TEST_F(BmsServerTest, CommandsFromAnAllowedClientArrive) {
   ASSERT_TRUE(requests.maintenance.has_value());
   EXPECT_FALSE(*requests.maintenance);
   EXPECT_EQ(read_all(client)[reg::command_sequence], 4);
+  ASSERT_TRUE(client.write_register(reg::command, 5));
+  ASSERT_TRUE(client.write_registers(reg::command, {6}));
+  requests = commands_.take();
+  EXPECT_TRUE(requests.start_test_shots);
+  EXPECT_TRUE(requests.reset_aim_map);
+  EXPECT_FALSE(requests.maintenance.has_value());
+  EXPECT_EQ(read_all(client)[reg::command_sequence], 6);
 
   std::vector<std::uint16_t> command_register;
   ASSERT_TRUE(client.read_holding(reg::command, 1, command_register));
@@ -237,12 +247,12 @@ TEST_F(BmsServerTest, CommandsFromAnAllowedClientArrive) {
   registers = read_all(client);
   EXPECT_EQ(registers[reg::last_command], 9);
   EXPECT_EQ(registers[reg::last_command_result], 3);  // bad value
-  EXPECT_EQ(registers[reg::command_sequence], 4);     // not accepted
+  EXPECT_EQ(registers[reg::command_sequence], 6);     // not accepted
 
   EXPECT_FALSE(client.write_register(reg::heartbeat, 1));
   EXPECT_EQ(client.error(), EMBXILADD);
   EXPECT_FALSE(commands_.take().any());
-  EXPECT_EQ(server_->counters().commands_accepted, 4U);
+  EXPECT_EQ(server_->counters().commands_accepted, 6U);
 }
 
 TEST_F(BmsServerTest, CommandsFromAnotherAddressAreRefused) {
@@ -250,10 +260,12 @@ TEST_F(BmsServerTest, CommandsFromAnotherAddressAreRefused) {
   config_.allowed_clients = {"10.0.0.1"};
   start();
   ModbusClient client(port());  // from 127.0.0.1
-  EXPECT_FALSE(client.write_register(reg::command, 1));
-  EXPECT_EQ(client.error(), EMBXILFUN);
-  EXPECT_FALSE(client.write_registers(reg::command, {2}));
-  EXPECT_EQ(client.error(), EMBXILFUN);
+  for (int code = 1; code <= static_cast<int>(kLastCommandCode); ++code) {
+    EXPECT_FALSE(client.write_register(reg::command, code)) << code;
+    EXPECT_EQ(client.error(), EMBXILFUN) << code;
+    EXPECT_FALSE(client.write_registers(reg::command, {static_cast<std::uint16_t>(code)})) << code;
+    EXPECT_EQ(client.error(), EMBXILFUN) << code;
+  }
   EXPECT_FALSE(commands_.take().any());
   const std::vector<std::uint16_t> registers = read_all(client);  // reading is still fine
   EXPECT_EQ(registers[reg::last_command], 0);

@@ -152,7 +152,7 @@ TEST(RequestPolicy, CommandsElsewhereOrWithBadValuesAreRefused) {
             MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS);
   EXPECT_EQ(exception_for(write_multiple(reg::command, {1, 1}), kMayCommand),
             MODBUS_EXCEPTION_ILLEGAL_DATA_ADDRESS);
-  for (int value : {0, 5, 0xFFFF}) {
+  for (int value : {0, 7, 0xFFFF}) {
     const RequestDecision refused = decide_request(write_single(reg::command, value), kMayCommand);
     EXPECT_EQ(refused.exception_code, MODBUS_EXCEPTION_ILLEGAL_DATA_VALUE);
     EXPECT_TRUE(refused.bad_command_value);

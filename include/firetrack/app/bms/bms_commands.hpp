@@ -20,8 +20,13 @@ struct BmsRequests {
   bool reset_fault = false;
   std::optional<bool> maintenance;  // on (true) or off (false)
   bool acknowledge = false;
+  bool start_test_shots = false;
+  bool reset_aim_map = false;
 
-  bool any() const { return reset_fault || maintenance.has_value() || acknowledge; }
+  bool any() const {
+    return reset_fault || maintenance.has_value() || acknowledge || start_test_shots ||
+           reset_aim_map;
+  }
 };
 
 class BmsCommands {

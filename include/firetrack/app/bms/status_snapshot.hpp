@@ -42,7 +42,10 @@ enum class CommandCode : std::uint16_t {
   maintenance_on = 2,
   maintenance_off = 3,
   acknowledge = 4,
+  start_test_shots = 5,  // in maintenance, [control.test_shots] enabled, the alarm quiet
+  reset_aim_map = 6,     // in maintenance
 };
+inline constexpr CommandCode kLastCommandCode = CommandCode::reset_aim_map;
 
 // What became of the last command an allowed client wrote.
 enum class CommandResult : std::uint16_t {
@@ -89,6 +92,13 @@ struct StatusSnapshot {
   std::uint32_t overruns = 0;
   std::uint32_t uptime_s = 0;
   std::uint32_t incidents = 0;
+
+  // The last test-shot sequence (control::TestShotPhase as a number) and
+  // the aim map's size.
+  std::uint16_t test_shot_phase = 0;
+  std::uint16_t test_shots_fired = 0;
+  std::uint16_t test_shots_planned = 0;
+  std::uint16_t aim_map_bins = 0;
 
   // Filled by the server when it answers, from its configuration and
   // BmsCommands, so that a client reading right after its write sees it.

@@ -1,9 +1,12 @@
 #pragma once
 // Keeps the controller's aim map on disk: loaded before the first cycle,
-// saved after each incident (a copy, written by a thread of its own, so
-// the fsyncs never hold up a cycle) and once more when the daemon stops.
+// saved whenever it has changed and no incident is running (after each
+// incident, after test shots, after a reset: a copy, written by a thread of
+// its own, so the fsyncs never hold up a cycle) and once more when the
+// daemon stops.
 
 #include <condition_variable>
+#include <cstdint>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -29,7 +32,7 @@ class AimMapKeeper final : public CycleObserver {
 
   AimMapStore store_;
   bool loaded_ = false;
-  bool was_in_incident_ = false;
+  std::uint64_t saved_revision_ = 0;  // the map's revision last handed to the writer
   std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<control::AimMap> pending_;

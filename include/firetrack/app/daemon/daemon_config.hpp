@@ -24,6 +24,9 @@ struct DaemonConfig {
   // Where the aim map the controller learns is kept (relative paths from
   // the configuration file's folder).
   std::filesystem::path aim_map_file = "/var/lib/firetrack/aim_map.json";
+  // Where each test-shot sequence's shots file is written, for
+  // firetrack-calibrate fit-compensation (relative as above).
+  std::filesystem::path test_shots_directory = "/var/lib/firetrack/test-shots";
 };
 
 DaemonConfig read_daemon_config(config::TableReader& table,

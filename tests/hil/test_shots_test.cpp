@@ -1,0 +1,310 @@
+// The test-shot sequence of maintenance mode through the real controller
+// against the simulated world: where each shot lands, what the alarm, a
+// fault and leaving maintenance do to it, and what the aim map learns.
+
+#include "firetrack/control/test_shots.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/app/sim_incident.hpp"
+#include "firetrack/control/controller.hpp"
+#include "firetrack/sim/scenario.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::app {
+namespace {
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+constexpr double kAzimuthDeg = 45.0;
+
+// The supply at 0.7 MPa against the 0.8 MPa the compensation was fitted
+// for (as scenarios/wrong_pressure.toml), no alarm unless asked.
+std::string scenario_text(const std::string& extra = {}) {
+  return "duration_s = 600.0\n[water]\npressure_mpa = 0.7\n" + extra;
+}
+
+// Joint 2 commands that the model says land at these ranges, at kAzimuthDeg.
+std::vector<double> elevations_for(const FiretrackConfig& config,
+                                   const std::vector<double>& ranges_m) {
+  const GeometryModel model(config);
+  std::vector<double> elevations;
+  const double azimuth_rad = kAzimuthDeg * M_PI / 180.0;
+  for (const double range_m : ranges_m) {
+    const Eigen::Vector2d ground(range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad));
+    elevations.push_back(model.aim_solver.aim(ground, kAzimuthDeg).command.theta2_deg);
+  }
+  return elevations;
+}
+
+FiretrackConfig test_shot_config(const std::vector<double>& ranges_m = {20.0, 30.0, 40.0}) {
+  FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  config.control.test_shots.enabled = true;
+  config.control.test_shots.azimuths_deg = {kAzimuthDeg};
+  config.control.test_shots.elevations_deg = elevations_for(config, ranges_m);
+  return config;
+}
+
+sim::SimWiring wiring_for(const control::ControlConfig& control) {
+  sim::SimWiring wiring;
+  wiring.alarm_active_high = control.fire_alarm.active_high;
+  wiring.estop_active_high = control.estop.active_high;
+  wiring.flow_active_high = control.water_flow.active_high;
+  wiring.valve_active_high = control.valve_active_high;
+  wiring.pump_active_high = control.pump_active_high;
+  return wiring;
+}
+
+// The controller on the simulated world, put in maintenance.
+class Bench {
+ public:
+  Bench(FiretrackConfig config, const std::string& scenario)
+      : config_(std::move(config)),
+        scenario_(sim::parse_scenario(scenario, "test_shots_test")),
+        world_(scenario_, config_.robot, wiring_for(config_.control)),
+        model_(config_),
+        controller_(config_.control, {model_.localiser, model_.aim_solver, model_.jet},
+                    world_.devices()) {
+    controller_.request_maintenance(true);
+    step_until([&] { return controller_.state() == control::SupervisorState::maintenance; }, 1.0);
+  }
+
+  // Steps until `done` holds or `limit_s` of simulated time has passed;
+  // `each` sees every cycle. Returns whether `done` held.
+  bool step_until(const std::function<bool()>& done, double limit_s,
+                  const std::function<void()>& each = {}) {
+    const double until_s = world_.now_s() + limit_s;
+    while (world_.now_s() < until_s) {
+      controller_.step();
+      if (each) each();
+      if (done()) return true;
+    }
+    return false;
+  }
+
+  control::Controller& controller() { return controller_; }
+  sim::SimWorld& world() { return world_; }
+  const FiretrackConfig& config() const { return config_; }
+
+ private:
+  FiretrackConfig config_;
+  sim::Scenario scenario_;
+  sim::SimWorld world_;
+  GeometryModel model_;
+  control::Controller controller_;
+};
+
+bool running(const control::Controller& controller) {
+  return controller.test_shots().phase == control::TestShotPhase::running;
+}
+
+// Every shot's settled landing point is where the simulated water truly
+// landed, and the aim map has learned from each.
+TEST(HilTestShots, RecordEveryShotsSettledLandingPoint) {
+  Bench bench(test_shot_config(), scenario_text());
+  control::Controller& controller = bench.controller();
+  ASSERT_TRUE(controller.aim_map().empty());
+  controller.request_test_shots();
+  std::vector<Eigen::Vector2d> truth_at_record;
+  std::size_t recorded = 0;
+  const bool ended =
+      bench.step_until([&] { return !running(controller); }, 300.0,
+                       [&] {
+                         if (controller.test_shots().shots.size() > recorded) {
+                           ++recorded;
+                           // The valve closed this cycle; the world still shows the steady jet.
+                           truth_at_record.push_back(bench.world().water().landing_m);
+                         }
+                         EXPECT_EQ(controller.state(), control::SupervisorState::maintenance);
+                       });
+  ASSERT_TRUE(ended);
+  const control::TestShotRun& run = controller.test_shots();
+  EXPECT_EQ(run.phase, control::TestShotPhase::complete) << run.abort_reason;
+  EXPECT_EQ(run.run, 1u);
+  ASSERT_EQ(run.planned, 3u);
+  ASSERT_EQ(run.shots.size(), 3u);
+  for (std::size_t i = 0; i < run.shots.size(); ++i) {
+    const control::TestShotResult& shot = run.shots[i];
+    EXPECT_NEAR(shot.command.theta1_deg, kAzimuthDeg, 1e-9);
+    EXPECT_NEAR(shot.command.theta2_deg, bench.config().control.test_shots.elevations_deg[i], 1e-9);
+    ASSERT_TRUE(shot.landing_m) << "shot " << i + 1;
+    const double error_m = (*shot.landing_m - truth_at_record[i]).norm();
+    std::printf("test shot %zu: range %.2f m, landing point %.3f m from the truth\n", i + 1,
+                shot.landing_m->norm(), error_m);
+    EXPECT_LT(error_m, 0.5) << "shot " << i + 1;
+  }
+  // At 0.7 MPa the water falls short of where the model aims (for 0.8).
+  EXPECT_LT(run.shots.back().landing_m->norm(), 40.0);
+  EXPECT_FALSE(controller.aim_map().empty());
+  EXPECT_FALSE(controller.status().valve_open);
+  EXPECT_FALSE(bench.world().water().valve_open);
+}
+
+// The map the shots taught moves an incident's first shot: on the same
+// wrong pressure, the first shot at a fire in the shots' area lands closer
+// than without it.
+TEST(HilTestShots, TheShotsTeachTheAimMapForTheFirstShot) {
+  FiretrackConfig config = test_shot_config({30.0, 35.0, 40.0, 45.0, 50.0});
+  Bench bench(config, scenario_text());
+  bench.controller().request_test_shots();
+  ASSERT_TRUE(bench.step_until([&] { return !running(bench.controller()); }, 400.0));
+  ASSERT_EQ(bench.controller().test_shots().phase, control::TestShotPhase::complete);
+  control::AimMap map = bench.controller().aim_map();
+  ASSERT_FALSE(map.empty());
+
+  const sim::Scenario incident = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
+  const IncidentReport without = run_incident(config, incident);
+  IncidentOptions options;
+  options.aim_map = &map;
+  const IncidentReport with = run_incident(config, incident, options);
+  ASSERT_EQ(without.fires.size(), 1u);
+  ASSERT_TRUE(without.fires[0].first_landing_error_m) << to_json(without).dump(1);
+  ASSERT_TRUE(with.fires[0].first_landing_error_m) << to_json(with).dump(1);
+  std::printf("first-shot landing error: %.3f m without the test shots' map, %.3f m with it\n",
+              *without.fires[0].first_landing_error_m, *with.fires[0].first_landing_error_m);
+  EXPECT_LE(*with.fires[0].first_landing_error_m, 0.5 * *without.fires[0].first_landing_error_m);
+  EXPECT_EQ(with.outcome, "extinguished");
+}
+
+// The fire alarm stops the sequence in the cycle it is seen, before any
+// debounce, with the water off; the robot stays in maintenance as asked.
+TEST(HilTestShots, TheFireAlarmAbortsTheSequenceAtOnce) {
+  Bench bench(test_shot_config(), scenario_text("[alarm]\nat_s = 12.0\n"));
+  control::Controller& controller = bench.controller();
+  controller.request_test_shots();
+  bool water_seen = false;
+  ASSERT_TRUE(bench.step_until([&] { return !running(controller); }, 60.0,
+                               [&] { water_seen |= controller.status().valve_open; }));
+  ASSERT_TRUE(water_seen) << "the alarm came before the first shot: move it later";
+  const control::TestShotRun& run = controller.test_shots();
+  EXPECT_EQ(run.phase, control::TestShotPhase::aborted);
+  EXPECT_EQ(run.abort_reason, "the fire alarm was raised");
+  const double frame_period_s = 1.0 / bench.config().control.frame_rate_hz;
+  EXPECT_GE(bench.world().now_s(), 12.0);
+  EXPECT_LE(bench.world().now_s(), 12.0 + 2.0 * frame_period_s);
+  EXPECT_FALSE(controller.status().valve_open);
+  EXPECT_FALSE(controller.status().pump_on);
+  EXPECT_EQ(controller.state(), control::SupervisorState::maintenance);
+
+  // Asked again while the alarm lasts: refused, no water.
+  controller.request_test_shots();
+  bench.step_until([] { return false; }, 2.0,
+                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  EXPECT_EQ(controller.test_shots().run, 2u);
+  EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
+  EXPECT_EQ(controller.test_shots().abort_reason, "refused: the fire alarm is active");
+}
+
+TEST(HilTestShots, RefusedWhenNotEnabled) {
+  FiretrackConfig config = test_shot_config();
+  config.control.test_shots.enabled = false;
+  Bench bench(config, scenario_text());
+  bench.controller().request_test_shots();
+  bench.step_until([] { return false; }, 3.0,
+                   [&] { EXPECT_FALSE(bench.controller().status().valve_open); });
+  EXPECT_EQ(bench.controller().test_shots().phase, control::TestShotPhase::aborted);
+  EXPECT_NE(bench.controller().test_shots().abort_reason.find("not enabled"), std::string::npos);
+}
+
+// Outside maintenance the request lapses: idle fires no test water.
+TEST(HilTestShots, IgnoredOutsideMaintenance) {
+  Bench bench(test_shot_config(), scenario_text());
+  control::Controller& controller = bench.controller();
+  controller.request_maintenance(false);
+  ASSERT_TRUE(
+      bench.step_until([&] { return controller.state() == control::SupervisorState::idle; }, 1.0));
+  controller.request_test_shots();
+  bench.step_until([] { return false; }, 3.0,
+                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::none);
+  // And it is not kept for later: maintenance again starts nothing.
+  controller.request_maintenance(true);
+  bench.step_until([] { return false; }, 3.0,
+                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::none);
+}
+
+TEST(HilTestShots, LeavingMaintenanceAbortsWithTheWaterOff) {
+  Bench bench(test_shot_config(), scenario_text());
+  control::Controller& controller = bench.controller();
+  controller.request_test_shots();
+  ASSERT_TRUE(bench.step_until([&] { return controller.status().valve_open; }, 30.0));
+  controller.request_maintenance(false);
+  controller.step();
+  EXPECT_EQ(controller.state(), control::SupervisorState::idle);
+  EXPECT_FALSE(controller.status().valve_open);
+  EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
+  EXPECT_EQ(controller.test_shots().abort_reason, "maintenance_ended");
+}
+
+// A fault during a shot ends the sequence in the safe state, even one
+// configured fail-operational: test water is never kept on.
+TEST(HilTestShots, AFaultAbortsAndTestWaterIsNeverKept) {
+  FiretrackConfig config = test_shot_config();
+  config.control.faults.safe_state[control::TransitionReason::camera_stall] =
+      control::SafeState::keep_water;
+  Bench bench(config, scenario_text("[[fault]]\nkind = \"camera_stall\"\nat_s = 14.0\n"));
+  control::Controller& controller = bench.controller();
+  controller.request_test_shots();
+  bool water_on_before_fault = false;
+  ASSERT_TRUE(bench.step_until([&] { return !running(controller); }, 60.0,
+                               [&] {
+                                 if (controller.state() != control::SupervisorState::fault) {
+                                   water_on_before_fault = controller.status().valve_open;
+                                 }
+                               }));
+  // The stall must strike with the test water flowing (else move it).
+  ASSERT_TRUE(water_on_before_fault);
+  EXPECT_EQ(controller.state(), control::SupervisorState::fault);
+  EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
+  EXPECT_EQ(controller.test_shots().abort_reason.rfind("camera_stall", 0), 0u)
+      << controller.test_shots().abort_reason;
+  EXPECT_FALSE(controller.status().valve_open);
+  EXPECT_FALSE(controller.status().water_kept_in_fault);
+}
+
+// No water at the nozzle: the same fault as in an incident, for the panel.
+TEST(HilTestShots, NoWaterIsAFault) {
+  Bench bench(test_shot_config(), scenario_text("[[fault]]\nkind = \"flow_lost\"\nat_s = 0.0\n"));
+  control::Controller& controller = bench.controller();
+  controller.request_test_shots();
+  ASSERT_TRUE(bench.step_until([&] { return !running(controller); }, 60.0));
+  EXPECT_EQ(controller.state(), control::SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, control::TransitionReason::no_water_flow);
+  EXPECT_EQ(controller.test_shots().abort_reason.rfind("no_water_flow", 0), 0u)
+      << controller.test_shots().abort_reason;
+  EXPECT_FALSE(controller.status().valve_open);
+}
+
+// A reset of the aim map is taken in maintenance only.
+TEST(HilTestShots, TheAimMapResetsInMaintenanceOnly) {
+  Bench bench(test_shot_config(), scenario_text());
+  control::Controller& controller = bench.controller();
+  controller.aim_map().restore({{22, 7, 0.5, 1.0, 2}});
+  controller.request_maintenance(false);
+  ASSERT_TRUE(
+      bench.step_until([&] { return controller.state() == control::SupervisorState::idle; }, 1.0));
+  controller.request_aim_map_reset();
+  controller.step();
+  EXPECT_FALSE(controller.aim_map().empty());
+  controller.request_maintenance(true);
+  controller.step();
+  ASSERT_EQ(controller.state(), control::SupervisorState::maintenance);
+  const auto revision = controller.aim_map().revision();
+  controller.request_aim_map_reset();
+  controller.step();
+  EXPECT_TRUE(controller.aim_map().empty());
+  EXPECT_NE(controller.aim_map().revision(), revision);
+}
+
+}  // namespace
+}  // namespace firetrack::app
