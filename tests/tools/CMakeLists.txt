@@ -45,3 +45,7 @@ firetrack_add_test(firetrack_liveview_browser_tests SOURCES liveview_browser_tes
 target_compile_definitions(firetrack_liveview_browser_tests PRIVATE
                            LIVEVIEW_BROWSER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(firetrack_liveview_browser_tests firetrackd)
+
+firetrack_add_test(firetrack_aim_map_tool_tests SOURCES aim_map_cli_test.cpp
+                   LIBRARIES firetrack_test_support firetrack_app nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_aim_map_tool_tests firetrack-calibrate)
