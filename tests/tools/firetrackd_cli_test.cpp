@@ -246,6 +246,23 @@ TEST(Firetrackd, DevicesThatCannotBeOpenedStopItWithEveryProblemNamed) {
   EXPECT_THAT(result.standard_error, HasSubstr("/dev/firetrack-absent"));
 }
 
+// Appends a [control.test_shots] section to `config`: joint 2 commands that
+// the model says reach `ranges_m`, at azimuth 30 degrees.
+void append_test_shots(const std::filesystem::path& config, const std::vector<double>& ranges_m) {
+  const app::FiretrackConfig base = app::load_config(kSource / "config" / "sim.toml");
+  const app::GeometryModel model(base);
+  std::ostringstream elevations;
+  for (const double range_m : ranges_m) {
+    const double azimuth_rad = 30.0 * M_PI / 180.0;
+    const Eigen::Vector2d ground(range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad));
+    elevations << (range_m > ranges_m.front() ? ", " : "")
+               << model.aim_solver.aim(ground, 30.0).command.theta2_deg;
+  }
+  std::ofstream(config, std::ios::app) << "\n[control.test_shots]\nenabled = true\n"
+                                       << "azimuths_deg = [30.0]\n"
+                                       << "elevations_deg = [" << elevations.str() << "]\n";
+}
+
 // firetrackd --test-shots, as the installer runs it at the robot: the
 // sequence in maintenance, the shots file written, the aim map saved, exit
 // 0; and fit-compensation takes the file as it is.
@@ -258,21 +275,8 @@ TEST(Firetrackd, TestShotsWriteAShotsFileThatFitCompensationReads) {
   std::filesystem::remove(aim_map);
   const std::filesystem::path path =
       sim_config("firetrackd-shots.toml", "commissioning_shots.toml", 25.0);
-  // Elevations the model says reach these ranges: two or more in each of
-  // sim.toml's compensation segments (lines of sight from 25 m).
-  const app::FiretrackConfig base = app::load_config(kSource / "config" / "sim.toml");
-  const app::GeometryModel model(base);
-  std::ostringstream elevations;
   const std::vector<double> ranges_m = {10.0, 15.0, 20.0, 25.0, 31.0, 34.0, 38.0, 42.0, 46.0, 50.0};
-  for (const double range_m : ranges_m) {
-    const double azimuth_rad = 30.0 * M_PI / 180.0;
-    const Eigen::Vector2d ground(range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad));
-    elevations << (range_m > ranges_m.front() ? ", " : "")
-               << model.aim_solver.aim(ground, 30.0).command.theta2_deg;
-  }
-  std::ofstream(path, std::ios::app) << "\n[control.test_shots]\nenabled = true\n"
-                                     << "azimuths_deg = [30.0]\n"
-                                     << "elevations_deg = [" << elevations.str() << "]\n";
+  append_test_shots(path, ranges_m);
 
   ChildProcess daemon({firetrackd(), "--config", path.string(), "--test-shots",
                        "--test-shots-directory", folder.string(), "--records",
@@ -307,6 +311,80 @@ TEST(Firetrackd, TestShotsWriteAShotsFileThatFitCompensationReads) {
   ASSERT_EQ(fit.exit_status, 0) << fit.standard_error;
   const nlohmann::json fitted = nlohmann::json::parse(fit.standard_output);
   EXPECT_FALSE(fitted.at("slopes").empty());
+}
+
+// The same sequence started by the BMS: maintenance on (2), test shots (5),
+// the progress in registers 41 to 43, then the aim map the shots taught
+// reset (6) and register 44 back to 0.
+TEST(Firetrackd, TheBmsStartsTestShotsAndResetsTheAimMap) {
+  const int port = free_port();
+  const std::filesystem::path path =
+      sim_config("firetrackd-bms-shots.toml", "commissioning_shots.toml", 10.0, port);
+  {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string config = text.str();
+    config.replace(config.find("[bms]\n"), 6,
+                   "[bms]\ncommands_enabled = true\nallowed_clients = [\"127.0.0.1\"]\n");
+    std::ofstream(path) << config;
+  }
+  append_test_shots(path, {20.0, 30.0});
+  const auto records = fresh_folder("firetrackd-bms-shots-records");
+  ChildProcess daemon({firetrackd(), "--config", path.string(), "--records", records.string(),
+                       "--test-shots-directory", (records / "shots").string()});
+  ASSERT_TRUE(daemon.wait_for_line("BMS status server: Modbus TCP on 127.0.0.1", 20s))
+      << daemon.standard_error();
+  modbus_t* client = modbus_new_tcp("127.0.0.1", port);
+  ASSERT_NE(client, nullptr);
+  ASSERT_EQ(modbus_connect(client), 0) << modbus_strerror(errno);
+  const auto read_status = [&](std::array<std::uint16_t, 45>& registers) {
+    return modbus_read_input_registers(client, 0, 45, registers.data()) == 45;
+  };
+  // Command 5 outside maintenance lapses: nothing starts.
+  ASSERT_EQ(modbus_write_register(client, 100, 5), 1) << modbus_strerror(errno);
+  std::this_thread::sleep_for(300ms);
+  std::array<std::uint16_t, 45> registers{};
+  ASSERT_TRUE(read_status(registers));
+  EXPECT_EQ(registers[1], 45);
+  EXPECT_EQ(registers[41], 0) << "test shots started outside maintenance";
+
+  ASSERT_EQ(modbus_write_register(client, 100, 2), 1) << modbus_strerror(errno);
+  std::this_thread::sleep_for(200ms);
+  ASSERT_EQ(modbus_write_register(client, 100, 5), 1) << modbus_strerror(errno);
+  bool seen_running = false;
+  bool valve_seen = false;
+  const auto until = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < until) {
+    ASSERT_TRUE(read_status(registers)) << daemon.standard_error();
+    EXPECT_EQ(registers[4], 8) << "left maintenance";
+    seen_running |= registers[41] == 1;
+    valve_seen |= registers[10] == 1;
+    if (registers[41] == 2 || registers[41] == 3) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_TRUE(seen_running);
+  EXPECT_TRUE(valve_seen);
+  EXPECT_EQ(registers[41], 2) << daemon.standard_error();
+  EXPECT_EQ(registers[42], 2);
+  EXPECT_EQ(registers[43], 2);
+  EXPECT_GT(registers[44], 0) << "the shots taught the aim map nothing";
+
+  ASSERT_EQ(modbus_write_register(client, 100, 6), 1) << modbus_strerror(errno);
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(read_status(registers));
+  EXPECT_EQ(registers[44], 0);
+  modbus_close(client);
+  modbus_free(client);
+  daemon.send_signal(SIGTERM);
+  ASSERT_TRUE(daemon.wait_for_exit(10s)) << daemon.standard_error();
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("BMS: test shots requested"));
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("BMS: aim map reset requested"));
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(records / "shots")) {
+    files += entry.path().extension() == ".toml" ? 1 : 0;
+  }
+  EXPECT_EQ(files, 1u);
 }
 
 // --test-shots on a configuration without them is refused at once.
