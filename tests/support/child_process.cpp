@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <stdexcept>
@@ -54,7 +55,23 @@ bool ChildProcess::read_some(std::chrono::milliseconds timeout) {
     return false;
   }
   standard_error_.append(buffer, static_cast<std::size_t>(count));
+  const auto now = std::chrono::steady_clock::now();
+  for (std::size_t end = standard_error_.find('\n', stamped_); end != std::string::npos;
+       end = standard_error_.find('\n', stamped_)) {
+    timed_lines_.push_back({now, standard_error_.substr(stamped_, end - stamped_)});
+    stamped_ = end + 1;
+  }
   return true;
+}
+
+void ChildProcess::read_for(std::chrono::milliseconds duration) {
+  const auto until = std::chrono::steady_clock::now() + duration;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        until - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return;
+    if (!read_some(std::min(left, std::chrono::milliseconds(20))) && error_fd_ < 0) return;
+  }
 }
 
 bool ChildProcess::wait_for_line(const std::string& text, std::chrono::milliseconds deadline) {

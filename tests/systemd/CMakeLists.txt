@@ -7,6 +7,11 @@ if(SYSTEMD_ANALYZE)
                    -DUNIT=${CMAKE_BINARY_DIR}/systemd/build-tree/firetrackd.service
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.cmake)
   set_tests_properties(systemd.unit_verifies PROPERTIES LABELS unit)
+  add_test(NAME systemd.security_exposure_at_most_3
+           COMMAND ${CMAKE_COMMAND} -DSYSTEMD_ANALYZE=${SYSTEMD_ANALYZE} -DMAX_EXPOSURE=3.0
+                   -DUNIT=${CMAKE_BINARY_DIR}/systemd/build-tree/firetrackd.service
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/security_exposure.cmake)
+  set_tests_properties(systemd.security_exposure_at_most_3 PROPERTIES LABELS unit)
 endif()
 add_test(NAME install.puts_every_file_in_place
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}

@@ -1,7 +1,9 @@
 add_library(firetrack_test_support STATIC ${PROJECT_SOURCE_DIR}/tests/support/run_process.cpp
-                                          ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp)
+                                          ${PROJECT_SOURCE_DIR}/tests/support/child_process.cpp
+                                          ${PROJECT_SOURCE_DIR}/tests/support/sim_daemon_config.cpp)
 target_include_directories(firetrack_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
-target_compile_definitions(firetrack_test_support PRIVATE FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(firetrack_test_support PRIVATE FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                                                          FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(firetrack_test_support PRIVATE firetrack_warnings)
 
 firetrack_add_test(firetrack_tool_tests SOURCES calibrate_cli_test.cpp
@@ -49,3 +51,10 @@ add_dependencies(firetrack_liveview_browser_tests firetrackd)
 firetrack_add_test(firetrack_aim_map_tool_tests SOURCES aim_map_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_app nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_aim_map_tool_tests firetrack-calibrate)
+
+# SIGKILL at random moments (issue 8): label durability, minutes long.
+firetrack_add_test(firetrack_durability_tests SOURCES durability_test.cpp
+                   LIBRARIES firetrack_test_support firetrack_app firetrack_records
+                             nlohmann_json::nlohmann_json
+                   LABELS durability)
+add_dependencies(firetrack_durability_tests firetrackd)

@@ -24,6 +24,7 @@
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/records/event_reader.hpp"
 #include "run_process.hpp"
+#include "sim_daemon_config.hpp"
 
 namespace firetrack::testing_support {
 namespace {
@@ -33,54 +34,7 @@ using namespace std::chrono_literals;
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
-// A stream, not chained string appends: GCC 12 raises a false -Wrestrict on
-// those at -O3 (see config_error.cpp).
-template <typename... Parts>
-std::string text_of(const Parts&... parts) {
-  std::ostringstream text;
-  (text << ... << parts);
-  return text.str();
-}
-
 std::string firetrackd() { return built_executable("firetrackd"); }
-
-// A TCP port nobody listens on now, for this test's BMS server.
-int free_port() {
-  const int socket_fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(socket_fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  getsockname(socket_fd, reinterpret_cast<sockaddr*>(&address), &length);
-  close(socket_fd);
-  return ntohs(address.sin_port);
-}
-
-// config/sim.toml with its scenario made absolute, the world at `speed`, and
-// its BMS server on a port of the test's own.
-std::filesystem::path sim_config(const std::string& name, const std::string& scenario, double speed,
-                                 int bms_port = free_port()) {
-  std::ifstream in(kSource / "config" / "sim.toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string config = text.str();
-  const std::string relative = "\"../scenarios/paper_45_45.toml\"";
-  config.replace(config.find(relative), relative.size(),
-                 text_of('"', (kSource / "scenarios" / scenario).string(), '"'));
-  const std::string realtime = "speed = 1.0";
-  config.replace(config.find(realtime), realtime.size(), text_of("speed = ", speed));
-  const std::string aim_map = "\"../records/aim_map.json\"";
-  config.replace(
-      config.find(aim_map), aim_map.size(),
-      text_of('"', (std::filesystem::temp_directory_path() / (name + ".aim_map.json")).string(),
-              '"'));
-  const std::string port = "port = 1502";
-  config.replace(config.find(port), port.size(), text_of("port = ", bms_port));
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / name;
-  std::ofstream(path) << config;
-  return path;
-}
 
 TEST(Firetrackd, SaysItsVersion) {
   const ProcessResult result = run_process({firetrackd(), "--version"});
@@ -137,12 +91,6 @@ TEST(Firetrackd, AMissingFileIsABadConfiguration) {
       run_process({firetrackd(), "--config", "/nonexistent/firetrack.toml", "--check-config"});
   EXPECT_EQ(result.exit_status, 2);
   EXPECT_THAT(result.standard_error, HasSubstr("/nonexistent/firetrack.toml"));
-}
-
-std::filesystem::path fresh_folder(const std::string& name) {
-  const std::filesystem::path folder = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(folder);
-  return folder;
 }
 
 TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
