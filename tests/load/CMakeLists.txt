@@ -1,0 +1,13 @@
+# firetrack-load: the BMS server under load during a real-time incident
+# (issue 8; docs/reliability.md). The full run (60 s twice, 32 clients) is
+# tools/load-test.sh; ctest runs a short one, label load.
+add_executable(firetrack-load load_driver.cpp)
+target_link_libraries(firetrack-load PRIVATE firetrack_test_support CLI11::CLI11
+                                             nlohmann_json::nlohmann_json PkgConfig::MODBUS
+                                             firetrack_warnings)
+set_target_properties(firetrack-load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_dependencies(firetrack-load firetrackd)
+add_test(NAME load.short_run_under_eight_pollers
+         COMMAND firetrack-load --duration 12 --pollers 8 --rate-hz 50 --malformed 1
+                 --half-open 1 --p99-tolerance 1.0)
+set_tests_properties(load.short_run_under_eight_pollers PROPERTIES LABELS load TIMEOUT 120)

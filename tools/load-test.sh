@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The BMS load test of docs/reliability.md: firetrackd runs a simulated
+# incident in real time, once unloaded and once under 32 clients polling at
+# 50 Hz plus malformed frames and half-open connections. About 2.5 minutes.
+# Extra arguments go to firetrack-load (e.g. --duration 120).
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="$("$here/tools/build.sh" release)"
+exec "$build_dir/bin/firetrack-load" --duration 60 --pollers 32 --rate-hz 50 --malformed 2 \
+  --half-open 4 "$@"
