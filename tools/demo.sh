@@ -32,6 +32,7 @@ echo
 records_dir="$build_dir/demo-incidents"
 rm -rf "$records_dir"
 echo "firetrackd on simulated hardware ($config), the same incident at 4 times real time;"
+echo "watch it live at http://127.0.0.1:8081/ (the live view, docs/liveview.md) while it runs;"
 echo "its log (journald's form) below:"
 "$build_dir/bin/firetrackd" --config "$config" --exit-after-incident --sim-speed 4 \
   --records "$records_dir"
