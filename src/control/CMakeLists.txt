@@ -8,6 +8,7 @@ add_library(firetrack_control STATIC
   controller_search.cpp
   controller_spray.cpp
   controller_test_shots.cpp
+  frame_check.cpp
   debounced_input.cpp
   scan_planner.cpp
   supervisor_state.cpp

@@ -16,6 +16,10 @@ namespace firetrack::control {
 namespace {
 
 constexpr std::size_t kJointHistory = 32;
+// A reset sends the drives a fault reset, which their drivers carry out on
+// threads of their own (a CiA 402 node may be set up afresh): this long the
+// reset waits for them to report healthy before it lapses.
+constexpr double kAxisResetWaitS = 3.0;
 
 std::string join(const std::vector<std::string>& lines) {
   std::ostringstream out;
@@ -39,6 +43,9 @@ Controller::Controller(const ControlConfig& config, const ControlModel& model,
                        hal::Devices& devices)
     : config_(config),
       model_(model),
+      frame_check_(model.localiser.camera().intrinsics().width_px,
+                   model.localiser.camera().intrinsics().height_px, config.flame.quality,
+                   config.jet.quality),
       devices_(devices),
       plan_(make_plan(config, model)),
       flame_detector_(config.flame),
@@ -73,10 +80,20 @@ void Controller::step() {
   status_.cycle_at = now;
   const hal::Frame* usable = nullptr;
   if (result == hal::CameraResult::frame) {
-    last_frame_at_ = now;
-    frame_delivered_ = true;
     ++status_.frames;
-    usable = &frame;
+    FrameCheckResult checked = frame_check_.check(frame);
+    if (checked.fault == FrameFault::none) {
+      last_frame_at_ = now;
+      unusable_since_usable_.clear();
+      frame_delivered_ = true;
+      usable = &frame;
+    } else {
+      // Never handed to a state, so nothing is aimed from it; a run of
+      // them is a camera stall, as no frames at all would be.
+      ++status_.unusable_frames;
+      unusable_since_usable_ = std::move(checked.problem);
+      frame_delivered_ = checked.fault == FrameFault::content;
+    }
   }
   read_inputs(now);
   if (shut_down_) {
@@ -85,6 +102,10 @@ void Controller::step() {
   }
 
   const std::vector<ActiveFault> faults = active_faults(now, result);
+  status_.faults_present.reset();
+  for (const ActiveFault& fault : faults) {
+    status_.faults_present.set(static_cast<std::size_t>(fault.reason));
+  }
   if (!faults.empty() && status_.state != SupervisorState::fault) {
     status_.fault = faults.front().reason;
     transition(SupervisorState::fault, faults.front().reason, faults.front().detail);
@@ -129,6 +150,9 @@ void Controller::step() {
   test_shots_requested_ = false;
   aim_map_reset_requested_ = false;
   write_outputs();
+  if (!failed_outputs_.empty()) {
+    status_.faults_present.set(static_cast<std::size_t>(TransitionReason::output_failed));
+  }
   if (!failed_outputs_.empty() && status_.state != SupervisorState::fault) {
     // Now, not next cycle: the rest of the safe state must not wait.
     status_.fault = TransitionReason::output_failed;
@@ -191,9 +215,18 @@ std::vector<Controller::ActiveFault> Controller::active_faults(hal::Timestamp no
     faults.push_back({TransitionReason::camera_failed, devices_.camera.error()});
   }
   const hal::Timestamp last_frame = last_frame_at_.value_or(started_at_);
-  if (now - last_frame > hal::from_seconds(config_.faults.camera_stall_s)) {
+  // A camera that reports a failure delivers no frames because of it: no
+  // stall besides, which might be configured to stop water that the
+  // failure's own safe state keeps.
+  if (camera != hal::CameraResult::failed &&
+      now - last_frame > hal::from_seconds(config_.faults.camera_stall_s)) {
     std::ostringstream message;
-    message << "no frame for " << hal::seconds(now - last_frame) << " s";
+    if (unusable_since_usable_.empty()) {
+      message << "no frame for " << hal::seconds(now - last_frame) << " s";
+    } else {
+      message << "no usable frame for " << hal::seconds(now - last_frame)
+              << " s: the frames arrive unusable (the last: " << unusable_since_usable_ << ")";
+    }
     faults.push_back({TransitionReason::camera_stall, message.str()});
   }
   if (filter_.fault) {
@@ -312,16 +345,32 @@ void Controller::run_fault(hal::Timestamp now, const std::vector<ActiveFault>& f
     devices_.elevation.disable();
     disable_axes_when_halted_ = false;
   }
-  if (!reset_requested_) return;
+  const auto any_fault = [&](auto is_one) {
+    return std::any_of(faults.begin(), faults.end(), is_one);
+  };
+  if (reset_requested_ && any_fault([](const ActiveFault& fault) {
+        return fault.reason == TransitionReason::axis_fault ||
+               fault.reason == TransitionReason::axis_communication_lost;
+      })) {
+    // A drive's latched fault (and on CiA 402 a lost link) goes only with a
+    // fault reset: send it now and wait for the drives to report healthy.
+    devices_.azimuth.reset_fault();
+    devices_.elevation.reset_fault();
+    axis_reset_until_ = now + hal::from_seconds(kAxisResetWaitS);
+  }
+  if (axis_reset_until_ && now > *axis_reset_until_) axis_reset_until_.reset();
+  if (!reset_requested_ && !axis_reset_until_) return;
   // Some causes only show whether they have cleared when tried again: a
   // reset retries the filter's move and reopens a camera that failed or
   // stalled; one still broken is a fault again within its deadline.
-  const bool camera_at_fault =
-      std::any_of(faults.begin(), faults.end(), [](const ActiveFault& fault) {
-        return fault.reason == TransitionReason::camera_failed ||
-               fault.reason == TransitionReason::camera_stall;
-      });
-  const bool camera_reopened = camera_at_fault && devices_.camera.reopen();
+  const bool camera_at_fault = any_fault([](const ActiveFault& fault) {
+    return fault.reason == TransitionReason::camera_failed ||
+           fault.reason == TransitionReason::camera_stall;
+  });
+  const bool camera_reopened = reset_requested_ && camera_at_fault && devices_.camera.reopen();
+  // The stall deadline runs from now: a reopened camera needs a frame's
+  // time to deliver (also while the reset still waits for the drives).
+  if (camera_reopened) last_frame_at_ = now;
   const bool cleared = std::all_of(faults.begin(), faults.end(), [&](const ActiveFault& fault) {
     return fault.reason == TransitionReason::filter_not_in_position ||
            (camera_reopened && (fault.reason == TransitionReason::camera_failed ||
@@ -336,6 +385,7 @@ void Controller::run_fault(hal::Timestamp now, const std::vector<ActiveFault>& f
     // The camera's stall deadline runs from now: a reopened camera needs a
     // frame's time to deliver.
     last_frame_at_ = now;
+    axis_reset_until_.reset();
     status_.fault.reset();
     kept_water_until_.reset();
     status_.water_kept_in_fault = false;

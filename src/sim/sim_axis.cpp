@@ -85,6 +85,9 @@ void SimAxis::advance(hal::Timestamp now, double dt_s) {
   // A drive that has lost its master quick-stops (CiA 402 abort connection).
   quick_stopped_ =
       communication_lost_ && now - lost_since_ >= hal::from_seconds(limits_.heartbeat_timeout_s);
+  // A drive that stopped on its own forgets the move it was on: back in
+  // touch, or its fault reset, it holds until commanded again.
+  if (quick_stopped_ || drive_faulted_) mode_ = Mode::halt;
   const bool stop = !enabled_ || mode_ == Mode::halt || quick_stopped_ || drive_faulted_;
   const double accel = limits_.max_acceleration_dps2;
   double wanted_dps = 0.0;

@@ -54,6 +54,37 @@ AxisLimits axis_limits(const ScenarioRobot& robot, double min_deg, double max_de
   return limits;
 }
 
+// Frames arriving corrupted, a different way each frame in turn: torn
+// (the lower rows lost to a constant filler, as when a transfer is cut
+// short), or with a header that does not fit the buffer or the camera
+// (another size, a stride shorter than a row, no pixels, the wrong format).
+void corrupt(hal::Frame& frame, cv::Mat& image, std::uint64_t index) {
+  constexpr std::uint64_t kWays = 5;
+  switch (index % kWays) {
+    case 0:
+      image.rowRange(image.rows * 2 / 5, image.rows).setTo(cv::Scalar::all(128));
+      break;
+    case 1:
+      frame.width_px /= 2;
+      frame.height_px /= 2;
+      break;
+    case 2:
+      frame.stride_bytes /= 2;
+      break;
+    case 3:
+      frame.data = nullptr;
+      break;
+    default:
+      if (frame.format == hal::PixelFormat::grey8) {
+        frame.format = hal::PixelFormat::bgr8;  // its rows now a third of what they claim
+      } else {
+        frame.format = hal::PixelFormat::grey8;
+        frame.width_px *= 3;
+      }
+      break;
+  }
+}
+
 }  // namespace
 
 // The camera: frames at the scenario's rate, rendered from the world at
@@ -98,6 +129,9 @@ class SimWorld::Camera final : public hal::Camera {
       frame.captured = world_.stamp(capture_s);
       frame.sequence = next_index_;
       frame.filter = filter.position;
+      if (world_.fault_active(FaultKind::frames_corrupted, capture_s)) {
+        corrupt(frame, world_.frame_, next_index_);
+      }
       ++next_index_;
       return hal::CameraResult::frame;
     }
@@ -153,20 +187,55 @@ bool SimWorld::in_safe_state() const {
   return !water_.valve_open && !water_.pump_on && azimuth_.halted() && elevation_.halted();
 }
 
-bool SimWorld::fault_active(FaultKind kind, double t_s, int axis) const {
+bool SimWorld::axes_halted() const { return azimuth_.halted() && elevation_.halted(); }
+
+const ScenarioFault* SimWorld::active_fault(FaultKind kind, double t_s, int axis) const {
   for (const ScenarioFault& fault : scenario_.faults) {
     if (fault.kind != kind || (axis != 0 && fault.axis != axis)) continue;
     if (t_s >= fault.at_s && (!fault.duration_s || t_s < fault.at_s + *fault.duration_s)) {
-      return true;
+      return &fault;
     }
   }
-  return false;
+  return nullptr;
+}
+
+bool SimWorld::fault_active(FaultKind kind, double t_s, int axis) const {
+  return active_fault(kind, t_s, axis) != nullptr;
+}
+
+void SimWorld::inject(ScenarioFault fault) {
+  fault.at_s = now_s_;
+  scenario_.faults.push_back(std::move(fault));
+  fault_started_.push_back(false);
+}
+
+void SimWorld::clear(FaultKind kind) {
+  for (ScenarioFault& fault : scenario_.faults) {
+    if (fault.kind != kind || now_s_ < fault.at_s) continue;
+    if (fault.duration_s && now_s_ >= fault.at_s + *fault.duration_s) continue;  // over already
+    fault.duration_s = now_s_ - fault.at_s;
+  }
+  for (FaultEvent& event : fault_events_) {
+    if (event.kind == kind && (!event.end_s || *event.end_s > now_s_)) event.end_s = now_s_;
+  }
+}
+
+bool SimWorld::alarm_line_active(double t_s) const {
+  const bool raised = scenario_.alarm.at_s && t_s >= *scenario_.alarm.at_s &&
+                      (!scenario_.alarm.clear_s || t_s < *scenario_.alarm.clear_s);
+  const ScenarioFault* chatter = active_fault(FaultKind::alarm_chatter, t_s);
+  if (!chatter) return raised;
+  // A bouncing contact: the other level first, then back, every toggle_s.
+  const auto flips = static_cast<long long>(std::floor((t_s - chatter->at_s) / chatter->toggle_s));
+  return flips % 2 == 0 ? !raised : raised;
 }
 
 void SimWorld::apply_faults(double t_s) {
   for (std::size_t index = 0; index < scenario_.faults.size(); ++index) {
     const ScenarioFault& fault = scenario_.faults[index];
     if (fault_started_[index] || t_s < fault.at_s) continue;
+    // Over before it took effect (a jam cleared before any move): nothing happened.
+    if (fault.duration_s && t_s >= fault.at_s + *fault.duration_s) continue;
     if (fault.kind == FaultKind::filter_stuck && !filter_was_requested_) continue;
     fault_started_[index] = true;
     FaultEvent event{fault.kind, t_s, std::nullopt};
@@ -216,17 +285,15 @@ void SimWorld::advance_to(double t_s) {
 void SimWorld::step_devices(double t_s, double dt_s) {
   const hal::Timestamp now = stamp(t_s);
   clock_.set(now);
-  // A jam shows at the first move it stops: remember that a move was asked.
-  filter_was_requested_ = filter_.status().requested != filter_.status().position &&
-                          filter_.status().position != hal::FilterPosition::moving;
+  // A jam shows at the first move it stops: remember that a move was asked
+  // (or is under way: jammed mid-travel, the filter stays between positions).
+  filter_was_requested_ = filter_.status().requested != filter_.status().position;
   apply_faults(t_s);
   azimuth_.advance(now, dt_s);
   elevation_.advance(now, dt_s);
   filter_.advance(now);
 
-  const bool alarm = scenario_.alarm.at_s && t_s >= *scenario_.alarm.at_s &&
-                     (!scenario_.alarm.clear_s || t_s < *scenario_.alarm.clear_s);
-  alarm_.reading.high = alarm == wiring_.alarm_active_high;
+  alarm_.reading.high = alarm_line_active(t_s) == wiring_.alarm_active_high;
   const bool estop = fault_active(FaultKind::estop, t_s);
   estop_.reading.high = estop == wiring_.estop_active_high;
 

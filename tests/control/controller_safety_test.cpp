@@ -41,22 +41,49 @@ class FakeFilter final : public hal::FilterSwitch {
   hal::FilterStatus status_;
 };
 
-// An empty scene at 25 fps, or an error from the device.
+// How a delivered frame can be wrong.
+enum class Corruption { none, torn, other_size, short_stride, no_pixels, wrong_format };
+
+// An empty scene at 25 fps (dim, with sensor noise), or an error from the
+// device, or frames delivered corrupted.
 class FakeCamera final : public hal::Camera {
  public:
   FakeCamera(FakeClock& clock, const FakeFilter& filter)
-      : clock_(clock), filter_(filter), image_(360, 640, CV_8UC1, cv::Scalar(20)) {}
+      : clock_(clock), filter_(filter), image_(360, 640, CV_8UC1), torn_(360, 640, CV_8UC1) {
+    cv::RNG noise(1);
+    noise.fill(image_, cv::RNG::UNIFORM, 15, 26);
+    image_.copyTo(torn_);
+    torn_.rowRange(150, 360).setTo(cv::Scalar(128));  // a transfer cut short
+  }
   hal::CameraResult wait_for_frame(hal::Duration, hal::Frame& frame) override {
     clock_.advance(0.04);
     if (failing) return hal::CameraResult::failed;
-    frame.data = image_.data;
-    frame.width_px = image_.cols;
-    frame.height_px = image_.rows;
-    frame.stride_bytes = static_cast<int>(image_.step);
+    const cv::Mat& image = corruption == Corruption::torn ? torn_ : image_;
+    frame.data = image.data;
+    frame.width_px = image.cols;
+    frame.height_px = image.rows;
+    frame.stride_bytes = static_cast<int>(image.step);
     frame.format = hal::PixelFormat::grey8;
     frame.captured = clock_.now();
     frame.sequence = sequence_++;
     frame.filter = filter_.status().position;
+    switch (corruption) {
+      case Corruption::other_size:
+        frame.width_px = 320;
+        frame.height_px = 240;
+        break;
+      case Corruption::short_stride:
+        frame.stride_bytes = 100;
+        break;
+      case Corruption::no_pixels:
+        frame.data = nullptr;
+        break;
+      case Corruption::wrong_format:
+        frame.format = hal::PixelFormat::bgr8;  // three times the bytes a grey row has
+        break;
+      default:
+        break;
+    }
     return hal::CameraResult::frame;
   }
   std::string error() const override { return "VIDIOC_DQBUF: No such device"; }
@@ -68,14 +95,18 @@ class FakeCamera final : public hal::Camera {
   bool failing = false;
   bool plugged_back = false;
   int reopens = 0;
+  Corruption corruption = Corruption::none;
 
  private:
   FakeClock& clock_;
   const FakeFilter& filter_;
   cv::Mat image_;
+  cv::Mat torn_;
   std::uint64_t sequence_ = 0;
 };
 
+// A drive whose fault, once raised, stays latched until a fault reset
+// with its cause gone.
 class FakeAxis final : public hal::Axis {
  public:
   FakeAxis() { status_.settled = true; }
@@ -84,9 +115,19 @@ class FakeAxis final : public hal::Axis {
   void move_to(double position_deg, double) override { status_.target_deg = position_deg; }
   void jog(double) override {}
   void halt() override { ++halts; }
-  void reset_fault() override {}
+  void reset_fault() override {
+    ++fault_resets;
+    if (!drive_fault_cause) status_.fault = hal::AxisFault::none;
+  }
   hal::AxisStatus status() const override { return status_; }
+  void raise_drive_fault() {
+    drive_fault_cause = true;
+    status_.fault = hal::AxisFault::drive_fault;
+    status_.fault_detail = "over-current";
+  }
   int halts = 0;
+  int fault_resets = 0;
+  bool drive_fault_cause = false;
 
  private:
   hal::AxisStatus status_;
@@ -263,6 +304,133 @@ TEST_F(ControllerSafety, AResetRetriesAStuckFilterAndFaultsAgainWhileItIsStillSt
   EXPECT_EQ(controller.state(), SupervisorState::idle);
   EXPECT_EQ(filter_.status().position, hal::FilterPosition::ir_in);
 }
+
+// A drive's fault stays latched after its cause has gone until the drive
+// is sent a fault reset: the operator's reset sends it and then leaves
+// fault once the drive reports healthy; with the cause still there it
+// stays in fault.
+TEST_F(ControllerSafety, AResetClearsALatchedDriveFaultOnceItsCauseHasGone) {
+  Controller& controller = start();
+  run(controller, 0.2);
+  elevation_.raise_drive_fault();
+  controller.step();
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::axis_fault);
+  EXPECT_EQ(controller.transitions().back().detail, "joint 2: over-current");
+
+  controller.request_reset();
+  run(controller, 0.5);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "the cause is still there";
+  EXPECT_GT(elevation_.fault_resets, 0);
+
+  elevation_.drive_fault_cause = false;  // the cause gone, the fault still latched
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "nobody reset";
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_EQ(elevation_.status().fault, hal::AxisFault::none);
+}
+
+// Every fault present is reported, not only the one that named the
+// transition; a reset waits for all of them.
+TEST_F(ControllerSafety, ASecondFaultInFaultIsReportedAndHoldsTheReset) {
+  Controller& controller = start();
+  run(controller, 0.2);
+  camera_.failing = true;
+  controller.step();
+  ASSERT_EQ(controller.status().fault, TransitionReason::camera_failed);
+  press_estop();
+  controller.step();
+  const auto present = [&](TransitionReason reason) {
+    return controller.status().faults_present.test(static_cast<std::size_t>(reason));
+  };
+  EXPECT_TRUE(present(TransitionReason::camera_failed));
+  EXPECT_TRUE(present(TransitionReason::estop));
+  EXPECT_EQ(controller.status().fault, TransitionReason::camera_failed);  // the first named it
+  camera_.failing = false;
+  run(controller, 0.2);
+  EXPECT_FALSE(present(TransitionReason::camera_failed));
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "the e-stop is still pressed";
+  release_estop();
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_TRUE(controller.status().faults_present.none());
+}
+
+class CorruptedFrames : public ControllerSafety,
+                        public ::testing::WithParamInterface<std::pair<Corruption, const char*>> {};
+
+// Frames that arrive but cannot be used (a header that does not fit the
+// camera or its buffer, or torn) are never handed to a state; a run of
+// them is a camera stall within camera_stall_s plus a cycle, named as
+// unusable frames; a single one among good frames is only skipped.
+TEST_P(CorruptedFrames, AreNeverUsedAndARunOfThemIsACameraStall) {
+  const auto [corruption, problem] = GetParam();
+  Controller& controller = start();
+  run(controller, 0.2);
+  camera_.corruption = corruption;
+  controller.step();
+  camera_.corruption = Corruption::none;
+  run(controller, 0.4);
+  ASSERT_EQ(controller.state(), SupervisorState::idle) << "one unusable frame is skipped";
+  EXPECT_EQ(controller.status().unusable_frames, 1u);
+
+  camera_.corruption = corruption;
+  const hal::Timestamp from = clock_.now();
+  while (controller.state() == SupervisorState::idle &&
+         clock_.now() - from < hal::from_seconds(1)) {
+    controller.step();
+    const bool header_fault = corruption != Corruption::torn;
+    EXPECT_EQ(controller.last_frame() == nullptr, header_fault) << "a bad header is not recorded";
+  }
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_LE(hal::seconds(clock_.now() - from), config_.control.faults.camera_stall_s + 0.1);
+  EXPECT_EQ(controller.status().fault, TransitionReason::camera_stall);
+  const std::string& detail = controller.transitions().back().detail;
+  EXPECT_NE(detail.find("the frames arrive unusable"), std::string::npos) << detail;
+  EXPECT_NE(detail.find(problem), std::string::npos) << detail;
+  EXPECT_FALSE(valve_.high);
+
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "still corrupted";
+  camera_.corruption = Corruption::none;
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+}
+
+std::string corruption_name(
+    const ::testing::TestParamInfo<std::pair<Corruption, const char*>>& info) {
+  switch (info.param.first) {
+    case Corruption::torn:
+      return "torn";
+    case Corruption::other_size:
+      return "other_size";
+    case Corruption::short_stride:
+      return "short_stride";
+    case Corruption::no_pixels:
+      return "no_pixels";
+    case Corruption::wrong_format:
+      return "wrong_format";
+    default:
+      return "none";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryWay, CorruptedFrames,
+    ::testing::Values(std::pair{Corruption::torn, "corrupted: part of the frame is missing"},
+                      std::pair{Corruption::other_size,
+                                "320x240 px, but the camera is calibrated for 640x360"},
+                      std::pair{Corruption::short_stride, "a stride of 100 bytes"},
+                      std::pair{Corruption::no_pixels, "no pixel data"},
+                      std::pair{Corruption::wrong_format, "shorter than a row of 1920"}),
+    corruption_name);
 
 TEST_F(ControllerSafety, KeepingTheWaterIsRefusedForFaultsThatMustStopIt) {
   FaultConfig faults;

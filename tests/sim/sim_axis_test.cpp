@@ -1,7 +1,7 @@
 // The simulated servo axis fails the way a CiA 402 drive does: a drive
 // fault stops it and stays reported until reset with the cause gone; a
 // drive that loses its master quick-stops on its own after the heartbeat
-// timeout.
+// timeout; either way it then holds rather than resume its move.
 
 #include <gtest/gtest.h>
 
@@ -41,6 +41,8 @@ TEST(SimAxis, ADriveFaultStopsTheAxisAndStaysUntilResetWithTheCauseGone) {
   EXPECT_EQ(axis.status().fault, hal::AxisFault::drive_fault);
   axis.reset_fault();
   EXPECT_EQ(axis.status().fault, hal::AxisFault::none);
+  run(axis, 3.0, 3.5);
+  EXPECT_EQ(axis.true_position_deg(), stopped_at) << "reset, it holds until commanded";
   axis.move_to(0.0, 30.0);
   run(axis, 3.0, 8.0);
   EXPECT_NEAR(axis.true_position_deg(), 0.0, 1e-6);
@@ -61,6 +63,12 @@ TEST(SimAxis, ADriveThatLosesItsMasterQuickStopsAfterTheHeartbeatTimeout) {
   EXPECT_EQ(axis.status().fault, hal::AxisFault::none);
   run(axis, 1.05, 2.0);
   EXPECT_EQ(axis.status().fault, hal::AxisFault::communication_lost);
+  EXPECT_TRUE(axis.halted());
+  EXPECT_EQ(axis.true_velocity_dps(), 0.0);
+  // Back in touch, it holds: it has forgotten the move it was on.
+  axis.set_communication_lost(false, at(2.0));
+  run(axis, 2.0, 3.0);
+  EXPECT_EQ(axis.status().fault, hal::AxisFault::none);
   EXPECT_TRUE(axis.halted());
   EXPECT_EQ(axis.true_velocity_dps(), 0.0);
 }

@@ -151,7 +151,8 @@ enum class SafeState {
 };
 
 struct FaultConfig {
-  // No frame for this long is a camera stall.
+  // No usable frame for this long is a camera stall: none delivered, or
+  // only ones FrameCheck rejects.
   double camera_stall_s = 0.1;
   // After a filter request, it must have left its end position within
   // filter_leave_s and arrived within filter_travel_s.

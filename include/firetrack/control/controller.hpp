@@ -5,6 +5,7 @@
 // throws from a cycle and never blocks beyond the camera's wait.
 
 #include <Eigen/Core>
+#include <bitset>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "firetrack/control/aim_tracker.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/frame_check.hpp"
 #include "firetrack/control/scan_planner.hpp"
 #include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/control/test_shots.hpp"
@@ -67,11 +69,16 @@ struct ControllerStatus {
   bool open_loop = false;
   int corrections = 0;
   std::optional<TransitionReason> fault;
+  // Every fault present at the last cycle, by reason: the first named the
+  // transition to fault, the others act too, and a reset waits for all.
+  std::bitset<kTransitionReasonCount> faults_present;
   // In fault with the water kept on (a fault configured fail-operational).
   bool water_kept_in_fault = false;
   std::uint64_t cycles = 0;
   hal::Timestamp cycle_at;  // when the last cycle began, on the devices' clock
   std::uint64_t frames = 0;
+  // Delivered but not used: a header that does not fit, or torn (FrameCheck).
+  std::uint64_t unusable_frames = 0;
   double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
 };
 
@@ -108,7 +115,7 @@ class Controller {
   const vision::JetDetection& last_jet() const { return jet_detection_; }
   const vision::FlameDetection& last_flames() const { return flame_detection_; }
   // This cycle's frame, for recording: valid until the next step(); null
-  // where the camera delivered none.
+  // where the camera delivered none, or one whose header does not fit.
   const hal::Frame* last_frame() const { return frame_delivered_ ? &frame_ : nullptr; }
   // The joint command being followed (the aim while spraying).
   const geometry::JointAngles& command() const { return command_; }
@@ -199,6 +206,10 @@ class Controller {
   ControlModel model_;
   hal::Frame frame_;
   bool frame_delivered_ = false;
+  FrameCheck frame_check_;
+  // Why the frames since the last usable one could not be used, for the
+  // camera stall's record; empty where none arrived at all.
+  std::string unusable_since_usable_;
   hal::Devices& devices_;
   ScanPlan plan_;
 
@@ -226,6 +237,9 @@ class Controller {
   bool await_alarm_release_ = false;
   // Fault: until when kept water may flow; axes to power off once halted.
   std::optional<hal::Timestamp> kept_water_until_;
+  // A reset sent the drives a fault reset: until when it waits for them to
+  // report healthy before the reset lapses.
+  std::optional<hal::Timestamp> axis_reset_until_;
   bool disable_axes_when_halted_ = false;
   bool maintenance_requested_ = false;
   bool test_shots_requested_ = false;

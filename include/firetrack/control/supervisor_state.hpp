@@ -1,6 +1,7 @@
 #pragma once
 // The supervisor's states and the named reasons for moving between them.
 
+#include <cstddef>
 #include <optional>
 #include <string_view>
 
@@ -48,6 +49,8 @@ enum class TransitionReason {
   flow_lost,      // water stopped while spraying
   output_failed,  // a valve, pump or relay write failed (keep it last: reason_from_name)
 };
+inline constexpr std::size_t kTransitionReasonCount =
+    static_cast<std::size_t>(TransitionReason::output_failed) + 1;
 
 std::string_view name(SupervisorState state);
 std::string_view name(TransitionReason reason);

@@ -85,6 +85,8 @@ enum class FaultKind {
   axis_fault,
   camera_failed,
   output_failed,
+  frames_corrupted,  // frames arrive, but torn or with a header that does not fit them
+  alarm_chatter,     // the fire-alarm line toggles faster than its debounce
 };
 std::string_view name(FaultKind kind);
 
@@ -97,6 +99,9 @@ struct ScenarioFault {
   // output_failed: which output ("valve", "pump", "fire_confirmed_relay",
   // "spraying_relay", "fault_relay").
   std::string output = "valve";
+  // alarm_chatter: the line flips to the other level and back every
+  // toggle_s, s (shorter than the alarm's debounce, it never lasts).
+  double toggle_s = 0.07;
 };
 
 struct Scenario {

@@ -76,8 +76,17 @@ class SimWorld {
   const std::vector<FireTruth>& fires() const { return fires_; }
   const WaterTruth& water() const { return water_; }
   const std::vector<FaultEvent>& faults() const { return fault_events_; }
+  // Starts `fault` now, as a scenario's [[fault]] with at_s = now would
+  // (its at_s is ignored; duration_s, axis, output and toggle_s are used),
+  // so that a test can strike in whatever state the controller has reached.
+  void inject(ScenarioFault fault);
+  // Ends now every fault of `kind` in effect (a scenario's too).
+  void clear(FaultKind kind);
   // The safe state: valve closed, pump off, both axes halted.
   bool in_safe_state() const;
+  // Both drives halted (commanded to stop, disabled, or stopped by a fault
+  // of their own): the safe state's part that fail-operational water keeps.
+  bool axes_halted() const;
   // Since when the world has been in the safe state, to the device step
   // (2 ms): the outputs take effect at the step after they are written.
   std::optional<double> safe_since_s() const { return safe_since_s_; }
@@ -98,6 +107,9 @@ class SimWorld {
   void step_water(double t_s, double dt_s);
   void apply_faults(double t_s);
   bool fault_active(FaultKind kind, double t_s, int axis = 0) const;
+  // The fault of `kind` in effect at `t_s`, if any.
+  const ScenarioFault* active_fault(FaultKind kind, double t_s, int axis = 0) const;
+  bool alarm_line_active(double t_s) const;
   bool output_fault_active(std::string_view output, double t_s) const;
   const JetSample& jet_sample_at(double t_s) const;
   bool flowing_at(double t_s) const;

@@ -28,9 +28,9 @@ constexpr long long kMaxImageSidePx = 4096;
 // same order; name() and the parsers below both use these lists.
 constexpr std::array<std::string_view, 5> kDistractorNames{"sun_glare", "white_shirt", "car",
                                                            "puddle", "hot_object"};
-constexpr std::array<std::string_view, 8> kFaultNames{
-    "camera_stall", "axis_comm_loss", "filter_stuck",  "flow_lost",
-    "estop",        "axis_fault",     "camera_failed", "output_failed"};
+constexpr std::array<std::string_view, 10> kFaultNames{
+    "camera_stall", "axis_comm_loss", "filter_stuck",  "flow_lost",        "estop",
+    "axis_fault",   "camera_failed",  "output_failed", "frames_corrupted", "alarm_chatter"};
 
 const NumberRange kTimeRange = NumberRange::between(0.0, kMaxDurationS);
 const NumberRange kCoordinateRange = NumberRange::between(-kMaxCoordinateM, kMaxCoordinateM);
@@ -218,6 +218,10 @@ ScenarioFault read_fault(TableReader& table, const Reading& reading) {
                       {"valve", "pump", "fire_confirmed_relay", "spraying_relay", "fault_relay"});
   if (kind && *kind != FaultKind::output_failed && table.has("output")) {
     table.report("output", "only applies to kind = \"output_failed\"");
+  }
+  fault.toggle_s = table.number_or("toggle_s", fault.toggle_s, NumberRange::positive(10.0));
+  if (kind && *kind != FaultKind::alarm_chatter && table.has("toggle_s")) {
+    table.report("toggle_s", "only applies to kind = \"alarm_chatter\"");
   }
   table.reject_unknown_keys();
   return fault;

@@ -256,7 +256,11 @@ TEST(ScenarioLoading, EveryFaultKindNameParses) {
       {FaultKind::filter_stuck, "filter_stuck"},
       {FaultKind::flow_lost, "flow_lost"},
       {FaultKind::estop, "estop"},
-      {FaultKind::axis_fault, "axis_fault"}};
+      {FaultKind::axis_fault, "axis_fault"},
+      {FaultKind::camera_failed, "camera_failed"},
+      {FaultKind::output_failed, "output_failed"},
+      {FaultKind::frames_corrupted, "frames_corrupted"},
+      {FaultKind::alarm_chatter, "alarm_chatter"}};
   for (const auto& [kind, text] : kinds) {
     EXPECT_EQ(firetrack::sim::name(kind), text);
     const Scenario s = parse_scenario("[[fault]]\nkind = \"" + text + "\"\nat_s = 3.0\n", "s.toml");
@@ -349,8 +353,8 @@ TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"power_cut\"")),
               HasSubstr("s.toml:55: fault[0].kind: must be one of \"camera_stall\", "
                         "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\", "
-                        "\"axis_fault\", \"camera_failed\", \"output_failed\" (got "
-                        "\"power_cut\")"));
+                        "\"axis_fault\", \"camera_failed\", \"output_failed\", "
+                        "\"frames_corrupted\", \"alarm_chatter\" (got \"power_cut\")"));
 }
 
 TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
@@ -393,6 +397,17 @@ TEST(ScenarioErrors, AxisOnAnotherFaultKindIsRefused) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"flow_lost\"")),
               HasSubstr("s.toml:58: fault[0].axis: only applies to kind = \"axis_comm_loss\" or "
                         "\"axis_fault\""));
+}
+
+TEST(ScenarioErrors, AToggleTimeIsGivenOnlyForAlarmChatter) {
+  const firetrack::sim::Scenario scenario = parse_scenario(
+      replaced(kFull, "kind = \"axis_comm_loss\"\nat_s = 40.0\nduration_s = 5.0\naxis = 2",
+               "kind = \"alarm_chatter\"\nat_s = 40.0\ntoggle_s = 0.03"),
+      "s.toml");
+  ASSERT_EQ(scenario.faults.size(), 1u);
+  EXPECT_EQ(scenario.faults[0].toggle_s, 0.03);
+  EXPECT_THAT(message_of(replaced(kFull, "axis = 2", "axis = 2\ntoggle_s = 0.05")),
+              HasSubstr("fault[0].toggle_s: only applies to kind = \"alarm_chatter\""));
 }
 
 TEST(ScenarioErrors, AnOutputIsNamedOnlyOnAnOutputFault) {

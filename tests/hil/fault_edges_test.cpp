@@ -1,0 +1,187 @@
+// The edges of the fault matrix (docs/fault-matrix.md), where the simple
+// rule needs a second sentence: a filter jammed mid-travel, and alarm chatter
+// that ends in a real clearing or is slower than the debounce.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/app/device_factory.hpp"
+#include "firetrack/control/controller.hpp"
+#include "firetrack/sim/scenario.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::hil {
+namespace {
+
+using control::SupervisorState;
+using control::TransitionReason;
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+// The controller on the matrix's incident.
+class Incident {
+ public:
+  explicit Incident(const std::function<void(sim::Scenario&)>& change = {},
+                    const std::function<void(app::FiretrackConfig&)>& configure = {})
+      : config_(config(configure)),
+        scenario_(scenario(change)),
+        world_(scenario_, config_.robot, app::sim_wiring(config_.control)),
+        model_(config_),
+        controller_(config_.control, {model_.localiser, model_.aim_solver, model_.jet},
+                    world_.devices()) {}
+
+  // Steps until `done` holds or `limit_s` has passed; `each` sees every cycle.
+  bool step_until(const std::function<bool()>& done, double limit_s,
+                  const std::function<void()>& each = {}) {
+    const double until_s = world_.now_s() + limit_s;
+    while (world_.now_s() < until_s) {
+      controller_.step();
+      if (each) each();
+      if (done()) return true;
+    }
+    return false;
+  }
+  std::optional<double> transition_at(TransitionReason reason, double after_s) const {
+    for (const control::TransitionRecord& record : controller_.transitions()) {
+      const double at_s = hal::seconds(record.at.time_since_epoch());
+      if (record.reason == reason && at_s > after_s) return at_s;
+    }
+    return std::nullopt;
+  }
+
+  app::FiretrackConfig& config() { return config_; }
+  sim::SimWorld& world() { return world_; }
+  control::Controller& controller() { return controller_; }
+
+ private:
+  static app::FiretrackConfig config(const std::function<void(app::FiretrackConfig&)>& configure) {
+    app::FiretrackConfig loaded = app::load_config(kSource / "config" / "sim.toml");
+    if (configure) configure(loaded);
+    return loaded;
+  }
+  static sim::Scenario scenario(const std::function<void(sim::Scenario&)>& change) {
+    sim::Scenario loaded = sim::load_scenario(kSource / "scenarios" / "fault_matrix.toml");
+    if (change) change(loaded);
+    return loaded;
+  }
+
+  app::FiretrackConfig config_;
+  sim::Scenario scenario_;
+  sim::SimWorld world_;
+  app::GeometryModel model_;
+  control::Controller controller_;
+};
+
+sim::ScenarioFault fault_of(sim::FaultKind kind) {
+  sim::ScenarioFault fault;
+  fault.kind = kind;
+  return fault;
+}
+
+// A jam while the filter travels leaves it between positions, which no
+// sensor reports: it is a fault once the travel is overdue, filter_travel_s
+// after the request, not within 200 ms of the jam. Until then no frame is
+// trusted (the filter is not where a state wants it), so nothing is aimed.
+TEST(FaultEdges, AFilterJammedMidTravelIsAFaultOnceTheTravelIsOverdue) {
+  Incident incident;
+  auto& filter = incident.world().devices().filter;
+  ASSERT_TRUE(incident.step_until(
+      [&] {
+        return incident.controller().state() == SupervisorState::spray_track &&
+               filter.status().requested != filter.status().position;
+      },
+      30.0));
+  const double requested_s = incident.world().now_s();
+  ASSERT_TRUE(incident.step_until(
+      [&] { return filter.status().position == hal::FilterPosition::moving; }, 0.2));
+  incident.world().inject(fault_of(sim::FaultKind::filter_stuck));
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() == SupervisorState::fault; }, 2.0));
+  const auto fault_s =
+      incident.transition_at(TransitionReason::filter_not_in_position, requested_s);
+  ASSERT_TRUE(fault_s);
+  const double travel_s = incident.config().control.faults.filter_travel_s;
+  const double cycle_s = 1.0 / incident.config().control.frame_rate_hz;
+  EXPECT_GE(*fault_s - requested_s, travel_s);
+  EXPECT_LE(*fault_s - requested_s, travel_s + cycle_s + 0.01);
+  EXPECT_EQ(incident.controller().transitions().back().detail,
+            "filter did not reach its position in time");
+  incident.step_until([] { return false; }, 0.1);
+  EXPECT_TRUE(incident.world().in_safe_state());
+}
+
+// Chatter during an incident holds the alarm raised; when the panel really
+// clears meanwhile, the alarm counts as cleared once the line has been
+// steady for the debounce after the chatter, and then the configured
+// on_alarm_cleared applies (stop: water off, idle).
+TEST(FaultEdges, ChatterHoldsTheAlarmUntilARealClearingOutlastsTheDebounce) {
+  static constexpr double kPanelClearsS = 5.0;  // 0.37 s into the chatter
+  constexpr double kChatterS = 0.8;
+  Incident incident([](sim::Scenario& scenario) { scenario.alarm.clear_s = kPanelClearsS; });
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() == SupervisorState::spray_track; }, 30.0));
+  ASSERT_LT(incident.world().now_s(), kPanelClearsS - 0.2) << "the scenario has changed";
+  sim::ScenarioFault chatter = fault_of(sim::FaultKind::alarm_chatter);
+  chatter.duration_s = kChatterS;
+  const double chatter_ends_s = incident.world().now_s() + kChatterS;
+  incident.world().inject(chatter);
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() != SupervisorState::spray_track; }, 3.0));
+  const auto cleared_s = incident.transition_at(TransitionReason::alarm_cleared, 0.0);
+  ASSERT_TRUE(cleared_s);
+  const double debounce_s = incident.config().control.fire_alarm.debounce_s;
+  const double cycle_s = 1.0 / incident.config().control.frame_rate_hz;
+  EXPECT_GE(*cleared_s, chatter_ends_s + debounce_s - 1e-6);
+  EXPECT_LE(*cleared_s, chatter_ends_s + debounce_s + cycle_s + 0.01);
+  EXPECT_EQ(incident.controller().state(), SupervisorState::idle);
+  EXPECT_FALSE(incident.controller().status().valve_open);
+}
+
+// The debounce is the only filter: a line that toggles more slowly than it
+// is taken at its word, and its raised spells start incidents.
+TEST(FaultEdges, ChatterSlowerThanTheDebounceIsTakenForRealAlarms) {
+  Incident incident;
+  ASSERT_TRUE(incident.step_until([&] { return incident.world().now_s() >= 0.2; }, 1.0));
+  sim::ScenarioFault chatter = fault_of(sim::FaultKind::alarm_chatter);
+  chatter.toggle_s = 2.0 * incident.config().control.fire_alarm.debounce_s;
+  chatter.duration_s = 1.0;
+  incident.world().inject(chatter);
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() == SupervisorState::scan; }, 1.0));
+  EXPECT_LT(incident.world().now_s(), 1.5) << "before the panel's alarm";
+}
+
+// keep_water configured for a camera failure alone: a failed camera
+// delivers no frames, and that must not count as a second fault (a stall,
+// configured to stop) that closes the kept water a cycle or two later.
+TEST(FaultEdges, KeepingTheWaterForACameraFailureAloneKeepsItForTheConfiguredTime) {
+  static constexpr double kKeptS = 2.0;
+  Incident incident({}, [](app::FiretrackConfig& config) {
+    config.control.faults.safe_state[TransitionReason::camera_failed] =
+        control::SafeState::keep_water;
+    config.control.faults.fail_operational_max_s = kKeptS;
+  });
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() == SupervisorState::spray_track; }, 30.0));
+  incident.world().inject(fault_of(sim::FaultKind::camera_failed));
+  ASSERT_TRUE(incident.step_until(
+      [&] { return incident.controller().state() == SupervisorState::fault; }, 1.0));
+  EXPECT_EQ(incident.controller().status().fault, TransitionReason::camera_failed);
+  const double fault_s = incident.world().now_s();
+  double kept_until_s = fault_s;
+  incident.step_until([] { return false; }, kKeptS + 0.5,
+                      [&] {
+                        if (incident.world().water().valve_open)
+                          kept_until_s = incident.world().now_s();
+                      });
+  EXPECT_GE(kept_until_s - fault_s, kKeptS - 0.1);
+  EXPECT_LE(kept_until_s - fault_s, kKeptS + 0.1);
+  EXPECT_TRUE(incident.world().in_safe_state());
+}
+
+}  // namespace
+}  // namespace firetrack::hil

@@ -1,0 +1,131 @@
+// Faults started and ended now (SimWorld::inject, clear) rather than at a
+// scenario's time, and the two the matrix added: frames arriving corrupted
+// and the fire-alarm line chattering.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "firetrack/sim/scenario.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::sim {
+namespace {
+
+geometry::RobotGeometry robot() {
+  geometry::RobotGeometry geometry;
+  geometry.height_m = 25.0;
+  geometry.link_m = 0.6;
+  return geometry;
+}
+
+ScenarioFault fault_of(FaultKind kind) {
+  ScenarioFault fault;
+  fault.kind = kind;
+  return fault;
+}
+
+TEST(SimFaults, AnInjectedFaultActsFromNowUntilCleared) {
+  SimWorld world(Scenario{}, robot(), SimWiring{});
+  world.advance_to(1.0);
+  EXPECT_TRUE(world.devices().estop.read().high);  // a healthy chain reads high
+  world.inject(fault_of(FaultKind::estop));
+  world.advance_to(1.01);
+  EXPECT_FALSE(world.devices().estop.read().high);
+  ASSERT_EQ(world.faults().size(), 1u);
+  EXPECT_EQ(world.faults()[0].kind, FaultKind::estop);
+  EXPECT_NEAR(world.faults()[0].at_s, 1.0, 0.003);  // at the next device step
+  EXPECT_FALSE(world.faults()[0].end_s);
+  world.clear(FaultKind::estop);
+  world.advance_to(1.02);
+  EXPECT_TRUE(world.devices().estop.read().high);
+  ASSERT_TRUE(world.faults()[0].end_s);
+  EXPECT_NEAR(*world.faults()[0].end_s, 1.01, 1e-9);
+}
+
+TEST(SimFaults, AClearedJamThatNeverMetAMoveNeverTakesEffect) {
+  SimWorld world(Scenario{}, robot(), SimWiring{});
+  world.inject(fault_of(FaultKind::filter_stuck));
+  world.advance_to(0.5);
+  world.clear(FaultKind::filter_stuck);
+  world.devices().filter.request(hal::FilterPosition::ir_in);
+  world.advance_to(1.0);
+  EXPECT_TRUE(world.faults().empty());
+  EXPECT_EQ(world.devices().filter.status().position, hal::FilterPosition::ir_in);
+}
+
+TEST(SimFaults, AJamMidTravelLeavesTheFilterBetweenPositions) {
+  SimWorld world(Scenario{}, robot(), SimWiring{});
+  world.devices().filter.request(hal::FilterPosition::ir_in);
+  world.advance_to(0.1);
+  ASSERT_EQ(world.devices().filter.status().position, hal::FilterPosition::moving);
+  world.inject(fault_of(FaultKind::filter_stuck));
+  world.advance_to(2.0);
+  EXPECT_EQ(world.devices().filter.status().position, hal::FilterPosition::moving);
+  ASSERT_EQ(world.faults().size(), 1u);
+  EXPECT_NEAR(world.faults()[0].at_s, 0.1, 0.003);
+}
+
+// Chatter flips the line to the other level and back every toggle_s, from
+// the injection; cleared, the line shows the panel's true level again.
+TEST(SimFaults, AlarmChatterTogglesTheLineEveryToggleTime) {
+  Scenario scenario;
+  scenario.alarm.at_s = 0.5;
+  SimWorld world(scenario, robot(), SimWiring{});
+  world.advance_to(1.0);
+  ASSERT_TRUE(world.devices().fire_alarm.read().high);
+  ScenarioFault chatter = fault_of(FaultKind::alarm_chatter);
+  chatter.toggle_s = 0.05;
+  world.inject(chatter);
+  std::vector<bool> levels;
+  for (int step = 1; step <= 8; ++step) {
+    world.advance_to(1.0 + 0.05 * step - 0.025);
+    levels.push_back(world.devices().fire_alarm.read().high);
+  }
+  EXPECT_EQ(levels, (std::vector<bool>{false, true, false, true, false, true, false, true}));
+  world.clear(FaultKind::alarm_chatter);
+  world.advance_to(world.now_s() + 0.2);
+  EXPECT_TRUE(world.devices().fire_alarm.read().high);
+}
+
+// Corrupted frames arrive at the camera's rate, each wrong in the next of
+// five ways: torn, another size, a short stride, no pixels, a format that
+// does not fit the buffer.
+TEST(SimFaults, CorruptedFramesArriveWrongInEveryWayInTurn) {
+  SimWorld world(Scenario{}, robot(), SimWiring{});
+  hal::Camera& camera = world.devices().camera;
+  hal::Frame frame;
+  ASSERT_EQ(camera.wait_for_frame(hal::from_seconds(0.1), frame), hal::CameraResult::frame);
+  const int width = frame.width_px;
+  const int height = frame.height_px;
+  const int stride = frame.stride_bytes;
+  const hal::PixelFormat format = frame.format;
+  world.inject(fault_of(FaultKind::frames_corrupted));
+  std::set<std::string> ways;
+  for (int index = 0; index < 10; ++index) {
+    ASSERT_EQ(camera.wait_for_frame(hal::from_seconds(0.1), frame), hal::CameraResult::frame);
+    if (!frame.data) {
+      ways.insert("no pixels");
+    } else if (frame.width_px != width || frame.height_px != height) {
+      ways.insert(frame.width_px == width / 2 ? "other size" : "wrong format");
+    } else if (frame.stride_bytes < stride) {
+      ways.insert("short stride");
+    } else if (frame.format != format) {
+      ways.insert("wrong format");  // a grey buffer called BGR
+    } else {
+      // Torn: the lower rows a constant filler.
+      const std::uint8_t* last_row = frame.data + static_cast<std::ptrdiff_t>(height - 1) * stride;
+      EXPECT_EQ(std::count(last_row, last_row + width, last_row[0]), width);
+      ways.insert("torn");
+    }
+  }
+  EXPECT_EQ(ways.size(), 5u) << ::testing::PrintToString(ways);
+  world.clear(FaultKind::frames_corrupted);
+  world.advance_to(world.now_s() + 0.1);
+  ASSERT_EQ(camera.wait_for_frame(hal::from_seconds(0.1), frame), hal::CameraResult::frame);
+  EXPECT_EQ(frame.width_px, width);
+  EXPECT_EQ(frame.stride_bytes, stride);
+}
+
+}  // namespace
+}  // namespace firetrack::sim
