@@ -16,7 +16,7 @@ target_link_libraries(firetrack_devices PUBLIC firetrack_app firetrack_sim firet
 
 # One simulated incident: the controller against the simulated world.
 add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)
-target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_control firetrack_sim
+target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_devices firetrack_control firetrack_sim
                                              nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
 
 # The daemon's loop and its ties to systemd and the journal.

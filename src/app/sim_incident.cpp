@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/incident_recorder.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -96,13 +97,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
                             const IncidentOptions& options) {
   const auto wall_started = std::chrono::steady_clock::now();
   const control::ControlConfig& control_config = config.control;
-  sim::SimWiring wiring;
-  wiring.alarm_active_high = control_config.fire_alarm.active_high;
-  wiring.estop_active_high = control_config.estop.active_high;
-  wiring.flow_active_high = control_config.water_flow.active_high;
-  wiring.valve_active_high = control_config.valve_active_high;
-  wiring.pump_active_high = control_config.pump_active_high;
-  sim::SimWorld world(scenario, config.robot, wiring);
+  sim::SimWorld world(scenario, config.robot, sim_wiring(control_config));
   const GeometryModel model(config);
   control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
                                  world.devices());

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/sim_incident.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/scenario.hpp"
@@ -54,23 +55,13 @@ FiretrackConfig test_shot_config(const std::vector<double>& ranges_m = {20.0, 30
   return config;
 }
 
-sim::SimWiring wiring_for(const control::ControlConfig& control) {
-  sim::SimWiring wiring;
-  wiring.alarm_active_high = control.fire_alarm.active_high;
-  wiring.estop_active_high = control.estop.active_high;
-  wiring.flow_active_high = control.water_flow.active_high;
-  wiring.valve_active_high = control.valve_active_high;
-  wiring.pump_active_high = control.pump_active_high;
-  return wiring;
-}
-
 // The controller on the simulated world, put in maintenance.
 class Bench {
  public:
   Bench(FiretrackConfig config, const std::string& scenario)
       : config_(std::move(config)),
         scenario_(sim::parse_scenario(scenario, "test_shots_test")),
-        world_(scenario_, config_.robot, wiring_for(config_.control)),
+        world_(scenario_, config_.robot, app::sim_wiring(config_.control)),
         model_(config_),
         controller_(config_.control, {model_.localiser, model_.aim_solver, model_.jet},
                     world_.devices()) {

@@ -28,6 +28,7 @@
 
 #include "child_process.hpp"
 #include "run_process.hpp"
+#include "sim_daemon_config.hpp"
 
 namespace firetrack::testing_support {
 namespace {
@@ -42,19 +43,6 @@ const std::filesystem::path kChromedriver = "/usr/bin/chromedriver";
 // about 3.5 s from 5 s on (paper_25_25), long enough to be seen by a page
 // polling status.json and a test polling the page.
 constexpr double kSimSpeed = 3.0;
-
-// A TCP port nobody listens on now.
-int free_port() {
-  const int socket_fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(socket_fd, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  socklen_t length = sizeof address;
-  getsockname(socket_fd, reinterpret_cast<sockaddr*>(&address), &length);
-  close(socket_fd);
-  return ntohs(address.sin_port);
-}
 
 void replace_once(std::string& text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);

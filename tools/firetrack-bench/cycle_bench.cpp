@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/app/device_factory.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -76,16 +77,6 @@ sim::Scenario scenario_720p() {
   return scenario;
 }
 
-sim::SimWiring wiring_for(const control::ControlConfig& control) {
-  sim::SimWiring wiring;
-  wiring.alarm_active_high = control.fire_alarm.active_high;
-  wiring.estop_active_high = control.estop.active_high;
-  wiring.flow_active_high = control.water_flow.active_high;
-  wiring.valve_active_high = control.valve_active_high;
-  wiring.pump_active_high = control.pump_active_high;
-  return wiring;
-}
-
 // The controller on the simulated world, started again when the
 // scenario's time is up.
 class IncidentCycles {
@@ -107,7 +98,8 @@ class IncidentCycles {
  private:
   void restart() {
     controller_.reset();
-    world_ = std::make_unique<sim::SimWorld>(scenario_, config_.robot, wiring_for(config_.control));
+    world_ =
+        std::make_unique<sim::SimWorld>(scenario_, config_.robot, app::sim_wiring(config_.control));
     hal::Devices& world = world_->devices();
     camera_ = std::make_unique<CpuStampingCamera>(world.camera);
     devices_ = std::make_unique<hal::Devices>(
