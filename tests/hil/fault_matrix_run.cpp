@@ -19,6 +19,7 @@
 #include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/records/event_reader.hpp"
 #include "firetrack/sim/sim_world.hpp"
+#include "test_support.hpp"
 
 namespace firetrack::hil {
 namespace {
@@ -363,24 +364,6 @@ class ScriptedRecording final : public app::CycleObserver {
   app::DaemonSignals& signals_;
 };
 
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "fault-matrix-XXXXXX").string();
-    path_ = ::mkdtemp(pattern.data());
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
 std::vector<std::string> folder_problems(const std::filesystem::path& folder) {
   std::vector<std::string> problems;
   const std::string name = folder.filename().string();
@@ -407,7 +390,7 @@ std::vector<std::string> folder_problems(const std::filesystem::path& folder) {
 
 CellRun run_in_daemon(const Cell& cell, app::FiretrackConfig config,
                       const sim::Scenario& scenario) {
-  const TempDir directory;
+  const app::records::testing::TempDir directory;
   config.records.directory = directory.path();
   app::records::testing::FakeRecordFiles files;
   DiskFigures disk;
