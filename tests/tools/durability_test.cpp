@@ -71,11 +71,13 @@ std::vector<LoggedTransition> logged_transitions(const ChildProcess& daemon) {
 
 std::optional<std::filesystem::path> incident_folder(const ChildProcess& daemon,
                                                      const std::filesystem::path& records) {
-  const std::string marker = "incident records: ";
+  // Only the line naming a new incident's folder, not the records' other
+  // messages ("incident records: removed ...").
+  static const std::regex pattern(R"(incident records: (\d{4}-\d\d-\d\dT\d\d-\d\d-\d\dZ-\d+))");
   std::optional<std::filesystem::path> folder;
   for (const TimedLine& line : daemon.timed_lines()) {
-    const std::size_t at = line.text.find(marker);
-    if (at != std::string::npos) folder = records / line.text.substr(at + marker.size());
+    std::smatch match;
+    if (std::regex_search(line.text, match, pattern)) folder = records / match[1].str();
   }
   return folder;
 }
@@ -110,6 +112,7 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
   }
 
   int records_checked = 0;
+  int records_not_yet_written = 0;
   int torn_tails = 0;
   int map_saves = 0;
   std::size_t transitions_checked = 0;
@@ -132,13 +135,20 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
 
     const std::optional<std::filesystem::path> folder = incident_folder(daemon, records);
     if (!folder) continue;  // killed before the alarm
-    const app::records::EventsRead read = app::records::read_events(*folder / "events.jsonl");
-    ASSERT_TRUE(read.error.empty()) << read.error;
-    ++records_checked;
-    torn_tails += read.torn_tail_discarded ? 1 : 0;
     std::vector<nlohmann::json> recorded;
-    for (const std::string& line : read.lines) {
-      recorded.push_back(nlohmann::json::parse(line));  // throws on a broken line
+    if (std::filesystem::exists(*folder / "events.jsonl")) {
+      const app::records::EventsRead read = app::records::read_events(*folder / "events.jsonl");
+      ASSERT_TRUE(read.error.empty()) << read.error;
+      ++records_checked;
+      torn_tails += read.torn_tail_discarded ? 1 : 0;
+      for (const std::string& line : read.lines) {
+        recorded.push_back(nlohmann::json::parse(line));  // throws on a broken line
+      }
+    } else {
+      // Killed between the alarm and the writer thread's first write: an
+      // empty record, which is only right if nothing was due on the disk
+      // yet (the check below).
+      ++records_not_yet_written;
     }
     if (std::filesystem::exists(*folder / "summary.json")) {
       std::ifstream summary(*folder / "summary.json");
@@ -170,9 +180,10 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
   }
   std::printf(
       "durability shard %d: %ld kills, %d incident records checked (%d with a torn last line), "
-      "%zu transitions found committed (the closest %lld ms before its kill), the aim map saved "
+      "%d killed before their first write, %zu transitions found committed (the closest %lld ms "
+      "before its kill), the aim map saved "
       "in %d runs and whole after every kill\n",
-      shard, kills, records_checked, torn_tails, transitions_checked,
+      shard, kills, records_checked, torn_tails, records_not_yet_written, transitions_checked,
       static_cast<long long>(
           std::chrono::duration_cast<std::chrono::milliseconds>(smallest_margin).count()),
       map_saves);
