@@ -12,6 +12,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(FIRETRACK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FIRETRACK_BUILD_BENCHMARKS "Build firetrack-bench (Google Benchmark)" ON)
+# The libFuzzer executables beside the replay tests every build has
+# (tests/fuzz, docs/fuzzing.md); the `fuzz` preset sets it with clang.
+option(FIRETRACK_BUILD_FUZZERS "Build the libFuzzer fuzz targets (clang)" OFF)
+if(FIRETRACK_BUILD_FUZZERS AND NOT (CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND FIRETRACK_BUILD_TESTS))
+  message(FATAL_ERROR "firetrack: FIRETRACK_BUILD_FUZZERS needs clang's libFuzzer and the tests: "
+                      "configure with the fuzz preset (cmake --preset fuzz)")
+endif()
 
 # A system service: /usr unless told otherwise, so that the unit's paths
 # (configured now) are the installed ones.

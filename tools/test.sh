@@ -5,3 +5,4 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="$("$here/tools/build.sh" release)"
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" "$@"
+"$here/tools/fuzz-ci.sh"  # short fuzzing under clang; FIRETRACK_FUZZ_CI=0 skips it

@@ -12,6 +12,9 @@ constexpr double kRadiusSearchFactor = 1.5;
 // The radius is where the water's mean contrast over a ring falls below this
 // share of the centre's.
 constexpr double kRadiusFadeShare = 0.1;
+// The centre is rings 0 to 3, however small the search's reach (a small
+// frame, or a small max_splash_radius_px_at_720p).
+constexpr std::size_t kCentreRings = 4;
 // The centroid is taken over this many times the faded radius: the spray's
 // last droplets lie beyond where the mist fades.
 constexpr double kCentroidRadiusFactor = 1.25;
@@ -124,8 +127,9 @@ cv::Point2d plain_centroid(const MapView& view, cv::Point2d centre, double radiu
 double faded_radius(const MapView& view, cv::Point2d centre, cv::Point2d direction,
                     const SplashSettings& settings, SplashBuffers& buffers, bool& at_limit) {
   const int reach = static_cast<int>(std::ceil(kRadiusSearchFactor * settings.max_radius_px));
-  buffers.ring_sum.assign(static_cast<std::size_t>(reach) + 1, 0.0);
-  buffers.ring_count.assign(static_cast<std::size_t>(reach) + 1, 0.0);
+  const std::size_t rings = std::max(static_cast<std::size_t>(reach) + 1, kCentreRings);
+  buffers.ring_sum.assign(rings, 0.0);
+  buffers.ring_count.assign(rings, 0.0);
   const cv::Rect box = box_about(centre, reach, view.box);
   for (int y = box.y; y < box.br().y; ++y) {
     for (int x = box.x; x < box.br().x; ++x) {
@@ -144,13 +148,13 @@ double faded_radius(const MapView& view, cv::Point2d centre, cv::Point2d directi
   at_limit = false;
   double centre_sum = 0.0;
   double centre_count = 0.0;
-  for (std::size_t ring = 0; ring < 4; ++ring) {
+  for (std::size_t ring = 0; ring < kCentreRings; ++ring) {
     centre_sum += buffers.ring_sum[ring];
     centre_count += buffers.ring_count[ring];
   }
   if (centre_count <= 0.0 || centre_sum <= 0.0) return 0.0;
   const double fade = kRadiusFadeShare * centre_sum / centre_count;
-  for (std::size_t ring = 4; ring < buffers.ring_sum.size(); ++ring) {
+  for (std::size_t ring = kCentreRings; ring < buffers.ring_sum.size(); ++ring) {
     if (buffers.ring_count[ring] <= 0.0) continue;
     if (buffers.ring_sum[ring] / buffers.ring_count[ring] < fade) return static_cast<double>(ring);
   }

@@ -43,7 +43,7 @@ TEST_P(FlameBase, TheCentreLiesHalfThePanBehindItsNearRim) {
   RobotGeometry robot;
   robot.height_m = 25.0;
   robot.link_m = 0.6;
-  const GroundLocaliser localiser(RobotKinematics(robot), CameraModel(test::test_intrinsics()));
+  const GroundLocaliser localiser{RobotKinematics(robot), CameraModel(test::test_intrinsics())};
   const Eigen::Vector2d fire_m = GetParam();
   // Looking at the fire along the camera's axis, as locate does.
   const JointAngles joints{std::atan2(fire_m.y(), fire_m.x()) * 180.0 / M_PI,
@@ -68,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(PaperLayout, FlameBase,
 TEST(FlameBaseFailure, APixelAboveTheHorizonIsAnError) {
   RobotGeometry robot;
   robot.height_m = 25.0;
-  const GroundLocaliser localiser(RobotKinematics(robot), CameraModel(test::test_intrinsics()));
+  const GroundLocaliser localiser{RobotKinematics(robot), CameraModel(test::test_intrinsics())};
   // Looking straight out at the horizon: the top row sees the sky.
   const auto estimate = locate_flame_base(localiser, {639.5, 0.0}, 10.0, {0.0, 90.0});
   ASSERT_FALSE(estimate.has_value());

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <iterator>
 #include <random>
 #include <string>
 
@@ -217,6 +219,36 @@ TEST(LandingDetection, ReportsTheFittedLineAndTheSplash) {
   EXPECT_EQ(detection.status, LandingStatus::landed);
   ASSERT_FALSE(detection.points.empty());
   EXPECT_NEAR(detection.points.front().y, 719.0, 1.0);
+}
+
+// The splash's radius search sums rings 0 to 3 for the centre; where its
+// reach was shorter (a frame a few rows high, or a small
+// max_splash_radius_px_at_720p) it read past its ring buffers. Found by the
+// landing_detector fuzz target; its input is this 257x5 frame, water along
+// the top row from the nozzle at (0, 0). The read is caught under ASan and
+// _GLIBCXX_ASSERTIONS (the asan and fuzz presets).
+TEST(LandingDetection, SplashSearchOfAShortReachStaysInsideItsRings) {
+  const std::uint8_t top_row[] = {2,   91, 169, 120, 200, 90, 56,  200, 90, 120, 200, 90, 120,
+                                  200, 48, 90,  64,  42,  90, 120, 200, 90, 120, 200, 90};
+  cv::Mat frame(5, 257, CV_8UC1, cv::Scalar(0));
+  std::copy(std::begin(top_row), std::end(top_row), frame.ptr<std::uint8_t>(0));
+  LandingDetectorParams params;
+  params.reduction = 1;
+  LandingPointDetector detector(params);
+  JetDetection detection;
+  detector.detect(frame, {0.0, 0.0}, detection);
+  EXPECT_FALSE(detection.found);
+
+  // The same search at 720p, with the smallest splash radius allowed to be
+  // a pixel: nothing of the size of a real splash passes.
+  VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {640.0, 300.0};
+  params = LandingDetectorParams{};
+  params.max_splash_radius_px_at_720p = 1.0;
+  LandingPointDetector strict(params);
+  strict.detect(synthetic::render_visible_frame(scene, 0, 8), scene.jet.nozzle_px, detection);
+  EXPECT_FALSE(detection.found);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <string>
 
 namespace firetrack::drivers::v4l2_detail {
 
@@ -37,6 +38,66 @@ std::size_t jpeg_length(const std::uint8_t* bytes, std::size_t size) {
   return 0;
 }
 
+// The width and height the JPEG's frame header (SOFn) declares, read before
+// decoding: libjpeg allocates and decodes whatever size a damaged header
+// claims (up to a gigapixel in OpenCV), seconds of work and gigabytes on the
+// camera's thread for one frame. nullopt where the markers before the first
+// scan hold no frame header or run past `length`.
+std::optional<cv::Size> jpeg_frame_size(const std::uint8_t* bytes, std::size_t length) {
+  std::size_t at = 2;  // past SOI
+  while (at + 4 <= length) {
+    if (bytes[at] != 0xFF) return std::nullopt;
+    const std::uint8_t marker = bytes[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD8)) {  // no length follows
+      at += 2;
+      continue;
+    }
+    if (marker == 0xDA || marker == 0xD9) return std::nullopt;  // a scan or the end first
+    const std::size_t segment = static_cast<std::size_t>(bytes[at + 2]) << 8 | bytes[at + 3];
+    const bool frame_header =
+        marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (frame_header) {
+      // Length, precision, height, width.
+      if (segment < 7 || at + 9 > length) return std::nullopt;
+      return cv::Size(bytes[at + 7] << 8 | bytes[at + 8], bytes[at + 5] << 8 | bytes[at + 6]);
+    }
+    if (segment < 2) return std::nullopt;
+    at += 2 + segment;
+  }
+  return std::nullopt;
+}
+
+std::string size_text(int width_px, int height_px) {
+  return std::to_string(width_px) + "x" + std::to_string(height_px);
+}
+
+// Why frames of this geometry cannot be converted without reading past the
+// buffer, or nothing. V4l2Session and the configuration refuse such formats
+// already; the converter checks again because it is the code that reads
+// the device's memory. OpenCV reads YUYV in whole pixel pairs, so an odd
+// width reads past every row's end; a stride below the row's bytes hands
+// out rows that overlap or run past the buffer.
+std::string geometry_problem(V4l2PixelFormat format, int width_px, int height_px,
+                             int bytes_per_line) {
+  const std::string size = size_text(width_px, height_px);
+  if (width_px <= 0 || height_px <= 0) return "a frame size of " + size;
+  if (format == V4l2PixelFormat::mjpeg) return {};
+  if (format == V4l2PixelFormat::yuyv && width_px % 2 != 0) {
+    return "an odd width in " + size + " YUYV, which packs pixels in pairs";
+  }
+  const long long row_bytes =
+      static_cast<long long>(width_px) * (format == V4l2PixelFormat::yuyv ? 2 : 1);
+  if (bytes_per_line < row_bytes) {
+    return std::to_string(bytes_per_line) + " bytes per line, fewer than the " +
+           std::to_string(row_bytes) + " a " + size + " row needs";
+  }
+  return {};
+}
+
 }  // namespace
 
 FrameConverter::FrameConverter(V4l2PixelFormat format, int width_px, int height_px,
@@ -44,10 +105,14 @@ FrameConverter::FrameConverter(V4l2PixelFormat format, int width_px, int height_
     : format_(format),
       width_px_(width_px),
       height_px_(height_px),
-      bytes_per_line_(bytes_per_line) {}
+      bytes_per_line_(bytes_per_line),
+      geometry_problem_(geometry_problem(format, width_px, height_px, bytes_per_line)) {}
 
 Conversion FrameConverter::convert(const std::uint8_t* bytes, std::size_t bytes_used,
                                    bool want_grey) {
+  if (!geometry_problem_.empty()) {
+    return dropped(ConversionStatus::corrupt, "unusable format: " + geometry_problem_);
+  }
   try {
     switch (format_) {
       case V4l2PixelFormat::grey:
@@ -104,6 +169,15 @@ Conversion FrameConverter::from_jpeg(const std::uint8_t* bytes, std::size_t byte
                                                   std::to_string(bytes_used) +
                                                   " bytes (truncated?)");
   }
+  const std::optional<cv::Size> declared = jpeg_frame_size(bytes, length);
+  if (!declared) {
+    return dropped(ConversionStatus::corrupt, "corrupt JPEG: no frame header before its data");
+  }
+  if (declared->width != width_px_ || declared->height != height_px_) {
+    return dropped(ConversionStatus::corrupt,
+                   "JPEG of " + size_text(declared->width, declared->height) + " in a " +
+                       size_text(width_px_, height_px_) + " stream");
+  }
   cv::Mat& decoded = want_grey ? grey_ : bgr_;
   const cv::Mat encoded(1, static_cast<int>(length), CV_8UC1, const_cast<std::uint8_t*>(bytes));
   try {
@@ -115,10 +189,9 @@ Conversion FrameConverter::from_jpeg(const std::uint8_t* bytes, std::size_t byte
     return dropped(ConversionStatus::corrupt, "corrupt JPEG: it does not decode");
   }
   if (decoded.cols != width_px_ || decoded.rows != height_px_) {
-    return dropped(ConversionStatus::corrupt, "JPEG of " + std::to_string(decoded.cols) + "x" +
-                                                  std::to_string(decoded.rows) + " in a " +
-                                                  std::to_string(width_px_) + "x" +
-                                                  std::to_string(height_px_) + " stream");
+    return dropped(ConversionStatus::corrupt, "JPEG of " + size_text(decoded.cols, decoded.rows) +
+                                                  " in a " + size_text(width_px_, height_px_) +
+                                                  " stream");
   }
   return view_of(decoded, true);
 }

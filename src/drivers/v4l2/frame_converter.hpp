@@ -46,6 +46,8 @@ class FrameConverter {
   int width_px_;
   int height_px_;
   int bytes_per_line_;
+  // Why no frame of this geometry can be converted safely; empty if it can.
+  std::string geometry_problem_;
   cv::Mat grey_;
   cv::Mat bgr_;
 };
