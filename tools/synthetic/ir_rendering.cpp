@@ -127,8 +127,13 @@ void draw_ir_distractor(cv::Mat& frame, const Distractor& d, std::size_t index, 
       Canvas glints(roi);
       const int count = 2 + static_cast<int>(rng.uniform(0, 3));
       for (int i = 0; i < count; ++i) {
-        glints.ellipse(c + cv::Point2d(rng.uniform(-0.3, 0.3) * s, rng.uniform(-0.07, 0.07) * s),
-                       {rng.uniform(0.04, 0.09) * s, rng.uniform(0.01, 0.025) * s + 0.7}, 0.0);
+        // One draw per statement, in the order GCC took them, so that every
+        // compiler draws the same glints.
+        const double major = rng.uniform(0.04, 0.09) * s;
+        const double minor = rng.uniform(0.01, 0.025) * s + 0.7;
+        const double offset_y = rng.uniform(-0.07, 0.07) * s;
+        const double offset_x = rng.uniform(-0.3, 0.3) * s;
+        glints.ellipse(c + cv::Point2d(offset_x, offset_y), {major, minor}, 0.0);
       }
       add_canvas(frame, glints, 0.6, rng.uniform(22.0, 30.0));
       break;

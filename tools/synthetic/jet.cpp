@@ -87,7 +87,11 @@ void draw_splash(cv::Mat& frame, const Jet& jet, cv::RNG& rng) {
     const double angle = rng.uniform(0.0, kTwoPi);
     const double dist = r * std::pow(rng.uniform(0.0, 1.0), 0.7);
     const cv::Point2d p = c + cv::Point2d(dist * std::cos(angle), 0.8 * dist * std::sin(angle));
-    spray.circle(p, drop * rng.uniform(0.5, 1.3), cv::Scalar(255.0 * rng.uniform(0.25, 0.6)));
+    // One draw per statement: the order of a call's arguments is unspecified,
+    // and the same seed must give the same frame with every compiler.
+    const double level = 255.0 * rng.uniform(0.25, 0.6);
+    const double drop_radius = drop * rng.uniform(0.5, 1.3);
+    spray.circle(p, drop_radius, cv::Scalar(level));
   }
   blend_colour(frame, roi, spray.field(0.0), {226.0F, 228.0F, 228.0F}, 1.0F);
 }
@@ -153,8 +157,8 @@ void draw_jet(cv::Mat& frame, const Jet& jet, int frame_index, std::uint64_t see
         const int drops = 1 + static_cast<int>(rng.uniform(0, 2));
         for (int k = 0; k < drops; ++k) {
           const cv::Point2d p = curve.at(t) + n * rng.gaussian(w * (0.3 + 2.0 * frac));
-          droplets.circle(p, std::max(0.9, 0.5 * w * rng.uniform(0.6, 1.1)),
-                          cv::Scalar(255.0 * rng.uniform(0.8, 1.0)));
+          const double level = 255.0 * rng.uniform(0.8, 1.0);  // one draw per statement
+          droplets.circle(p, std::max(0.9, 0.5 * w * rng.uniform(0.6, 1.1)), cv::Scalar(level));
         }
         sheath.circle(curve.at(t), w * (0.9 + 1.2 * frac), cv::Scalar(200.0));
         t += w * rng.uniform(0.6, 1.6) * (1.0 + 0.5 * frac) / length;

@@ -29,9 +29,11 @@ Canvas sun_glare_shape(const cv::Rect& roi, cv::Point2d centre, double size_px, 
   Canvas patch(roi);
   const double angle = rng.uniform(-30.0, 30.0);
   patch.ellipse(centre, {0.5 * size_px, 0.3 * size_px}, angle);
-  patch.ellipse(
-      centre + cv::Point2d(rng.uniform(-0.2, 0.2) * size_px, rng.uniform(-0.1, 0.1) * size_px),
-      {0.28 * size_px, 0.22 * size_px}, angle + 40.0);
+  // One draw per statement, so that every compiler draws in the same order.
+  const double offset_y = rng.uniform(-0.1, 0.1) * size_px;
+  const double offset_x = rng.uniform(-0.2, 0.2) * size_px;
+  patch.ellipse(centre + cv::Point2d(offset_x, offset_y), {0.28 * size_px, 0.22 * size_px},
+                angle + 40.0);
   return patch;
 }
 

@@ -139,8 +139,13 @@ void puddle(cv::Mat& frame, const cv::Rect& roi, cv::Point2d c, double s, cv::RN
   Canvas glints(roi);
   const int count = 2 + static_cast<int>(rng.uniform(0, 3));
   for (int i = 0; i < count; ++i) {
-    glints.ellipse(c + cv::Point2d(rng.uniform(-0.3, 0.3) * s, rng.uniform(-0.07, 0.07) * s),
-                   {rng.uniform(0.04, 0.09) * s, rng.uniform(0.01, 0.025) * s + 0.7}, angle);
+    // One draw per statement, in the order GCC took them, so that every
+    // compiler draws the same glints.
+    const double major = rng.uniform(0.04, 0.09) * s;
+    const double minor = rng.uniform(0.01, 0.025) * s + 0.7;
+    const double offset_y = rng.uniform(-0.07, 0.07) * s;
+    const double offset_x = rng.uniform(-0.3, 0.3) * s;
+    glints.ellipse(c + cv::Point2d(offset_x, offset_y), {major, minor}, angle);
   }
   blend_colour(frame, roi, glints.field(0.6), {252.0F, 252.0F, 250.0F}, 1.0F);
 }

@@ -49,13 +49,18 @@ cv::Mat make_visible_ground(cv::Size size, double level, std::uint64_t seed) {
   // A few larger patches: bare soil, worn or wet ground.
   const int patches = 3 + static_cast<int>(rng.uniform(0, 3));
   for (int i = 0; i < patches; ++i) {
-    const cv::Point2d c(rng.uniform(0.0, 1.0) * size.width, rng.uniform(0.0, 1.0) * size.height);
+    // One draw per statement, so that every compiler draws in the same order.
+    const double centre_y = rng.uniform(0.0, 1.0) * size.height;
+    const double centre_x = rng.uniform(0.0, 1.0) * size.width;
+    const cv::Point2d c(centre_x, centre_y);
     const double r = rng.uniform(0.04, 0.10) * size.width;
     Canvas patch(clip_roi(size, cv::Rect2d(c.x - 1.6 * r, c.y - 1.6 * r, 3.2 * r, 3.2 * r)));
     if (patch.roi().empty()) {
       continue;
     }
-    patch.ellipse(c, {r, r * rng.uniform(0.4, 0.8)}, rng.uniform(0.0, 180.0));
+    const double angle_deg = rng.uniform(0.0, 180.0);
+    const double minor_r = r * rng.uniform(0.4, 0.8);
+    patch.ellipse(c, {r, minor_r}, angle_deg);
     const double shade = level * rng.uniform(0.8, 1.15);
     const cv::Vec3f colour = (i % 2 == 0 ? kSoil : kGrass) * static_cast<float>(shade);
     blend_colour(out, patch.roi(), patch.field(0.25 * r), colour, 0.6F);

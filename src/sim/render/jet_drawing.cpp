@@ -134,8 +134,10 @@ void draw_broken(const std::vector<JetSample>& samples, const Run& run, double b
       const int drops = 1 + static_cast<int>(rng.uniform(0, 2));
       for (int k = 0; k < drops; ++k) {
         const cv::Point2d p = here.p + here.normal * rng.gaussian(w * (0.3 + 2.0 * frac));
-        water.circle(p, std::max(0.9, 0.5 * w * rng.uniform(0.6, 1.1)),
-                     cv::Scalar(255.0 * rng.uniform(0.8, 1.0)));
+        // One draw per statement: the order of a call's arguments is
+        // unspecified, and a seed must give the same frame with every compiler.
+        const double level = 255.0 * rng.uniform(0.8, 1.0);
+        water.circle(p, std::max(0.9, 0.5 * w * rng.uniform(0.6, 1.1)), cv::Scalar(level));
       }
       sheath.circle(here.p, w * (0.9 + 1.2 * frac), cv::Scalar(200.0));
       l += w * rng.uniform(0.6, 1.6) * (1.0 + 0.5 * frac);
@@ -178,8 +180,9 @@ void draw_splash(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
   }
   // Mist: a patchy, translucent white-grey veil over the ground.
   syn::Canvas mist(roi);
+  const double mist_angle_deg = angle_deg + rng.uniform(-8.0, 8.0);  // one draw per statement
   mist.ellipse(c, {0.9 * major * rng.uniform(0.95, 1.05), 0.9 * minor * rng.uniform(0.95, 1.05)},
-               angle_deg + rng.uniform(-8.0, 8.0));
+               mist_angle_deg);
   cv::Mat veil = mist.field(0.3 * minor);
   const cv::Mat patches = syn::smooth_noise(roi.size(), std::max(2.0, minor / 3.0), rng);
   veil = veil.mul(0.65 + 0.35 * patches);
@@ -197,8 +200,9 @@ void draw_splash(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
     const double a = rng.uniform(0.0, kTwoPi);
     const double d = radius_m * std::pow(rng.uniform(0.0, 1.0), 0.7);
     const Eigen::Vector2d offset = jacobian * Eigen::Vector2d(d * std::cos(a), d * std::sin(a));
+    const double level = 255.0 * rng.uniform(0.25, 0.6);  // one draw per statement
     spray.circle(c + cv::Point2d(offset.x(), offset.y()), drop * rng.uniform(0.5, 1.3),
-                 cv::Scalar(255.0 * rng.uniform(0.25, 0.6)));
+                 cv::Scalar(level));
   }
   syn::blend_colour(frame, roi, spray.field(0.0), {226.0F, 228.0F, 228.0F}, 1.0F);
 }
