@@ -104,7 +104,8 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   if (options.aim_map) controller.aim_map() = *options.aim_map;
 
   IncidentReport report;
-  const double alarm_s = scenario.alarm.at_s.value_or(0.0);
+  // One incident: the first alarm's.
+  const double alarm_s = scenario.alarms.empty() ? 0.0 : scenario.alarms.front().at_s;
   const double radius_m = config.limits.monitoring_radius_m;
   std::vector<FireTally> tallies(scenario.fires.size());
   report.fires.resize(scenario.fires.size());
@@ -292,7 +293,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
       });
   const bool any_burning = std::any_of(world.fires().begin(), world.fires().end(),
                                        [](const sim::FireTruth& fire) { return fire.burning; });
-  if (!scenario.alarm.at_s) {
+  if (scenario.alarms.empty()) {
     report.outcome = "no_alarm";
   } else if (controller.state() == control::SupervisorState::fault) {
     report.outcome = "fault";

@@ -173,6 +173,20 @@ std::vector<TableReader> TableReader::table_array(std::string_view key) {
   return tables;
 }
 
+std::vector<TableReader> TableReader::table_or_array(std::string_view key) {
+  const toml::node* node = table_->get(key);
+  if (node != nullptr && node->is_table()) {
+    std::vector<TableReader> one;
+    if (std::optional<TableReader> table = optional_table(key)) one.push_back(std::move(*table));
+    return one;
+  }
+  if (node == nullptr || node->is_array_of_tables()) return table_array(key);
+  report(key, "must be a table ([" + key_path(key) + "]) or an array of tables ([[" +
+                  key_path(key) + "]])");
+  take(key);
+  return {};
+}
+
 std::optional<double> TableReader::read_number(std::string_view key, const NumberRange& range) {
   const toml::node* node = take(key);
   if (node == nullptr) return std::nullopt;

@@ -221,8 +221,10 @@ void SimWorld::clear(FaultKind kind) {
 }
 
 bool SimWorld::alarm_line_active(double t_s) const {
-  const bool raised = scenario_.alarm.at_s && t_s >= *scenario_.alarm.at_s &&
-                      (!scenario_.alarm.clear_s || t_s < *scenario_.alarm.clear_s);
+  const bool raised = std::any_of(
+      scenario_.alarms.begin(), scenario_.alarms.end(), [t_s](const ScenarioAlarm& alarm) {
+        return t_s >= alarm.at_s && (!alarm.clear_s || t_s < *alarm.clear_s);
+      });
   const ScenarioFault* chatter = active_fault(FaultKind::alarm_chatter, t_s);
   if (!chatter) return raised;
   // A bouncing contact: the other level first, then back, every toggle_s.

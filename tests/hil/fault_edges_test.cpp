@@ -121,7 +121,7 @@ TEST(FaultEdges, AFilterJammedMidTravelIsAFaultOnceTheTravelIsOverdue) {
 TEST(FaultEdges, ChatterHoldsTheAlarmUntilARealClearingOutlastsTheDebounce) {
   static constexpr double kPanelClearsS = 5.0;  // 0.37 s into the chatter
   constexpr double kChatterS = 0.8;
-  Incident incident([](sim::Scenario& scenario) { scenario.alarm.clear_s = kPanelClearsS; });
+  Incident incident([](sim::Scenario& scenario) { scenario.alarms.at(0).clear_s = kPanelClearsS; });
   ASSERT_TRUE(incident.step_until(
       [&] { return incident.controller().state() == SupervisorState::spray_track; }, 30.0));
   ASSERT_LT(incident.world().now_s(), kPanelClearsS - 0.2) << "the scenario has changed";

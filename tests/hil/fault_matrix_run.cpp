@@ -314,8 +314,8 @@ class CellScript {
 
 sim::Scenario matrix_scenario(const Cell& cell) {
   sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "fault_matrix.toml");
-  if (cell.where == Where::maintenance) scenario.alarm.at_s = kMaintenanceAlarmS;
-  if (cell.where == Where::test_shots) scenario.alarm.at_s = kTestShotsAlarmS;
+  if (cell.where == Where::maintenance) scenario.alarms.at(0).at_s = kMaintenanceAlarmS;
+  if (cell.where == Where::test_shots) scenario.alarms.at(0).at_s = kTestShotsAlarmS;
   return scenario;
 }
 

@@ -187,7 +187,7 @@ TEST(HilFailOperational, ACameraStallKeepsTheWaterOnForTheConfiguredTimeOnly) {
 TEST(HilIncidentEnd, TheAlarmClearingStopsTheWaterOrLetsTheFireBeFinished) {
   sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "fault_camera_stall.toml");
   scenario.faults.clear();
-  scenario.alarm.clear_s = 30.0;
+  scenario.alarms.at(0).clear_s = 30.0;
   FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
 
   const IncidentReport stopped = run_incident(config, scenario);

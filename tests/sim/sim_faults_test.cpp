@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -66,11 +69,26 @@ TEST(SimFaults, AJamMidTravelLeavesTheFilterBetweenPositions) {
   EXPECT_NEAR(world.faults()[0].at_s, 0.1, 0.003);
 }
 
+// Each of a scenario's alarms raises the line from its at_s to its clear_s.
+TEST(SimFaults, TheAlarmLineFollowsEveryAlarmOfTheScenario) {
+  Scenario scenario;
+  scenario.duration_s = 100.0;
+  scenario.alarms = {{1.0, 2.0}, {5.0, 6.0}, {9.0, std::nullopt}};
+  SimWorld world(scenario, robot(), SimWiring{});
+  const std::vector<std::pair<double, bool>> expected{{0.5, false}, {1.5, true},  {3.0, false},
+                                                      {5.5, true},  {7.0, false}, {9.5, true},
+                                                      {50.0, true}};
+  for (const auto& [t_s, raised] : expected) {
+    world.advance_to(t_s);
+    EXPECT_EQ(world.devices().fire_alarm.read().high, raised) << "at " << t_s << " s";
+  }
+}
+
 // Chatter flips the line to the other level and back every toggle_s, from
 // the injection; cleared, the line shows the panel's true level again.
 TEST(SimFaults, AlarmChatterTogglesTheLineEveryToggleTime) {
   Scenario scenario;
-  scenario.alarm.at_s = 0.5;
+  scenario.alarms = {{0.5, std::nullopt}};
   SimWorld world(scenario, robot(), SimWiring{});
   world.advance_to(1.0);
   ASSERT_TRUE(world.devices().fire_alarm.read().high);

@@ -66,6 +66,9 @@ class TableReader {
   std::optional<TableReader> optional_table(std::string_view key);
   // Every table of an array of tables ([[key]]); none is fine.
   std::vector<TableReader> table_array(std::string_view key);
+  // One table ([key]) or an array of them ([[key]]): where a file usually
+  // needs one and sometimes several.
+  std::vector<TableReader> table_or_array(std::string_view key);
 
   bool has(std::string_view key) const;
 

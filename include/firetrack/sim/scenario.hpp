@@ -49,9 +49,10 @@ struct ScenarioWater {
   double nozzle_velocity_coefficient = 0.97;
 };
 
+// One raising of the fire-alarm panel's relay.
 struct ScenarioAlarm {
-  std::optional<double> at_s;     // no alarm when absent
-  std::optional<double> clear_s;  // the panel resets the alarm
+  double at_s = 0.0;
+  std::optional<double> clear_s;  // the panel resets the alarm; absent: never
 };
 
 struct ScenarioFire {
@@ -111,7 +112,9 @@ struct Scenario {
   ScenarioRobot robot;
   ScenarioCamera camera;
   ScenarioWater water;
-  ScenarioAlarm alarm;
+  // In time order, each cleared before the next is raised; none: the
+  // controller is never called out.
+  std::vector<ScenarioAlarm> alarms;
   std::vector<ScenarioFire> fires;
   std::vector<ScenarioDistractor> distractors;
   std::vector<ScenarioFault> faults;

@@ -24,6 +24,11 @@ constexpr std::chrono::minutes kLogSummaryPeriod{10};
 constexpr std::chrono::milliseconds kStopDeadline{600};
 // The window of the cycle-time figures: a minute at 25 fps.
 constexpr std::size_t kCycleWindow = 1500;
+// On the simulated world, the cycle-time figures of each simulated hour go
+// to the log too (the soak run reads them; docs/reliability.md): an hour at
+// 25 fps, and room for a faster camera.
+constexpr double kSimulatedHourS = 3600.0;
+constexpr std::size_t kSimulatedHourWindow = 4 * 90000;
 
 double budget_us(const FiretrackConfig& config) {
   const double budget_ms = config.daemon.cycle_budget_ms > 0.0
@@ -75,6 +80,24 @@ void Daemon::pace_simulation() {
   std::this_thread::sleep_until(due);
 }
 
+void Daemon::log_simulated_hour(double work_us) {
+  const sim::SimWorld* world = devices_.world();
+  if (!world) return;
+  if (!simulated_hour_stats_) {
+    simulated_hour_stats_.emplace(cycle_stats_.budget_us(), kSimulatedHourWindow);
+  }
+  simulated_hour_stats_->record(work_us);
+  if (world->now_s() < next_simulated_hour_s_) return;
+  const CycleSummary hour = simulated_hour_stats_->summary();
+  spdlog::info(
+      "simulated hour {:.0f}: cycle time p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us over {} "
+      "cycles; {} incidents since start",
+      next_simulated_hour_s_ / kSimulatedHourS, hour.p50_us, hour.p99_us, hour.max_us,
+      hour.cycles, status_.incidents);
+  next_simulated_hour_s_ += kSimulatedHourS;
+  simulated_hour_stats_.emplace(cycle_stats_.budget_us(), kSimulatedHourWindow);
+}
+
 void Daemon::track_incident() {
   const bool idle = controller_.state() == control::SupervisorState::idle;
   if (!status_.in_incident && controller_.status().alarm && !idle) {
@@ -107,6 +130,7 @@ int Daemon::run(DaemonSignals& signals) {
     }
     controller_.step();
     cycle_stats_.record(controller_.status().last_cycle_ms * 1000.0);
+    log_simulated_hour(controller_.status().last_cycle_ms * 1000.0);
     notifier.progress(controller_.state());
 
     const auto& transitions = controller_.transitions();

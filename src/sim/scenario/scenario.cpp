@@ -18,7 +18,8 @@ using config::TomlDocument;
 // Plausibility bounds (docs/simulator.md lists them): wide enough for any
 // incident worth simulating, tight enough to catch a unit mistake
 // (milliseconds for seconds, radians for degrees, kPa for MPa).
-constexpr double kMaxDurationS = 3600.0;
+// A week: long enough for a soak run (docs/reliability.md).
+constexpr double kMaxDurationS = 7.0 * 24.0 * 3600.0;
 constexpr double kMaxCoordinateM = 500.0;
 constexpr double kMaxInstallErrorDeg = 10.0;
 constexpr long long kMinImageSidePx = 64;
@@ -157,18 +158,30 @@ void read_water(TableReader& table, ScenarioWater& water) {
 }
 
 void read_alarm(TableReader& table, Reading& reading) {
-  ScenarioAlarm& alarm = reading.scenario.alarm;
-  alarm.at_s = table.optional_number("at_s", kTimeRange);
-  alarm.clear_s = table.optional_number("clear_s", kTimeRange);
-  if (alarm.at_s) check_before_end(table, "at_s", *alarm.at_s, reading);
-  if (alarm.clear_s) check_before_end(table, "clear_s", *alarm.clear_s, reading);
+  const std::optional<double> at_s = table.optional_number("at_s", kTimeRange);
+  const std::optional<double> clear_s = table.optional_number("clear_s", kTimeRange);
+  if (at_s) check_before_end(table, "at_s", *at_s, reading);
+  if (clear_s) check_before_end(table, "clear_s", *clear_s, reading);
   // A wrong at_s has been reported already; only a missing one is news.
-  if (alarm.clear_s && !table.has("at_s")) {
+  if (clear_s && !table.has("at_s")) {
     table.report("clear_s", "needs at_s: there is no alarm to clear");
-  } else if (alarm.at_s && alarm.clear_s && !(*alarm.clear_s > *alarm.at_s)) {
+  } else if (at_s && clear_s && !(*clear_s > *at_s)) {
     table.report("clear_s", "must be later than at_s");
   }
   table.reject_unknown_keys();
+  // An [alarm] without at_s is no alarm (as with no [alarm] at all).
+  if (!at_s) return;
+  std::vector<ScenarioAlarm>& alarms = reading.scenario.alarms;
+  if (!alarms.empty()) {
+    const ScenarioAlarm& previous = alarms.back();
+    if (!previous.clear_s) {
+      table.report("at_s", "the alarm before it is never cleared (give it clear_s)");
+    } else if (!(*at_s > *previous.clear_s)) {
+      table.report("at_s", "must be later than the clear_s of the alarm before it (" +
+                               format_seconds(*previous.clear_s) + " s)");
+    }
+  }
+  alarms.push_back({*at_s, clear_s});
 }
 
 ScenarioFire read_fire(TableReader& table, const Reading& reading) {
@@ -242,7 +255,7 @@ Scenario read_root(TableReader& root) {
   if (auto robot = root.optional_table("robot")) read_robot(*robot, scenario.robot);
   if (auto camera = root.optional_table("camera")) read_camera(*camera, scenario.camera);
   if (auto water = root.optional_table("water")) read_water(*water, scenario.water);
-  if (auto alarm = root.optional_table("alarm")) read_alarm(*alarm, reading);
+  for (TableReader& alarm : root.table_or_array("alarm")) read_alarm(alarm, reading);
   for (TableReader& fire : root.table_array("fire")) {
     scenario.fires.push_back(read_fire(fire, reading));
   }

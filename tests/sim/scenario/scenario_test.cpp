@@ -140,8 +140,9 @@ TEST(ScenarioLoading, FullScenarioParsesIntoExactlyTheValuesWritten) {
   EXPECT_DOUBLE_EQ(s.water.drag_per_m, 0.02);
   EXPECT_DOUBLE_EQ(s.water.nozzle_velocity_coefficient, 0.95);
 
-  EXPECT_EQ(s.alarm.at_s, 1.5);
-  EXPECT_EQ(s.alarm.clear_s, 250.0);
+  ASSERT_EQ(s.alarms.size(), 1u);
+  EXPECT_EQ(s.alarms[0].at_s, 1.5);
+  EXPECT_EQ(s.alarms[0].clear_s, 250.0);
 
   ASSERT_EQ(s.fires.size(), 2u);
   EXPECT_DOUBLE_EQ(s.fires[0].x_m, 35.0);
@@ -194,8 +195,7 @@ TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
   EXPECT_EQ(s.water.wind_mps, defaults.water.wind_mps);
   EXPECT_EQ(s.water.drag_per_m, defaults.water.drag_per_m);
   EXPECT_EQ(s.water.nozzle_velocity_coefficient, defaults.water.nozzle_velocity_coefficient);
-  EXPECT_FALSE(s.alarm.at_s.has_value());
-  EXPECT_FALSE(s.alarm.clear_s.has_value());
+  EXPECT_TRUE(s.alarms.empty());
   EXPECT_TRUE(s.fires.empty());
   EXPECT_TRUE(s.distractors.empty());
   EXPECT_TRUE(s.faults.empty());
@@ -215,8 +215,9 @@ TEST(ScenarioLoading, EntriesGivenOnlyTheirRequiredKeysTakeDefaults) {
   const firetrack::sim::ScenarioFire fire_defaults;
   const firetrack::sim::ScenarioDistractor distractor_defaults;
   const firetrack::sim::ScenarioFault fault_defaults;
-  EXPECT_EQ(s.alarm.at_s, 2.0);
-  EXPECT_FALSE(s.alarm.clear_s.has_value());
+  ASSERT_EQ(s.alarms.size(), 1u);
+  EXPECT_EQ(s.alarms[0].at_s, 2.0);
+  EXPECT_FALSE(s.alarms[0].clear_s.has_value());
   ASSERT_EQ(s.fires.size(), 1u);
   EXPECT_EQ(s.fires[0].diameter_m, fire_defaults.diameter_m);
   EXPECT_EQ(s.fires[0].start_s, fire_defaults.start_s);
@@ -315,7 +316,7 @@ TEST(ScenarioErrors, OutOfRangeValueSaysTheRangeAndTheValue) {
               HasSubstr("s.toml:24: water.pressure_mpa: must be at least 0.05 and at most 5 "
                         "(got 800)"));
   EXPECT_THAT(message_of(replaced(kFull, "duration_s = 300.0", "duration_s = 0")),
-              HasSubstr("s.toml:1: duration_s: must be greater than 0 and at most 3600 (got 0)"));
+              HasSubstr("s.toml:1: duration_s: must be greater than 0 and at most 604800 (got 0)"));
   EXPECT_THAT(message_of(replaced(kFull, "seed = 42", "seed = -1")),
               HasSubstr("s.toml:2: seed: must be at least 0"));
   EXPECT_THAT(message_of(replaced(kFull, "x_m = 35.0", "x_m = 35000.0")),
@@ -364,6 +365,37 @@ TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
               HasSubstr("s.toml:33: alarm.clear_s: must be later than at_s"));
 }
 
+// A site's day: the panel raised and reset several times ([[alarm]]).
+TEST(ScenarioLoading, SeveralAlarmsAreReadInTheirOrder) {
+  const Scenario s = parse_scenario(
+      "duration_s = 7200\n"
+      "[[alarm]]\nat_s = 10\nclear_s = 600\n"
+      "[[alarm]]\nat_s = 3600\nclear_s = 4200\n"
+      "[[alarm]]\nat_s = 7000\n",
+      "s.toml");
+  ASSERT_EQ(s.alarms.size(), 3u);
+  EXPECT_EQ(s.alarms[0].at_s, 10.0);
+  EXPECT_EQ(s.alarms[0].clear_s, 600.0);
+  EXPECT_EQ(s.alarms[1].at_s, 3600.0);
+  EXPECT_EQ(s.alarms[1].clear_s, 4200.0);
+  EXPECT_EQ(s.alarms[2].at_s, 7000.0);
+  EXPECT_FALSE(s.alarms[2].clear_s.has_value());
+}
+
+TEST(ScenarioErrors, AnAlarmRaisedBeforeTheOneBeforeItClearedIsRefused) {
+  EXPECT_THAT(message_of("duration_s = 900\n"
+                         "[[alarm]]\nat_s = 10\nclear_s = 600\n"
+                         "[[alarm]]\nat_s = 500\n"),
+              HasSubstr("s.toml:6: alarm[1].at_s: must be later than the clear_s of the alarm "
+                        "before it (600 s)"));
+  EXPECT_THAT(message_of("duration_s = 900\n"
+                         "[[alarm]]\nat_s = 10\n"
+                         "[[alarm]]\nat_s = 500\n"),
+              HasSubstr("s.toml:5: alarm[1].at_s: the alarm before it is never cleared"));
+  EXPECT_THAT(message_of("alarm = 5\n"),
+              HasSubstr("s.toml:1: alarm: must be a table ([alarm]) or an array of tables"));
+}
+
 TEST(ScenarioErrors, AlarmClearedWithoutBeingRaisedIsRefused) {
   EXPECT_THAT(message_of(replaced(kFull, "at_s = 1.5\n", "")),
               HasSubstr("s.toml:32: alarm.clear_s: needs at_s"));
@@ -379,8 +411,8 @@ TEST(ScenarioErrors, EventsAfterTheEndAreRefused) {
 }
 
 TEST(ScenarioErrors, AWrongDurationIsReportedOnceWithoutEchoes) {
-  // 300 s would have been 300 ms: the fault at 40 s is not blamed for it.
-  const ConfigError error = error_of(replaced(kFull, "duration_s = 300.0", "duration_s = 300000"));
+  // 300 s written as microseconds: the fault at 40 s is not blamed for it.
+  const ConfigError error = error_of(replaced(kFull, "duration_s = 300.0", "duration_s = 3000000"));
   ASSERT_EQ(error.issues().size(), 1u) << error.what();
   EXPECT_EQ(error.issues()[0].key, "duration_s");
 }
@@ -514,7 +546,8 @@ TEST(ScenarioFiles, PaperScenariosAreThePapersLayout) {
     const Scenario s = load_scenario(scenarios_dir() / file);
     EXPECT_EQ(s.robot.height_m, 25.0);
     EXPECT_EQ(s.duration_s, 120.0);
-    EXPECT_EQ(s.alarm.at_s, 1.0);
+    ASSERT_EQ(s.alarms.size(), 1u);
+    EXPECT_EQ(s.alarms[0].at_s, 1.0);
     EXPECT_EQ(s.camera.width, 640);
     EXPECT_EQ(s.camera.height, 360);
     ASSERT_EQ(s.fires.size(), 1u);

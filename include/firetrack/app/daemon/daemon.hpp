@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "firetrack/app/config.hpp"
@@ -66,6 +67,7 @@ class Daemon {
   void pace_simulation();
   void apply_scheduling();
   void track_incident();
+  void log_simulated_hour(double work_us);
 
   const FiretrackConfig& config_;
   DeviceSet& devices_;
@@ -77,6 +79,9 @@ class Daemon {
   std::vector<CycleObserver*> observers_;
   std::chrono::steady_clock::time_point started_;
   bool incident_ended_ = false;
+  // The simulated world only: this simulated hour's cycles.
+  std::optional<CycleStats> simulated_hour_stats_;
+  double next_simulated_hour_s_ = 3600.0;
 };
 
 }  // namespace firetrack::app
