@@ -43,7 +43,7 @@ using namespace std::chrono_literals;
 using firetrack::testing_support::ChildProcess;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kStatusRegisters = 45;
+constexpr int kStatusRegisters = 46;
 
 struct Counts {
   std::atomic<std::uint64_t> requests{0};

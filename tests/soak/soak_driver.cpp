@@ -49,7 +49,7 @@ using namespace std::chrono_literals;
 using firetrack::testing_support::ChildProcess;
 using firetrack::testing_support::text_of;
 
-constexpr int kStatusRegisters = 45;
+constexpr int kStatusRegisters = 46;
 // A burning fire's lead on its alarm: the detector has seen it first.
 constexpr double kFireLeadS = 30.0;
 // Where fires may be: inside config/sim.toml's monitoring radius (65 m),

@@ -43,6 +43,12 @@ void fill_status_snapshot(const control::ControllerStatus& status, const LoopFig
   snapshot.heartbeat = status.cycles;
   snapshot.state = state_code(status.state);
   snapshot.fault_bits = status.fault ? fault_bit(*status.fault) : 0;
+  snapshot.faults_present_bits = 0;
+  for (std::size_t reason = 0; reason < status.faults_present.size(); ++reason) {
+    if (status.faults_present.test(reason)) {
+      snapshot.faults_present_bits |= fault_bit(static_cast<control::TransitionReason>(reason));
+    }
+  }
   snapshot.alarm = status.alarm;
   snapshot.estop = status.estop;
   snapshot.maintenance = status.state == SupervisorState::maintenance;

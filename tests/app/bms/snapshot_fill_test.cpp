@@ -176,6 +176,20 @@ TEST(SnapshotFill, OneDistinctFaultBitPerFaultReason) {
   fill_status_snapshot(status, {}, snapshot);
   EXPECT_EQ(snapshot.state, StateCode::fault);
   EXPECT_EQ(snapshot.fault_bits, 1U << 6);
+  EXPECT_EQ(snapshot.faults_present_bits, 0) << "no cause present";
+
+  // The robot held by the e-stop, the camera stalled and the flow gone as
+  // well: register 5 names the first, register 45 every cause present.
+  status.fault = TransitionReason::estop;
+  status.faults_present.set(static_cast<std::size_t>(TransitionReason::estop));
+  status.faults_present.set(static_cast<std::size_t>(TransitionReason::camera_stall));
+  status.faults_present.set(static_cast<std::size_t>(TransitionReason::flow_lost));
+  fill_status_snapshot(status, {}, snapshot);
+  EXPECT_EQ(snapshot.fault_bits, 1U << 0);
+  EXPECT_EQ(snapshot.faults_present_bits, (1U << 0) | (1U << 1) | (1U << 7));
+  const StatusRegisters registers = encode_status_registers(snapshot);
+  EXPECT_EQ(registers[reg::fault_bits], 1U << 0);
+  EXPECT_EQ(registers[reg::faults_present], (1U << 0) | (1U << 1) | (1U << 7));
 }
 
 TEST(RegisterMap, PacksWordsHighFirstAndSignsAsTwosComplement) {

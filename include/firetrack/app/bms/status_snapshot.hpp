@@ -62,6 +62,9 @@ struct StatusSnapshot {
   std::uint64_t heartbeat = 0;  // control cycles so far; the map carries its low 32 bits
   StateCode state = StateCode::idle;
   std::uint16_t fault_bits = 0;  // fault_bit(reason) for the fault that holds the robot
+  // Every fault whose cause is present now, the same bits: what must clear
+  // before a reset can succeed.
+  std::uint16_t faults_present_bits = 0;
   bool alarm = false;            // the fire alarm input, debounced, as its meaning
   bool estop = false;            // the emergency stop input, debounced, as its meaning
   bool maintenance = false;      // in maintenance (inhibited)
