@@ -65,9 +65,9 @@ struct StatusSnapshot {
   // Every fault whose cause is present now, the same bits: what must clear
   // before a reset can succeed.
   std::uint16_t faults_present_bits = 0;
-  bool alarm = false;            // the fire alarm input, debounced, as its meaning
-  bool estop = false;            // the emergency stop input, debounced, as its meaning
-  bool maintenance = false;      // in maintenance (inhibited)
+  bool alarm = false;        // the fire alarm input, debounced, as its meaning
+  bool estop = false;        // the emergency stop input, debounced, as its meaning
+  bool maintenance = false;  // in maintenance (inhibited)
   bool valve_open = false;
   bool pump_on = false;
   bool water_flow = false;
