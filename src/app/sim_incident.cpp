@@ -196,6 +196,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
       }
     }
 
+    reported_transitions = std::max(reported_transitions, controller.transitions().first());
     for (; reported_transitions < controller.transitions().size(); ++reported_transitions) {
       const control::TransitionRecord& record = controller.transitions()[reported_transitions];
       TransitionReport transition{hal::seconds(record.at.time_since_epoch()) - alarm_s,

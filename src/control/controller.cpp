@@ -282,7 +282,7 @@ bool Controller::transition(SupervisorState to, TransitionReason reason, std::st
                    std::string(name(reason)) + (detail.empty() ? "" : ": " + detail));
   }
   const hal::Timestamp now = devices_.clock.now();
-  transitions_.push_back({now, from, to, reason, std::move(detail)});
+  transitions_.push({now, from, to, reason, std::move(detail)});
   status_.state = to;
   state_since_ = now;
   if (to == SupervisorState::fault) {

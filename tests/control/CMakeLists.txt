@@ -5,3 +5,5 @@ firetrack_add_test(control_safety_test SOURCES controller_safety_test.cpp
                    LIBRARIES firetrack_control firetrack_app)
 firetrack_add_test(control_aim_map_test SOURCES aim_map_test.cpp
                    LIBRARIES firetrack_control firetrack_app)
+firetrack_add_test(control_transition_log_test SOURCES transition_log_test.cpp
+                   LIBRARIES firetrack_control)

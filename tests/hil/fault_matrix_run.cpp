@@ -157,7 +157,7 @@ class CellScript {
   }
 
   void finish(const control::Controller& controller, const sim::SimWorld& world) {
-    run_.transitions = controller.transitions();
+    run_.transitions.assign(controller.transitions().begin(), controller.transitions().end());
     run_.test_shots = controller.test_shots();
     run_.end_s = world.now_s();
     phase_ = Phase::done;

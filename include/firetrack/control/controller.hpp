@@ -19,6 +19,7 @@
 #include "firetrack/control/scan_planner.hpp"
 #include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/control/test_shots.hpp"
+#include "firetrack/control/transition_log.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
 #include "firetrack/geometry/localisation.hpp"
@@ -34,14 +35,6 @@ struct ControlModel {
   const geometry::GroundLocaliser& localiser;
   const geometry::AimSolver& aim_solver;
   const geometry::JetBallistics& jet;
-};
-
-struct TransitionRecord {
-  hal::Timestamp at;
-  SupervisorState from;
-  SupervisorState to;
-  TransitionReason reason;
-  std::string detail;
 };
 
 // A fire the controller has confirmed (inside the radius or not).
@@ -107,7 +100,7 @@ class Controller {
 
   SupervisorState state() const { return status_.state; }
   const ControllerStatus& status() const { return status_; }
-  const std::vector<TransitionRecord>& transitions() const { return transitions_; }
+  const TransitionLog& transitions() const { return transitions_; }
   const std::vector<KnownFire>& fires() const { return fires_; }
   const ScanPlan& scan_plan() const { return plan_; }
   // The last detections, for recording and a live view: the jet on the last
@@ -223,7 +216,7 @@ class Controller {
   DebouncedInput estop_;
   DebouncedInput flow_;
   ControllerStatus status_;
-  std::vector<TransitionRecord> transitions_;
+  TransitionLog transitions_;
   std::vector<KnownFire> fires_;
   struct IgnoredPlace {
     Eigen::Vector2d ground_m;

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <thread>
@@ -92,8 +93,8 @@ void Daemon::log_simulated_hour(double work_us) {
   spdlog::info(
       "simulated hour {:.0f}: cycle time p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us over {} "
       "cycles; {} incidents since start",
-      next_simulated_hour_s_ / kSimulatedHourS, hour.p50_us, hour.p99_us, hour.max_us,
-      hour.cycles, status_.incidents);
+      next_simulated_hour_s_ / kSimulatedHourS, hour.p50_us, hour.p99_us, hour.max_us, hour.cycles,
+      status_.incidents);
   next_simulated_hour_s_ += kSimulatedHourS;
   simulated_hour_stats_.emplace(cycle_stats_.budget_us(), kSimulatedHourWindow);
 }
@@ -134,6 +135,7 @@ int Daemon::run(DaemonSignals& signals) {
     notifier.progress(controller_.state());
 
     const auto& transitions = controller_.transitions();
+    transitions_logged = std::max(transitions_logged, transitions.first());
     for (; transitions_logged < transitions.size(); ++transitions_logged) {
       const control::TransitionRecord& record = transitions[transitions_logged];
       const bool fault = record.to == control::SupervisorState::fault;

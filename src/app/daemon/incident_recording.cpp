@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <opencv2/core.hpp>
 
 namespace firetrack::app {
@@ -50,7 +51,8 @@ records::SnapshotMarks marks_of(const control::Controller& controller, const hal
 
 std::string outcome_of(const control::Controller& controller, std::size_t first_transition) {
   const auto& transitions = controller.transitions();
-  for (std::size_t i = first_transition; i < transitions.size(); ++i) {
+  for (std::size_t i = std::max(first_transition, transitions.first()); i < transitions.size();
+       ++i) {
     if (transitions[i].to == control::SupervisorState::fault) return "fault";
   }
   bool any = false;
@@ -88,6 +90,7 @@ void IncidentRecording::begin(const control::Controller& controller, hal::Timest
 
 void IncidentRecording::record_transitions(const control::Controller& controller) {
   const auto& transitions = controller.transitions();
+  transitions_seen_ = std::max(transitions_seen_, transitions.first());
   for (; transitions_seen_ < transitions.size(); ++transitions_seen_) {
     const control::TransitionRecord& record = transitions[transitions_seen_];
     log_.event("transition", {{"from", control::name(record.from)},
@@ -190,7 +193,8 @@ void IncidentRecording::end(const control::Controller& controller, const std::st
   }
   json faults = json::array();
   const auto& transitions = controller.transitions();
-  for (std::size_t i = incident_first_transition_; i < transitions.size(); ++i) {
+  for (std::size_t i = std::max(incident_first_transition_, transitions.first());
+       i < transitions.size(); ++i) {
     if (control::is_fault_reason(transitions[i].reason)) {
       faults.push_back(
           {{"reason", control::name(transitions[i].reason)}, {"detail", transitions[i].detail}});

@@ -58,16 +58,16 @@ void copy_frame(const control::Controller& controller, CycleCopy& copy) {
 
 void copy_timeline(const control::Controller& controller,
                    std::vector<control::TransitionRecord>& timeline) {
-  const std::vector<control::TransitionRecord>& all = controller.transitions();
-  std::size_t first = 0;
-  for (std::size_t i = all.size(); i-- > 0;) {
+  const control::TransitionLog& all = controller.transitions();
+  std::size_t first = all.first();
+  for (std::size_t i = all.size(); i-- > all.first();) {
     if (all[i].reason == control::TransitionReason::alarm_raised) {
       first = i;
       break;
     }
   }
   if (all.size() - first > kMaxTimelineEntries) first = all.size() - kMaxTimelineEntries;
-  timeline.assign(all.begin() + static_cast<std::ptrdiff_t>(first), all.end());
+  timeline.assign(all.begin() + static_cast<std::ptrdiff_t>(first - all.first()), all.end());
 }
 
 }  // namespace firetrack::app::liveview
