@@ -2,8 +2,8 @@
 # (issue 8; docs/reliability.md). The full run (60 s twice, 32 clients) is
 # tools/load-test.sh; ctest runs a short one, label load.
 add_executable(firetrack-load load_driver.cpp)
-target_link_libraries(firetrack-load PRIVATE firetrack_test_support CLI11::CLI11
-                                             nlohmann_json::nlohmann_json PkgConfig::MODBUS
+target_link_libraries(firetrack-load PRIVATE firetrack_test_support firetrack_status_poller CLI11::CLI11
+                                             nlohmann_json::nlohmann_json
                                              firetrack_warnings)
 set_target_properties(firetrack-load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(firetrack-load firetrackd)

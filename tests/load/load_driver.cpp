@@ -9,7 +9,6 @@
 // --p99-tolerance of the unloaded one. One JSON object on stdout.
 
 #include <arpa/inet.h>
-#include <modbus/modbus.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <sys/socket.h>
@@ -36,6 +35,7 @@
 #include "child_process.hpp"
 #include "run_process.hpp"
 #include "sim_daemon_config.hpp"
+#include "status_poller.hpp"
 
 namespace {
 
@@ -43,41 +43,11 @@ using namespace std::chrono_literals;
 using firetrack::testing_support::ChildProcess;
 using Clock = std::chrono::steady_clock;
 
-constexpr int kStatusRegisters = 46;
-
 struct Counts {
-  std::atomic<std::uint64_t> requests{0};
-  std::atomic<std::uint64_t> answered{0};
-  std::atomic<std::uint64_t> failed{0};
+  firetrack::testing_support::StatusPolls polls;
   std::atomic<std::uint64_t> malformed_sent{0};
   std::atomic<std::uint64_t> half_open_closed_by_server{0};
 };
-
-void poll_status(int port, double rate_hz, const std::atomic<bool>& stop, Counts& counts) {
-  modbus_t* client = modbus_new_tcp("127.0.0.1", port);
-  modbus_set_response_timeout(client, 1, 0);
-  bool connected = modbus_connect(client) == 0;
-  const auto period =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
-  auto next = Clock::now();
-  std::uint16_t registers[kStatusRegisters];
-  while (!stop.load()) {
-    next += period;
-    std::this_thread::sleep_until(next);
-    counts.requests.fetch_add(1);
-    if (!connected) connected = modbus_connect(client) == 0;
-    if (connected &&
-        modbus_read_input_registers(client, 0, kStatusRegisters, registers) == kStatusRegisters) {
-      counts.answered.fetch_add(1);
-    } else {
-      counts.failed.fetch_add(1);
-      modbus_close(client);
-      connected = false;
-    }
-  }
-  modbus_close(client);
-  modbus_free(client);
-}
 
 int connect_raw(int port) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
@@ -263,7 +233,13 @@ int main(int argc, char** argv) {
   const RunResult loaded = run_daemon(config, records / "loaded", duration_s, [&] {
     std::vector<std::thread> clients;
     for (int i = 0; i < pollers; ++i) {
-      clients.emplace_back(poll_status, port, rate_hz, std::cref(stop), std::ref(counts));
+      clients.emplace_back([&] {
+        firetrack::testing_support::poll_status_block(
+            port,
+            std::chrono::duration_cast<std::chrono::nanoseconds>(
+                std::chrono::duration<double>(1.0 / rate_hz)),
+            stop, counts.polls);
+      });
     }
     for (int i = 0; i < malformed; ++i) {
       clients.emplace_back(send_malformed, port, std::cref(stop), std::ref(counts),
@@ -285,8 +261,9 @@ int main(int argc, char** argv) {
   if (!loaded.exited_cleanly || !loaded.p99_us) {
     problems.push_back("the loaded run did not end cleanly: " + loaded.log_tail);
   }
-  if (counts.failed.load() != 0) {
-    problems.push_back(std::to_string(counts.failed.load()) + " well-formed requests unanswered");
+  if (counts.polls.failed.load() != 0) {
+    problems.push_back(std::to_string(counts.polls.failed.load()) +
+                       " well-formed requests unanswered");
   }
   // Both runs stop at the same wall time; where the incident had not ended
   // by then, the run that got further may show one state more.
@@ -308,9 +285,9 @@ int main(int argc, char** argv) {
       {"duration_s", duration_s},
       {"pollers", pollers},
       {"rate_hz", rate_hz},
-      {"requests", counts.requests.load()},
-      {"answered", counts.answered.load()},
-      {"unanswered", counts.failed.load()},
+      {"requests", counts.polls.requests.load()},
+      {"answered", counts.polls.answered.load()},
+      {"unanswered", counts.polls.failed.load()},
       {"malformed_sent", counts.malformed_sent.load()},
       {"half_open_closed_by_server", counts.half_open_closed_by_server.load()},
       {"unloaded", to_json(unloaded)},

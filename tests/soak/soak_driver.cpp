@@ -16,7 +16,6 @@
 // quarter's, the first hour left out as warm-up). One JSON object on
 // stdout, one line per hour on stderr.
 
-#include <modbus/modbus.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +33,7 @@
 #include <optional>
 #include <random>
 #include <regex>
+#include <span>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -42,6 +42,7 @@
 #include "child_process.hpp"
 #include "run_process.hpp"
 #include "sim_daemon_config.hpp"
+#include "status_poller.hpp"
 
 namespace {
 
@@ -49,7 +50,6 @@ using namespace std::chrono_literals;
 using firetrack::testing_support::ChildProcess;
 using firetrack::testing_support::text_of;
 
-constexpr int kStatusRegisters = 46;
 // A burning fire's lead on its alarm: the detector has seen it first.
 constexpr double kFireLeadS = 30.0;
 // Where fires may be: inside config/sim.toml's monitoring radius (65 m),
@@ -125,34 +125,6 @@ std::optional<double> resident_mib(pid_t pid) {
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
   }
   return std::nullopt;
-}
-
-struct BmsCounts {
-  std::atomic<std::uint64_t> requests{0};
-  std::atomic<std::uint64_t> failed{0};
-  std::atomic<std::uint32_t> last_incidents{0};
-};
-
-void poll_bms(int port, const std::atomic<bool>& stop, BmsCounts& counts) {
-  modbus_t* client = modbus_new_tcp("127.0.0.1", port);
-  modbus_set_response_timeout(client, 2, 0);
-  bool connected = modbus_connect(client) == 0;
-  std::uint16_t registers[kStatusRegisters];
-  while (!stop.load()) {
-    std::this_thread::sleep_for(500ms);
-    counts.requests.fetch_add(1);
-    if (!connected) connected = modbus_connect(client) == 0;
-    if (connected &&
-        modbus_read_input_registers(client, 0, kStatusRegisters, registers) == kStatusRegisters) {
-      counts.last_incidents.store(static_cast<std::uint32_t>(registers[35]) << 16 | registers[36]);
-    } else {
-      counts.failed.fetch_add(1);
-      modbus_close(client);
-      connected = false;
-    }
-  }
-  modbus_close(client);
-  modbus_free(client);
 }
 
 struct Hour {
@@ -259,14 +231,20 @@ int main(int argc, char** argv) {
       {built_executable("firetrackd"), "--config", config.string(), "--records", records.string()});
   std::vector<Hour> hours;
   std::vector<std::string> problems;
-  BmsCounts bms;
+  StatusPolls bms;
+  std::atomic<std::uint32_t> bms_incidents{0};
   std::atomic<bool> stop_polling{false};
   std::vector<std::thread> pollers;
   if (!daemon.wait_for_line("BMS status server: Modbus TCP", 30s)) {
     problems.push_back("firetrackd did not start: " + daemon.standard_error());
   } else {
     for (int i = 0; i < 2; ++i)
-      pollers.emplace_back(poll_bms, port, std::cref(stop_polling), std::ref(bms));
+      pollers.emplace_back([&] {
+        poll_status_block(port, 500ms, stop_polling, bms, [&](std::span<const std::uint16_t> r) {
+          // Registers 35-36: incidents, uint32, high word first (docs/modbus.md).
+          bms_incidents.store(static_cast<std::uint32_t>(r[35]) << 16 | r[36]);
+        });
+      });
     static const std::regex hour_line(
         R"(simulated hour ([0-9]+): cycle time p50 ([0-9]+) us, p99 ([0-9]+) us, max ([0-9]+) us over ([0-9]+) cycles; ([0-9]+) incidents)");
     std::size_t lines_seen = 0;
@@ -372,7 +350,7 @@ int main(int argc, char** argv) {
       {"faults", faults},
       {"bms_requests", bms.requests.load()},
       {"bms_unanswered", bms.failed.load()},
-      {"bms_incidents", bms.last_incidents.load()},
+      {"bms_incidents", bms_incidents.load()},
       {"rss_growth_mib", rss_growth_mib},
       {"cycle_p50_drift", p50_drift},
       {"cycle_p99_drift", p99_drift},

@@ -5,6 +5,10 @@ target_include_directories(firetrack_test_support PUBLIC ${PROJECT_SOURCE_DIR}/t
 target_compile_definitions(firetrack_test_support PRIVATE FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}"
                                                           FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(firetrack_test_support PRIVATE firetrack_warnings)
+# The BMS client of firetrack-load and firetrack-soak.
+add_library(firetrack_status_poller STATIC ${PROJECT_SOURCE_DIR}/tests/support/status_poller.cpp)
+target_include_directories(firetrack_status_poller PUBLIC ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(firetrack_status_poller PUBLIC PkgConfig::MODBUS PRIVATE firetrack_warnings)
 
 firetrack_add_test(firetrack_tool_tests SOURCES calibrate_cli_test.cpp
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
