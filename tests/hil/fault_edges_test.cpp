@@ -13,6 +13,7 @@
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
+#include "sim_bench.hpp"
 
 namespace firetrack::hil {
 namespace {
@@ -23,57 +24,32 @@ using control::TransitionReason;
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
 // The controller on the matrix's incident.
-class Incident {
+class Incident : public SimBench {
  public:
   explicit Incident(const std::function<void(sim::Scenario&)>& change = {},
                     const std::function<void(app::FiretrackConfig&)>& configure = {})
-      : config_(config(configure)),
-        scenario_(scenario(change)),
-        world_(scenario_, config_.robot, app::sim_wiring(config_.control)),
-        model_(config_),
-        controller_(config_.control, {model_.localiser, model_.aim_solver, model_.jet},
-                    world_.devices()) {}
+      : SimBench(loaded_config(configure), loaded_scenario(change)) {}
 
-  // Steps until `done` holds or `limit_s` has passed; `each` sees every cycle.
-  bool step_until(const std::function<bool()>& done, double limit_s,
-                  const std::function<void()>& each = {}) {
-    const double until_s = world_.now_s() + limit_s;
-    while (world_.now_s() < until_s) {
-      controller_.step();
-      if (each) each();
-      if (done()) return true;
-    }
-    return false;
-  }
   std::optional<double> transition_at(TransitionReason reason, double after_s) const {
-    for (const control::TransitionRecord& record : controller_.transitions()) {
+    for (const control::TransitionRecord& record : controller().transitions()) {
       const double at_s = hal::seconds(record.at.time_since_epoch());
       if (record.reason == reason && at_s > after_s) return at_s;
     }
     return std::nullopt;
   }
 
-  app::FiretrackConfig& config() { return config_; }
-  sim::SimWorld& world() { return world_; }
-  control::Controller& controller() { return controller_; }
-
  private:
-  static app::FiretrackConfig config(const std::function<void(app::FiretrackConfig&)>& configure) {
+  static app::FiretrackConfig loaded_config(
+      const std::function<void(app::FiretrackConfig&)>& configure) {
     app::FiretrackConfig loaded = app::load_config(kSource / "config" / "sim.toml");
     if (configure) configure(loaded);
     return loaded;
   }
-  static sim::Scenario scenario(const std::function<void(sim::Scenario&)>& change) {
+  static sim::Scenario loaded_scenario(const std::function<void(sim::Scenario&)>& change) {
     sim::Scenario loaded = sim::load_scenario(kSource / "scenarios" / "fault_matrix.toml");
     if (change) change(loaded);
     return loaded;
   }
-
-  app::FiretrackConfig config_;
-  sim::Scenario scenario_;
-  sim::SimWorld world_;
-  app::GeometryModel model_;
-  control::Controller controller_;
 };
 
 sim::ScenarioFault fault_of(sim::FaultKind kind) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "firetrack/app/config.hpp"
@@ -21,6 +22,7 @@
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
+#include "sim_bench.hpp"
 
 namespace firetrack::app {
 namespace {
@@ -56,42 +58,13 @@ FiretrackConfig test_shot_config(const std::vector<double>& ranges_m = {20.0, 30
 }
 
 // The controller on the simulated world, put in maintenance.
-class Bench {
+class Bench : public hil::SimBench {
  public:
   Bench(FiretrackConfig config, const std::string& scenario)
-      : config_(std::move(config)),
-        scenario_(sim::parse_scenario(scenario, "test_shots_test")),
-        world_(scenario_, config_.robot, app::sim_wiring(config_.control)),
-        model_(config_),
-        controller_(config_.control, {model_.localiser, model_.aim_solver, model_.jet},
-                    world_.devices()) {
-    controller_.request_maintenance(true);
-    step_until([&] { return controller_.state() == control::SupervisorState::maintenance; }, 1.0);
+      : SimBench(std::move(config), sim::parse_scenario(scenario, "test_shots_test")) {
+    controller().request_maintenance(true);
+    step_until([&] { return controller().state() == control::SupervisorState::maintenance; }, 1.0);
   }
-
-  // Steps until `done` holds or `limit_s` of simulated time has passed;
-  // `each` sees every cycle. Returns whether `done` held.
-  bool step_until(const std::function<bool()>& done, double limit_s,
-                  const std::function<void()>& each = {}) {
-    const double until_s = world_.now_s() + limit_s;
-    while (world_.now_s() < until_s) {
-      controller_.step();
-      if (each) each();
-      if (done()) return true;
-    }
-    return false;
-  }
-
-  control::Controller& controller() { return controller_; }
-  sim::SimWorld& world() { return world_; }
-  const FiretrackConfig& config() const { return config_; }
-
- private:
-  FiretrackConfig config_;
-  sim::Scenario scenario_;
-  sim::SimWorld world_;
-  GeometryModel model_;
-  control::Controller controller_;
 };
 
 bool running(const control::Controller& controller) {
