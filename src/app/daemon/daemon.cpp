@@ -130,8 +130,9 @@ int Daemon::run(DaemonSignals& signals) {
           "the service to apply a new one");
     }
     controller_.step();
-    cycle_stats_.record(controller_.status().last_cycle_ms * 1000.0);
-    log_simulated_hour(controller_.status().last_cycle_ms * 1000.0);
+    const double work_us = controller_.status().last_cycle_ms * 1000.0;
+    cycle_stats_.record(work_us);
+    log_simulated_hour(work_us);
     notifier.progress(controller_.state());
 
     const auto& transitions = controller_.transitions();
