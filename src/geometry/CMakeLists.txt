@@ -5,6 +5,7 @@ add_library(firetrack_geometry
   ballistics.cpp
   camera_model.cpp
   compensation.cpp
+  compensation_breakpoints.cpp
   kinematics.cpp
   flame_base.cpp
   install_calibration.cpp

@@ -8,6 +8,7 @@ firetrack_add_test(firetrack_geometry_tests
     ballistics_test.cpp
     camera_model_test.cpp
     compensation_test.cpp
+    compensation_breakpoints_test.cpp
     flame_base_test.cpp
     kinematics_test.cpp
     localisation_failure_test.cpp

@@ -121,6 +121,57 @@ TEST(ShotsCli, FitsTheKnownSlopesAndWritesFragmentAndPlot) {
   std::filesystem::remove(plot);
 }
 
+TEST(ShotsCli, FitsTheBreakpointsWhereAsked) {
+  const auto shots = write_shots("knots.toml", 5.0, 70.0);
+  const ProcessResult result =
+      fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "0,38,47,55,60,65",
+           "--fit-breakpoints", "2,3"});
+  ASSERT_EQ(result.exit_status, 0) << result.standard_error;
+  const auto output = nlohmann::json::parse(result.standard_output);
+  const auto breakpoints = output.at("breakpoints_deg").get<std::vector<double>>();
+  ASSERT_EQ(breakpoints.size(), kBreakpointsDeg.size());
+  for (std::size_t i = 0; i < kBreakpointsDeg.size(); ++i) {
+    EXPECT_NEAR(breakpoints[i], kBreakpointsDeg[i], 0.05) << i;
+  }
+  const auto slopes = output.at("slopes").get<std::vector<double>>();
+  for (std::size_t i = 0; i < kSlopes.size(); ++i) EXPECT_NEAR(slopes[i], kSlopes[i], 1e-3) << i;
+  EXPECT_EQ(output.at("start_breakpoints_deg").get<std::vector<double>>(),
+            (std::vector<double>{0, 38, 47, 55, 60, 65}));
+  EXPECT_GT(output.at("start_rms_residual_deg").get<double>(),
+            100.0 * output.at("rms_residual_deg").get<double>());
+  std::filesystem::remove(shots);
+}
+
+TEST(ShotsCli, FitsEveryBreakpointButTheLastWithAll) {
+  const auto shots = write_shots("all_knots.toml", 5.0, 70.0);
+  const ProcessResult result =
+      fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "2,37,48,56,59,65",
+           "--fit-breakpoints", "all"});
+  ASSERT_EQ(result.exit_status, 0) << result.standard_error;
+  const auto breakpoints = nlohmann::json::parse(result.standard_output)
+                               .at("breakpoints_deg")
+                               .get<std::vector<double>>();
+  ASSERT_EQ(breakpoints.size(), kBreakpointsDeg.size());
+  for (std::size_t i = 1; i + 1 < kBreakpointsDeg.size(); ++i) {
+    EXPECT_NEAR(breakpoints[i], kBreakpointsDeg[i], 0.1) << i;
+  }
+  EXPECT_EQ(breakpoints.back(), 65.0);  // the last is never moved
+  std::filesystem::remove(shots);
+}
+
+TEST(ShotsCli, AFailedPlotLeavesNoFragment) {
+  const auto shots = write_shots("noplot.toml", 5.0, 70.0);
+  const auto fragment = temp_path("noplot_fragment.toml");
+  std::filesystem::remove(fragment);
+  const ProcessResult result =
+      fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "0,35,50,55,60,65",
+           "--write-fragment", fragment.string(), "--plot", "/nonexistent/folder/plot.png"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_TRUE(result.standard_output.empty());
+  EXPECT_FALSE(std::filesystem::exists(fragment));
+  std::filesystem::remove(shots);
+}
+
 TEST(ShotsCli, RefusesAnEmptySegmentNamingIt) {
   const auto shots = write_shots("low.toml", 5.0, 48.0);
   const ProcessResult result =
@@ -151,6 +202,16 @@ TEST(ShotsCli, RefusesBadOptions) {
       fit({"--shots", shots.string(), "--config", kSimConfig, "--plot-size", "big"}).exit_status,
       2);
   EXPECT_EQ(fit({"--shots", shots.string()}).exit_status, 2);
+  for (const char* bad : {"0", "x", "1.5", "-2"}) {
+    const ProcessResult result =
+        fit({"--shots", shots.string(), "--config", kSimConfig, "--fit-breakpoints", bad});
+    EXPECT_EQ(result.exit_status, 2) << bad;
+    EXPECT_THAT(result.standard_error, HasSubstr("--fit-breakpoints")) << bad;
+  }
+  const ProcessResult last = fit({"--shots", shots.string(), "--config", kSimConfig,
+                                  "--breakpoints", "0,35,50,55,60,65", "--fit-breakpoints", "6"});
+  EXPECT_EQ(last.exit_status, 2);
+  EXPECT_THAT(last.standard_error, HasSubstr("breakpoint 6 is the last"));
   EXPECT_EQ(fit({"--shots", "/nonexistent/shots.toml", "--config", kSimConfig}).exit_status, 2);
   std::filesystem::remove(shots);
 }

@@ -2,6 +2,7 @@
 // shots (firetrack_calibration_shots does the work), printed as one JSON
 // object with the residuals and the [compensation] fragment for the config.
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -47,6 +48,20 @@ std::optional<std::array<int, 2>> parse_size(std::string_view text) {
   return std::array<int, 2>{static_cast<int>(*width), static_cast<int>(*height)};
 }
 
+// "all" (filled in once the breakpoints are known: empty here) or 1-based
+// numbers "a,b" as 0-based indices, or nullopt.
+std::optional<std::vector<std::size_t>> parse_free_breakpoints(std::string_view text) {
+  if (text == "all") return std::vector<std::size_t>{};
+  const auto numbers = parse_list(text);
+  if (!numbers) return std::nullopt;
+  std::vector<std::size_t> indices;
+  for (const double number : *numbers) {
+    if (number < 1.0 || number != std::floor(number) || number > 64.0) return std::nullopt;
+    indices.push_back(static_cast<std::size_t>(number) - 1);
+  }
+  return indices;
+}
+
 int fail(const std::string& message) {
   std::cerr << "firetrack-calibrate fit-compensation: " << message << '\n';
   return kExitBadInput;
@@ -62,6 +77,9 @@ class FitCompensationCommand : public Subcommand {
     command->add_option("--config", config_path_, "firetrack TOML configuration")->required();
     command->add_option("--breakpoints", breakpoints_text_,
                         "line-of-sight breakpoints a,b,c in degrees (default: the config's)");
+    command->add_option("--fit-breakpoints", free_breakpoints_text_,
+                        "fit these breakpoints too, 1-based a,b (or 'all': every one but the "
+                        "last), starting from --breakpoints or the config's");
     command->add_option("--write-fragment", fragment_path_,
                         "write the [compensation] section to this file");
     command->add_option("--plot", plot_path_, "draw shots and fitted curve to this PNG");
@@ -80,6 +98,16 @@ class FitCompensationCommand : public Subcommand {
       }
       options.breakpoints_deg = *breakpoints;
     }
+    if (!free_breakpoints_text_.empty()) {
+      const auto free = parse_free_breakpoints(free_breakpoints_text_);
+      if (!free) {
+        return fail(
+            "--fit-breakpoints: expected 'all' or breakpoint numbers from 1 separated by "
+            "commas, got '" +
+            free_breakpoints_text_ + "'");
+      }
+      options.free_breakpoints = *free;
+    }
     const auto plot_size = parse_size(plot_size_text_);
     if (!plot_size)
       return fail("--plot-size: expected WxH in pixels, got '" + plot_size_text_ + "'");
@@ -93,6 +121,14 @@ class FitCompensationCommand : public Subcommand {
     const auto shots = app::calibration::load_shots(shots_path_);
     if (!shots) return fail(shots.error());
     std::cerr << "fitting " << shots->size() << " shots from " << shots_path_ << '\n';
+    if (free_breakpoints_text_ == "all") {
+      const std::size_t count = options.breakpoints_deg.empty()
+                                    ? config->compensation_breakpoints_deg.size()
+                                    : options.breakpoints_deg.size();
+      for (std::size_t index = 0; index + 1 < count; ++index) {
+        options.free_breakpoints.push_back(index);
+      }
+    }
     const auto fit = app::calibration::fit_shots(*shots, *config, options);
     if (!fit) return fail(shots_path_ + ": " + fit.error());
 
@@ -116,18 +152,23 @@ class FitCompensationCommand : public Subcommand {
                           {"residual_m", shot.residual_m}});
     }
     output["shots"] = std::move(per_shot);
-
-    if (!fragment_path_.empty()) {
-      std::ofstream file(fragment_path_);
-      file << fit->config_fragment;
-      if (!file.flush()) return fail("cannot write the fragment to " + fragment_path_);
-      output["fragment_file"] = fragment_path_;
+    if (fit->start_rms_residual_deg) {
+      output["start_breakpoints_deg"] = fit->start_breakpoints_deg;
+      output["start_rms_residual_deg"] = *fit->start_rms_residual_deg;
     }
+
+    // The plot first: a fragment is only left behind by a run that succeeds.
     if (!plot_path_.empty()) {
       const auto plotted =
           app::calibration::write_fit_plot(*fit, plot_path_, (*plot_size)[0], (*plot_size)[1]);
       if (!plotted) return fail(plotted.error());
       output["plot_file"] = plot_path_;
+    }
+    if (!fragment_path_.empty()) {
+      std::ofstream file(fragment_path_);
+      file << fit->config_fragment;
+      if (!file.flush()) return fail("cannot write the fragment to " + fragment_path_);
+      output["fragment_file"] = fragment_path_;
     }
     std::cout << output.dump() << '\n';
     return 0;
@@ -137,6 +178,7 @@ class FitCompensationCommand : public Subcommand {
   std::string shots_path_;
   std::string config_path_;
   std::string breakpoints_text_;
+  std::string free_breakpoints_text_;
   std::string fragment_path_;
   std::string plot_path_;
   std::string plot_size_text_ = "900x600";

@@ -37,6 +37,9 @@ Expected<std::vector<TestShot>, std::string> load_shots(const std::filesystem::p
 struct ShotsFitOptions {
   // Empty: the configuration's compensation.breakpoints_deg.
   std::vector<double> breakpoints_deg;
+  // 0-based indices of the breakpoints to fit with the slopes, starting
+  // from the values above; empty: the breakpoints stay as given.
+  std::vector<std::size_t> free_breakpoints{};
   // A landing farther than this from the commanded azimuth (joint 1 with
   // its zero offset) is not this shot's water, or the joint 1 zero is wrong.
   double max_bearing_error_deg = 30.0;
@@ -58,7 +61,10 @@ struct ShotResidual {
 };
 
 struct ShotsFitResult {
-  std::vector<double> breakpoints_deg;
+  std::vector<double> breakpoints_deg;  // as fitted where free_breakpoints asked
+  std::vector<double> start_breakpoints_deg;
+  // Where breakpoints were fitted: the slopes' RMS at the starting ones.
+  std::optional<double> start_rms_residual_deg;
   std::vector<double> slopes;
   std::vector<ShotResidual> shots;
   double rms_residual_deg = 0.0;

@@ -12,6 +12,7 @@
 
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/compensation.hpp"
+#include "firetrack/geometry/compensation_breakpoints.hpp"
 
 namespace firetrack::app::calibration {
 
@@ -156,7 +157,19 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     return unexpected(message.str());
   }
 
-  const auto fit = geometry::fit_compensation_slopes(samples, height_m, breakpoints_deg);
+  std::vector<double> fitted_breakpoints_deg = breakpoints_deg;
+  std::optional<double> start_rms_residual_deg;
+  Expected<geometry::CompensationFit, std::string> fit = unexpected(std::string());
+  if (options.free_breakpoints.empty()) {
+    fit = geometry::fit_compensation_slopes(samples, height_m, breakpoints_deg);
+  } else {
+    auto moved = geometry::fit_compensation_breakpoints(samples, height_m, breakpoints_deg,
+                                                        {.free_indices = options.free_breakpoints});
+    if (!moved) return unexpected(moved.error());
+    fitted_breakpoints_deg = moved->breakpoints_deg;
+    start_rms_residual_deg = moved->start_rms_residual_deg;
+    fit = std::move(moved->fit);
+  }
   if (!fit) return unexpected(fit.error());
   for (std::size_t i = 0; i < fit->slopes.size(); ++i) {
     if (std::abs(fit->slopes[i]) > kMaxAbsSlope) {
@@ -165,11 +178,14 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
                         " lies outside the -5 to 5 the configuration accepts; check the shots");
     }
   }
-  const auto compensation = geometry::ElevationCompensation::create(breakpoints_deg, fit->slopes);
+  const auto compensation =
+      geometry::ElevationCompensation::create(fitted_breakpoints_deg, fit->slopes);
   if (!compensation) return unexpected(compensation.error());
 
   ShotsFitResult result;
-  result.breakpoints_deg = breakpoints_deg;
+  result.breakpoints_deg = fitted_breakpoints_deg;
+  result.start_breakpoints_deg = breakpoints_deg;
+  result.start_rms_residual_deg = start_rms_residual_deg;
   result.slopes = fit->slopes;
   double sum_squares_m = 0.0;
   for (std::size_t i = 0; i < shots.size(); ++i) {
@@ -180,7 +196,7 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     residual.observed_compensation_deg = samples[i].command_theta2_deg - line_of_sight_deg[i];
     residual.fitted_compensation_deg = compensation->compensation_deg(line_of_sight_deg[i]);
     residual.residual_deg = fit->residuals_deg[i];
-    const int segment = segment_of(breakpoints_deg, line_of_sight_deg[i]);
+    const int segment = segment_of(fitted_breakpoints_deg, line_of_sight_deg[i]);
     const double local_slope = segment < 0 ? 0.0 : fit->slopes[static_cast<std::size_t>(segment)];
     const double cosine = std::cos(geometry::radians_from_degrees(line_of_sight_deg[i]));
     // A command changed by d moves the line of sight by d / (1 + k); where
