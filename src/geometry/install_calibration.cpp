@@ -337,6 +337,14 @@ InstallCalibration fit(const std::vector<InstallObservation>& observations,
   if (observations.empty()) {
     return refused(result, InstallVerdict::too_few_observations, "no observations");
   }
+  // With no pixel noise assumed every standard deviation is zero, and a set
+  // that cannot determine the unknowns would pass as if it did.
+  if (!(options.pixel_noise_px > 0.0) || !(options.max_rms_px > 0.0)) {
+    return refused(result, InstallVerdict::not_determined,
+                   "the assumed pixel noise (" + number_text(options.pixel_noise_px) +
+                       " px) and the RMS limit (" + number_text(options.max_rms_px) +
+                       " px) must be positive");
+  }
   if (const auto problem_found = layout_problem(observations, problem.free_count())) {
     return refused(result, problem_found->first, problem_found->second);
   }

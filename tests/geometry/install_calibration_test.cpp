@@ -122,6 +122,68 @@ TEST(InstallCalibration, RecoversTheTrueInstallationFromNoisySightings) {
   EXPECT_EQ(result.standard_deviation[4], 0.0);
 }
 
+// The minimum: three surveyed markers, near, middle and far, in
+// three directions.
+std::vector<Marker> three_markers() {
+  return {{"A", {12.0, 4.0}}, {"B", {-14.0, 22.0}}, {"C", {-10.0, -44.0}}};
+}
+
+TEST(InstallCalibration, ThreeMarkersDetermineTheInstallationWithinTheirStandardDeviations) {
+  const auto observations = simulate(three_markers(), true_geometry(), 0.3, 11);
+  const RobotGeometry believed = with_true_pitch(believed_geometry());
+  const InstallCalibration result = calibrate_installation(observations, believed, sim_camera());
+  ASSERT_TRUE(result.accepted()) << result.reason;
+  ASSERT_EQ(result.markers.size(), 3u);
+  // The standard deviations are stated at the default 0.5 px; the
+  // sightings carry 0.3 px. Every error lies within three of them.
+  const double scale = 0.3 / InstallOptions{}.pixel_noise_px;
+  const RobotGeometry& estimate = result.geometry;
+  const RobotGeometry truth = true_geometry();
+  EXPECT_NEAR(estimate.height_m, truth.height_m, 3.0 * scale * result.standard_deviation[0]);
+  EXPECT_NEAR(estimate.joint1_zero_offset_deg, truth.joint1_zero_offset_deg,
+              3.0 * scale * result.standard_deviation[1]);
+  EXPECT_NEAR(estimate.joint2_zero_offset_deg, truth.joint2_zero_offset_deg,
+              3.0 * scale * result.standard_deviation[2]);
+  // And these are what the installer is told: a few centimetres of H from
+  // 25 sightings of each of three markers.
+  EXPECT_LT(result.standard_deviation[0], 0.05);
+}
+
+TEST(InstallCalibration,
+     ThreeMarkersSightedFourTimesAsOftenGiveTwoCentimetresAndFiveHundredthsOfADegree) {
+  std::vector<InstallObservation> observations;
+  for (unsigned seed : {11u, 12u, 13u, 14u}) {
+    const auto more = simulate(three_markers(), true_geometry(), 0.3, seed);
+    observations.insert(observations.end(), more.begin(), more.end());
+  }
+  const InstallCalibration result =
+      calibrate_installation(observations, with_true_pitch(believed_geometry()), sim_camera());
+  ASSERT_TRUE(result.accepted()) << result.reason;
+  expect_recovered(result.geometry, true_geometry());
+}
+
+TEST(InstallCalibration, NoAssumedPixelNoiseIsRefusedRatherThanJudgingNothingUndetermined) {
+  // Three markers seen once each cannot determine five unknowns; with zero
+  // noise assumed the standard deviations would all be zero and say nothing.
+  std::vector<InstallObservation> once;
+  for (const auto& observation : simulate(three_markers(), true_geometry(), 0.0)) {
+    if (once.empty() || once.back().marker != observation.marker) once.push_back(observation);
+  }
+  InstallOptions options;
+  options.pixel_noise_px = 0.0;
+  const InstallCalibration result =
+      calibrate_installation(once, with_true_pitch(believed_geometry()), sim_camera(), options);
+  EXPECT_FALSE(result.accepted());
+  EXPECT_EQ(result.verdict, InstallVerdict::not_determined);
+  EXPECT_THAT(result.reason, HasSubstr("must be positive"));
+  options.pixel_noise_px = 0.3;
+  options.max_rms_px = -1.0;
+  EXPECT_THAT(
+      calibrate_installation(once, with_true_pitch(believed_geometry()), sim_camera(), options)
+          .reason,
+      HasSubstr("must be positive"));
+}
+
 TEST(InstallCalibration, AMountPitchErrorGoesIntoJointTwosOffset) {
   // The camera alone sees o2 + pitch: the held pitch leaves the sum right,
   // so the view (and localisation) is right.

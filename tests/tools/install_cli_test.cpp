@@ -160,4 +160,20 @@ TEST(InstallCli, TooFewMarkersAreRefusedWithTheReason) {
   std::filesystem::remove(observations);
 }
 
+TEST(InstallCli, ANoiseOrRmsLimitThatIsNotPositiveIsRefused) {
+  const std::string observations = temporary_path("noise.toml");
+  write_file(observations,
+             "[[observation]]\nmarker = \"M1\"\nx_m = 8.0\ny_m = 3.0\nu_px = 320.0\n"
+             "v_px = 180.0\ntheta1_deg = 20.0\ntheta2_deg = 35.0\n");
+  for (const auto& option : {std::pair{"--pixel-noise-px", "0"},
+                             std::pair{"--pixel-noise-px", "-3"}, std::pair{"--max-rms-px", "0"}}) {
+    const ProcessResult result = calibrate({"install", "--config", kSimConfig, "--observations",
+                                            observations, option.first, option.second});
+    EXPECT_EQ(result.exit_status, 2) << option.first << ' ' << option.second;
+    EXPECT_THAT(result.standard_error, HasSubstr(option.first)) << option.second;
+    EXPECT_TRUE(result.standard_output.empty());
+  }
+  std::filesystem::remove(observations);
+}
+
 }  // namespace

@@ -90,10 +90,14 @@ class InstallCommand : public firetrack::tools::Subcommand {
     command
         ->add_option("--max-rms-px", options_.max_rms_px,
                      "refuse where the RMS reprojection residual exceeds this, px")
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
     command
         ->add_option("--pixel-noise-px", options_.pixel_noise_px,
                      "pixel noise assumed for the standard deviations, px")
+        // Zero would make every standard deviation zero, and so switch off
+        // the refusal of a set that cannot determine the parameters.
+        ->check(CLI::PositiveNumber)
         ->capture_default_str();
     command
         ->add_option("--hold", hold_,
