@@ -195,7 +195,12 @@ void read_test_shots(TableReader& table, control::TestShotsConfig& shots,
   const NumberRange any_angle = NumberRange::between(-360.0, 360.0);
   shots.azimuths_deg = table.numbers_or("azimuths_deg", shots.azimuths_deg, 0, any_angle);
   shots.elevations_deg = table.numbers_or("elevations_deg", shots.elevations_deg, 0, any_angle);
-  shots.max_spray_s = table.number_or("max_spray_s", shots.max_spray_s, kPositiveSeconds);
+  shots.spray_s = table.number_or("spray_s", shots.spray_s, kPositiveSeconds);
+  if (table.has("max_spray_s")) {
+    table.report("max_spray_s",
+                 "replaced by spray_s: the valve now stays open for spray_s per shot, and the "
+                 "shot records the landing point settled by then");
+  }
   shots.pause_s = table.number_or("pause_s", shots.pause_s, kSeconds);
   if (shots.enabled && (shots.azimuths_deg.empty() || shots.elevations_deg.empty())) {
     table.report(shots.azimuths_deg.empty() ? "azimuths_deg" : "elevations_deg",

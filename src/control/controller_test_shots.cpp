@@ -1,6 +1,6 @@
 // Maintenance mode and its test-shot sequence (docs/commissioning-shots.md):
-// each configured aim in turn, the water on until its landing point has
-// settled in view, the pair (command, landing point) recorded and taught to
+// each configured aim in turn, the water on for the configured time, the
+// pair (command, the landing point settled in view) recorded and taught to
 // the aim map, the water off for a pause, then the next aim.
 
 #include <algorithm>
@@ -103,6 +103,7 @@ void Controller::run_test_shot(hal::Timestamp now, const hal::Frame* frame) {
       status_.valve_open = true;
       valve_opened_at_ = now;
       water_confirmed_ = false;
+      test_shot_landing_m_.reset();
       test_step_ = TestShotStep::watering;
       test_step_since_ = now;
       return;
@@ -128,8 +129,11 @@ void Controller::run_test_shot(hal::Timestamp now, const hal::Frame* frame) {
         return;
       }
       if (frame && trusted(*frame, hal::FilterPosition::visible)) observe_landing(*frame);
-      const std::optional<Eigen::Vector2d> settled = aim_tracker_.settled_landing();
-      if (!settled && step_s < config_.test_shots.max_spray_s) return;
+      // The last landing point that had settled: a stray detection in the
+      // final window does not lose a shot that settled before it.
+      if (const auto settled = aim_tracker_.settled_landing()) test_shot_landing_m_ = settled;
+      if (now - *valve_opened_at_ < hal::from_seconds(config_.test_shots.spray_s)) return;
+      const std::optional<Eigen::Vector2d> settled = test_shot_landing_m_;
       test_run_.shots.push_back({command_, settled, test_step_since_});
       if (settled) teach_aim_map(*settled);
       stop_water();

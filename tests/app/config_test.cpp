@@ -413,14 +413,14 @@ TEST(ConfigTestShots, AimsAreReadAndCheckedAgainstTheJointLimits) {
 enabled = true
 azimuths_deg = [30.0, 60.0]
 elevations_deg = [40.0, 50.0, 60.0]
-max_spray_s = 20.0
+spray_s = 20.0
 pause_s = 1.0
 )",
                                               "site.toml");
   EXPECT_TRUE(config.control.test_shots.enabled);
   EXPECT_EQ(config.control.test_shots.azimuths_deg, (std::vector<double>{30.0, 60.0}));
   EXPECT_EQ(config.control.test_shots.elevations_deg.size(), 3u);
-  EXPECT_DOUBLE_EQ(config.control.test_shots.max_spray_s, 20.0);
+  EXPECT_DOUBLE_EQ(config.control.test_shots.spray_s, 20.0);
   EXPECT_DOUBLE_EQ(config.control.test_shots.pause_s, 1.0);
 
   // kValid's joint 2 goes to 120 degrees by default.
@@ -439,8 +439,11 @@ elevations_deg = [40.0]
 )");
   EXPECT_THAT(empty, HasSubstr("control.test_shots.azimuths_deg: enabled test shots need at "
                                "least one azimuth and one elevation"));
-  EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nmax_spray_s = 0.0\n"),
-              HasSubstr("control.test_shots.max_spray_s"));
+  EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nspray_s = 0.0\n"),
+              HasSubstr("control.test_shots.spray_s"));
+  // The key it replaced is named with what took its place.
+  EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nmax_spray_s = 12.0\n"),
+              HasSubstr("control.test_shots.max_spray_s: replaced by spray_s"));
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -111,6 +112,37 @@ TEST(HilTestShots, RecordEveryShotsSettledLandingPoint) {
   EXPECT_FALSE(controller.aim_map().empty());
   EXPECT_FALSE(controller.status().valve_open);
   EXPECT_FALSE(bench.world().water().valve_open);
+}
+
+// Each shot keeps the valve open for the configured time, whether its
+// landing settled early or not: a known amount of water per shot.
+TEST(HilTestShots, TheValveStaysOpenForTheConfiguredTimePerShot) {
+  for (const double spray_s : {7.5, 14.0}) {
+    FiretrackConfig config = test_shot_config({25.0, 35.0});
+    config.control.test_shots.spray_s = spray_s;
+    Bench bench(config, scenario_text());
+    control::Controller& controller = bench.controller();
+    controller.request_test_shots();
+    std::vector<double> open_s;
+    std::optional<double> opened_at_s;
+    const double cycle_s = 1.0 / bench.config().control.frame_rate_hz;
+    const bool ended = bench.step_until([&] { return !running(controller); }, 300.0,
+                                        [&] {
+                                          const bool open = controller.status().valve_open;
+                                          if (open && !opened_at_s)
+                                            opened_at_s = bench.world().now_s();
+                                          if (!open && opened_at_s) {
+                                            open_s.push_back(bench.world().now_s() - *opened_at_s);
+                                            opened_at_s.reset();
+                                          }
+                                        });
+    ASSERT_TRUE(ended);
+    EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::complete);
+    ASSERT_EQ(open_s.size(), 2u) << spray_s;
+    for (const double seconds : open_s) EXPECT_NEAR(seconds, spray_s, 1.5 * cycle_s) << spray_s;
+    // Both lengths leave time for the landing to settle.
+    for (const auto& shot : controller.test_shots().shots) EXPECT_TRUE(shot.landing_m) << spray_s;
+  }
 }
 
 // The map the shots taught moves an incident's first shot: on the same
@@ -216,7 +248,7 @@ TEST(HilTestShots, AFaultAbortsAndTestWaterIsNeverKept) {
   FiretrackConfig config = test_shot_config();
   config.control.faults.safe_state[control::TransitionReason::camera_stall] =
       control::SafeState::keep_water;
-  Bench bench(config, scenario_text("[[fault]]\nkind = \"camera_stall\"\nat_s = 14.0\n"));
+  Bench bench(config, scenario_text("[[fault]]\nkind = \"camera_stall\"\nat_s = 8.0\n"));
   control::Controller& controller = bench.controller();
   controller.request_test_shots();
   bool water_on_before_fault = false;

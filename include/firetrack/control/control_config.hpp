@@ -130,9 +130,11 @@ struct TestShotsConfig {
   // azimuth, in the order given.
   std::vector<double> azimuths_deg;
   std::vector<double> elevations_deg;
-  // The water stays on at most this long per shot, waiting for the landing
-  // point to settle, s.
-  double max_spray_s = 12.0;
+  // The valve stays open this long per shot, from its opening, s. The shot
+  // records the last landing point that had settled in view by then; long
+  // enough for the flow to be confirmed, the water to fly and the landing
+  // window to fill (7.5 s was enough in the simulator out to 35 m).
+  double spray_s = 10.0;
   // Valve closed between shots, so that the jet's tail has landed before
   // the next aim, s.
   double pause_s = 2.0;

@@ -244,6 +244,7 @@ class Controller {
   std::size_t test_index_ = 0;
   TestShotStep test_step_ = TestShotStep::aiming;
   hal::Timestamp test_step_since_;
+  std::optional<Eigen::Vector2d> test_shot_landing_m_;  // the shot's last settled landing
   std::string failed_outputs_;  // by the last write_outputs, for the fault record
 
   // Devices as last read.

@@ -26,7 +26,7 @@ std::string_view name(TestShotPhase phase);
 struct TestShotResult {
   geometry::JointAngles command;  // the joints' own angles, deg
   // The settled landing point on the ground; empty where the water never
-  // settled in view within max_spray_s.
+  // settled in view within spray_s.
   std::optional<Eigen::Vector2d> landing_m;
   hal::Timestamp fired_at;  // when the water was confirmed
 };
