@@ -96,6 +96,11 @@ void draw_caption(const CycleCopy& copy, cv::Mat& canvas, double scale) {
 }  // namespace
 
 void draw_overlay(const CycleCopy& copy, cv::Mat& canvas) {
+  if (copy.pixels.empty()) {
+    // No frame: nothing to draw on (cvtColor would throw on it).
+    canvas.release();
+    return;
+  }
   if (copy.pixels.channels() == 1) {
     cv::cvtColor(copy.pixels, canvas, cv::COLOR_GRAY2BGR);
   } else {

@@ -10,7 +10,8 @@
 namespace firetrack::app::liveview {
 
 // `canvas` becomes a BGR copy of copy.pixels with the marks drawn; its
-// buffer is reused while the frame size stays the same.
+// buffer is reused while the frame size stays the same. A copy without
+// pixels leaves `canvas` empty.
 void draw_overlay(const CycleCopy& copy, cv::Mat& canvas);
 
 }  // namespace firetrack::app::liveview
