@@ -126,8 +126,11 @@ void read_aim_map(TableReader& table, control::AimMapConfig& aim_map) {
   aim_map.min_samples = read_int(table, "min_samples", aim_map.min_samples, 1, 1000);
   aim_map.max_weight_samples =
       read_int(table, "max_weight_samples", aim_map.max_weight_samples, 1, 1000);
-  aim_map.learn_within_m =
-      table.number_or("learn_within_m", aim_map.learn_within_m, NumberRange::positive(10.0));
+  if (table.has("learn_within_m")) {
+    table.report("learn_within_m",
+                 "no longer used: every settled shot teaches the map, wherever it landed "
+                 "(docs/aim-map.md); remove the key");
+  }
   table.reject_unknown_keys();
 }
 

@@ -103,9 +103,18 @@ geometry::JointAngles AimMap::lookup(const Eigen::Vector2d& ground_m) const {
     total_weight += weight;
   }
   if (total_weight <= 0.0) return {};
-  const double limit_deg = config_.max_correction_deg;
-  out.theta1_deg = std::clamp(out.theta1_deg / total_weight, -limit_deg, limit_deg);
-  out.theta2_deg = std::clamp(out.theta2_deg / total_weight, -limit_deg, limit_deg);
+  out.theta1_deg /= total_weight;
+  out.theta2_deg /= total_weight;
+  // The bound is on the correction's size, not on each joint: an azimuth
+  // step turns the nozzle by at most itself (by delta theta1 sin theta2),
+  // so the angle between the model's aim and the corrected one is at most
+  // this norm. Scaled, not clipped per joint, so the direction is kept.
+  const double size_deg = std::hypot(out.theta1_deg, out.theta2_deg);
+  if (size_deg > config_.max_correction_deg) {
+    const double scale = config_.max_correction_deg / size_deg;
+    out.theta1_deg *= scale;
+    out.theta2_deg *= scale;
+  }
   return out;
 }
 

@@ -158,7 +158,7 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
   const Eigen::Vector2d target = fires_[target_fire_].ground_m;
   if (const auto settled = aim_tracker_.settled_landing()) {
     status_.landing_error_m = (target - *settled).norm();
-    learn_aim(*settled, target);
+    learn_aim(*settled);
   }
   if (!status_.open_loop) {
     // The next correction's water is measured after the move, the flight
@@ -177,11 +177,12 @@ bool Controller::track_landing(hal::Timestamp now, const hal::Frame* frame) {
   return steady;
 }
 
-void Controller::learn_aim(const Eigen::Vector2d& settled_landing_m,
-                           const Eigen::Vector2d& target_m) {
-  if (aim_learned_ || (settled_landing_m - target_m).norm() > config_.aim_map.learn_within_m) {
-    return;
-  }
+void Controller::learn_aim(const Eigen::Vector2d& settled_landing_m) {
+  // Every settled aim teaches once, however far from the fire it landed:
+  // the pair is exact where the water went. A landing point far from where
+  // the jet was predicted never got this far (observe_landing's gate), and
+  // the map's bound caps what a wrong sample can do to a first shot.
+  if (aim_learned_) return;
   teach_aim_map(settled_landing_m);
   aim_learned_ = true;
 }

@@ -75,14 +75,19 @@ TEST(AimMap, AzimuthBinsWrapAroundTheTurn) {
   EXPECT_NEAR(map.lookup(polar(-179.0, 22.5)).theta1_deg, 0.5, 1e-12);
 }
 
-TEST(AimMap, TheCorrectionIsClampedPerJoint) {
+TEST(AimMap, TheCorrectionsSizeIsBoundedKeepingItsDirection) {
   AimMapConfig config;
   config.max_correction_deg = 2.0;
   AimMap map(config);
   map.learn(polar(10.0, 30.0), {-7.0, 5.0});
   const JointAngles correction = map.lookup(polar(10.0, 30.0));
-  EXPECT_DOUBLE_EQ(correction.theta1_deg, -2.0);
-  EXPECT_DOUBLE_EQ(correction.theta2_deg, 2.0);
+  // Not 2 per joint (2.83 together): 2 in all, in the learned direction.
+  EXPECT_NEAR(std::hypot(correction.theta1_deg, correction.theta2_deg), 2.0, 1e-12);
+  EXPECT_NEAR(correction.theta1_deg / correction.theta2_deg, -7.0 / 5.0, 1e-12);
+  // Within the bound nothing is scaled.
+  map.learn(polar(10.0, 130.0), {1.2, -1.5});
+  EXPECT_DOUBLE_EQ(map.lookup(polar(10.0, 130.0)).theta1_deg, 1.2);
+  EXPECT_DOUBLE_EQ(map.lookup(polar(10.0, 130.0)).theta2_deg, -1.5);
   // What was learned is kept unclamped: the bound is on its use.
   EXPECT_DOUBLE_EQ(map.bins()[0].delta_theta2_deg, 5.0);
 }
@@ -284,7 +289,6 @@ range_bin_m = 4.0
 max_correction_deg = 1.5
 min_samples = 2
 max_weight_samples = 8
-learn_within_m = 0.3
 )",
                                                         "site.toml");
   const AimMapConfig& aim_map = config.control.aim_map;
@@ -294,7 +298,6 @@ learn_within_m = 0.3
   EXPECT_DOUBLE_EQ(aim_map.max_correction_deg, 1.5);
   EXPECT_EQ(aim_map.min_samples, 2);
   EXPECT_EQ(aim_map.max_weight_samples, 8);
-  EXPECT_DOUBLE_EQ(aim_map.learn_within_m, 0.3);
 }
 
 TEST(AimMapConfigSection, BadValuesAndUnknownKeysAreRejected) {
@@ -304,6 +307,15 @@ TEST(AimMapConfigSection, BadValuesAndUnknownKeysAreRejected) {
                config::ConfigError);
   EXPECT_THROW(app::parse_config(kMinimal + "[control.aim_map]\nbin_deg = 5.0\n", "s"),
                config::ConfigError);
+  // The gate that was removed is named, with why.
+  try {
+    app::parse_config(kMinimal + "[control.aim_map]\nlearn_within_m = 0.5\n", "s");
+    ADD_FAILURE() << "learn_within_m was accepted";
+  } catch (const config::ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("control.aim_map.learn_within_m: no longer used"),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 }  // namespace

@@ -334,15 +334,13 @@ TEST(HilAimMap, AWrongMapMovesTheFirstShotByAtMostTheBound) {
       model.aim_solver.aim(*report.fires[0].estimate_m, first_shot->theta1_deg);
   // The fire's estimate moves a little while spraying: a small allowance.
   constexpr double kEstimateMovesDeg = 0.3;
-  EXPECT_LE(std::abs(first_shot->theta1_deg - aim.command.theta1_deg),
-            bound_deg + kEstimateMovesDeg)
-      << log;
-  EXPECT_LE(std::abs(first_shot->theta2_deg - aim.command.theta2_deg),
-            bound_deg + kEstimateMovesDeg)
-      << log;
-  EXPECT_GE(std::abs(first_shot->theta2_deg - aim.command.theta2_deg),
-            bound_deg - kEstimateMovesDeg)
-      << log;
+  // The map's -8/+8 degrees are scaled to the bound's size together.
+  const double moved_deg = std::hypot(first_shot->theta1_deg - aim.command.theta1_deg,
+                                      first_shot->theta2_deg - aim.command.theta2_deg);
+  std::printf("wrong map: the first shot moved %.2f deg from the model (bound %.1f)\n", moved_deg,
+              bound_deg);
+  EXPECT_LE(moved_deg, bound_deg + kEstimateMovesDeg) << log;
+  EXPECT_GE(moved_deg, bound_deg - kEstimateMovesDeg) << log;
   EXPECT_EQ(report.outcome, "extinguished") << log;
   // And the shot taught the map: the bin the water settled in moved from
   // the wrong correction toward the right one (by the running mean's weight).

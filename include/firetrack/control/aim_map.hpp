@@ -37,9 +37,9 @@ class AimMap {
 
   // The correction to add to the model's aim at `ground_m`: the bins within
   // one bin of it interpolated (bilinear weights on the bins' centres, over
-  // the bins with at least min_samples), each joint clamped to
-  // +-max_correction_deg. Zero where nothing was learned nearby or the map
-  // is disabled.
+  // the bins with at least min_samples), scaled down where its size
+  // (hypot of the two joints' corrections) exceeds max_correction_deg.
+  // Zero where nothing was learned nearby or the map is disabled.
   geometry::JointAngles lookup(const Eigen::Vector2d& ground_m) const;
 
   void reset() {

@@ -110,15 +110,13 @@ struct AimMapConfig {
   double azimuth_bin_deg = 10.0;
   double range_bin_m = 5.0;
   // The map never moves the first shot further than this from the model's
-  // aim, per joint, deg.
+  // aim: the bound on the correction's size in joint angles, which bounds
+  // the angle between the two aims, deg.
   double max_correction_deg = 3.0;
   // A bin is used once this many shots taught it.
   int min_samples = 1;
   // The running mean's weight never falls below 1 / max_weight_samples.
   int max_weight_samples = 5;
-  // A shot is learned once its settled landing point lies this close to
-  // the fire: the loop has done its work, m.
-  double learn_within_m = 0.5;
 };
 
 // A commissioning sequence in maintenance mode (docs/commissioning-shots.md):

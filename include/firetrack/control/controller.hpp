@@ -182,7 +182,7 @@ class Controller {
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
   void ir_check(hal::Timestamp now, const hal::Frame* frame);
   // A settled landing point close enough to the fire teaches the map.
-  void learn_aim(const Eigen::Vector2d& settled_landing_m, const Eigen::Vector2d& target_m);
+  void learn_aim(const Eigen::Vector2d& settled_landing_m);
   // The map learns what the model's aim for that landing point lacked at
   // the current command.
   void teach_aim_map(const Eigen::Vector2d& settled_landing_m);
