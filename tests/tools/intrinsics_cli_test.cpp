@@ -73,6 +73,8 @@ TEST(IntrinsicsCli, CalibratesAFolderAndWritesTheFragment) {
   // Progress per photo on stderr.
   EXPECT_THAT(result.standard_error, HasSubstr("board3.png: board found"));
   EXPECT_THAT(result.standard_error, HasSubstr("wall.png: rejected, board not found"));
+  // And before the fit itself, which reports nothing while it runs.
+  EXPECT_THAT(result.standard_error, HasSubstr("intrinsics: fitting the camera to "));
 
   std::ifstream file(fragment_path);
   std::stringstream written;

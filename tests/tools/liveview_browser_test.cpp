@@ -274,7 +274,16 @@ TEST(LiveViewInABrowser, ThePageLoadsTheStreamShowsFramesAndTheStateFollowsTheIn
 
   const std::filesystem::path picture =
       std::filesystem::path(LIVEVIEW_BROWSER_OUTPUT_DIR) / "liveview-browser.png";
-  std::ofstream(picture, std::ios::binary) << screenshot;
+  {
+    std::ofstream file(picture, std::ios::binary);
+    file << screenshot;
+    EXPECT_TRUE(file.flush()) << "cannot write " << picture;
+  }
+  // Left for a person to look at: it must really be there, whole.
+  EXPECT_TRUE(std::filesystem::exists(picture));
+  if (std::filesystem::exists(picture)) {
+    EXPECT_EQ(std::filesystem::file_size(picture), screenshot.size());
+  }
   std::cout << "live view screenshot: " << picture.string() << "\n";
   RecordProperty("screenshot", picture.string());
   EXPECT_EQ(screenshot.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));

@@ -92,7 +92,18 @@ class IntrinsicsCommand : public firetrack::tools::Subcommand {
     try {
       const auto images = calibration::read_image_directory(images_directory_);
       std::cerr << "intrinsics: " << images.size() << " photos in " << images_directory_ << '\n';
-      const auto result = calibration::calibrate_intrinsics(images, options_, print_progress);
+      // After the last photo is judged, OpenCV's fit runs for a while with
+      // nothing to report: say so, rather than fall silent.
+      std::size_t judged = 0;
+      std::size_t boards = 0;
+      const auto progress = [&](const calibration::ImageReport& image) {
+        print_progress(image);
+        if (image.verdict == calibration::ImageVerdict::used) ++boards;
+        if (++judged == images.size() && boards >= static_cast<std::size_t>(options_.min_images)) {
+          std::cerr << "intrinsics: fitting the camera to " << boards << " boards...\n";
+        }
+      };
+      const auto result = calibration::calibrate_intrinsics(images, options_, progress);
       const std::string fragment = calibration::camera_config_fragment(result);
       if (!fragment_path_.empty()) {
         std::ofstream file(fragment_path_);
