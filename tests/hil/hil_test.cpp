@@ -294,8 +294,33 @@ TEST(HilAimMap, TheSecondIncidentsFirstShotLearnsFromTheFirst) {
   EXPECT_EQ(second.outcome, "extinguished") << to_json(second).dump(1);
 }
 
+// The same, with the second fire elsewhere in the area: 4.6 m from the
+// first, across the bins' edges in azimuth (50 degrees) and range (50 m),
+// so that its first shot gets the correction from the bins around it.
+TEST(HilAimMap, ASecondFireNearbyGetsTheLearnedCorrectionToo) {
+  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
+  control::AimMap map(config.control.aim_map);
+  IncidentOptions options;
+  options.aim_map = &map;
+  const IncidentReport first = run_incident(config, scenario, options);
+  sim::Scenario nearby = scenario;
+  nearby.fires.at(0).x_m = 32.0;
+  nearby.fires.at(0).y_m = 38.5;
+  const IncidentReport second = run_incident(config, nearby, options);
+  ASSERT_EQ(first.fires.size(), 1u);
+  ASSERT_EQ(second.fires.size(), 1u);
+  ASSERT_TRUE(first.fires[0].first_landing_error_m) << to_json(first).dump(1);
+  ASSERT_TRUE(second.fires[0].first_landing_error_m) << to_json(second).dump(1);
+  std::printf("aim map, a fire 4.6 m away: first-shot landing error %.3f m, then %.3f m\n",
+              *first.fires[0].first_landing_error_m, *second.fires[0].first_landing_error_m);
+  EXPECT_LE(*second.fires[0].first_landing_error_m, 0.5 * *first.fires[0].first_landing_error_m)
+      << to_json(second).dump(1);
+  EXPECT_EQ(second.outcome, "extinguished") << to_json(second).dump(1);
+}
+
 // A map that went wrong (here 8 deg off in both joints around the fire)
-// moves the first shot by at most max_correction_deg per joint from the
+// moves the first shot by at most max_correction_deg (over both joints) from the
 // model's aim; the closed loop then brings the water onto the fire and the
 // map learns the right correction back.
 TEST(HilAimMap, AWrongMapMovesTheFirstShotByAtMostTheBound) {
