@@ -39,6 +39,7 @@ add_dependencies(firetrack_install_tool_tests firetrack-calibrate)
 
 firetrack_add_test(firetrack_intrinsics_tool_tests SOURCES intrinsics_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_synthetic_chessboard opencv_imgcodecs
+                             firetrack_app
                              nlohmann_json::nlohmann_json)
 add_dependencies(firetrack_intrinsics_tool_tests firetrack-calibrate)
 

@@ -17,6 +17,7 @@
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/geometry/localisation.hpp"
+#include "paste_fragment.hpp"
 #include "run_process.hpp"
 
 namespace {
@@ -127,6 +128,24 @@ TEST(InstallCli, EstimatesTheInstallationAndWritesTheFragment) {
   std::stringstream text;
   text << written.rdbuf();
   EXPECT_EQ(text.str(), json.at("config_fragment").get<std::string>());
+
+  // Pasted over the configuration, the loader reads the estimate back.
+  std::ifstream config_file(kSimConfig);
+  std::stringstream config_text;
+  config_text << config_file.rdbuf();
+  const auto pasted = firetrack::app::parse_config(
+      firetrack::testing_support::paste_fragment(config_text.str(), text.str()), "pasted.toml");
+  EXPECT_NEAR(pasted.robot.height_m, estimate.at("height_m").get<double>(), 1e-4);
+  EXPECT_NEAR(pasted.robot.joint1_zero_offset_deg,
+              estimate.at("joint1_zero_offset_deg").get<double>(), 1e-4);
+  EXPECT_NEAR(pasted.robot.joint2_zero_offset_deg,
+              estimate.at("joint2_zero_offset_deg").get<double>(), 1e-4);
+  EXPECT_NEAR(pasted.robot.camera_mount.roll_deg,
+              estimate.at("mount_rotation_deg")[0].get<double>(), 1e-4);
+  EXPECT_NEAR(pasted.robot.camera_mount.yaw_deg, estimate.at("mount_rotation_deg")[2].get<double>(),
+              1e-4);
+  // What the fragment does not name stays as it was.
+  EXPECT_EQ(pasted.robot.link_m, config.robot.link_m);
   std::filesystem::remove(observations);
   std::filesystem::remove(fragment);
 }

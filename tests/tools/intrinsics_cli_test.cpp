@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "firetrack/app/config.hpp"
+#include "paste_fragment.hpp"
 #include "run_process.hpp"
 #include "synthetic_chessboard.hpp"
 
@@ -82,6 +84,18 @@ TEST(IntrinsicsCli, CalibratesAFolderAndWritesTheFragment) {
   EXPECT_EQ(written.str(), output.at("config_fragment").get<std::string>());
   EXPECT_THAT(written.str(), HasSubstr("[camera]\n"));
   EXPECT_THAT(written.str(), HasSubstr("fx_px = "));
+
+  // Pasted over the simulator's configuration, the loader reads it back.
+  std::ifstream config_file(std::string(FIRETRACK_SOURCE_DIR) + "/config/sim.toml");
+  std::stringstream config_text;
+  config_text << config_file.rdbuf();
+  const auto pasted = firetrack::app::parse_config(
+      firetrack::testing_support::paste_fragment(config_text.str(), written.str()), "pasted.toml");
+  EXPECT_EQ(pasted.camera.width_px, output.at("width_px").get<int>());
+  EXPECT_EQ(pasted.camera.height_px, output.at("height_px").get<int>());
+  EXPECT_NEAR(pasted.camera.fx_px, output.at("fx_px").get<double>(), 1e-3);
+  EXPECT_NEAR(pasted.camera.cy_px, output.at("cy_px").get<double>(), 1e-3);
+  EXPECT_NEAR(pasted.camera.distortion.k1, output.at("distortion")[0].get<double>(), 1e-6);
   std::filesystem::remove_all(folder);
 }
 
