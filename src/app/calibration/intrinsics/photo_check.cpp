@@ -38,8 +38,6 @@ int refinement_half_window_px(const std::vector<cv::Point2f>& corners, int colum
   return std::clamp(static_cast<int>(spacing_px / 3.0), 2, 5);
 }
 
-// The size most photos share (the first seen on a tie): the odd ones out are
-
 }  // namespace
 
 std::string fixed_text(double value, int decimals) {
