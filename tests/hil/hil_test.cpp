@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -273,8 +274,10 @@ TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
 // The aim map (docs/aim-map.md): with the compensation calibrated for the
 // wrong pressure, the first incident's closed loop teaches the map, and the
 // second incident's first shot in the same area lands at most half as far
-// from the fire as the first incident's did.
-TEST(HilAimMap, TheSecondIncidentsFirstShotLearnsFromTheFirst) {
+// from the fire as the first incident's did. The second fire is at
+// second_fire_m (the first's, where not given).
+void expect_the_second_first_shot_learns_from_the_first(
+    const char* what, std::optional<Eigen::Vector2d> second_fire_m = std::nullopt) {
   const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
   const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
   control::AimMap map(config.control.aim_map);
@@ -282,41 +285,33 @@ TEST(HilAimMap, TheSecondIncidentsFirstShotLearnsFromTheFirst) {
   options.aim_map = &map;
   const IncidentReport first = run_incident(config, scenario, options);
   ASSERT_FALSE(map.empty()) << to_json(first).dump(1);
-  const IncidentReport second = run_incident(config, scenario, options);
+  sim::Scenario again = scenario;
+  if (second_fire_m) {
+    again.fires.at(0).x_m = second_fire_m->x();
+    again.fires.at(0).y_m = second_fire_m->y();
+  }
+  const IncidentReport second = run_incident(config, again, options);
   ASSERT_EQ(first.fires.size(), 1u);
   ASSERT_EQ(second.fires.size(), 1u);
   ASSERT_TRUE(first.fires[0].first_landing_error_m) << to_json(first).dump(1);
   ASSERT_TRUE(second.fires[0].first_landing_error_m) << to_json(second).dump(1);
-  std::printf("aim map: first-shot landing error %.3f m, then %.3f m\n",
+  std::printf("aim map, %s: first-shot landing error %.3f m, then %.3f m\n", what,
               *first.fires[0].first_landing_error_m, *second.fires[0].first_landing_error_m);
   EXPECT_LE(*second.fires[0].first_landing_error_m, 0.5 * *first.fires[0].first_landing_error_m)
       << to_json(second).dump(1);
   EXPECT_EQ(second.outcome, "extinguished") << to_json(second).dump(1);
 }
 
-// The same, with the second fire elsewhere in the area: 4.6 m from the
-// first, across the bins' edges in azimuth (50 degrees) and range (50 m),
-// so that its first shot gets the correction from the bins around it.
+TEST(HilAimMap, TheSecondIncidentsFirstShotLearnsFromTheFirst) {
+  expect_the_second_first_shot_learns_from_the_first("the same fire");
+}
+
+// The second fire 4.6 m from the first, across the bins' edges in azimuth
+// (50 degrees) and range (50 m): its first shot gets the correction from
+// the bins around it.
 TEST(HilAimMap, ASecondFireNearbyGetsTheLearnedCorrectionToo) {
-  const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
-  const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
-  control::AimMap map(config.control.aim_map);
-  IncidentOptions options;
-  options.aim_map = &map;
-  const IncidentReport first = run_incident(config, scenario, options);
-  sim::Scenario nearby = scenario;
-  nearby.fires.at(0).x_m = 32.0;
-  nearby.fires.at(0).y_m = 38.5;
-  const IncidentReport second = run_incident(config, nearby, options);
-  ASSERT_EQ(first.fires.size(), 1u);
-  ASSERT_EQ(second.fires.size(), 1u);
-  ASSERT_TRUE(first.fires[0].first_landing_error_m) << to_json(first).dump(1);
-  ASSERT_TRUE(second.fires[0].first_landing_error_m) << to_json(second).dump(1);
-  std::printf("aim map, a fire 4.6 m away: first-shot landing error %.3f m, then %.3f m\n",
-              *first.fires[0].first_landing_error_m, *second.fires[0].first_landing_error_m);
-  EXPECT_LE(*second.fires[0].first_landing_error_m, 0.5 * *first.fires[0].first_landing_error_m)
-      << to_json(second).dump(1);
-  EXPECT_EQ(second.outcome, "extinguished") << to_json(second).dump(1);
+  expect_the_second_first_shot_learns_from_the_first("a fire 4.6 m away",
+                                                     Eigen::Vector2d(32.0, 38.5));
 }
 
 // A map that went wrong (here 8 deg off in both joints around the fire)
