@@ -181,7 +181,7 @@ class Controller {
   // The visible-frame part of the closed loop; false while the axes move.
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
   void ir_check(hal::Timestamp now, const hal::Frame* frame);
-  // A settled landing point close enough to the fire teaches the map.
+  // Each settled aim's landing point teaches the map once.
   void learn_aim(const Eigen::Vector2d& settled_landing_m);
   // The map learns what the model's aim for that landing point lacked at
   // the current command.

@@ -35,7 +35,7 @@ struct CompensationBreakpointFit {
 // Least squares over the slopes and the free breakpoints together. The
 // residual is piecewise smooth in a breakpoint (its pieces end where a
 // shot's line of sight is crossed), so each free breakpoint in turn is
-// placed by a scan of its allowed interval in `scan_step_deg` steps and a
+// placed by a scan of its allowed interval in 0.25 degree steps and a
 // golden-section refinement about the best step, and the turns repeat until
 // no breakpoint moves. Fails, naming the reason, where the starting
 // breakpoints or a free index leave a segment without enough shots.

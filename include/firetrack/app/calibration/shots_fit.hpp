@@ -3,9 +3,10 @@
 // shots. Each shot commands the joints and records where the water landed;
 // the line of sight to that landing point (eq 8, from the pivot height)
 // against the commanded elevation is one sample of the compensation. The
-// least-squares fit itself is geometry::fit_compensation_slopes; this layer
-// reads the shots file, checks the shots against the configuration, names
-// what is wrong, and reports residuals, the config fragment and a plot.
+// least-squares fit itself is geometry::fit_compensation_slopes (and
+// geometry::fit_compensation_breakpoints where breakpoints are freed); this
+// layer reads the shots file, checks the shots against the configuration,
+// names what is wrong, and reports residuals, the config fragment and a plot.
 
 #include <Eigen/Core>
 #include <filesystem>
