@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/geometry/compensation.hpp"
+#include "firetrack/geometry/compensation_breakpoints.hpp"
 #include "firetrack/sim/scenario.hpp"
 
 namespace firetrack {
@@ -58,6 +60,32 @@ TEST(SimCompensation, SimTomlSlopesAreTheFitToTheSimulatorsDefaultJet) {
         << "slope " << i << ": sim.toml has " << config.compensation_slopes[i] << ", the fit "
         << fit->slopes[i];
   }
+}
+
+// Freeing the breakpoints on the same shots: the real jet bends where the
+// paper's breakpoints do not say, and the fit finds a closer curve.
+TEST(SimCompensation, FittedBreakpointsFollowTheSimulatorsJetCloser) {
+  const app::FiretrackConfig config = app::load_config(kSource / "config" / "sim.toml");
+  const app::GeometryModel model(config);
+  const geometry::JetBallistics sim_jet(model.kinematics, default_sim_jet());
+  const auto shots = test_shots(model.kinematics, sim_jet);
+  const std::vector<double>& start = config.compensation_breakpoints_deg;
+  std::vector<std::size_t> free;
+  for (std::size_t i = 1; i + 1 < start.size(); ++i) free.push_back(i);
+  const auto fit = geometry::fit_compensation_breakpoints(shots, config.robot.height_m, start,
+                                                          {.free_indices = free});
+  ASSERT_TRUE(fit.has_value()) << fit.error();
+  std::printf("model jet: rms %.3f deg at the configured breakpoints, %.3f deg fitted at",
+              fit->start_rms_residual_deg, fit->fit.rms_residual_deg);
+  for (const double breakpoint : fit->breakpoints_deg) std::printf(" %.2f", breakpoint);
+  std::printf("\n");
+  // Measured 0.464 against 0.285 degrees: a real gain, not a rounding.
+  EXPECT_LT(fit->fit.rms_residual_deg, 0.75 * fit->start_rms_residual_deg);
+  for (std::size_t i = 1; i < fit->breakpoints_deg.size(); ++i) {
+    EXPECT_GE(fit->breakpoints_deg[i] - fit->breakpoints_deg[i - 1], 2.0 - 1e-9) << i;
+  }
+  EXPECT_EQ(fit->breakpoints_deg.front(), start.front());
+  EXPECT_EQ(fit->breakpoints_deg.back(), start.back());
 }
 
 TEST(SimCompensation, TheFirstShotLandsNearTheFireAcrossTheArea) {
