@@ -142,6 +142,9 @@ Expected<CompensationBreakpointFit, std::string> fit_compensation_breakpoints(
     return unexpected(std::string("the breakpoint search needs a positive gap and shot count"));
   }
   std::vector<double> breakpoints(start_breakpoints_deg.begin(), start_breakpoints_deg.end());
+  if (search.free_indices.empty()) {
+    return CompensationBreakpointFit{breakpoints, *start, start->rms_residual_deg};
+  }
   std::vector<std::size_t> free_indices = search.free_indices;
   std::sort(free_indices.begin(), free_indices.end());
   free_indices.erase(std::unique(free_indices.begin(), free_indices.end()), free_indices.end());

@@ -123,6 +123,18 @@ TEST(CompensationBreakpoints, RefusesAFreeBreakpointWithTooFewShotsBesideIt) {
       << fit.error();
 }
 
+TEST(CompensationBreakpoints, WithNoneFreeItIsTheSlopesFitAlone) {
+  const auto shots = shots_of(site_truth(), 20.0, 70.0, 1.0);
+  const std::vector<double> start{30.0, 50.0, 55.0, 75.0};
+  const auto fit = fit_compensation_breakpoints(shots, kHeightM, start, {});
+  const auto slopes = fit_compensation_slopes(shots, kHeightM, start);
+  ASSERT_TRUE(fit) << fit.error();
+  ASSERT_TRUE(slopes) << slopes.error();
+  EXPECT_EQ(fit->breakpoints_deg, start);
+  EXPECT_EQ(fit->fit.slopes, slopes->slopes);
+  EXPECT_EQ(fit->fit.rms_residual_deg, fit->start_rms_residual_deg);
+}
+
 TEST(CompensationBreakpoints, RefusesWhatTheSlopesFitRefuses) {
   const std::vector<CompensationShot> none;
   const std::vector<double> start{30.0, 50.0, 75.0};

@@ -157,36 +157,29 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     return unexpected(message.str());
   }
 
-  std::vector<double> fitted_breakpoints_deg = breakpoints_deg;
-  std::optional<double> start_rms_residual_deg;
-  Expected<geometry::CompensationFit, std::string> fit = unexpected(std::string());
-  if (options.free_breakpoints.empty()) {
-    fit = geometry::fit_compensation_slopes(samples, height_m, breakpoints_deg);
-  } else {
-    auto moved = geometry::fit_compensation_breakpoints(samples, height_m, breakpoints_deg,
-                                                        {.free_indices = options.free_breakpoints});
-    if (!moved) return unexpected(moved.error());
-    fitted_breakpoints_deg = moved->breakpoints_deg;
-    start_rms_residual_deg = moved->start_rms_residual_deg;
-    fit = std::move(moved->fit);
-  }
-  if (!fit) return unexpected(fit.error());
-  for (std::size_t i = 0; i < fit->slopes.size(); ++i) {
-    if (std::abs(fit->slopes[i]) > kMaxAbsSlope) {
+  const auto moved = geometry::fit_compensation_breakpoints(
+      samples, height_m, breakpoints_deg, {.free_indices = options.free_breakpoints});
+  if (!moved) return unexpected(moved.error());
+  const std::vector<double>& fitted_breakpoints_deg = moved->breakpoints_deg;
+  const geometry::CompensationFit& fit = moved->fit;
+  for (std::size_t i = 0; i < fit.slopes.size(); ++i) {
+    if (std::abs(fit.slopes[i]) > kMaxAbsSlope) {
       return unexpected("fitted slope k" + std::to_string(i + 1) + " = " +
-                        number_text(fit->slopes[i]) +
+                        number_text(fit.slopes[i]) +
                         " lies outside the -5 to 5 the configuration accepts; check the shots");
     }
   }
   const auto compensation =
-      geometry::ElevationCompensation::create(fitted_breakpoints_deg, fit->slopes);
+      geometry::ElevationCompensation::create(fitted_breakpoints_deg, fit.slopes);
   if (!compensation) return unexpected(compensation.error());
 
   ShotsFitResult result;
   result.breakpoints_deg = fitted_breakpoints_deg;
   result.start_breakpoints_deg = breakpoints_deg;
-  result.start_rms_residual_deg = start_rms_residual_deg;
-  result.slopes = fit->slopes;
+  if (!options.free_breakpoints.empty()) {
+    result.start_rms_residual_deg = moved->start_rms_residual_deg;
+  }
+  result.slopes = fit.slopes;
   double sum_squares_m = 0.0;
   for (std::size_t i = 0; i < shots.size(); ++i) {
     ShotResidual residual;
@@ -195,9 +188,9 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     residual.line_of_sight_deg = line_of_sight_deg[i];
     residual.observed_compensation_deg = samples[i].command_theta2_deg - line_of_sight_deg[i];
     residual.fitted_compensation_deg = compensation->compensation_deg(line_of_sight_deg[i]);
-    residual.residual_deg = fit->residuals_deg[i];
+    residual.residual_deg = fit.residuals_deg[i];
     const int segment = segment_of(fitted_breakpoints_deg, line_of_sight_deg[i]);
-    const double local_slope = segment < 0 ? 0.0 : fit->slopes[static_cast<std::size_t>(segment)];
+    const double local_slope = segment < 0 ? 0.0 : fit.slopes[static_cast<std::size_t>(segment)];
     const double cosine = std::cos(geometry::radians_from_degrees(line_of_sight_deg[i]));
     // A command changed by d moves the line of sight by d / (1 + k); where
     // the fitted command does not rise with the line of sight there is no
@@ -209,7 +202,7 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     result.max_abs_residual_m = std::max(result.max_abs_residual_m, std::abs(residual.residual_m));
     result.shots.push_back(residual);
   }
-  result.rms_residual_deg = fit->rms_residual_deg;
+  result.rms_residual_deg = fit.rms_residual_deg;
   result.rms_residual_m = std::sqrt(sum_squares_m / static_cast<double>(shots.size()));
   result.config_fragment = compensation_fragment(result.breakpoints_deg, result.slopes);
   return result;
