@@ -126,11 +126,9 @@ void read_aim_map(TableReader& table, control::AimMapConfig& aim_map) {
   aim_map.min_samples = read_int(table, "min_samples", aim_map.min_samples, 1, 1000);
   aim_map.max_weight_samples =
       read_int(table, "max_weight_samples", aim_map.max_weight_samples, 1, 1000);
-  if (table.has("learn_within_m")) {
-    table.report("learn_within_m",
-                 "no longer used: every settled shot teaches the map, wherever it landed "
-                 "(docs/aim-map.md); remove the key");
-  }
+  table.reject_retired_key("learn_within_m",
+                           "no longer used: every settled shot teaches the map, wherever it "
+                           "landed (docs/aim-map.md); remove the key");
   table.reject_unknown_keys();
 }
 
@@ -199,11 +197,9 @@ void read_test_shots(TableReader& table, control::TestShotsConfig& shots,
   shots.azimuths_deg = table.numbers_or("azimuths_deg", shots.azimuths_deg, 0, any_angle);
   shots.elevations_deg = table.numbers_or("elevations_deg", shots.elevations_deg, 0, any_angle);
   shots.spray_s = table.number_or("spray_s", shots.spray_s, kPositiveSeconds);
-  if (table.has("max_spray_s")) {
-    table.report("max_spray_s",
-                 "replaced by spray_s: the valve now stays open for spray_s per shot, and the "
-                 "shot records the landing point settled by then");
-  }
+  table.reject_retired_key("max_spray_s",
+                           "replaced by spray_s: the valve now stays open for spray_s per shot, "
+                           "and the shot records the landing point settled by then");
   shots.pause_s = table.number_or("pause_s", shots.pause_s, kSeconds);
   if (shots.enabled && (shots.azimuths_deg.empty() || shots.elevations_deg.empty())) {
     table.report(shots.azimuths_deg.empty() ? "azimuths_deg" : "elevations_deg",

@@ -133,6 +133,10 @@ void TableReader::report(std::string_view key, std::string message) {
 
 bool TableReader::has(std::string_view key) const { return table_->get(key) != nullptr; }
 
+void TableReader::reject_retired_key(std::string_view key, std::string why) {
+  if (take(key) != nullptr) report(key, std::move(why));
+}
+
 const toml::node* TableReader::take(std::string_view key) {
   read_keys_.emplace(key);
   return table_->get(key);

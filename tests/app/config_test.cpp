@@ -20,6 +20,7 @@ using firetrack::app::load_config;
 using firetrack::app::parse_config;
 using firetrack::config::ConfigError;
 using testing::HasSubstr;
+using testing::Not;
 
 // A complete, valid configuration; line numbers below refer to it.
 const std::string kValid = R"([robot]
@@ -441,9 +442,10 @@ elevations_deg = [40.0]
                                "least one azimuth and one elevation"));
   EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nspray_s = 0.0\n"),
               HasSubstr("control.test_shots.spray_s"));
-  // The key it replaced is named with what took its place.
-  EXPECT_THAT(error_of(kValid + "\n[control.test_shots]\nmax_spray_s = 12.0\n"),
-              HasSubstr("control.test_shots.max_spray_s: replaced by spray_s"));
+  // The key it replaced is named with what took its place, once.
+  const std::string retired = error_of(kValid + "\n[control.test_shots]\nmax_spray_s = 12.0\n");
+  EXPECT_THAT(retired, HasSubstr("control.test_shots.max_spray_s: replaced by spray_s"));
+  EXPECT_THAT(retired, Not(HasSubstr("max_spray_s: unknown key")));
 }
 
 }  // namespace

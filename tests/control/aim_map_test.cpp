@@ -315,6 +315,8 @@ TEST(AimMapConfigSection, BadValuesAndUnknownKeysAreRejected) {
     EXPECT_NE(std::string(error.what()).find("control.aim_map.learn_within_m: no longer used"),
               std::string::npos)
         << error.what();
+    EXPECT_EQ(std::string(error.what()).find("learn_within_m: unknown key"), std::string::npos)
+        << error.what();
   }
 }
 

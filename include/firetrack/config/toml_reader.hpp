@@ -102,6 +102,10 @@ class TableReader {
   // empty): for rules that span several keys.
   void report(std::string_view key, std::string message);
 
+  // A key that used to mean something: where the file still has it, it is
+  // reported with `why` (what replaced it), and not again as unknown.
+  void reject_retired_key(std::string_view key, std::string why);
+
   // Reports every key of this table that nobody read. Call once, last.
   void reject_unknown_keys();
 
