@@ -28,6 +28,7 @@ endif()
 include(GNUInstallDirs)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(FiretrackCcache)
 include(FiretrackDependencies)
 include(FiretrackWarnings)
 

@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git clang-format
+  build-essential cmake ninja-build pkg-config git clang-format ccache
   libopencv-dev libeigen3-dev
   libgpiod-dev libmodbus-dev libsystemd-dev
   libtomlplusplus-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
