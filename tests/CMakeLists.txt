@@ -18,6 +18,13 @@ function(firetrack_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
 endfunction()
 
+# Linked into every test program that drives the supervisor: a test during
+# which a controller refused a transition fails (tests/support).
+add_library(firetrack_no_illegal_transitions OBJECT
+            ${PROJECT_SOURCE_DIR}/tests/support/no_illegal_transitions.cpp)
+target_link_libraries(firetrack_no_illegal_transitions PUBLIC firetrack_control GTest::gtest
+                      PRIVATE firetrack_warnings)
+
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)

@@ -315,6 +315,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   }
   if (options.aim_map) *options.aim_map = controller.aim_map();
   report.frames = controller.status().frames;
+  report.illegal_transitions = controller.status().illegal_transitions;
   report.cycle_ms_p50 = percentile(cycle_ms, 0.5);
   report.cycle_ms_p99 = percentile(cycle_ms, 0.99);
   report.wall_s =
@@ -366,6 +367,7 @@ nlohmann::json to_json(const IncidentReport& report) {
                                   {"detail", transition.detail}});
   }
   out["frames"] = report.frames;
+  out["illegal_transitions"] = report.illegal_transitions;
   out["cycle_ms_p50"] = report.cycle_ms_p50;
   out["cycle_ms_p99"] = report.cycle_ms_p99;
   out["wall_s"] = report.wall_s;

@@ -5,15 +5,26 @@ add_library(firetrack_control STATIC
   aim_tracker.cpp
   control_config.cpp
   controller.cpp
-  controller_search.cpp
-  controller_spray.cpp
-  controller_test_shots.cpp
+  mission.cpp
+  states/compensate_state.cpp
+  states/fault_state.cpp
+  states/idle_state.cpp
+  states/locate_state.cpp
+  states/maintenance_state.cpp
+  states/scan_state.cpp
+  states/soak_state.cpp
+  states/spray_track_state.cpp
+  states/test_shot_sequence.cpp
+  states/verify_state.cpp
   frame_check.cpp
   debounced_input.cpp
   scan_planner.cpp
+  state_machine.cpp
   supervisor_state.cpp
+  test_shots.cpp
   transition_table.cpp
 )
-target_include_directories(firetrack_control PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(firetrack_control PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firetrack_control PUBLIC firetrack_geometry firetrack_vision
                                         PRIVATE firetrack_warnings)

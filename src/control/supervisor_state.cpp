@@ -101,13 +101,4 @@ bool is_fault_reason(TransitionReason reason) {
   }
 }
 
-std::optional<TransitionReason> reason_from_name(std::string_view text) {
-  // output_failed is the enum's last member.
-  for (int index = 0; index <= static_cast<int>(TransitionReason::output_failed); ++index) {
-    const auto reason = static_cast<TransitionReason>(index);
-    if (name(reason) == text) return reason;
-  }
-  return std::nullopt;
-}
-
 }  // namespace firetrack::control

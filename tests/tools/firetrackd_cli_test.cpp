@@ -286,16 +286,17 @@ TEST(Firetrackd, TheBmsStartsTestShotsAndResetsTheAimMap) {
   modbus_t* client = modbus_new_tcp("127.0.0.1", port);
   ASSERT_NE(client, nullptr);
   ASSERT_EQ(modbus_connect(client), 0) << modbus_strerror(errno);
-  const auto read_status = [&](std::array<std::uint16_t, 46>& registers) {
-    return modbus_read_input_registers(client, 0, 46, registers.data()) == 46;
+  const auto read_status = [&](std::array<std::uint16_t, 47>& registers) {
+    return modbus_read_input_registers(client, 0, 47, registers.data()) == 47;
   };
   // Command 5 outside maintenance lapses: nothing starts.
   ASSERT_EQ(modbus_write_register(client, 100, 5), 1) << modbus_strerror(errno);
   std::this_thread::sleep_for(300ms);
-  std::array<std::uint16_t, 46> registers{};
+  std::array<std::uint16_t, 47> registers{};
   ASSERT_TRUE(read_status(registers));
-  EXPECT_EQ(registers[1], 46);
+  EXPECT_EQ(registers[1], 47);
   EXPECT_EQ(registers[45], 0) << "a fault cause present in idle";
+  EXPECT_EQ(registers[46], 0) << "the supervisor refused a transition";
   EXPECT_EQ(registers[41], 0) << "test shots started outside maintenance";
 
   ASSERT_EQ(modbus_write_register(client, 100, 2), 1) << modbus_strerror(errno);

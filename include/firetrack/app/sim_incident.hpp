@@ -53,6 +53,9 @@ struct IncidentReport {
   std::vector<FaultReport> faults;
   std::vector<TransitionReport> transitions;
   std::uint64_t frames = 0;
+  // Transitions the supervisor refused (its table lacks them): 0 unless the
+  // code is wrong.
+  std::uint64_t illegal_transitions = 0;
   double cycle_ms_p50 = 0.0;
   double cycle_ms_p99 = 0.0;
   double wall_s = 0.0;

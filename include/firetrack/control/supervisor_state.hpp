@@ -47,7 +47,7 @@ enum class TransitionReason {
   filter_not_in_position,
   no_water_flow,  // the flow switch never confirmed water
   flow_lost,      // water stopped while spraying
-  output_failed,  // a valve, pump or relay write failed (keep it last: reason_from_name)
+  output_failed,  // a valve, pump or relay write failed (keep it last: kTransitionReasonCount)
 };
 inline constexpr std::size_t kTransitionReasonCount =
     static_cast<std::size_t>(TransitionReason::output_failed) + 1;
@@ -55,7 +55,5 @@ inline constexpr std::size_t kTransitionReasonCount =
 std::string_view name(SupervisorState state);
 std::string_view name(TransitionReason reason);
 bool is_fault_reason(TransitionReason reason);
-// The reason whose name() is `text`, for configuration files.
-std::optional<TransitionReason> reason_from_name(std::string_view text);
 
 }  // namespace firetrack::control

@@ -64,6 +64,7 @@ StatusRegisters encode_status_registers(const StatusSnapshot& snapshot) {
   registers[reg::test_shots_planned] = snapshot.test_shots_planned;
   registers[reg::aim_map_bins] = snapshot.aim_map_bins;
   registers[reg::faults_present] = snapshot.faults_present_bits;
+  registers[reg::illegal_transitions] = snapshot.illegal_transitions;
   return registers;
 }
 

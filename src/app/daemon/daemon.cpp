@@ -121,6 +121,7 @@ int Daemon::run(DaemonSignals& signals) {
   spdlog::info("ready: {}", control::name(controller_.state()));
 
   std::size_t transitions_logged = 0;
+  std::uint64_t illegal_transitions_logged = 0;
   auto next_summary = started_ + kSummaryPeriod;
   auto next_logged_summary = started_ + kLogSummaryPeriod;
   while (!signals.stop.load(std::memory_order_relaxed)) {
@@ -143,6 +144,15 @@ int Daemon::run(DaemonSignals& signals) {
       spdlog::log(fault ? spdlog::level::err : spdlog::level::info, "{} -> {} ({}){}{}",
                   control::name(record.from), control::name(record.to),
                   control::name(record.reason), record.detail.empty() ? "" : ": ", record.detail);
+    }
+    if (controller_.status().illegal_transitions > illegal_transitions_logged) {
+      illegal_transitions_logged = controller_.status().illegal_transitions;
+      // The same text for the same refusal, so that the journal's repeat
+      // filter counts a state that asks again every cycle.
+      spdlog::error(
+          "software fault: the supervisor refused a transition its table lacks: {} (BMS "
+          "register 46 counts them)",
+          controller_.status().last_illegal_transition);
     }
     track_incident();
     const auto now = std::chrono::steady_clock::now();

@@ -192,6 +192,19 @@ TEST(SnapshotFill, OneDistinctFaultBitPerFaultReason) {
   EXPECT_EQ(registers[reg::faults_present], (1U << 0) | (1U << 1) | (1U << 7));
 }
 
+TEST(SnapshotFill, RefusedTransitionsAreCountedInRegister46AndSaturate) {
+  control::ControllerStatus status;
+  StatusSnapshot snapshot;
+  fill_status_snapshot(status, {}, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::illegal_transitions], 0);
+  status.illegal_transitions = 3;
+  fill_status_snapshot(status, {}, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::illegal_transitions], 3);
+  status.illegal_transitions = 1'000'000;
+  fill_status_snapshot(status, {}, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::illegal_transitions], 65535);
+}
+
 TEST(RegisterMap, PacksWordsHighFirstAndSignsAsTwosComplement) {
   StatusSnapshot snapshot;
   fill_status_snapshot(spraying_status(), {}, snapshot);

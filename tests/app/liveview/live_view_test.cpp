@@ -301,6 +301,7 @@ TEST(LiveView, StatusJsonAfterCyclesOfARealController) {
   EXPECT_EQ(status.at("water_flow"), true);
   EXPECT_EQ(status.at("estop"), false);
   EXPECT_TRUE(status.at("fault").is_null());
+  EXPECT_EQ(status.at("controller").at("illegal_transitions"), 0);
   EXPECT_NEAR(status.at("joints_deg").at("azimuth").get<double>(), 45.0, 3.0);
   EXPECT_GT(status.at("joints_deg").at("elevation").get<double>(), 30.0);
   ASSERT_EQ(status.at("fires").size(), 1u);

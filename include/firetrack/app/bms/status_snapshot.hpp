@@ -102,6 +102,9 @@ struct StatusSnapshot {
   std::uint16_t test_shots_fired = 0;
   std::uint16_t test_shots_planned = 0;
   std::uint16_t aim_map_bins = 0;
+  // Transitions the supervisor refused because its table lacks them: a
+  // software fault to report to the supplier; 0 in a healthy controller.
+  std::uint16_t illegal_transitions = 0;
 
   // Filled by the server when it answers, from its configuration and
   // BmsCommands, so that a client reading right after its write sees it.

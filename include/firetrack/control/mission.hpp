@@ -1,0 +1,268 @@
+#pragma once
+// What the supervisor's states share: the mission context. Each state
+// (states.hpp) keeps its own data and reaches through this for the fires,
+// the joint command, the filter, the water and the detectors; no state
+// resets another's fields, and what outlives a state (the fires, the scan's
+// progress, the water, the learned aim map) lives here.
+
+#include <Eigen/Core>
+#include <bitset>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "firetrack/control/aim_map.hpp"
+#include "firetrack/control/aim_tracker.hpp"
+#include "firetrack/control/control_config.hpp"
+#include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/scan_planner.hpp"
+#include "firetrack/control/supervisor_state.hpp"
+#include "firetrack/control/test_shots.hpp"
+#include "firetrack/geometry/aim_solver.hpp"
+#include "firetrack/geometry/ballistics.hpp"
+#include "firetrack/geometry/localisation.hpp"
+#include "firetrack/hal/devices.hpp"
+#include "firetrack/vision/flame_detector.hpp"
+#include "firetrack/vision/flame_tracker.hpp"
+#include "firetrack/vision/landing_detector.hpp"
+
+namespace firetrack::control {
+
+// What the controller believes about its robot: the configuration's model.
+struct ControlModel {
+  const geometry::GroundLocaliser& localiser;
+  const geometry::AimSolver& aim_solver;
+  const geometry::JetBallistics& jet;
+};
+
+// A fire the controller has confirmed (inside the radius or not).
+struct KnownFire {
+  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();
+  hal::Timestamp confirmed_at;
+  bool inside_radius = true;
+  bool reachable = true;
+  std::optional<hal::Timestamp> water_at;  // flow confirmed on it
+  bool out = false;                        // verified out
+};
+
+struct ControllerStatus {
+  SupervisorState state = SupervisorState::idle;
+  bool alarm = false;
+  bool estop = false;
+  bool water_flow = false;
+  bool valve_open = false;
+  bool pump_on = false;
+  geometry::JointAngles joints;  // actual, joint angles
+  std::optional<Eigen::Vector2d> target_m;
+  std::optional<Eigen::Vector2d> landing_m;
+  std::optional<double> landing_error_m;
+  // Fire or landing point cannot both be in view at this aim: open loop.
+  bool open_loop = false;
+  int corrections = 0;
+  std::optional<TransitionReason> fault;
+  // Every fault present at the last cycle, by reason: the first named the
+  // transition to fault, the others act too, and a reset waits for all.
+  std::bitset<kTransitionReasonCount> faults_present;
+  // In fault with the water kept on (a fault configured fail-operational).
+  bool water_kept_in_fault = false;
+  // Transitions a state asked for that the table does not have: a mistake
+  // in the code, refused (the state stays) and counted, never silent.
+  std::uint64_t illegal_transitions = 0;
+  std::string last_illegal_transition;  // "scan -> soak (flame_absent)"
+  std::uint64_t cycles = 0;
+  hal::Timestamp cycle_at;  // when the last cycle began, on the devices' clock
+  std::uint64_t frames = 0;
+  // Delivered but not used: a header that does not fit, or torn (FrameCheck).
+  std::uint64_t unusable_frames = 0;
+  double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
+};
+
+// A fault present this cycle, the most severe first in a list.
+struct ActiveFault {
+  TransitionReason reason;
+  std::string detail;
+};
+
+// What an operator asked for since the last cycle (the BMS, the daemon).
+struct OperatorRequests {
+  bool reset = false;
+  bool maintenance = false;  // held, not a pulse: maintenance lasts while set
+  bool test_shots = false;
+  bool aim_map_reset = false;
+};
+
+// One cycle as the states see it.
+struct Cycle {
+  hal::Timestamp now;
+  const hal::Frame* frame = nullptr;  // usable frames only (FrameCheck)
+  std::span<const ActiveFault> faults;
+};
+
+// The joint angles of the last few cycles, so that a frame is localised
+// with the joints at its capture rather than at its delivery.
+class JointHistory {
+ public:
+  explicit JointHistory(std::size_t capacity) : samples_(capacity) {}
+  void record(hal::Timestamp at, const geometry::JointAngles& joints);
+  // The latest sample at or before `captured`; `fallback` where none is.
+  geometry::JointAngles at(hal::Timestamp captured, const geometry::JointAngles& fallback) const;
+
+ private:
+  struct Sample {
+    hal::Timestamp at;
+    geometry::JointAngles joints;
+  };
+  std::vector<Sample> samples_;  // ring
+  std::size_t next_ = 0;
+};
+
+// Places not to stop for: rejected candidates (for a while), fires that
+// cannot be sprayed (for the incident).
+class IgnoredPlaces {
+ public:
+  void add(const Eigen::Vector2d& ground_m, hal::Timestamp until) {
+    places_.push_back({ground_m, until});
+  }
+  bool contains(const Eigen::Vector2d& ground_m, hal::Timestamp now, double radius_m) const;
+  void clear() { places_.clear(); }
+
+ private:
+  struct Place {
+    Eigen::Vector2d ground_m;
+    hal::Timestamp until;
+  };
+  std::vector<Place> places_;
+};
+
+// What the controller's jet model predicts at the current command.
+struct JetPrediction {
+  std::optional<Eigen::Vector2d> nozzle_px;  // where the jet enters the image
+  std::optional<Eigen::Vector2d> landing_m;  // by the jet model, on the ground
+  double flight_time_s = 1.0;
+  double range_slope_m_per_deg = 1.0;
+};
+
+// The scan's progress, kept while a candidate is looked at.
+struct ScanProgress {
+  std::size_t ring = 0;
+  bool sweep_forward = true;
+  // Rings swept since the last fire was verified out: one more than there
+  // are rings covers the whole area (the first one starts part way).
+  std::optional<std::size_t> rings_since_fire_out;
+};
+
+class MissionContext {
+ public:
+  MissionContext(const ControlConfig& config, const ControlModel& model, hal::Devices& devices,
+                 const ScanPlan& plan);
+
+  const ControlConfig& config;
+  const ControlModel& model;
+  hal::Devices& devices;
+  const ScanPlan& plan;
+
+  ControllerStatus status;
+  OperatorRequests requests;
+
+  struct Inputs {
+    DebouncedInput alarm;
+    DebouncedInput estop;
+    DebouncedInput flow;
+  } inputs;
+  // The devices as read at the start of the cycle.
+  struct Readings {
+    hal::AxisStatus azimuth;
+    hal::AxisStatus elevation;
+    hal::FilterStatus filter;
+  } read;
+  JointHistory joint_history;
+
+  struct Vision {
+    vision::FlameDetector flame_detector;
+    vision::FlameTracker flame_tracker;
+    vision::LandingPointDetector landing_detector;
+    vision::FlameDetection flames;  // the last IR frame's
+    vision::JetDetection jet;       // the last visible frame's
+  } vision;
+
+  // The incident: what was found, and where the water goes.
+  std::vector<KnownFire> fires;
+  IgnoredPlaces ignored;
+  std::size_t target_fire = 0;
+  ScanProgress scan;
+  // After going idle with fires out (after_fires_out = idle), a new
+  // incident needs the alarm to clear and be raised again.
+  bool await_alarm_release = false;
+
+  geometry::JointAngles command;  // being followed
+  JetPrediction jet;
+  AimTracker aim_tracker;
+  AimMap aim_map;
+  bool aim_learned = false;  // the current aim has taught the map already
+
+  struct Water {
+    std::optional<hal::Timestamp> valve_opened_at;
+    bool confirmed = false;  // the flow switch confirmed it since the valve opened
+  } water;
+
+  // The filter move asked for, until it is done.
+  struct FilterMove {
+    std::optional<hal::Timestamp> requested_at;
+    hal::FilterPosition from = hal::FilterPosition::unknown;
+  } filter_move;
+
+  TestShotRun test_run;  // the last test-shot sequence, kept after it ends
+  hal::Timestamp started_at;
+  std::optional<hal::Timestamp> last_frame_at;
+  std::string failed_outputs;  // by the last write_outputs, for the fault record
+
+  // Devices.
+  // `retry`: ask again although this position is already requested (after
+  // a filter fault, trying is the only way to know whether it is cleared).
+  void request_filter(hal::FilterPosition position, hal::Timestamp now, bool retry = false);
+  // A frame can be trusted once the filter has settled where it is wanted.
+  bool trusted(const hal::Frame& frame, hal::FilterPosition wanted) const;
+  geometry::JointAngles joints_at(hal::Timestamp captured) const;
+  void move_axes(const geometry::JointAngles& target, double speed_dps);
+  bool axes_on(const geometry::JointAngles& target, double tolerance_deg) const;
+  bool axes_settled() const { return read.azimuth.settled && read.elevation.settled; }
+  void halt_axes();
+  // Valve open (and the pump, as configured), the flow to be confirmed.
+  void open_water(hal::Timestamp now);
+  // Valve closed, pump off, the flow no longer expected.
+  void stop_water();
+  // Water off, no target, axes halted, outputs written now.
+  void enter_safe_state();
+  void write_outputs();
+
+  // Geometry.
+  // The joint command that puts a ground point at the camera's centre.
+  geometry::JointAngles view_command(const Eigen::Vector2d& ground_m) const;
+  // The centre of what burns under a flame candidate, not its near rim.
+  std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
+                                             const geometry::JointAngles& at_capture) const;
+  bool ignored_at(const Eigen::Vector2d& ground_m, hal::Timestamp now) const;
+
+  // The water's aim.
+  // How long after an aim is reached its water can be measured: the
+  // flight, then the settling margin.
+  double settle_after_flight_s() const;
+  // The jet model's prediction at `command`; `aiming_at_fire` decides
+  // whether the fire must be in view for the closed loop (test shots have
+  // none).
+  void predict_jet(const geometry::JointAngles& command, bool aiming_at_fire);
+  // A new aim while spraying: move there, predict, and wait for it to settle.
+  void aim_at(const geometry::JointAngles& command, double speed_dps, hal::Timestamp now);
+  // One visible frame's landing point, gated and handed to the tracker.
+  void observe_landing(const hal::Frame& frame);
+  // The visible-frame part of the closed loop on the target fire; false
+  // while the axes move.
+  bool track_landing(hal::Timestamp now, const hal::Frame* frame);
+  // The map learns what the model's aim for that landing point lacked at
+  // the current command.
+  void teach_aim_map(const Eigen::Vector2d& settled_landing_m);
+};
+
+}  // namespace firetrack::control

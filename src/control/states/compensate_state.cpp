@@ -1,0 +1,61 @@
+// Compensate: aim at the fire by eq 8 and 9 (with the site's learned
+// correction), open the water once there, and wait for the flow switch.
+
+#include <sstream>
+
+#include "firetrack/control/states.hpp"
+
+namespace firetrack::control {
+
+void CompensateState::enter(MissionContext& mission, hal::Timestamp now) {
+  mission.target_fire = fire_;
+  mission.scan.rings_since_fire_out.reset();
+  const Eigen::Vector2d target = mission.fires[fire_].ground_m;
+  mission.status.target_m = target;
+  const geometry::AimSolution aim =
+      mission.model.aim_solver.aim(target, mission.status.joints.theta1_deg);
+  mission.command = aim.command;
+  // The site's learned correction (bounded by the map itself): what the
+  // closed loop had to add here before, added before the first shot.
+  if (!aim.failure) {
+    const geometry::JointAngles learned = mission.aim_map.lookup(target);
+    mission.command.theta1_deg += learned.theta1_deg;
+    mission.command.theta2_deg += learned.theta2_deg;
+  }
+  mission.aim_learned = false;
+  mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
+  mission.predict_jet(mission.command, true);
+  mission.request_filter(hal::FilterPosition::visible, now);
+  mission.status.valve_open = false;
+  mission.water.valve_opened_at.reset();
+  mission.water.confirmed = false;
+}
+
+std::optional<Next> CompensateState::step(MissionContext& mission, const Cycle& cycle) {
+  const hal::Timestamp now = cycle.now;
+  const CompensateConfig& compensate = mission.config.compensate;
+  if (!mission.water.valve_opened_at) {
+    if (mission.axes_on(mission.command, compensate.on_target_tolerance_deg)) {
+      mission.open_water(now);
+    }
+    return std::nullopt;
+  }
+  if (mission.status.water_flow) {
+    mission.water.confirmed = true;
+    mission.fires[fire_].water_at = now;
+    std::ostringstream detail;
+    detail << "aim theta1 " << mission.command.theta1_deg << " theta2 "
+           << mission.command.theta2_deg << " deg"
+           << (mission.status.open_loop
+                   ? ", open loop: the fire or the landing point is out of view"
+                   : "");
+    return Next{SprayTrackState(), TransitionReason::water_confirmed, detail.str()};
+  }
+  if (now - *mission.water.valve_opened_at > hal::from_seconds(compensate.flow_confirm_timeout_s)) {
+    return Next{FaultState(TransitionReason::no_water_flow), TransitionReason::no_water_flow,
+                "the flow switch did not confirm water after the valve opened"};
+  }
+  return std::nullopt;
+}
+
+}  // namespace firetrack::control

@@ -1,0 +1,78 @@
+// Locate: stopped on a candidate, look at it straight, confirm it over
+// frames, localise its base (eq 1 to 7) and choose what to spray.
+
+#include "describe_point.hpp"
+#include "firetrack/control/states.hpp"
+#include "frame_view.hpp"
+
+namespace firetrack::control {
+
+void LocateState::enter(MissionContext& mission, hal::Timestamp) {
+  mission.halt_axes();
+  mission.vision.flame_tracker.reset();
+}
+
+std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycle) {
+  const hal::Timestamp now = cycle.now;
+  mission.request_filter(hal::FilterPosition::ir_in, now);
+  if (!aimed_) {
+    if (!mission.axes_settled()) return std::nullopt;
+    mission.command = mission.view_command(candidate_m_);
+    mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
+    aimed_ = true;
+    mission.vision.flame_tracker.reset();
+    return std::nullopt;
+  }
+  const hal::Frame* frame = cycle.frame;
+  if (!mission.axes_on(mission.command, 0.2) || !frame ||
+      !mission.trusted(*frame, hal::FilterPosition::ir_in)) {
+    return std::nullopt;
+  }
+  const cv::Mat image = frame_view(*frame);
+  mission.vision.flame_detector.detect(image, mission.vision.flames);
+  if (mission.vision.flames.verdict != vision::FrameVerdict::usable) return std::nullopt;
+  mission.vision.flame_tracker.update(mission.vision.flames, image.size());
+  ++frames_;
+
+  const LocateConfig& locate = mission.config.locate;
+  const vision::TrackedFlame* chosen = nullptr;
+  std::optional<Eigen::Vector2d> chosen_m;
+  for (const vision::TrackedFlame& flame : mission.vision.flame_tracker.flames()) {
+    if (!flame.confirmed) continue;
+    const auto ground = mission.fire_ground(flame.latest, mission.status.joints);
+    if (!ground || mission.ignored_at(*ground, now)) continue;
+    const bool better = !chosen || (locate.choice == FireChoice::largest_first
+                                        ? flame.latest.area_px > chosen->latest.area_px
+                                        : ground->norm() < chosen_m->norm());
+    if (better) {
+      chosen = &flame;
+      chosen_m = *ground;
+    }
+  }
+  if (!chosen) {
+    if (frames_ < locate.max_confirm_frames) return std::nullopt;
+    mission.ignored.add(candidate_m_, now + hal::from_seconds(locate.retry_rejected_after_s));
+    return Next{ScanState(ScanState::Start::resume), TransitionReason::candidate_rejected,
+                "no confirmed flame near " + describe_point(candidate_m_)};
+  }
+  KnownFire fire;
+  fire.ground_m = *chosen_m;
+  fire.confirmed_at = now;
+  fire.inside_radius = chosen_m->norm() <= mission.model.aim_solver.limits().monitoring_radius_m;
+  const geometry::AimSolution aim =
+      mission.model.aim_solver.aim(*chosen_m, mission.status.joints.theta1_deg);
+  fire.reachable = aim.reachable();
+  mission.fires.push_back(fire);
+  if (!fire.inside_radius || !fire.reachable) {
+    // A fire that cannot be sprayed stays ignored for the whole incident.
+    mission.ignored.add(*chosen_m, hal::Timestamp::max());
+    const TransitionReason reason = !fire.inside_radius ? TransitionReason::fire_outside_radius
+                                                        : TransitionReason::fire_unreachable;
+    return Next{ScanState(ScanState::Start::resume), reason,
+                "fire at " + describe_point(*chosen_m)};
+  }
+  return Next{CompensateState(mission.fires.size() - 1), TransitionReason::fire_confirmed,
+              "fire at " + describe_point(*chosen_m)};
+}
+
+}  // namespace firetrack::control

@@ -1,0 +1,85 @@
+// Scan: the paper's sweep (Fig 2), ring by ring through the IR filter,
+// until a flame candidate stops it.
+
+#include <algorithm>
+#include <cmath>
+
+#include "describe_point.hpp"
+#include "firetrack/control/states.hpp"
+#include "frame_view.hpp"
+
+namespace firetrack::control {
+
+void ScanState::enter(MissionContext& mission, hal::Timestamp) {
+  ScanProgress& scan = mission.scan;
+  if (start_ == Start::new_incident) {
+    scan.rings_since_fire_out.reset();
+    mission.fires.clear();
+    mission.ignored.clear();
+  } else if (start_ == Start::after_fire_out) {
+    scan.rings_since_fire_out = 0;
+  }
+  if (start_ != Start::resume) {
+    scan.ring = 0;
+    // Sweep from where joint 1 is toward the nearer end of the sector: the
+    // outer rings, which hold most of the area, start sooner. The part of
+    // the first ring left behind is swept in the next round.
+    const double azimuth_deg = mission.read.azimuth.position_deg;
+    scan.sweep_forward = std::abs(azimuth_deg - mission.plan.azimuth_max_deg) <=
+                         std::abs(azimuth_deg - mission.plan.azimuth_min_deg);
+  }
+  position_on_ring(mission);
+}
+
+void ScanState::position_on_ring(MissionContext& mission) {
+  phase_ = Phase::positioning;
+  const ScanRing& ring = mission.plan.rings[mission.scan.ring];
+  const double start_deg = std::clamp(mission.read.azimuth.position_deg,
+                                      mission.plan.azimuth_min_deg, mission.plan.azimuth_max_deg);
+  mission.command = {start_deg, ring.theta2_joint_deg};
+  mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
+  mission.vision.flame_tracker.reset();
+}
+
+std::optional<Next> ScanState::step(MissionContext& mission, const Cycle& cycle) {
+  mission.request_filter(hal::FilterPosition::ir_in, cycle.now);
+  ScanProgress& scan = mission.scan;
+  const ScanPlan& plan = mission.plan;
+  const ScanRing& ring = plan.rings[scan.ring];
+  const double end_deg = scan.sweep_forward ? plan.azimuth_max_deg : plan.azimuth_min_deg;
+  if (phase_ == Phase::positioning) {
+    if (mission.axes_on(mission.command, 0.2)) {
+      phase_ = Phase::sweeping;
+      mission.command.theta1_deg = end_deg;
+      mission.devices.azimuth.move_to(end_deg, ring.sweep_speed_dps);
+    }
+    return std::nullopt;
+  }
+  const hal::Frame* frame = cycle.frame;
+  if (frame && mission.trusted(*frame, hal::FilterPosition::ir_in)) {
+    mission.vision.flame_detector.detect(frame_view(*frame), mission.vision.flames);
+    const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
+    for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
+      const auto ground = mission.model.localiser.ground_from_pixel(
+          {candidate.bottom_px.x, candidate.bottom_px.y}, at_capture);
+      if (!ground || mission.ignored_at(*ground, cycle.now)) continue;
+      return Next{LocateState(*ground), TransitionReason::flame_candidate,
+                  "at " + describe_point(*ground)};
+    }
+  }
+  if (mission.axes_on(mission.command, 0.5)) {
+    // This ring is done: the next one, sweeping back; after the outermost,
+    // start again from the inside while the alarm lasts.
+    scan.ring = (scan.ring + 1) % plan.rings.size();
+    scan.sweep_forward = !scan.sweep_forward;
+    if (scan.rings_since_fire_out && ++*scan.rings_since_fire_out > plan.rings.size() &&
+        mission.config.incident.after_fires_out == AfterFiresOut::idle) {
+      return Next{IdleState(true), TransitionReason::fires_out,
+                  "a full scan found no further fire"};
+    }
+    position_on_ring(mission);
+  }
+  return std::nullopt;
+}
+
+}  // namespace firetrack::control

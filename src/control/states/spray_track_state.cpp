@@ -1,0 +1,100 @@
+// Spray-track: the video closed loop (paper §4) on the target fire, with a
+// look through the IR filter now and then to see whether the flame is
+// still there and where its base now is.
+
+#include <algorithm>
+
+#include "firetrack/control/states.hpp"
+#include "frame_view.hpp"
+
+namespace firetrack::control {
+namespace {
+
+Eigen::Vector2d median_point(std::vector<Eigen::Vector2d> points) {
+  const std::size_t middle = points.size() / 2;
+  auto by = [&](int axis) {
+    std::nth_element(points.begin(), points.begin() + static_cast<std::ptrdiff_t>(middle),
+                     points.end(),
+                     [axis](const auto& a, const auto& b) { return a[axis] < b[axis]; });
+    return points[middle][axis];
+  };
+  const double x = by(0);
+  return {x, by(1)};
+}
+
+}  // namespace
+
+void SprayTrackState::enter(MissionContext& mission, hal::Timestamp now) {
+  mission.aim_tracker.start(mission.command,
+                            now + hal::from_seconds(mission.settle_after_flight_s()));
+  phase_ = Phase::watching;
+  next_ir_check_at_ = now + hal::from_seconds(mission.config.track.ir_check_period_s);
+  absent_checks_ = 0;
+  started_at_ = now;
+}
+
+std::optional<Next> SprayTrackState::step(MissionContext& mission, const Cycle& cycle) {
+  if (phase_ == Phase::ir_check) return ir_check(mission, cycle);
+  const hal::Timestamp now = cycle.now;
+  const bool steady = mission.track_landing(now, cycle.frame);
+  const bool fire_in_view =
+      mission.model.localiser
+          .pixel_from_ground(mission.fires[mission.target_fire].ground_m, mission.status.joints)
+          .has_value();
+  if (!fire_in_view) {
+    // Blind: an IR check could only report the flame absent. Spray on the
+    // open-loop aim for the configured time, then turn and look.
+    if (now - started_at_ >= hal::from_seconds(mission.config.track.open_loop_check_after_s)) {
+      return Next{VerifyState(), TransitionReason::open_loop_check,
+                  "the fire is out of the camera's view at the aim"};
+    }
+    return std::nullopt;
+  }
+  if (now >= next_ir_check_at_ && steady) {
+    phase_ = Phase::ir_check;
+    ir_frames_ = 0;
+    ir_hits_ = 0;
+    ir_fire_m_.clear();
+    mission.request_filter(hal::FilterPosition::ir_in, now);
+  }
+  return std::nullopt;
+}
+
+std::optional<Next> SprayTrackState::ir_check(MissionContext& mission, const Cycle& cycle) {
+  const hal::Timestamp now = cycle.now;
+  const TrackConfig& track = mission.config.track;
+  mission.request_filter(hal::FilterPosition::ir_in, now);
+  const hal::Frame* frame = cycle.frame;
+  if (!frame || !mission.trusted(*frame, hal::FilterPosition::ir_in)) return std::nullopt;
+  mission.vision.flame_detector.detect(frame_view(*frame), mission.vision.flames);
+  if (mission.vision.flames.verdict != vision::FrameVerdict::usable) return std::nullopt;
+  ++ir_frames_;
+  KnownFire& fire = mission.fires[mission.target_fire];
+  const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
+  for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
+    const auto ground = mission.fire_ground(candidate, at_capture);
+    if (ground && (*ground - fire.ground_m).norm() <= track.fire_match_radius_m) {
+      ++ir_hits_;
+      ir_fire_m_.push_back(*ground);
+      break;
+    }
+  }
+  if (ir_frames_ < track.ir_check_frames) return std::nullopt;
+  if (ir_hits_ * 2 >= ir_frames_) {
+    absent_checks_ = 0;
+  } else if (++absent_checks_ >= track.absent_checks_to_soak) {
+    return Next{SoakState(), TransitionReason::flame_absent, {}};
+  }
+  if (!ir_fire_m_.empty() && ir_hits_ * 2 >= ir_frames_) {
+    // The flame's base as seen now: follow it slowly, since the water
+    // hides part of the flame and shifts its base from frame to frame.
+    fire.ground_m += 0.3 * (median_point(ir_fire_m_) - fire.ground_m);
+    mission.status.target_m = fire.ground_m;
+  }
+  phase_ = Phase::watching;
+  mission.request_filter(hal::FilterPosition::visible, now);
+  next_ir_check_at_ = now + hal::from_seconds(track.ir_check_period_s);
+  return std::nullopt;
+}
+
+}  // namespace firetrack::control

@@ -1,0 +1,337 @@
+// Each supervisor state alone, over a mission context and plain fake
+// devices: no simulator, no Controller cycle. And the state machine's door:
+// a transition the table lacks is refused, counted and leaves no trace.
+
+#include "firetrack/control/states.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <optional>
+
+#include "fake_devices.hpp"
+#include "firetrack/app/config.hpp"
+#include "firetrack/control/state_machine.hpp"
+
+namespace firetrack::control {
+namespace {
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+using namespace fakes;
+
+ScanPlan plan_for(const ControlConfig& config, const ControlModel& model) {
+  auto plan =
+      plan_scan(model.localiser, model.aim_solver.limits(), config.scan, config.frame_rate_hz);
+  if (!plan) throw std::runtime_error(plan.error());
+  return *plan;
+}
+
+class States : public ::testing::Test {
+ protected:
+  States()
+      : config_(app::load_config(kSource / "config" / "sim.toml")),
+        geometry_(config_),
+        model_{geometry_.localiser, geometry_.aim_solver, geometry_.jet},
+        plan_(plan_for(config_.control, model_)) {}
+
+  MissionContext& mission() {
+    if (!mission_) {
+      mission_.emplace(config_.control, model_, devices_, plan_);
+      read_devices();
+    }
+    return *mission_;
+  }
+  // What the Controller's cycle does before a state steps.
+  void read_devices() {
+    MissionContext& m = *mission_;
+    m.read.azimuth = azimuth_.status();
+    m.read.elevation = elevation_.status();
+    m.read.filter = filter_.status();
+    m.status.joints = {m.read.azimuth.position_deg, m.read.elevation.position_deg};
+  }
+  // One cycle's frame (an empty scene), the devices read and the filter's
+  // move marked done once it is where it was asked to be, as the
+  // Controller's cycle does.
+  Cycle cycle(std::span<const ActiveFault> faults = {}) {
+    camera_.wait_for_frame(hal::from_seconds(0.06), frame_);
+    read_devices();
+    MissionContext& m = *mission_;
+    if (m.read.filter.position == m.read.filter.requested) m.filter_move.requested_at.reset();
+    return Cycle{clock_.now(), &frame_, faults};
+  }
+  // A fire known to the mission, at a reachable place.
+  std::size_t known_fire(const Eigen::Vector2d& ground_m) {
+    KnownFire fire;
+    fire.ground_m = ground_m;
+    fire.confirmed_at = clock_.now();
+    mission().fires.push_back(fire);
+    return mission().fires.size() - 1;
+  }
+  template <typename Expected>
+  static void expect_next(const std::optional<Next>& next, TransitionReason reason) {
+    ASSERT_TRUE(next.has_value());
+    EXPECT_TRUE(std::holds_alternative<Expected>(next->to))
+        << "to " << name(id_of(next->to)) << ", expected " << name(Expected::kId);
+    EXPECT_EQ(next->reason, reason) << name(next->reason);
+  }
+
+  app::FiretrackConfig config_;
+  app::GeometryModel geometry_;
+  ControlModel model_;
+  ScanPlan plan_;
+  FakeClock clock_;
+  FakeFilter filter_{clock_};
+  FakeCamera camera_{clock_, filter_};
+  FakeAxis azimuth_;
+  FakeAxis elevation_;
+  FakeIn alarm_{false};
+  FakeIn estop_{true};
+  FakeIn flow_{false};
+  FakeOut valve_;
+  FakeOut pump_;
+  FakeOut fire_relay_;
+  FakeOut spraying_relay_;
+  FakeOut fault_relay_;
+  hal::Devices devices_{clock_, camera_, filter_, azimuth_,    elevation_,      alarm_,      estop_,
+                        flow_,  valve_,  pump_,   fire_relay_, spraying_relay_, fault_relay_};
+  hal::Frame frame_;
+  std::optional<MissionContext> mission_;
+};
+
+TEST_F(States, IdleStartsAScanOnTheAlarmButNotAgainUntilItHasBeenReleased) {
+  MissionContext& m = mission();
+  IdleState idle;
+  idle.enter(m, clock_.now());
+  EXPECT_FALSE(idle.step(m, cycle()).has_value());
+  m.status.alarm = true;
+  expect_next<ScanState>(idle.step(m, cycle()), TransitionReason::alarm_raised);
+
+  // Every fire out with after_fires_out = idle: the same alarm must not
+  // start another incident.
+  IdleState done(true);
+  done.enter(m, clock_.now());
+  EXPECT_FALSE(done.step(m, cycle()).has_value());
+  m.status.alarm = false;
+  EXPECT_FALSE(done.step(m, cycle()).has_value());
+  m.status.alarm = true;
+  expect_next<ScanState>(done.step(m, cycle()), TransitionReason::alarm_raised);
+}
+
+TEST_F(States, IdleEntersTheSafeState) {
+  MissionContext& m = mission();
+  m.status.valve_open = true;
+  m.status.pump_on = true;
+  m.status.target_m = Eigen::Vector2d(3.0, 4.0);
+  IdleState().enter(m, clock_.now());
+  EXPECT_FALSE(m.status.valve_open);
+  EXPECT_FALSE(m.status.pump_on);
+  EXPECT_FALSE(m.status.target_m);
+  EXPECT_FALSE(valve_.high) << "written at once, not at the end of the cycle";
+  EXPECT_GT(azimuth_.halts, 0);
+}
+
+TEST_F(States, ANewIncidentsScanForgetsTheLastOnesFiresAndStartsOnTheFirstRing) {
+  MissionContext& m = mission();
+  known_fire({10.0, 10.0});
+  m.ignored.add({20.0, 0.0}, hal::Timestamp::max());
+  m.scan.ring = 1;
+  ScanState scan(ScanState::Start::new_incident);
+  scan.enter(m, clock_.now());
+  EXPECT_TRUE(m.fires.empty());
+  EXPECT_FALSE(m.ignored_at({20.0, 0.0}, clock_.now()));
+  EXPECT_EQ(m.scan.ring, 0U);
+  EXPECT_DOUBLE_EQ(azimuth_.status().target_deg, m.command.theta1_deg);
+  EXPECT_DOUBLE_EQ(elevation_.status().target_deg, plan_.rings[0].theta2_joint_deg);
+}
+
+TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
+  MissionContext& m = mission();
+  ASSERT_GT(plan_.rings.size(), 1U);
+  known_fire({10.0, 10.0});
+  m.scan.ring = 1;
+  ScanState scan(ScanState::Start::resume);
+  scan.enter(m, clock_.now());
+  EXPECT_EQ(m.scan.ring, 1U);
+  EXPECT_EQ(m.fires.size(), 1U);
+  EXPECT_DOUBLE_EQ(elevation_.status().target_deg, plan_.rings[1].theta2_joint_deg);
+}
+
+TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) {
+  azimuth_.reaches_target = elevation_.reaches_target = true;
+  MissionContext& m = mission();
+  const Eigen::Vector2d candidate(20.0, 5.0);
+  LocateState locate(candidate);
+  locate.enter(m, clock_.now());
+  EXPECT_GT(azimuth_.halts, 0) << "the scan stops";
+  EXPECT_FALSE(locate.step(m, cycle()).has_value());
+  const geometry::JointAngles view = m.view_command(candidate);
+  EXPECT_NEAR(azimuth_.status().target_deg, view.theta1_deg, 1e-9);
+  EXPECT_NEAR(elevation_.status().target_deg, view.theta2_deg, 1e-9);
+  // An empty scene: nothing confirms within max_confirm_frames usable
+  // frames (after the filter's settle time).
+  std::optional<Next> next;
+  int cycles = 0;
+  while (!next && cycles++ < 200) next = locate.step(m, cycle());
+  expect_next<ScanState>(next, TransitionReason::candidate_rejected);
+  EXPECT_GE(cycles, config_.control.locate.max_confirm_frames);
+  EXPECT_TRUE(m.ignored_at(candidate, clock_.now()));
+  EXPECT_TRUE(m.ignored_at(candidate + Eigen::Vector2d(1.0, 0.0), clock_.now()));
+  clock_.advance(config_.control.locate.retry_rejected_after_s + 1.0);
+  EXPECT_FALSE(m.ignored_at(candidate, clock_.now())) << "tried again after a while";
+}
+
+TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed) {
+  MissionContext& m = mission();
+  const std::size_t fire = known_fire({20.0, 20.0});
+  CompensateState compensate(fire);
+  compensate.enter(m, clock_.now());
+  const geometry::AimSolution aim = model_.aim_solver.aim({20.0, 20.0}, 0.0);
+  EXPECT_NEAR(m.command.theta1_deg, aim.command.theta1_deg, 1e-9);
+  EXPECT_NEAR(m.command.theta2_deg, aim.command.theta2_deg, 1e-9);
+  EXPECT_EQ(filter_.status().requested, hal::FilterPosition::visible);
+  // The fake axes stay where they are: not on aim, no water.
+  EXPECT_FALSE(compensate.step(m, cycle()).has_value());
+  EXPECT_FALSE(m.status.valve_open) << "not on aim yet";
+  m.read.azimuth.position_deg = m.command.theta1_deg;
+  m.read.elevation.position_deg = m.command.theta2_deg;
+  const Cycle on_aim{clock_.now(), nullptr, {}};
+  EXPECT_FALSE(compensate.step(m, on_aim).has_value());
+  EXPECT_TRUE(m.status.valve_open);
+  EXPECT_FALSE(compensate.step(m, on_aim).has_value()) << "no flow yet";
+  m.status.water_flow = true;
+  expect_next<SprayTrackState>(compensate.step(m, on_aim), TransitionReason::water_confirmed);
+  EXPECT_TRUE(m.water.confirmed);
+  EXPECT_TRUE(m.fires[fire].water_at.has_value());
+}
+
+TEST_F(States, CompensateFaultsWhenTheFlowSwitchNeverConfirms) {
+  MissionContext& m = mission();
+  CompensateState compensate(known_fire({20.0, 20.0}));
+  compensate.enter(m, clock_.now());
+  m.read.azimuth.position_deg = m.command.theta1_deg;
+  m.read.elevation.position_deg = m.command.theta2_deg;
+  ASSERT_FALSE(compensate.step(m, Cycle{clock_.now(), nullptr, {}}).has_value());
+  ASSERT_TRUE(m.status.valve_open);
+  clock_.advance(config_.control.compensate.flow_confirm_timeout_s + 0.1);
+  expect_next<FaultState>(compensate.step(m, Cycle{clock_.now(), nullptr, {}}),
+                          TransitionReason::no_water_flow);
+}
+
+TEST_F(States, SoakKeepsTheWaterForItsTimeThenVerifies) {
+  MissionContext& m = mission();
+  m.target_fire = known_fire({20.0, 20.0});
+  SoakState soak;
+  soak.enter(m, clock_.now());
+  EXPECT_FALSE(soak.step(m, cycle()).has_value());
+  clock_.advance(config_.control.soak.soak_s);
+  expect_next<VerifyState>(soak.step(m, cycle()), TransitionReason::soak_complete);
+}
+
+TEST_F(States, VerifyClosesTheWaterAndFindsTheFireOutAfterItsTime) {
+  MissionContext& m = mission();
+  m.target_fire = known_fire({20.0, 20.0});
+  m.status.valve_open = true;
+  VerifyState verify;
+  verify.enter(m, clock_.now());
+  EXPECT_FALSE(m.status.valve_open);
+  EXPECT_FALSE(verify.step(m, cycle()).has_value());
+  clock_.advance(config_.control.soak.verify_s);
+  expect_next<ScanState>(verify.step(m, cycle()), TransitionReason::fire_out);
+  EXPECT_TRUE(m.fires[m.target_fire].out);
+}
+
+TEST_F(States, FaultKeepsWaterOnlyWhereConfiguredAndOnlyWhileItFlowed) {
+  config_.control.faults.safe_state[TransitionReason::camera_stall] = SafeState::keep_water;
+  MissionContext& m = mission();
+  m.status.alarm = true;
+  m.status.valve_open = true;
+  m.water.confirmed = true;
+  FaultState kept(TransitionReason::camera_stall);
+  kept.enter(m, clock_.now());
+  EXPECT_TRUE(m.status.valve_open);
+  EXPECT_TRUE(m.status.water_kept_in_fault);
+  EXPECT_EQ(m.status.fault, TransitionReason::camera_stall);
+  // An e-stop beside it closes the kept water.
+  const ActiveFault both[] = {{TransitionReason::camera_stall, {}}, {TransitionReason::estop, {}}};
+  EXPECT_FALSE(kept.step(m, cycle(both)).has_value());
+  EXPECT_FALSE(m.status.valve_open);
+  EXPECT_FALSE(m.status.water_kept_in_fault);
+
+  m.status.valve_open = true;
+  m.water.confirmed = true;
+  FaultState stopped(TransitionReason::estop);
+  stopped.enter(m, clock_.now());
+  EXPECT_FALSE(m.status.valve_open);
+  EXPECT_FALSE(m.status.water_kept_in_fault);
+}
+
+TEST_F(States, FaultLeavesOnlyOnAResetWithEveryCauseGone) {
+  MissionContext& m = mission();
+  FaultState fault(TransitionReason::estop);
+  fault.enter(m, clock_.now());
+  const ActiveFault estop[] = {{TransitionReason::estop, "e-stop input asserted"}};
+  m.requests.reset = true;
+  EXPECT_FALSE(fault.step(m, cycle(estop)).has_value()) << "the e-stop is still pressed";
+  m.requests.reset = false;
+  EXPECT_FALSE(fault.step(m, cycle()).has_value()) << "released, but nobody reset";
+  m.requests.reset = true;
+  expect_next<IdleState>(fault.step(m, cycle()), TransitionReason::reset);
+  EXPECT_FALSE(m.status.fault.has_value());
+}
+
+TEST_F(States, MaintenanceEndsWhenNoLongerRequestedAndLeavingItAbortsTheTestShots) {
+  config_.control.test_shots.enabled = true;
+  config_.control.test_shots.azimuths_deg = {10.0};
+  config_.control.test_shots.elevations_deg = {40.0};
+  MissionContext& m = mission();
+  m.requests.maintenance = true;
+  MaintenanceState maintenance;
+  maintenance.enter(m, clock_.now());
+  m.requests.test_shots = true;
+  EXPECT_FALSE(maintenance.step(m, cycle()).has_value());
+  ASSERT_EQ(m.test_run.phase, TestShotPhase::running);
+  maintenance.exit(m, TransitionReason::estop, "e-stop input asserted");
+  EXPECT_EQ(m.test_run.phase, TestShotPhase::aborted);
+  EXPECT_EQ(m.test_run.abort_reason, "estop: e-stop input asserted");
+  EXPECT_FALSE(m.status.valve_open);
+
+  m.requests = {};
+  expect_next<IdleState>(maintenance.step(m, cycle()), TransitionReason::maintenance_ended);
+}
+
+TEST_F(States, TheMachineCarriesOutATransitionInTheTable) {
+  MissionContext& m = mission();
+  StateMachine machine;
+  m.status.alarm = true;
+  EXPECT_TRUE(machine.transition(
+      m, {ScanState(ScanState::Start::new_incident), TransitionReason::alarm_raised, {}}));
+  EXPECT_EQ(machine.id(), SupervisorState::scan);
+  EXPECT_EQ(m.status.state, SupervisorState::scan);
+  ASSERT_EQ(machine.log().size(), 1U);
+  EXPECT_EQ(machine.log().back().reason, TransitionReason::alarm_raised);
+  EXPECT_EQ(m.status.illegal_transitions, 0U);
+}
+
+TEST_F(States, TheMachineRefusesCountsAndNamesATransitionTheTableLacks) {
+  MissionContext& m = mission();
+  known_fire({20.0, 20.0});
+  StateMachine machine;
+  // Idle cannot go to compensate, and compensate's enter() would aim and
+  // ask for the visible filter: refused, none of that happens.
+  EXPECT_FALSE(machine.transition(m, {CompensateState(0), TransitionReason::fire_confirmed, {}}));
+  EXPECT_EQ(machine.id(), SupervisorState::idle);
+  EXPECT_EQ(m.status.state, SupervisorState::idle);
+  EXPECT_EQ(machine.log().size(), 0U);
+  EXPECT_EQ(m.status.illegal_transitions, 1U);
+  EXPECT_EQ(m.status.last_illegal_transition, "idle -> compensate (fire_confirmed)");
+  EXPECT_NE(filter_.status().requested, hal::FilterPosition::visible);
+  EXPECT_FALSE(m.status.target_m.has_value());
+  // A legal row with the wrong reason is refused too.
+  EXPECT_FALSE(machine.transition(
+      m, {ScanState(ScanState::Start::new_incident), TransitionReason::fire_out, {}}));
+  EXPECT_EQ(m.status.illegal_transitions, 2U);
+}
+
+}  // namespace
+}  // namespace firetrack::control
