@@ -14,15 +14,10 @@ target_link_libraries(firetrack_devices PUBLIC firetrack_app firetrack_sim firet
                                                firetrack_driver_gpio firetrack_driver_modbus
                                                firetrack_driver_cia402 PRIVATE firetrack_warnings)
 
-# One simulated incident: the controller against the simulated world.
-add_library(firetrack_sim_incident sim_incident.cpp incident_recorder.cpp)
-target_link_libraries(firetrack_sim_incident PUBLIC firetrack_app firetrack_devices firetrack_control firetrack_sim
-                                             nlohmann_json::nlohmann_json opencv_imgcodecs PRIVATE firetrack_warnings)
-
 # The daemon's loop and its ties to systemd and the journal.
 add_library(firetrack_daemon STATIC daemon/aim_map_keeper.cpp daemon/bms_link.cpp daemon/cycle_stats.cpp daemon/daemon.cpp
                                     daemon/test_shot_writer.cpp daemon/local_test_shots.cpp
-                                    daemon/incident_recording.cpp daemon/journal_log.cpp
+                                    daemon/incident_event_feed.cpp daemon/journal_log.cpp
                                     daemon/systemd_notifier.cpp)
 target_link_libraries(firetrack_daemon PUBLIC firetrack_devices firetrack_control firetrack_records
                                               firetrack_bms

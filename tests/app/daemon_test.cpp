@@ -12,7 +12,7 @@
 
 #include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/cycle_stats.hpp"
-#include "firetrack/app/daemon/incident_recording.hpp"
+#include "firetrack/app/daemon/incident_event_feed.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/records/event_reader.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -103,7 +103,7 @@ TEST(Daemon, RecordsTheIncidentsEventsSnapshotsAndSummary) {
   std::size_t snapshots = 0;
   {
     records::IncidentLog log(config.records);
-    IncidentRecording recording(log, config.records.snapshot_period_s);
+    IncidentEventFeed recording(log, config.records.snapshot_period_s);
     DeviceSet devices(config);
     Daemon daemon(config, devices, {.exit_after_incident = true});
     daemon.add_observer(recording);

@@ -15,7 +15,7 @@
 
 #include "fake_record_files.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
-#include "firetrack/app/daemon/incident_recording.hpp"
+#include "firetrack/app/daemon/incident_event_feed.hpp"
 #include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/records/event_reader.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -336,7 +336,7 @@ CellRun run_plain(const Cell& cell, const app::FiretrackConfig& config,
 // The daemon's records observer, timed, with the cell's script after it.
 class ScriptedRecording final : public app::CycleObserver {
  public:
-  ScriptedRecording(CellScript& script, sim::SimWorld& world, app::IncidentRecording& recording,
+  ScriptedRecording(CellScript& script, sim::SimWorld& world, app::IncidentEventFeed& recording,
                     app::DaemonSignals& signals)
       : script_(script), world_(world), recording_(recording), signals_(signals) {}
 
@@ -360,7 +360,7 @@ class ScriptedRecording final : public app::CycleObserver {
  private:
   CellScript& script_;
   sim::SimWorld& world_;
-  app::IncidentRecording& recording_;
+  app::IncidentEventFeed& recording_;
   app::DaemonSignals& signals_;
 };
 
@@ -397,7 +397,7 @@ CellRun run_in_daemon(const Cell& cell, app::FiretrackConfig config,
   CellRun run;
   {
     app::records::IncidentLog log(config.records, files);
-    app::IncidentRecording recording(log, config.records.snapshot_period_s);
+    app::IncidentEventFeed recording(log, config.records.snapshot_period_s);
     app::DeviceSet devices(config, scenario);
     app::Daemon daemon(config, devices, {});
     app::DaemonSignals signals;

@@ -13,13 +13,15 @@
 #include <vector>
 
 #include "firetrack/app/config.hpp"
-#include "firetrack/app/sim_incident.hpp"
 #include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/control_config.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 
 namespace firetrack::app {
 namespace {
+
+using namespace harness;  // run_incident and its report
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 

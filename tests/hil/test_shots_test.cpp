@@ -19,14 +19,16 @@
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/device_factory.hpp"
-#include "firetrack/app/sim_incident.hpp"
 #include "firetrack/control/controller.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
 #include "sim_bench.hpp"
 
 namespace firetrack::app {
 namespace {
+
+using namespace harness;  // run_incident and its report
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 constexpr double kAzimuthDeg = 45.0;

@@ -12,9 +12,9 @@
 #include <filesystem>
 
 #include "firetrack/app/config.hpp"
-#include "firetrack/app/sim_incident.hpp"
 #include "firetrack/hal/camera.hpp"
 #include "firetrack/hal/filter_switch.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
 
@@ -32,7 +32,7 @@ struct IncidentInputs {
 void BM_SimIncident120s(benchmark::State& state) {
   const IncidentInputs inputs;
   for (auto _ : state) {
-    const app::IncidentReport report = app::run_incident(inputs.config, inputs.scenario);
+    const harness::IncidentReport report = harness::run_incident(inputs.config, inputs.scenario);
     benchmark::DoNotOptimize(report.frames);
     state.counters["frames"] = static_cast<double>(report.frames);
   }

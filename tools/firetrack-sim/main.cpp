@@ -12,8 +12,8 @@
 #include <string>
 
 #include "firetrack/app/config.hpp"
-#include "firetrack/app/sim_incident.hpp"
 #include "firetrack/config/config_error.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 
 namespace {
@@ -58,16 +58,16 @@ int main(int argc, char** argv) {
   try {
     const firetrack::app::FiretrackConfig config = firetrack::app::load_config(config_path);
     const firetrack::sim::Scenario scenario = firetrack::sim::load_scenario(scenario_path);
-    firetrack::app::IncidentOptions options;
+    firetrack::harness::IncidentOptions options;
     options.realtime = realtime;
     options.progress = [](const std::string& line) { std::cerr << line << "\n"; };
     if (!record_dir.empty()) options.record_dir = record_dir;
-    const firetrack::app::IncidentReport report =
-        firetrack::app::run_incident(config, scenario, options);
+    const firetrack::harness::IncidentReport report =
+        firetrack::harness::run_incident(config, scenario, options);
     if (!record_dir.empty()) {
       const std::filesystem::path report_path = std::filesystem::path(record_dir) / "report.json";
       std::ofstream report_file(report_path);
-      report_file << firetrack::app::to_json(report).dump(2) << "\n";
+      report_file << firetrack::harness::to_json(report).dump(2) << "\n";
       if (!report_file) {
         std::cerr << "firetrack-sim: --record: cannot write " << report_path.string() << "\n";
         return 1;
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
       std::cerr << "  " << report_path.string() << " (the report)\n";
     }
     if (json) {
-      std::cout << firetrack::app::to_json(report).dump(2) << "\n";
+      std::cout << firetrack::harness::to_json(report).dump(2) << "\n";
     } else {
       std::cout << "outcome: " << report.outcome << "\n";
     }

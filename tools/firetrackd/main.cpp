@@ -22,7 +22,7 @@
 #include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/bms_link.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
-#include "firetrack/app/daemon/incident_recording.hpp"
+#include "firetrack/app/daemon/incident_event_feed.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/daemon/local_test_shots.hpp"
 #include "firetrack/app/daemon/test_shot_writer.hpp"
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     // The records first: they are written while the devices are opened and
     // flushed after the loop has left the outputs safe.
     firetrack::app::records::IncidentLog incident_log(config.records);
-    firetrack::app::IncidentRecording recording(incident_log, config.records.snapshot_period_s);
+    firetrack::app::IncidentEventFeed recording(incident_log, config.records.snapshot_period_s);
     firetrack::app::DeviceSet devices(config);
     firetrack::app::Daemon daemon(config, devices, {exit_after_incident});
     daemon.add_observer(recording);

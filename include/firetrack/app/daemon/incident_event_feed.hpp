@@ -17,9 +17,9 @@
 
 namespace firetrack::app {
 
-class IncidentRecording final : public CycleObserver {
+class IncidentEventFeed final : public CycleObserver {
  public:
-  IncidentRecording(records::IncidentLog& log, double snapshot_period_s);
+  IncidentEventFeed(records::IncidentLog& log, double snapshot_period_s);
 
   void after_cycle(control::Controller& controller, const DaemonStatus& status) override;
   void stopping(const control::Controller& controller,

@@ -1,4 +1,4 @@
-#include "firetrack/app/daemon/incident_recording.hpp"
+#include "firetrack/app/daemon/incident_event_feed.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -68,10 +68,10 @@ std::string outcome_of(const control::Controller& controller, std::size_t first_
 
 }  // namespace
 
-IncidentRecording::IncidentRecording(records::IncidentLog& log, double snapshot_period_s)
+IncidentEventFeed::IncidentEventFeed(records::IncidentLog& log, double snapshot_period_s)
     : log_(log), schedule_(snapshot_period_s) {}
 
-void IncidentRecording::begin(const control::Controller& controller, hal::Timestamp now) {
+void IncidentEventFeed::begin(const control::Controller& controller, hal::Timestamp now) {
   began_wall_ = std::chrono::system_clock::now();
   began_ = now;
   // The records keep the real monotonic clock (on the simulated world the
@@ -88,7 +88,7 @@ void IncidentRecording::begin(const control::Controller& controller, hal::Timest
   if (!folder_.empty()) spdlog::info("incident records: {}", folder_);
 }
 
-void IncidentRecording::record_transitions(const control::Controller& controller) {
+void IncidentEventFeed::record_transitions(const control::Controller& controller) {
   const auto& transitions = controller.transitions();
   transitions_seen_ = std::max(transitions_seen_, transitions.first());
   for (; transitions_seen_ < transitions.size(); ++transitions_seen_) {
@@ -137,7 +137,7 @@ void IncidentRecording::record_transitions(const control::Controller& controller
   }
 }
 
-void IncidentRecording::record_outputs(const control::Controller& controller, hal::Timestamp now) {
+void IncidentEventFeed::record_outputs(const control::Controller& controller, hal::Timestamp now) {
   const control::ControllerStatus& status = controller.status();
   if (last_cycle_at_ && valve_was_open_) water_released_s_ += hal::seconds(now - *last_cycle_at_);
   last_cycle_at_ = now;
@@ -172,7 +172,7 @@ void IncidentRecording::record_outputs(const control::Controller& controller, ha
   }
 }
 
-void IncidentRecording::take_snapshot(const control::Controller& controller,
+void IncidentEventFeed::take_snapshot(const control::Controller& controller,
                                       const std::string& caption) {
   const hal::Frame* frame = controller.last_frame();
   const cv::Mat image = image_of(frame);
@@ -180,7 +180,7 @@ void IncidentRecording::take_snapshot(const control::Controller& controller,
   log_.snapshot(image, marks_of(controller, *frame), caption);
 }
 
-void IncidentRecording::end(const control::Controller& controller, const std::string& reason) {
+void IncidentEventFeed::end(const control::Controller& controller, const std::string& reason) {
   log_.event("incident_end", {{"reason", reason}});
   json fires = json::array();
   for (const control::KnownFire& fire : controller.fires()) {
@@ -215,7 +215,7 @@ void IncidentRecording::end(const control::Controller& controller, const std::st
   open_ = false;
 }
 
-void IncidentRecording::after_cycle(control::Controller& controller, const DaemonStatus& status) {
+void IncidentEventFeed::after_cycle(control::Controller& controller, const DaemonStatus& status) {
   const hal::Timestamp now = controller.status().cycle_at;
   if (!open_ && status.in_incident) begin(controller, now);
   if (!open_) {
@@ -228,7 +228,7 @@ void IncidentRecording::after_cycle(control::Controller& controller, const Daemo
   if (!status.in_incident) end(controller, "back_in_idle");
 }
 
-void IncidentRecording::stopping(const control::Controller& controller,
+void IncidentEventFeed::stopping(const control::Controller& controller,
                                  std::chrono::steady_clock::time_point deadline) {
   if (open_) {
     record_transitions(controller);

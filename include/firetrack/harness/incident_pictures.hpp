@@ -11,17 +11,17 @@
 #include <string>
 #include <vector>
 
-namespace firetrack::app {
+namespace firetrack::harness {
 
 // One moment of the incident, as the top-down plot draws it.
-struct RecordSample {
+struct PictureSample {
   double t_s = 0.0;  // from the alarm
   std::optional<Eigen::Vector2d> landing_truth_m;
   double splash_radius_m = 0.0;
   std::optional<Eigen::Vector2d> landing_seen_m;  // the controller's last landing point
 };
 
-struct RecordFire {
+struct PictureFire {
   Eigen::Vector2d truth_m = Eigen::Vector2d::Zero();
   double diameter_m = 0.5;
   std::optional<Eigen::Vector2d> estimate_m;
@@ -42,12 +42,12 @@ struct FrameMarks {
   std::optional<cv::Point2d> nozzle_expected;
 };
 
-class IncidentRecorder {
+class IncidentPictures {
  public:
   // Creates the folder; throws std::runtime_error naming it where it cannot.
-  explicit IncidentRecorder(std::filesystem::path dir);
+  explicit IncidentPictures(std::filesystem::path dir);
 
-  void add_sample(const RecordSample& sample);
+  void add_sample(const PictureSample& sample);
 
   // Writes `name`.png: the frame enlarged, annotated, with a caption.
   void save_frame(const std::string& name, const std::string& caption, const cv::Mat& frame,
@@ -55,15 +55,15 @@ class IncidentRecorder {
 
   // Writes topdown.png; `title` heads it. Returns every file written, in
   // the order written.
-  std::vector<std::filesystem::path> finish(const std::vector<RecordFire>& fires,
+  std::vector<std::filesystem::path> finish(const std::vector<PictureFire>& fires,
                                             const std::string& title);
 
  private:
   void write_png(const std::filesystem::path& path, const cv::Mat& image);
 
   std::filesystem::path dir_;
-  std::vector<RecordSample> samples_;
+  std::vector<PictureSample> samples_;
   std::vector<std::filesystem::path> written_;
 };
 
-}  // namespace firetrack::app
+}  // namespace firetrack::harness

@@ -16,7 +16,7 @@
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/sim/scenario.hpp"
 
-namespace firetrack::app {
+namespace firetrack::harness {
 
 struct FireReport {
   Eigen::Vector2d truth_m = Eigen::Vector2d::Zero();
@@ -74,10 +74,10 @@ struct IncidentOptions {
   control::AimMap* aim_map = nullptr;
 };
 
-IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
+IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scenario& scenario,
                             const IncidentOptions& options = {});
 
 // The report as firetrack-sim --json prints it. Times are from the alarm.
 nlohmann::json to_json(const IncidentReport& report);
 
-}  // namespace firetrack::app
+}  // namespace firetrack::harness

@@ -1,4 +1,4 @@
-#include "firetrack/app/incident_recorder.hpp"
+#include "firetrack/harness/incident_pictures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace firetrack::app {
+namespace firetrack::harness {
 namespace {
 
 // Colours (BGR): the truth in green, what the controller saw in magenta,
@@ -50,16 +50,16 @@ struct PlotFrame {
   }
 };
 
-PlotFrame plot_frame(const std::vector<RecordFire>& fires,
-                     const std::vector<RecordSample>& samples) {
+PlotFrame plot_frame(const std::vector<PictureFire>& fires,
+                     const std::vector<PictureSample>& samples) {
   Eigen::Vector2d low = Eigen::Vector2d::Constant(1e300);
   Eigen::Vector2d high = Eigen::Vector2d::Constant(-1e300);
   auto include = [&](const Eigen::Vector2d& p, double pad_m) {
     low = low.cwiseMin(p - Eigen::Vector2d::Constant(pad_m));
     high = high.cwiseMax(p + Eigen::Vector2d::Constant(pad_m));
   };
-  for (const RecordFire& fire : fires) include(fire.truth_m, fire.diameter_m);
-  for (const RecordSample& sample : samples) {
+  for (const PictureFire& fire : fires) include(fire.truth_m, fire.diameter_m);
+  for (const PictureSample& sample : samples) {
     if (sample.landing_truth_m) include(*sample.landing_truth_m, sample.splash_radius_m);
   }
   if (fires.empty() && samples.empty()) include(Eigen::Vector2d::Zero(), 5.0);
@@ -98,7 +98,7 @@ void draw_grid(cv::Mat& image, const PlotFrame& frame) {
 
 }  // namespace
 
-IncidentRecorder::IncidentRecorder(std::filesystem::path dir) : dir_(std::move(dir)) {
+IncidentPictures::IncidentPictures(std::filesystem::path dir) : dir_(std::move(dir)) {
   std::error_code error;
   std::filesystem::create_directories(dir_, error);
   if (error || !std::filesystem::is_directory(dir_)) {
@@ -107,9 +107,9 @@ IncidentRecorder::IncidentRecorder(std::filesystem::path dir) : dir_(std::move(d
   }
 }
 
-void IncidentRecorder::add_sample(const RecordSample& sample) { samples_.push_back(sample); }
+void IncidentPictures::add_sample(const PictureSample& sample) { samples_.push_back(sample); }
 
-void IncidentRecorder::write_png(const std::filesystem::path& path, const cv::Mat& image) {
+void IncidentPictures::write_png(const std::filesystem::path& path, const cv::Mat& image) {
   bool written = false;
   try {
     written = cv::imwrite(path.string(), image);
@@ -120,7 +120,7 @@ void IncidentRecorder::write_png(const std::filesystem::path& path, const cv::Ma
   written_.push_back(path);
 }
 
-void IncidentRecorder::save_frame(const std::string& name, const std::string& caption,
+void IncidentPictures::save_frame(const std::string& name, const std::string& caption,
                                   const cv::Mat& frame, const FrameMarks& marks) {
   if (frame.empty()) return;
   // Enlarged so that a splash a few pixels wide can be seen.
@@ -165,14 +165,14 @@ void IncidentRecorder::save_frame(const std::string& name, const std::string& ca
   write_png(dir_ / (name + ".png"), page);
 }
 
-std::vector<std::filesystem::path> IncidentRecorder::finish(const std::vector<RecordFire>& fires,
+std::vector<std::filesystem::path> IncidentPictures::finish(const std::vector<PictureFire>& fires,
                                                             const std::string& title) {
   cv::Mat image(kHeaderPx + kPlotPx, kPlotPx, CV_8UC3, kPaper);
   const PlotFrame frame = plot_frame(fires, samples_);
   draw_grid(image, frame);
   const double scale = frame.scale_px_per_m;
 
-  for (const RecordFire& fire : fires) {
+  for (const PictureFire& fire : fires) {
     const int radius = std::max(3, static_cast<int>(0.5 * fire.diameter_m * scale));
     if (fire.burning_at_end) {
       cv::circle(image, frame.to_px(fire.truth_m), radius, kFire, -1, cv::LINE_AA);
@@ -183,15 +183,15 @@ std::vector<std::filesystem::path> IncidentRecorder::finish(const std::vector<Re
   double first_s = 0.0;
   double last_s = 1.0;
   bool any = false;
-  for (const RecordSample& sample : samples_) {
+  for (const PictureSample& sample : samples_) {
     if (!sample.landing_truth_m) continue;
     if (!any) first_s = sample.t_s;
     last_s = sample.t_s;
     any = true;
   }
   const double span_s = std::max(last_s - first_s, 1e-6);
-  const RecordSample* last_landing = nullptr;
-  for (const RecordSample& sample : samples_) {
+  const PictureSample* last_landing = nullptr;
+  for (const PictureSample& sample : samples_) {
     if (sample.landing_seen_m) {
       cv::drawMarker(image, frame.to_px(*sample.landing_seen_m), kSeen, cv::MARKER_TILTED_CROSS, 5,
                      1);
@@ -206,7 +206,7 @@ std::vector<std::filesystem::path> IncidentRecorder::finish(const std::vector<Re
                std::max(2, static_cast<int>(last_landing->splash_radius_m * scale)),
                time_colour(1.0), 1, cv::LINE_AA);
   }
-  for (const RecordFire& fire : fires) {
+  for (const PictureFire& fire : fires) {
     if (fire.estimate_m) {
       cv::drawMarker(image, frame.to_px(*fire.estimate_m), kSeen, cv::MARKER_DIAMOND, 14, 2);
     }
@@ -225,4 +225,4 @@ std::vector<std::filesystem::path> IncidentRecorder::finish(const std::vector<Re
   return written_;
 }
 
-}  // namespace firetrack::app
+}  // namespace firetrack::harness

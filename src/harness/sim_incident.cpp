@@ -1,6 +1,6 @@
 // Runs one incident and measures it against the world's truth.
 
-#include "firetrack/app/sim_incident.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,11 +9,11 @@
 #include <thread>
 
 #include "firetrack/app/device_factory.hpp"
-#include "firetrack/app/incident_recorder.hpp"
 #include "firetrack/control/controller.hpp"
+#include "firetrack/harness/incident_pictures.hpp"
 #include "firetrack/sim/sim_world.hpp"
 
-namespace firetrack::app {
+namespace firetrack::harness {
 namespace {
 
 // A truth fire and a fire the controller confirmed are the same when this
@@ -93,12 +93,12 @@ struct PendingShot {
 
 }  // namespace
 
-IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& scenario,
+IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scenario& scenario,
                             const IncidentOptions& options) {
   const auto wall_started = std::chrono::steady_clock::now();
   const control::ControlConfig& control_config = config.control;
-  sim::SimWorld world(scenario, config.robot, sim_wiring(control_config));
-  const GeometryModel model(config);
+  sim::SimWorld world(scenario, config.robot, app::sim_wiring(control_config));
+  const app::GeometryModel model(config);
   control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
                                  world.devices());
   if (options.aim_map) controller.aim_map() = *options.aim_map;
@@ -119,13 +119,13 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   double previous_s = world.now_s();
   std::size_t reported_transitions = 0;
   double next_progress_s = 0.0;
-  std::optional<IncidentRecorder> recorder;
-  if (options.record_dir) recorder.emplace(*options.record_dir);
+  std::optional<IncidentPictures> pictures;
+  if (options.record_dir) pictures.emplace(*options.record_dir);
   double next_record_s = 0.0;
   std::vector<PendingShot> pending_shots;
   auto take_picture = [&](const std::string& name, const std::string& caption) {
-    if (recorder) {
-      recorder->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
+    if (pictures) {
+      pictures->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
     }
   };
 
@@ -220,7 +220,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
       }
       report.transitions.push_back(std::move(transition));
     }
-    if (recorder) {
+    if (pictures) {
       for (auto shot = pending_shots.begin(); shot != pending_shots.end();) {
         if (now_s < shot->due_s) {
           ++shot;
@@ -233,7 +233,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
         next_record_s = now_s + kRecordPeriodS;
         const bool spraying = status.state == control::SupervisorState::spray_track ||
                               status.state == control::SupervisorState::soak;
-        recorder->add_sample({now_s - alarm_s,
+        pictures->add_sample({now_s - alarm_s,
                               water.landing ? std::optional(water.landing_m) : std::nullopt,
                               water.splash_radius_m, spraying ? status.landing_m : std::nullopt});
       }
@@ -305,13 +305,13 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   } else {
     report.outcome = "no_fire_found";
   }
-  if (recorder) {
-    std::vector<RecordFire> fires;
+  if (pictures) {
+    std::vector<PictureFire> fires;
     for (std::size_t i = 0; i < world.fires().size(); ++i) {
       fires.push_back({world.fires()[i].ground_m, world.fires()[i].diameter_m,
                        report.fires[i].estimate_m, world.fires()[i].burning});
     }
-    report.recorded = recorder->finish(fires, "outcome: " + report.outcome);
+    report.recorded = pictures->finish(fires, "outcome: " + report.outcome);
   }
   if (options.aim_map) *options.aim_map = controller.aim_map();
   report.frames = controller.status().frames;
@@ -374,4 +374,4 @@ nlohmann::json to_json(const IncidentReport& report) {
   return out;
 }
 
-}  // namespace firetrack::app
+}  // namespace firetrack::harness
