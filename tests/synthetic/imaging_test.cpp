@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "frame_measures.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 

@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "frame_measures.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 

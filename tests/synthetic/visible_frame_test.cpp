@@ -10,8 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "frame_measures.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 

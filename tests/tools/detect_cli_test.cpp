@@ -13,8 +13,8 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "run_process.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 

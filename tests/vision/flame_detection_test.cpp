@@ -5,9 +5,9 @@
 
 #include <random>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/flame_tracker.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace firetrack::vision {
 namespace {

@@ -14,8 +14,8 @@
 #include <random>
 #include <string>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/landing_detector.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace firetrack::vision {
 namespace {

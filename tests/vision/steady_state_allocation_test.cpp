@@ -16,9 +16,9 @@
 #include <cstdlib>
 #include <new>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/landing_detector.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -5,9 +5,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/landing_detector.hpp"
-#include "synthetic/synthetic_frames.hpp"
 
 namespace {
 

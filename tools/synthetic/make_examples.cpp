@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "synthetic/synthetic_frames.hpp"
+#include "firetrack/synthetic/synthetic_frames.hpp"
 
 namespace {
 

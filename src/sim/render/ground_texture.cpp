@@ -7,12 +7,12 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
 namespace firetrack::sim::render {
 namespace {
 
-namespace syn = synthetic::detail;
+namespace syn = synthetic::drawing;
 
 // Tags of independent random streams (the generator's visible-ground stream
 // with a distinct first argument each).

@@ -8,13 +8,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firetrack/synthetic/drawing.hpp"
 #include "scene_objects.hpp"
-#include "synthetic/render_internal.hpp"
 
 namespace firetrack::sim::render {
 namespace {
 
-namespace syn = synthetic::detail;
+namespace syn = synthetic::drawing;
 
 constexpr double kTwoPi = 6.283185307179586;
 constexpr double kNearM = 0.05;           // the jet is clipped this close to the lens

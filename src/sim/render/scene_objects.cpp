@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
 namespace firetrack::sim::render {
 namespace {
 
-namespace syn = synthetic::detail;
+namespace syn = synthetic::drawing;
 
 // Nearer than this, an object would fill the view: not drawn.
 constexpr double kMinDepthM = 0.5;

@@ -10,7 +10,7 @@
 
 #include "camera_view.hpp"
 #include "firetrack/sim/scene_renderer.hpp"
-#include "synthetic/synthetic_frames.hpp"
+#include "firetrack/synthetic/synthetic_frames.hpp"
 
 namespace firetrack::sim::render {
 

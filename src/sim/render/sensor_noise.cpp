@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
 namespace firetrack::sim::render {
 namespace {
 
-namespace syn = synthetic::detail;
+namespace syn = synthetic::drawing;
 
 constexpr int kChunk = 4096;  // values taken from one window of the table
 

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 constexpr int kShift = 4;  // fixed-point bits of the drawing coordinates
@@ -215,4 +215,4 @@ void blend_two_colours(cv::Mat& frame, const cv::Rect& roi, const cv::Mat& alpha
   }
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 cv::Scalar bgr(cv::Vec3f c) { return {c[0], c[1], c[2]}; }
@@ -201,4 +201,4 @@ void draw_visible_distractor(cv::Mat& frame, const Distractor& d, std::size_t in
   }
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

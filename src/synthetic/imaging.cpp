@@ -5,9 +5,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 // A symmetric horizontal kernel of length `length` pixels (fractional ends),
@@ -63,4 +63,4 @@ void apply_imaging(cv::Mat& frame, const Imaging& imaging, int frame_index, std:
   }
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -1,16 +1,17 @@
 #pragma once
-// Private helpers of the synthetic frame generator: seeded random streams,
-// smooth noise, sub-pixel rasterising into small masks, compositing onto
-// 8-bit frames, the flame's shape, and the sensor effects.
-// Not part of the generator's API.
+// What synthetic frames are drawn with: seeded random streams, smooth
+// noise, sub-pixel rasterising into small masks, compositing onto 8-bit
+// frames, the flame's shape, and the sensor effects. The frame generator
+// (synthetic_frames.hpp) and the simulator's renderer (src/sim/render)
+// both draw with it.
 
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "synthetic/synthetic_frames.hpp"
+#include "firetrack/synthetic/synthetic_frames.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 
 // ---- Random streams (random.cpp) ----
 
@@ -136,4 +137,4 @@ void draw_jet(cv::Mat& frame, const Jet& jet, int frame_index, std::uint64_t see
 // Motion blur, then exposure gain and additive noise, clipped to 0..255.
 void apply_imaging(cv::Mat& frame, const Imaging& imaging, int frame_index, std::uint64_t seed);
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
@@ -171,4 +171,4 @@ FlameFields render_flame(const Flame& flame, cv::Size image, std::size_t flame_i
   return out;
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/background_cache.hpp"
-#include "synthetic/render_internal.hpp"
+#include "background_cache.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 // BGR factors of the ground's materials, each of grey value (eq 10) about 1.
@@ -89,4 +89,4 @@ void draw_visible_flame(cv::Mat& frame, const Flame& flame, const FlameFields& f
   blend_two_colours(frame, fields.roi, alpha, fields.core, outer, inner);
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

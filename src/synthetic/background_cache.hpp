@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 
 template <typename Make>
 cv::Mat cached_background(cv::Size size, double level, std::uint64_t seed, Make make) {
@@ -29,4 +29,4 @@ cv::Mat cached_background(cv::Size size, double level, std::uint64_t seed, Make 
   return slot.image;
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/background_cache.hpp"
-#include "synthetic/render_internal.hpp"
+#include "background_cache.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 cv::Mat make_ir_background(cv::Size size, double level, std::uint64_t seed) {
@@ -154,4 +154,4 @@ void draw_ir_distractor(cv::Mat& frame, const Distractor& d, std::size_t index, 
   }
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
@@ -175,4 +175,4 @@ void draw_jet(cv::Mat& frame, const Jet& jet, int frame_index, std::uint64_t see
   draw_splash(frame, jet, rng);
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing

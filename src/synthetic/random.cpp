@@ -4,9 +4,9 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "synthetic/render_internal.hpp"
+#include "firetrack/synthetic/drawing.hpp"
 
-namespace firetrack::synthetic::detail {
+namespace firetrack::synthetic::drawing {
 namespace {
 
 std::uint64_t splitmix64(std::uint64_t x) {
@@ -74,4 +74,4 @@ cv::Mat smooth_noise(cv::Size size, double cell_px, cv::RNG& rng) {
   return out;
 }
 
-}  // namespace firetrack::synthetic::detail
+}  // namespace firetrack::synthetic::drawing
