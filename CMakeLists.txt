@@ -40,13 +40,18 @@ if(FIRETRACK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# What `cmake --install` puts on the controller: the programs, the systemd
-# unit and its user, the example configuration (to /etc/firetrack, whatever
-# the prefix, where the unit looks for it), the docs and the site examples.
+# What `cmake --install` puts on the controller, and so what the Debian
+# package holds (packaging/): the programs, the systemd unit and its user,
+# the udev rule (the GPIO chips' group as shipped; a copy in /etc/udev/rules.d
+# takes its place for the camera and RS-485 names), the example configuration
+# (to /etc/firetrack, whatever the prefix, where the unit looks for it), the
+# docs and the site examples.
 add_subdirectory(systemd)
 install(TARGETS firetrackd firetrack-sim firetrack-detect firetrack-calibrate
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES config/udev/99-firetrack.rules DESTINATION lib/udev/rules.d)
 install(FILES config/firetrack.toml DESTINATION /etc/firetrack)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES config/udev/99-firetrack.rules config/network/80-firetrack-can.network config/sim.toml
+install(FILES config/network/80-firetrack-can.network config/sim.toml
         DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+add_subdirectory(packaging)

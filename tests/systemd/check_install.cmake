@@ -9,7 +9,7 @@ if(NOT result EQUAL 0)
 endif()
 foreach(path usr/bin/firetrackd usr/bin/firetrack-sim usr/lib/systemd/system/firetrackd.service
              usr/lib/sysusers.d/firetrack.conf etc/firetrack/firetrack.toml
-             usr/share/doc/firetrack/hardware.md usr/share/doc/firetrack/examples/99-firetrack.rules)
+             usr/share/doc/firetrack/hardware.md usr/lib/udev/rules.d/99-firetrack.rules)
   if(NOT EXISTS ${STAGE}/${path})
     message(FATAL_ERROR "cmake --install did not install /${path}")
   endif()
