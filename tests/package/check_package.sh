@@ -71,25 +71,29 @@ depends="$(field Depends)"
 # The package names alone, one a line: "libc6 (>= 2.34), libfmt9" gives
 # libc6 and libfmt9.
 depends_names="$(tr ',|' '\n' <<<"$depends" | awk 'NF {print $1}')"
-owner_of() {
-  local path="$1" owner
-  for candidate in "$path" "${path/#\/usr\/lib\//\/lib\/}" "${path/#\/lib\//\/usr\/lib\/}"; do
-    owner="$(dpkg-query -S "$candidate" 2>/dev/null | head -n 1 | cut -d: -f1)" && [[ -n "$owner" ]] &&
-      { echo "$owner"; return; }
-  done
-  fail "no Debian package owns $path"
-}
+# Each library once: its path as ldd resolves it, then all owners in one
+# dpkg-query (the database has either /lib or /usr/lib, merged /usr aliases).
+declare -A linked_by
 for program in "$scratch"/data/usr/bin/*; do
+  resolved="$(ldd "$program")"
   for library in $(objdump -p "$program" | awk '$1 == "NEEDED" {print $2}'); do
-    path="$(ldd "$program" | awk -v name="$library" '$1 == name {print $3}')"
+    path="$(awk -v name="$library" '$1 == name {print $3}' <<<"$resolved")"
     [[ -n "$path" ]] || fail "$(basename "$program") links $library, which ldd does not find"
-    package="$(owner_of "$(readlink -f "$path")")"
-    # By its name or by a name it provides (libspdlog1.10 provides the
-    # libspdlog1.10-fmt9 its shlibs file asks for).
-    provides="$(dpkg-query -W -f='${Provides}' "$package" | tr ',' '\n' | awk 'NF {print $1}')"
-    grep -Fxq -f <(printf '%s\n' "$package" "$provides" | awk NF) <<<"$depends_names" ||
-      fail "$(basename "$program") links $library from $package, which Depends lacks: $depends"
+    linked_by["$(readlink -f "$path")"]+="$(basename "$program") "
   done
+done
+owners="$(for path in "${!linked_by[@]}"; do
+  printf '%s\n' "$path" "${path/#\/usr\/lib\//\/lib\/}"
+done | xargs dpkg-query -S 2>/dev/null || true)"
+for path in "${!linked_by[@]}"; do
+  package="$(awk -v a="$path" -v b="${path/#\/usr\/lib\//\/lib\/}" \
+    '{split($1, name, ":")} $2 == a || $2 == b {print name[1]; exit}' <<<"$owners")"
+  [[ -n "$package" ]] || fail "no Debian package owns $path (linked by ${linked_by[$path]})"
+  # By its name or by a name it provides (libspdlog1.10 provides the
+  # libspdlog1.10-fmt9 its shlibs file asks for).
+  provides="$(dpkg-query -W -f='${Provides}' "$package" | tr ',' '\n' | awk 'NF {print $1}')"
+  grep -Fxq -f <(printf '%s\n' "$package" "$provides" | awk NF) <<<"$depends_names" ||
+    fail "${linked_by[$path]}link $path from $package, which Depends lacks: $depends"
 done
 
 # No maintainer script enables or starts the service.
