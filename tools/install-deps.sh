@@ -11,6 +11,9 @@ packages=(
   libtomlplusplus-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcpp-httplib-dev chromium chromium-driver
+  # The unit's and the Debian package's tests (tests/systemd, tests/package):
+  # systemd-analyze and systemd-sysusers; fakeroot where they run as non-root.
+  systemd fakeroot
   # The fuzz targets (tools/fuzz-ci.sh, docs/fuzzing.md): clang 14, its
   # libFuzzer and sanitizer runtimes, llvm-symbolizer for crash reports.
   clang-14 libclang-rt-14-dev llvm-14

@@ -18,7 +18,13 @@ fail() {
 for tool in dpkg dpkg-deb systemd-analyze systemd-sysusers objdump ldd; do
   command -v "$tool" >/dev/null || fail "$tool is missing (CI has it; the test cannot check the package without it)"
 done
-[[ $(id -u) -eq 0 ]] || fail "needs root: dpkg --root installs files owned by root into the scratch root"
+# dpkg installs files owned by root: as another user, under fakeroot.
+if [[ $(id -u) -eq 0 ]]; then
+  as_root=(dpkg)
+else
+  command -v fakeroot >/dev/null || fail "not root and fakeroot is missing (tools/install-deps.sh installs it)"
+  as_root=(fakeroot dpkg --force-not-root)
+fi
 
 # What this system has before: the test must leave it as it was.
 host_status_before="$(dpkg-query -W -f='${Status}' firetrack 2>/dev/null || true)"
@@ -113,7 +119,7 @@ cp /usr/share/base-passwd/group.master "$root/etc/group"
 in_root() {
   # The runtime libraries are not in the scratch root: dependencies are
   # checked above, against this system.
-  dpkg --root="$root" --log="$scratch/dpkg.log" --force-script-chrootless --force-depends "$@"
+  "${as_root[@]}" --root="$root" --log="$scratch/dpkg.log" --force-script-chrootless --force-depends "$@"
 }
 in_root --install "$deb" >"$scratch/install.log" 2>&1 || fail "dpkg --install failed:
 $(cat "$scratch/install.log")"
