@@ -26,7 +26,7 @@ class ControllerSafety : public ::testing::Test {
         model_{geometry_.localiser, geometry_.aim_solver, geometry_.jet} {}
 
   Controller& start() {
-    controller_.emplace(config_.control, model_, devices_);
+    controller_.emplace(config_.control, model_, robot_.devices);
     return *controller_;
   }
   void run(Controller& controller, double seconds_value) {
@@ -34,27 +34,13 @@ class ControllerSafety : public ::testing::Test {
       controller.step();
     }
   }
-  void press_estop() { estop_.reading.high = false; }  // wired fail-safe: low is stop
-  void release_estop() { estop_.reading.high = true; }
+  void press_estop() { robot_.estop.reading.high = false; }  // wired fail-safe: low is stop
+  void release_estop() { robot_.estop.reading.high = true; }
 
   app::FiretrackConfig config_;
   app::GeometryModel geometry_;
   ControlModel model_;
-  FakeClock clock_;
-  FakeFilter filter_{clock_};
-  FakeCamera camera_{clock_, filter_};
-  FakeAxis azimuth_;
-  FakeAxis elevation_;
-  FakeIn alarm_{false};
-  FakeIn estop_{true};
-  FakeIn flow_{false};
-  FakeOut valve_;
-  FakeOut pump_;
-  FakeOut fire_relay_;
-  FakeOut spraying_relay_;
-  FakeOut fault_relay_;
-  hal::Devices devices_{clock_, camera_, filter_, azimuth_,    elevation_,      alarm_,      estop_,
-                        flow_,  valve_,  pump_,   fire_relay_, spraying_relay_, fault_relay_};
+  FakeRobot robot_;
   std::optional<Controller> controller_;
 };
 
@@ -66,13 +52,13 @@ TEST_F(ControllerSafety, TheEStopStopsEverythingAndOnlyAResetWithItReleasedLeave
   controller.step();
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, TransitionReason::estop);
-  EXPECT_FALSE(valve_.high);  // wired active high: low is closed
-  EXPECT_FALSE(pump_.high);
-  EXPECT_FALSE(fault_relay_.high);  // de-energised: the panel sees the fault
-  EXPECT_GT(azimuth_.halts, 0);
-  EXPECT_GT(elevation_.halts, 0);
+  EXPECT_FALSE(robot_.valve.high);  // wired active high: low is closed
+  EXPECT_FALSE(robot_.pump.high);
+  EXPECT_FALSE(robot_.fault_relay.high);  // de-energised: the panel sees the fault
+  EXPECT_GT(robot_.azimuth.halts, 0);
+  EXPECT_GT(robot_.elevation.halts, 0);
   // Halted, still powered: the default safe state holds the joints.
-  EXPECT_TRUE(azimuth_.status().enabled);
+  EXPECT_TRUE(robot_.azimuth.status().enabled);
 
   controller.request_reset();
   run(controller, 0.2);
@@ -84,7 +70,7 @@ TEST_F(ControllerSafety, TheEStopStopsEverythingAndOnlyAResetWithItReleasedLeave
   controller.step();
   EXPECT_EQ(controller.state(), SupervisorState::idle);
   EXPECT_FALSE(controller.status().fault);
-  EXPECT_TRUE(fault_relay_.high);  // energised again: healthy
+  EXPECT_TRUE(robot_.fault_relay.high);  // energised again: healthy
 }
 
 TEST_F(ControllerSafety, StopAndDisablePowersTheJointsOffOnceHalted) {
@@ -94,20 +80,20 @@ TEST_F(ControllerSafety, StopAndDisablePowersTheJointsOffOnceHalted) {
   press_estop();
   run(controller, 0.1);
   ASSERT_EQ(controller.state(), SupervisorState::fault);
-  EXPECT_FALSE(azimuth_.status().enabled);
-  EXPECT_FALSE(elevation_.status().enabled);
-  EXPECT_FALSE(valve_.high);
+  EXPECT_FALSE(robot_.azimuth.status().enabled);
+  EXPECT_FALSE(robot_.elevation.status().enabled);
+  EXPECT_FALSE(robot_.valve.high);
   release_estop();
   controller.request_reset();
   controller.step();
   EXPECT_EQ(controller.state(), SupervisorState::idle);
-  EXPECT_TRUE(azimuth_.status().enabled);  // a reset powers them again
+  EXPECT_TRUE(robot_.azimuth.status().enabled);  // a reset powers them again
 }
 
 TEST_F(ControllerSafety, ACameraErrorIsAFaultNamingTheDevicesOwnMessage) {
   Controller& controller = start();
   run(controller, 0.2);
-  camera_.failing = true;
+  robot_.camera.failing = true;
   controller.step();
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, TransitionReason::camera_failed);
@@ -117,7 +103,7 @@ TEST_F(ControllerSafety, ACameraErrorIsAFaultNamingTheDevicesOwnMessage) {
   controller.request_reset();
   controller.step();
   EXPECT_EQ(controller.state(), SupervisorState::fault);
-  camera_.failing = false;
+  robot_.camera.failing = false;
   controller.step();
   controller.request_reset();
   controller.step();
@@ -127,33 +113,33 @@ TEST_F(ControllerSafety, ACameraErrorIsAFaultNamingTheDevicesOwnMessage) {
 TEST_F(ControllerSafety, AResetReopensAFailedCamera) {
   Controller& controller = start();
   run(controller, 0.2);
-  camera_.failing = true;
+  robot_.camera.failing = true;
   run(controller, 0.2);
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   controller.request_reset();
   controller.step();
-  EXPECT_EQ(camera_.reopens, 1);
+  EXPECT_EQ(robot_.camera.reopens, 1);
   EXPECT_EQ(controller.state(), SupervisorState::fault) << "the camera could not be reopened";
-  camera_.plugged_back = true;
+  robot_.camera.plugged_back = true;
   controller.request_reset();
   run(controller, 0.4);
-  EXPECT_EQ(camera_.reopens, 2);
+  EXPECT_EQ(robot_.camera.reopens, 2);
   EXPECT_EQ(controller.state(), SupervisorState::idle);
 }
 
 TEST_F(ControllerSafety, AnOutputThatCannotBeWrittenIsAFaultNamingIt) {
   Controller& controller = start();
   run(controller, 0.2);
-  pump_.failing = true;
+  robot_.pump.failing = true;
   run(controller, 0.1);
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, TransitionReason::output_failed);
   EXPECT_EQ(controller.transitions().back().detail, "could not write: pump (line gone)");
-  EXPECT_FALSE(valve_.high);
+  EXPECT_FALSE(robot_.valve.high);
 }
 
 TEST_F(ControllerSafety, AResetRetriesAStuckFilterAndFaultsAgainWhileItIsStillStuck) {
-  filter_.jammed = true;
+  robot_.filter.jammed = true;
   Controller& controller = start();
   run(controller, 0.4);
   ASSERT_EQ(controller.state(), SupervisorState::fault);
@@ -164,11 +150,11 @@ TEST_F(ControllerSafety, AResetRetriesAStuckFilterAndFaultsAgainWhileItIsStillSt
   ASSERT_GE(controller.transitions().size(), 3u);
   EXPECT_EQ(controller.transitions().end()[-2].reason, TransitionReason::reset);
 
-  filter_.jammed = false;  // freed
+  robot_.filter.jammed = false;  // freed
   controller.request_reset();
   run(controller, 0.4);
   EXPECT_EQ(controller.state(), SupervisorState::idle);
-  EXPECT_EQ(filter_.status().position, hal::FilterPosition::ir_in);
+  EXPECT_EQ(robot_.filter.status().position, hal::FilterPosition::ir_in);
 }
 
 // A drive's fault stays latched after its cause has gone until the drive
@@ -178,7 +164,7 @@ TEST_F(ControllerSafety, AResetRetriesAStuckFilterAndFaultsAgainWhileItIsStillSt
 TEST_F(ControllerSafety, AResetClearsALatchedDriveFaultOnceItsCauseHasGone) {
   Controller& controller = start();
   run(controller, 0.2);
-  elevation_.raise_drive_fault();
+  robot_.elevation.raise_drive_fault();
   controller.step();
   ASSERT_EQ(controller.state(), SupervisorState::fault);
   EXPECT_EQ(controller.status().fault, TransitionReason::axis_fault);
@@ -187,15 +173,15 @@ TEST_F(ControllerSafety, AResetClearsALatchedDriveFaultOnceItsCauseHasGone) {
   controller.request_reset();
   run(controller, 0.5);
   EXPECT_EQ(controller.state(), SupervisorState::fault) << "the cause is still there";
-  EXPECT_GT(elevation_.fault_resets, 0);
+  EXPECT_GT(robot_.elevation.fault_resets, 0);
 
-  elevation_.drive_fault_cause = false;  // the cause gone, the fault still latched
+  robot_.elevation.drive_fault_cause = false;  // the cause gone, the fault still latched
   run(controller, 0.2);
   EXPECT_EQ(controller.state(), SupervisorState::fault) << "nobody reset";
   controller.request_reset();
   run(controller, 0.2);
   EXPECT_EQ(controller.state(), SupervisorState::idle);
-  EXPECT_EQ(elevation_.status().fault, hal::AxisFault::none);
+  EXPECT_EQ(robot_.elevation.status().fault, hal::AxisFault::none);
 }
 
 // Every fault present is reported, not only the one that named the
@@ -203,7 +189,7 @@ TEST_F(ControllerSafety, AResetClearsALatchedDriveFaultOnceItsCauseHasGone) {
 TEST_F(ControllerSafety, ASecondFaultInFaultIsReportedAndHoldsTheReset) {
   Controller& controller = start();
   run(controller, 0.2);
-  camera_.failing = true;
+  robot_.camera.failing = true;
   controller.step();
   ASSERT_EQ(controller.status().fault, TransitionReason::camera_failed);
   press_estop();
@@ -214,7 +200,7 @@ TEST_F(ControllerSafety, ASecondFaultInFaultIsReportedAndHoldsTheReset) {
   EXPECT_TRUE(present(TransitionReason::camera_failed));
   EXPECT_TRUE(present(TransitionReason::estop));
   EXPECT_EQ(controller.status().fault, TransitionReason::camera_failed);  // the first named it
-  camera_.failing = false;
+  robot_.camera.failing = false;
   run(controller, 0.2);
   EXPECT_FALSE(present(TransitionReason::camera_failed));
   controller.request_reset();
@@ -238,33 +224,33 @@ TEST_P(CorruptedFrames, AreNeverUsedAndARunOfThemIsACameraStall) {
   const auto [corruption, problem] = GetParam();
   Controller& controller = start();
   run(controller, 0.2);
-  camera_.corruption = corruption;
+  robot_.camera.corruption = corruption;
   controller.step();
-  camera_.corruption = Corruption::none;
+  robot_.camera.corruption = Corruption::none;
   run(controller, 0.4);
   ASSERT_EQ(controller.state(), SupervisorState::idle) << "one unusable frame is skipped";
   EXPECT_EQ(controller.status().unusable_frames, 1u);
 
-  camera_.corruption = corruption;
-  const hal::Timestamp from = clock_.now();
+  robot_.camera.corruption = corruption;
+  const hal::Timestamp from = robot_.clock.now();
   while (controller.state() == SupervisorState::idle &&
-         clock_.now() - from < hal::from_seconds(1)) {
+         robot_.clock.now() - from < hal::from_seconds(1)) {
     controller.step();
     const bool header_fault = corruption != Corruption::torn;
     EXPECT_EQ(controller.last_frame() == nullptr, header_fault) << "a bad header is not recorded";
   }
   ASSERT_EQ(controller.state(), SupervisorState::fault);
-  EXPECT_LE(hal::seconds(clock_.now() - from), config_.control.faults.camera_stall_s + 0.1);
+  EXPECT_LE(hal::seconds(robot_.clock.now() - from), config_.control.faults.camera_stall_s + 0.1);
   EXPECT_EQ(controller.status().fault, TransitionReason::camera_stall);
   const std::string& detail = controller.transitions().back().detail;
   EXPECT_NE(detail.find("the frames arrive unusable"), std::string::npos) << detail;
   EXPECT_NE(detail.find(problem), std::string::npos) << detail;
-  EXPECT_FALSE(valve_.high);
+  EXPECT_FALSE(robot_.valve.high);
 
   controller.request_reset();
   run(controller, 0.2);
   EXPECT_EQ(controller.state(), SupervisorState::fault) << "still corrupted";
-  camera_.corruption = Corruption::none;
+  robot_.camera.corruption = Corruption::none;
   controller.request_reset();
   run(controller, 0.2);
   EXPECT_EQ(controller.state(), SupervisorState::idle);

@@ -152,4 +152,23 @@ class FakeOut final : public hal::DigitalOut {
   bool failing = false;
 };
 
+// Every device of the robot as a fake, and the hal bundle over them.
+struct FakeRobot {
+  FakeClock clock;
+  FakeFilter filter{clock};
+  FakeCamera camera{clock, filter};
+  FakeAxis azimuth;
+  FakeAxis elevation;
+  FakeIn alarm{false};
+  FakeIn estop{true};  // wired fail-safe: high is run
+  FakeIn flow{false};
+  FakeOut valve;
+  FakeOut pump;
+  FakeOut fire_relay;
+  FakeOut spraying_relay;
+  FakeOut fault_relay;
+  hal::Devices devices{clock, camera, filter, azimuth,    elevation,      alarm,      estop,
+                       flow,  valve,  pump,   fire_relay, spraying_relay, fault_relay};
+};
+
 }  // namespace firetrack::control::fakes

@@ -37,7 +37,7 @@ class States : public ::testing::Test {
 
   MissionContext& mission() {
     if (!mission_) {
-      mission_.emplace(config_.control, model_, devices_, plan_);
+      mission_.emplace(config_.control, model_, robot_.devices, plan_);
       read_devices();
     }
     return *mission_;
@@ -45,26 +45,26 @@ class States : public ::testing::Test {
   // What the Controller's cycle does before a state steps.
   void read_devices() {
     MissionContext& m = *mission_;
-    m.read.azimuth = azimuth_.status();
-    m.read.elevation = elevation_.status();
-    m.read.filter = filter_.status();
+    m.read.azimuth = robot_.azimuth.status();
+    m.read.elevation = robot_.elevation.status();
+    m.read.filter = robot_.filter.status();
     m.status.joints = {m.read.azimuth.position_deg, m.read.elevation.position_deg};
   }
   // One cycle's frame (an empty scene), the devices read and the filter's
   // move marked done once it is where it was asked to be, as the
   // Controller's cycle does.
   Cycle cycle(std::span<const ActiveFault> faults = {}) {
-    camera_.wait_for_frame(hal::from_seconds(0.06), frame_);
+    robot_.camera.wait_for_frame(hal::from_seconds(0.06), frame_);
     read_devices();
     MissionContext& m = *mission_;
     if (m.read.filter.position == m.read.filter.requested) m.filter_move.requested_at.reset();
-    return Cycle{clock_.now(), &frame_, faults};
+    return Cycle{robot_.clock.now(), &frame_, faults};
   }
   // A fire known to the mission, at a reachable place.
   std::size_t known_fire(const Eigen::Vector2d& ground_m) {
     KnownFire fire;
     fire.ground_m = ground_m;
-    fire.confirmed_at = clock_.now();
+    fire.confirmed_at = robot_.clock.now();
     mission().fires.push_back(fire);
     return mission().fires.size() - 1;
   }
@@ -80,21 +80,7 @@ class States : public ::testing::Test {
   app::GeometryModel geometry_;
   ControlModel model_;
   ScanPlan plan_;
-  FakeClock clock_;
-  FakeFilter filter_{clock_};
-  FakeCamera camera_{clock_, filter_};
-  FakeAxis azimuth_;
-  FakeAxis elevation_;
-  FakeIn alarm_{false};
-  FakeIn estop_{true};
-  FakeIn flow_{false};
-  FakeOut valve_;
-  FakeOut pump_;
-  FakeOut fire_relay_;
-  FakeOut spraying_relay_;
-  FakeOut fault_relay_;
-  hal::Devices devices_{clock_, camera_, filter_, azimuth_,    elevation_,      alarm_,      estop_,
-                        flow_,  valve_,  pump_,   fire_relay_, spraying_relay_, fault_relay_};
+  FakeRobot robot_;
   hal::Frame frame_;
   std::optional<MissionContext> mission_;
 };
@@ -102,7 +88,7 @@ class States : public ::testing::Test {
 TEST_F(States, IdleStartsAScanOnTheAlarmButNotAgainUntilItHasBeenReleased) {
   MissionContext& m = mission();
   IdleState idle;
-  idle.enter(m, clock_.now());
+  idle.enter(m, robot_.clock.now());
   EXPECT_FALSE(idle.step(m, cycle()).has_value());
   m.status.alarm = true;
   expect_next<ScanState>(idle.step(m, cycle()), TransitionReason::alarm_raised);
@@ -110,7 +96,7 @@ TEST_F(States, IdleStartsAScanOnTheAlarmButNotAgainUntilItHasBeenReleased) {
   // Every fire out with after_fires_out = idle: the same alarm must not
   // start another incident.
   IdleState done(true);
-  done.enter(m, clock_.now());
+  done.enter(m, robot_.clock.now());
   EXPECT_FALSE(done.step(m, cycle()).has_value());
   m.status.alarm = false;
   EXPECT_FALSE(done.step(m, cycle()).has_value());
@@ -123,12 +109,12 @@ TEST_F(States, IdleEntersTheSafeState) {
   m.status.valve_open = true;
   m.status.pump_on = true;
   m.status.target_m = Eigen::Vector2d(3.0, 4.0);
-  IdleState().enter(m, clock_.now());
+  IdleState().enter(m, robot_.clock.now());
   EXPECT_FALSE(m.status.valve_open);
   EXPECT_FALSE(m.status.pump_on);
   EXPECT_FALSE(m.status.target_m);
-  EXPECT_FALSE(valve_.high) << "written at once, not at the end of the cycle";
-  EXPECT_GT(azimuth_.halts, 0);
+  EXPECT_FALSE(robot_.valve.high) << "written at once, not at the end of the cycle";
+  EXPECT_GT(robot_.azimuth.halts, 0);
 }
 
 TEST_F(States, ANewIncidentsScanForgetsTheLastOnesFiresAndStartsOnTheFirstRing) {
@@ -137,12 +123,12 @@ TEST_F(States, ANewIncidentsScanForgetsTheLastOnesFiresAndStartsOnTheFirstRing) 
   m.ignored.add({20.0, 0.0}, hal::Timestamp::max());
   m.scan.ring = 1;
   ScanState scan(ScanState::Start::new_incident);
-  scan.enter(m, clock_.now());
+  scan.enter(m, robot_.clock.now());
   EXPECT_TRUE(m.fires.empty());
-  EXPECT_FALSE(m.ignored_at({20.0, 0.0}, clock_.now()));
+  EXPECT_FALSE(m.ignored_at({20.0, 0.0}, robot_.clock.now()));
   EXPECT_EQ(m.scan.ring, 0U);
-  EXPECT_DOUBLE_EQ(azimuth_.status().target_deg, m.command.theta1_deg);
-  EXPECT_DOUBLE_EQ(elevation_.status().target_deg, plan_.rings[0].theta2_joint_deg);
+  EXPECT_DOUBLE_EQ(robot_.azimuth.status().target_deg, m.command.theta1_deg);
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.rings[0].theta2_joint_deg);
 }
 
 TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
@@ -151,23 +137,23 @@ TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
   known_fire({10.0, 10.0});
   m.scan.ring = 1;
   ScanState scan(ScanState::Start::resume);
-  scan.enter(m, clock_.now());
+  scan.enter(m, robot_.clock.now());
   EXPECT_EQ(m.scan.ring, 1U);
   EXPECT_EQ(m.fires.size(), 1U);
-  EXPECT_DOUBLE_EQ(elevation_.status().target_deg, plan_.rings[1].theta2_joint_deg);
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.rings[1].theta2_joint_deg);
 }
 
 TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) {
-  azimuth_.reaches_target = elevation_.reaches_target = true;
+  robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
   MissionContext& m = mission();
   const Eigen::Vector2d candidate(20.0, 5.0);
   LocateState locate(candidate);
-  locate.enter(m, clock_.now());
-  EXPECT_GT(azimuth_.halts, 0) << "the scan stops";
+  locate.enter(m, robot_.clock.now());
+  EXPECT_GT(robot_.azimuth.halts, 0) << "the scan stops";
   EXPECT_FALSE(locate.step(m, cycle()).has_value());
   const geometry::JointAngles view = m.view_command(candidate);
-  EXPECT_NEAR(azimuth_.status().target_deg, view.theta1_deg, 1e-9);
-  EXPECT_NEAR(elevation_.status().target_deg, view.theta2_deg, 1e-9);
+  EXPECT_NEAR(robot_.azimuth.status().target_deg, view.theta1_deg, 1e-9);
+  EXPECT_NEAR(robot_.elevation.status().target_deg, view.theta2_deg, 1e-9);
   // An empty scene: nothing confirms within max_confirm_frames usable
   // frames (after the filter's settle time).
   std::optional<Next> next;
@@ -175,27 +161,27 @@ TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) 
   while (!next && cycles++ < 200) next = locate.step(m, cycle());
   expect_next<ScanState>(next, TransitionReason::candidate_rejected);
   EXPECT_GE(cycles, config_.control.locate.max_confirm_frames);
-  EXPECT_TRUE(m.ignored_at(candidate, clock_.now()));
-  EXPECT_TRUE(m.ignored_at(candidate + Eigen::Vector2d(1.0, 0.0), clock_.now()));
-  clock_.advance(config_.control.locate.retry_rejected_after_s + 1.0);
-  EXPECT_FALSE(m.ignored_at(candidate, clock_.now())) << "tried again after a while";
+  EXPECT_TRUE(m.ignored_at(candidate, robot_.clock.now()));
+  EXPECT_TRUE(m.ignored_at(candidate + Eigen::Vector2d(1.0, 0.0), robot_.clock.now()));
+  robot_.clock.advance(config_.control.locate.retry_rejected_after_s + 1.0);
+  EXPECT_FALSE(m.ignored_at(candidate, robot_.clock.now())) << "tried again after a while";
 }
 
 TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed) {
   MissionContext& m = mission();
   const std::size_t fire = known_fire({20.0, 20.0});
   CompensateState compensate(fire);
-  compensate.enter(m, clock_.now());
+  compensate.enter(m, robot_.clock.now());
   const geometry::AimSolution aim = model_.aim_solver.aim({20.0, 20.0}, 0.0);
   EXPECT_NEAR(m.command.theta1_deg, aim.command.theta1_deg, 1e-9);
   EXPECT_NEAR(m.command.theta2_deg, aim.command.theta2_deg, 1e-9);
-  EXPECT_EQ(filter_.status().requested, hal::FilterPosition::visible);
+  EXPECT_EQ(robot_.filter.status().requested, hal::FilterPosition::visible);
   // The fake axes stay where they are: not on aim, no water.
   EXPECT_FALSE(compensate.step(m, cycle()).has_value());
   EXPECT_FALSE(m.status.valve_open) << "not on aim yet";
   m.read.azimuth.position_deg = m.command.theta1_deg;
   m.read.elevation.position_deg = m.command.theta2_deg;
-  const Cycle on_aim{clock_.now(), nullptr, {}};
+  const Cycle on_aim{robot_.clock.now(), nullptr, {}};
   EXPECT_FALSE(compensate.step(m, on_aim).has_value());
   EXPECT_TRUE(m.status.valve_open);
   EXPECT_FALSE(compensate.step(m, on_aim).has_value()) << "no flow yet";
@@ -208,13 +194,13 @@ TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed)
 TEST_F(States, CompensateFaultsWhenTheFlowSwitchNeverConfirms) {
   MissionContext& m = mission();
   CompensateState compensate(known_fire({20.0, 20.0}));
-  compensate.enter(m, clock_.now());
+  compensate.enter(m, robot_.clock.now());
   m.read.azimuth.position_deg = m.command.theta1_deg;
   m.read.elevation.position_deg = m.command.theta2_deg;
-  ASSERT_FALSE(compensate.step(m, Cycle{clock_.now(), nullptr, {}}).has_value());
+  ASSERT_FALSE(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}).has_value());
   ASSERT_TRUE(m.status.valve_open);
-  clock_.advance(config_.control.compensate.flow_confirm_timeout_s + 0.1);
-  expect_next<FaultState>(compensate.step(m, Cycle{clock_.now(), nullptr, {}}),
+  robot_.clock.advance(config_.control.compensate.flow_confirm_timeout_s + 0.1);
+  expect_next<FaultState>(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}),
                           TransitionReason::no_water_flow);
 }
 
@@ -222,9 +208,9 @@ TEST_F(States, SoakKeepsTheWaterForItsTimeThenVerifies) {
   MissionContext& m = mission();
   m.target_fire = known_fire({20.0, 20.0});
   SoakState soak;
-  soak.enter(m, clock_.now());
+  soak.enter(m, robot_.clock.now());
   EXPECT_FALSE(soak.step(m, cycle()).has_value());
-  clock_.advance(config_.control.soak.soak_s);
+  robot_.clock.advance(config_.control.soak.soak_s);
   expect_next<VerifyState>(soak.step(m, cycle()), TransitionReason::soak_complete);
 }
 
@@ -233,10 +219,10 @@ TEST_F(States, VerifyClosesTheWaterAndFindsTheFireOutAfterItsTime) {
   m.target_fire = known_fire({20.0, 20.0});
   m.status.valve_open = true;
   VerifyState verify;
-  verify.enter(m, clock_.now());
+  verify.enter(m, robot_.clock.now());
   EXPECT_FALSE(m.status.valve_open);
   EXPECT_FALSE(verify.step(m, cycle()).has_value());
-  clock_.advance(config_.control.soak.verify_s);
+  robot_.clock.advance(config_.control.soak.verify_s);
   expect_next<ScanState>(verify.step(m, cycle()), TransitionReason::fire_out);
   EXPECT_TRUE(m.fires[m.target_fire].out);
 }
@@ -248,7 +234,7 @@ TEST_F(States, FaultKeepsWaterOnlyWhereConfiguredAndOnlyWhileItFlowed) {
   m.status.valve_open = true;
   m.water.confirmed = true;
   FaultState kept(TransitionReason::camera_stall);
-  kept.enter(m, clock_.now());
+  kept.enter(m, robot_.clock.now());
   EXPECT_TRUE(m.status.valve_open);
   EXPECT_TRUE(m.status.water_kept_in_fault);
   EXPECT_EQ(m.status.fault, TransitionReason::camera_stall);
@@ -261,7 +247,7 @@ TEST_F(States, FaultKeepsWaterOnlyWhereConfiguredAndOnlyWhileItFlowed) {
   m.status.valve_open = true;
   m.water.confirmed = true;
   FaultState stopped(TransitionReason::estop);
-  stopped.enter(m, clock_.now());
+  stopped.enter(m, robot_.clock.now());
   EXPECT_FALSE(m.status.valve_open);
   EXPECT_FALSE(m.status.water_kept_in_fault);
 }
@@ -269,7 +255,7 @@ TEST_F(States, FaultKeepsWaterOnlyWhereConfiguredAndOnlyWhileItFlowed) {
 TEST_F(States, FaultLeavesOnlyOnAResetWithEveryCauseGone) {
   MissionContext& m = mission();
   FaultState fault(TransitionReason::estop);
-  fault.enter(m, clock_.now());
+  fault.enter(m, robot_.clock.now());
   const ActiveFault estop[] = {{TransitionReason::estop, "e-stop input asserted"}};
   m.requests.reset = true;
   EXPECT_FALSE(fault.step(m, cycle(estop)).has_value()) << "the e-stop is still pressed";
@@ -287,7 +273,7 @@ TEST_F(States, MaintenanceEndsWhenNoLongerRequestedAndLeavingItAbortsTheTestShot
   MissionContext& m = mission();
   m.requests.maintenance = true;
   MaintenanceState maintenance;
-  maintenance.enter(m, clock_.now());
+  maintenance.enter(m, robot_.clock.now());
   m.requests.test_shots = true;
   EXPECT_FALSE(maintenance.step(m, cycle()).has_value());
   ASSERT_EQ(m.test_run.phase, TestShotPhase::running);
@@ -325,7 +311,7 @@ TEST_F(States, TheMachineRefusesCountsAndNamesATransitionTheTableLacks) {
   EXPECT_EQ(machine.log().size(), 0U);
   EXPECT_EQ(m.status.illegal_transitions, 1U);
   EXPECT_EQ(m.status.last_illegal_transition, "idle -> compensate (fire_confirmed)");
-  EXPECT_NE(filter_.status().requested, hal::FilterPosition::visible);
+  EXPECT_NE(robot_.filter.status().requested, hal::FilterPosition::visible);
   EXPECT_FALSE(m.status.target_m.has_value());
   // A legal row with the wrong reason is refused too.
   EXPECT_FALSE(machine.transition(
