@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(config)
 add_subdirectory(app)

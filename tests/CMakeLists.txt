@@ -18,6 +18,7 @@ function(firetrack_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)
