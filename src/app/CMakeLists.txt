@@ -1,8 +1,8 @@
 # Configuration and wiring: builds the other layers' objects from config.
-add_library(firetrack_app aim_map_store.cpp durable_file.cpp config.cpp control_section.cpp devices_section.cpp vision_config.cpp
+add_library(firetrack_app aim_map_store.cpp config.cpp control_section.cpp devices_section.cpp vision_config.cpp
                           daemon/daemon_section.cpp)
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(firetrack_app PUBLIC firetrack_geometry firetrack_config firetrack_vision firetrack_control
+target_link_libraries(firetrack_app PUBLIC firetrack_common firetrack_geometry firetrack_config firetrack_vision firetrack_control
                                            firetrack_driver_v4l2 firetrack_driver_gpio
                                            firetrack_driver_modbus firetrack_driver_cia402
                                            firetrack_records firetrack_bms firetrack_liveview_config

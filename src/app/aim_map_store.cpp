@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "firetrack/app/durable_file.hpp"
+#include "firetrack/common/durable_file.hpp"
 
 namespace firetrack::app {
 namespace {

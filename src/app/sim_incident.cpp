@@ -10,6 +10,7 @@
 
 #include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/incident_recorder.hpp"
+#include "firetrack/common/statistics.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/sim_world.hpp"
 
@@ -21,16 +22,6 @@ namespace {
 constexpr double kSameFireM = 3.0;
 constexpr double kFinalWindowS = 10.0;
 constexpr double kRecordPeriodS = 0.1;
-
-double percentile(std::vector<double> values, double share) {
-  if (values.empty()) return 0.0;
-  const auto index = static_cast<std::size_t>(share * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(index),
-                   values.end());
-  return values[index];
-}
-
-double median(std::vector<double> values) { return percentile(std::move(values), 0.5); }
 
 struct FireTally {
   std::vector<std::pair<double, double>> errors;  // (t, landing error) while spraying it
@@ -275,7 +266,7 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
       for (const auto& [t_s, error_m] : tally.errors) {
         if (t_s >= last_s - kFinalWindowS) recent.push_back(error_m);
       }
-      out.final_landing_error_m = median(recent);
+      out.final_landing_error_m = median(std::move(recent)).value_or(0.0);
     }
     if (tally.spraying_after_reach_s > 0.0) {
       out.on_target_fraction = tally.covered_after_reach_s / tally.spraying_after_reach_s;
@@ -315,8 +306,8 @@ IncidentReport run_incident(const FiretrackConfig& config, const sim::Scenario& 
   }
   if (options.aim_map) *options.aim_map = controller.aim_map();
   report.frames = controller.status().frames;
-  report.cycle_ms_p50 = percentile(cycle_ms, 0.5);
-  report.cycle_ms_p99 = percentile(cycle_ms, 0.99);
+  report.cycle_ms_p50 = percentile(cycle_ms, 0.5).value_or(0.0);
+  report.cycle_ms_p99 = percentile(cycle_ms, 0.99).value_or(0.0);
   report.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_started).count();
   return report;

@@ -40,6 +40,7 @@
 #include <vector>
 
 #include "child_process.hpp"
+#include "firetrack/common/statistics.hpp"
 #include "run_process.hpp"
 #include "sim_daemon_config.hpp"
 #include "status_poller.hpp"
@@ -138,13 +139,6 @@ struct Hour {
   double wall_s = 0.0;
 };
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const std::size_t middle = values.size() / 2;
-  return values.size() % 2 == 1 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
-}
-
 // The hours after the first (warm-up): the first and the last quarter.
 std::pair<std::vector<const Hour*>, std::vector<const Hour*>> quarters(
     const std::vector<Hour>& hours) {
@@ -161,7 +155,7 @@ std::pair<std::vector<const Hour*>, std::vector<const Hour*>> quarters(
 double median_of(const std::vector<const Hour*>& hours, double Hour::*field) {
   std::vector<double> values;
   for (const Hour* hour : hours) values.push_back(hour->*field);
-  return median(values);
+  return firetrack::median(std::move(values)).value_or(0.0);
 }
 
 std::map<std::string, int> incident_outcomes(const std::filesystem::path& records) {

@@ -23,6 +23,7 @@
 
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/device_factory.hpp"
+#include "firetrack/common/statistics.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
@@ -121,11 +122,9 @@ class IncidentCycles {
   double cycle_cpu_ms_ = 0.0;
 };
 
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  const auto at = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(at), values.end());
-  return values[at];
+// 0 for no cycles, as the counters have no "none".
+double percentile_or_zero(const std::vector<double>& values, double share) {
+  return percentile(values, share).value_or(0.0);
 }
 
 void BM_ControlCycle1280x720(benchmark::State& state) {
@@ -153,15 +152,15 @@ void BM_ControlCycle1280x720(benchmark::State& state) {
     benchmark::DoNotOptimize(cv::sum(pixels));
     baseline_ms.push_back(thread_cpu_ms() - started_ms);
   }
-  const double p50 = percentile(cycle_ms, 0.5);
-  const double p99 = percentile(cycle_ms, 0.99);
-  const double baseline_p50 = percentile(baseline_ms, 0.5);
+  const double p50 = percentile_or_zero(cycle_ms, 0.5);
+  const double p99 = percentile_or_zero(cycle_ms, 0.99);
+  const double baseline_p50 = percentile_or_zero(baseline_ms, 0.5);
   state.counters["cycle_p50_ms"] = p50;
   state.counters["cycle_p99_ms"] = p99;
   state.counters["cycle_max_ms"] = *std::max_element(cycle_ms.begin(), cycle_ms.end());
   state.counters["p99_over_p50"] = p50 > 0.0 ? p99 / p50 : 0.0;
-  state.counters["wall_p50_ms"] = percentile(wall_ms, 0.5);
-  state.counters["wall_p99_ms"] = percentile(wall_ms, 0.99);
+  state.counters["wall_p50_ms"] = percentile_or_zero(wall_ms, 0.5);
+  state.counters["wall_p99_ms"] = percentile_or_zero(wall_ms, 0.99);
   state.counters["baseline_pass_p50_ms"] = baseline_p50;
   state.counters["cycle_over_baseline"] = baseline_p50 > 0.0 ? p50 / baseline_p50 : 0.0;
 }

@@ -1,6 +1,9 @@
 #include "firetrack/app/daemon/cycle_stats.hpp"
 
 #include <algorithm>
+#include <span>
+
+#include "firetrack/common/statistics.hpp"
 
 namespace firetrack::app {
 
@@ -23,13 +26,10 @@ CycleSummary CycleStats::summary() {
   summary.overruns = overruns_;
   if (filled_ == 0) return summary;
   scratch_us_.assign(window_us_.begin(), window_us_.begin() + static_cast<std::ptrdiff_t>(filled_));
-  const auto at = [&](double share) {
-    const auto index = static_cast<std::ptrdiff_t>(share * static_cast<double>(filled_ - 1) + 0.5);
-    std::nth_element(scratch_us_.begin(), scratch_us_.begin() + index, scratch_us_.end());
-    return scratch_us_[static_cast<std::size_t>(index)];
-  };
-  summary.p50_us = at(0.5);
-  summary.p99_us = at(0.99);
+  // In place on the scratch copy: no allocation once a second.
+  const std::span<double> window(scratch_us_);
+  summary.p50_us = percentile_in_place(window, 0.5).value_or(0.0);
+  summary.p99_us = percentile_in_place(window, 0.99).value_or(0.0);
   summary.max_us = *std::max_element(scratch_us_.begin(), scratch_us_.end());
   return summary;
 }

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "firetrack/app/durable_file.hpp"
+#include "firetrack/common/durable_file.hpp"
 
 namespace firetrack::app {
 namespace {

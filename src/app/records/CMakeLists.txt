@@ -5,8 +5,6 @@
 find_package(Threads REQUIRED)
 add_library(firetrack_records STATIC
   annotate.cpp
-  atomic_file.cpp
-  errno_text.cpp
   event_line.cpp
   event_reader.cpp
   event_writer.cpp
@@ -20,5 +18,5 @@ add_library(firetrack_records STATIC
   wakeup.cpp)
 target_include_directories(firetrack_records PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_records
-  PUBLIC firetrack_config nlohmann_json::nlohmann_json opencv_core
+  PUBLIC firetrack_common firetrack_config nlohmann_json::nlohmann_json opencv_core
   PRIVATE opencv_imgproc opencv_imgcodecs spdlog::spdlog Threads::Threads firetrack_warnings)

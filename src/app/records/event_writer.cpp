@@ -2,9 +2,9 @@
 
 #include <cerrno>
 
-#include "atomic_file.hpp"
-#include "errno_text.hpp"
 #include "event_line.hpp"
+#include "firetrack/common/durable_file.hpp"
+#include "firetrack/common/errno_text.hpp"
 
 namespace firetrack::app::records::detail {
 
@@ -231,9 +231,9 @@ bool EventWriter::sync_lines() {
 
 bool EventWriter::write_summary() {
   const std::string& text = *incident_->summary_text;
-  const FileFailure failure =
-      write_file_atomically(files_, incident_->folder / "summary.json", text.data(), text.size());
-  if (failure.error != 0) return fail(failure.error, failure.operation);
+  if (const auto failure = write_file_durably(files_, incident_->folder / "summary.json", text)) {
+    return fail(failure->error, failure->operation);
+  }
   const std::vector<std::string> ended = keep();
   close_file();
   incident_.reset();

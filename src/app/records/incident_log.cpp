@@ -8,6 +8,7 @@
 #include "annotate.hpp"
 #include "bounded_queue.hpp"
 #include "event_writer.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "jobs.hpp"
 #include "record_names.hpp"
 #include "snapshot_writer.hpp"
@@ -21,10 +22,7 @@ using detail::EventItem;
 using detail::SnapshotJob;
 using Clock = std::chrono::steady_clock;
 
-RecordTime RecordTime::now() {
-  return {std::chrono::time_point_cast<hal::Duration>(Clock::now()),
-          std::chrono::system_clock::now()};
-}
+RecordTime RecordTime::now() { return {hal::monotonic_now(), std::chrono::system_clock::now()}; }
 
 namespace {
 

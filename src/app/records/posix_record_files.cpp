@@ -52,30 +52,6 @@ class PosixRecordFiles final : public RecordFiles {
     return 0;
   }
 
-  int open_truncate(const fs::path& path, int& fd) override {
-    fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    return fd < 0 ? errno : 0;
-  }
-
-  int write(int fd, const char* data, std::size_t size_bytes, std::size_t& written_bytes) override {
-    written_bytes = 0;
-    for (;;) {
-      const ssize_t result = ::write(fd, data, size_bytes);
-      if (result >= 0) {
-        written_bytes = static_cast<std::size_t>(result);
-        return 0;
-      }
-      if (errno != EINTR) return errno;
-    }
-  }
-
-  int sync(int fd) override {
-    for (;;) {
-      if (::fsync(fd) == 0) return 0;
-      if (errno != EINTR) return errno;
-    }
-  }
-
   int linked(int fd, bool& is_linked) override {
     struct stat status {};
     if (::fstat(fd, &status) != 0) return errno;
@@ -83,26 +59,20 @@ class PosixRecordFiles final : public RecordFiles {
     return 0;
   }
 
-  // Not retried on EINTR: on Linux the descriptor is gone either way.
-  int close(int fd) override { return ::close(fd) == 0 ? 0 : errno; }
-
-  int sync_directory(const fs::path& path) override {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) return errno;
-    const int error = sync(fd);
-    ::close(fd);
-    return error;
+  // The calls a durable write makes are the common ones.
+  int open_truncate(const fs::path& path, int& fd) override {
+    return common().open_truncate(path, fd);
   }
-
+  int write(int fd, const char* data, std::size_t size_bytes, std::size_t& written_bytes) override {
+    return common().write(fd, data, size_bytes, written_bytes);
+  }
+  int sync(int fd) override { return common().sync(fd); }
+  int close(int fd) override { return common().close(fd); }
+  int sync_directory(const fs::path& path) override { return common().sync_directory(path); }
   int rename(const fs::path& from, const fs::path& to) override {
-    return ::rename(from.c_str(), to.c_str()) == 0 ? 0 : errno;
+    return common().rename(from, to);
   }
-
-  int remove_all(const fs::path& path) override {
-    std::error_code error;
-    fs::remove_all(path, error);
-    return error_of(error);
-  }
+  int remove_all(const fs::path& path) override { return common().remove_all(path); }
 
   int list_folders(const fs::path& directory, std::vector<FolderUsage>& folders) override {
     folders.clear();
@@ -115,6 +85,9 @@ class PosixRecordFiles final : public RecordFiles {
     }
     return error_of(error);
   }
+
+ private:
+  static FileCalls& common() { return posix_file_calls(); }
 };
 
 }  // namespace

@@ -2,10 +2,11 @@
 
 #include <cerrno>
 #include <opencv2/imgcodecs.hpp>
+#include <string_view>
 
 #include "annotate.hpp"
-#include "atomic_file.hpp"
-#include "errno_text.hpp"
+#include "firetrack/common/durable_file.hpp"
+#include "firetrack/common/errno_text.hpp"
 
 namespace firetrack::app::records::detail {
 
@@ -51,11 +52,10 @@ void SnapshotWriter::write(const SnapshotJob& job) {
     dropped(path.string() + " not written: the current incident alone exceeds max_total_mb", false);
     return;
   }
-  const FileFailure failure = write_file_atomically(
-      files_, path, reinterpret_cast<const char*>(encoded_.data()), encoded_.size());
-  if (failure.error != 0) {
-    dropped(failure.operation + ": " + errno_text(failure.error), true);
-    if (failure.error == ENOSPC && !enospc_freed_) {
+  const std::string_view bytes(reinterpret_cast<const char*>(encoded_.data()), encoded_.size());
+  if (const auto failure = write_file_durably(files_, path, bytes)) {
+    dropped(failure->message(), true);
+    if (failure->error == ENOSPC && !enospc_freed_) {
       enospc_freed_ = true;
       space_.free_oldest({job.folder.filename().string()});
     }

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 
-#include "errno_text.hpp"
+#include "firetrack/common/errno_text.hpp"
 #include "record_names.hpp"
 
 namespace firetrack::app::records::detail {

@@ -19,4 +19,4 @@ add_library(firetrack_driver_cia402 STATIC
 target_include_directories(firetrack_driver_cia402 PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(firetrack_driver_cia402 PUBLIC firetrack_config Threads::Threads
-                                              PRIVATE spdlog::spdlog firetrack_warnings)
+                                              PRIVATE firetrack_common spdlog::spdlog firetrack_warnings)

@@ -11,11 +11,15 @@
 #include <string>
 #include <utility>
 
+#include "firetrack/common/errno_text.hpp"
+
 namespace firetrack::drivers {
 
 namespace {
 
-std::string errno_text(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
+// What failed and errno as text (thread-safe: the bus threads of two axes
+// may fail at once).
+std::string failure_text(const char* what) { return std::string(what) + ": " + errno_text(errno); }
 
 timespec to_timespec(hal::Duration timeout) {
   if (timeout < hal::Duration::zero()) timeout = hal::Duration::zero();
@@ -30,13 +34,13 @@ CanTransport::CanTransport(int fd) : fd_(fd) {
   if (fd_ >= 0) {
     const int flags = ::fcntl(fd_, F_GETFL);
     if (flags < 0 || ::fcntl(fd_, F_SETFL, flags | O_NONBLOCK) < 0) {
-      error_ = errno_text("cannot make the CAN descriptor non-blocking");
+      error_ = failure_text("cannot make the CAN descriptor non-blocking");
     }
   } else {
     error_ = "no CAN descriptor";
   }
   wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
-  if (wake_fd_ < 0 && error_.empty()) error_ = errno_text("eventfd");
+  if (wake_fd_ < 0 && error_.empty()) error_ = failure_text("eventfd");
 }
 
 CanTransport::~CanTransport() { close_all(); }
@@ -72,7 +76,7 @@ ReceiveResult CanTransport::receive(can_frame& frame, hal::Duration timeout) {
   const int ready = ::ppoll(fds.data(), fds.size(), &wait, nullptr);
   if (ready < 0) {
     if (errno == EINTR) return ReceiveResult::timeout;
-    error_ = errno_text("poll on the CAN descriptor");
+    error_ = failure_text("poll on the CAN descriptor");
     return ReceiveResult::failed;
   }
   if (ready == 0) return ReceiveResult::timeout;
@@ -87,7 +91,7 @@ ReceiveResult CanTransport::receive(can_frame& frame, hal::Duration timeout) {
   const ssize_t got = ::read(fd_, buffer.data(), buffer.size());
   if (got < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return ReceiveResult::timeout;
-    error_ = errno_text("read from the CAN descriptor");
+    error_ = failure_text("read from the CAN descriptor");
     return ReceiveResult::failed;
   }
   if (got == 0) {
@@ -117,7 +121,7 @@ bool CanTransport::send(const can_frame& frame) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS) {
       error_ = "the CAN transmit queue is full (no node acknowledging?)";
     } else {
-      error_ = errno_text("write to the CAN descriptor");
+      error_ = failure_text("write to the CAN descriptor");
     }
     return false;
   }

@@ -7,14 +7,15 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
+
+#include "firetrack/common/errno_text.hpp"
 
 namespace firetrack::drivers {
 
 namespace {
 
 std::string failure(const std::string& interface, const char* what) {
-  return "SocketCAN on '" + interface + "': " + what + ": " + std::strerror(errno);
+  return "SocketCAN on '" + interface + "': " + what + ": " + errno_text(errno);
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 # The V4L2 camera behind hal::Camera. The system calls go through
 # V4l2Syscalls, so that the tests run the same code against a fake device.
 add_library(firetrack_driver_v4l2
-  errno_text.cpp
   fourcc.cpp
   frame_converter.cpp
   real_v4l2_syscalls.cpp
@@ -11,4 +10,4 @@ add_library(firetrack_driver_v4l2
 target_include_directories(firetrack_driver_v4l2 PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_driver_v4l2
   PUBLIC firetrack_config
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog firetrack_warnings)
+  PRIVATE firetrack_common opencv_core opencv_imgproc opencv_imgcodecs spdlog::spdlog firetrack_warnings)

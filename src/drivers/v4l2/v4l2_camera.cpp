@@ -7,7 +7,7 @@
 #include <chrono>
 #include <thread>
 
-#include "errno_text.hpp"
+#include "firetrack/common/errno_text.hpp"
 #include "firetrack/common/log_throttle.hpp"
 #include "frame_converter.hpp"
 #include "v4l2_session.hpp"
@@ -215,7 +215,7 @@ void V4l2Camera::apply_profile_if_requested_changed() {
     const int error_number = session_->set_control(setting.id, value);
     if (error_number == ENODEV) {
       fail(session_->label() + ": VIDIOC_S_CTRL " + setting.name +
-               " failed: " + v4l2_detail::errno_text(error_number),
+               " failed: " + errno_text(error_number),
            true);
       return;
     }
@@ -226,7 +226,7 @@ void V4l2Camera::apply_profile_if_requested_changed() {
       if (refusals_logged_.insert(setting.id).second) {
         spdlog::warn("{}: control {} = {} (id 0x{:08x}) refused: {}; carrying on without it",
                      session_->label(), setting.name, setting.value, setting.id,
-                     v4l2_detail::errno_text(error_number));
+                     errno_text(error_number));
       }
       continue;
     }

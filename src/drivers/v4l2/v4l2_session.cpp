@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <numeric>
 
-#include "errno_text.hpp"
+#include "firetrack/common/errno_text.hpp"
 #include "fourcc.hpp"
 
 namespace firetrack::drivers::v4l2_detail {

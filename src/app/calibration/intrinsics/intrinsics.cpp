@@ -5,6 +5,7 @@
 #include <opencv2/calib3d.hpp>
 #include <sstream>
 
+#include "firetrack/common/statistics.hpp"
 #include "photo_check.hpp"
 
 namespace firetrack::app::calibration {
@@ -46,12 +47,6 @@ std::vector<cv::Point3f> board_points(const ChessboardSpec& board) {
     }
   }
   return points;
-}
-
-double median_of(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t middle = values.size() / 2;
-  return values.size() % 2 == 1 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
 }
 
 void check_options(const IntrinsicsOptions& options) {
@@ -148,8 +143,8 @@ IntrinsicsResult calibrate_intrinsics(const std::vector<NamedImage>& images,
     per_image_px.push_back(rms);
     result.images[used_index[i]].reprojection_rms_px = rms;
   }
-  const double threshold_px =
-      std::max(options.outlier_factor * median_of(per_image_px), options.outlier_floor_px);
+  const double threshold_px = std::max(options.outlier_factor * median(per_image_px).value_or(0.0),
+                                       options.outlier_floor_px);
   for (std::size_t i = 0; i < per_image_px.size(); ++i) {
     result.images[used_index[i]].outlier = per_image_px[i] > threshold_px;
   }
