@@ -45,10 +45,6 @@ void BenchAxis::move_to(double position_deg, double speed_dps) {
   catch_up();
   axis_.move_to(position_deg, speed_dps);
 }
-void BenchAxis::jog(double speed_dps) {
-  catch_up();
-  axis_.jog(speed_dps);
-}
 void BenchAxis::halt() {
   catch_up();
   axis_.halt();

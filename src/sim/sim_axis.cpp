@@ -25,12 +25,6 @@ void SimAxis::move_to(double position_deg, double speed_dps) {
   speed_dps_ = std::clamp(std::abs(speed_dps), 0.0, limits_.max_speed_dps);
 }
 
-void SimAxis::jog(double speed_dps) {
-  if (communication_lost_ || !enabled_ || drive_faulted_) return;
-  mode_ = Mode::jog;
-  speed_dps_ = std::clamp(speed_dps, -limits_.max_speed_dps, limits_.max_speed_dps);
-}
-
 void SimAxis::halt() {
   if (communication_lost_) return;
   mode_ = Mode::halt;
@@ -91,9 +85,7 @@ void SimAxis::advance(hal::Timestamp now, double dt_s) {
   const bool stop = !enabled_ || mode_ == Mode::halt || quick_stopped_ || drive_faulted_;
   const double accel = limits_.max_acceleration_dps2;
   double wanted_dps = 0.0;
-  if (!stop && mode_ == Mode::jog) {
-    wanted_dps = speed_dps_;
-  } else if (!stop && mode_ == Mode::position) {
+  if (!stop && mode_ == Mode::position) {
     const double remaining = target_deg_ - position_deg_;
     // The fastest speed from which the axis can still stop at the target.
     const double stopping_dps = std::sqrt(2.0 * accel * std::abs(remaining));

@@ -113,7 +113,6 @@ class FakeAxis final : public hal::Axis {
   void enable() override { status_.enabled = true; }
   void disable() override { status_.enabled = false; }
   void move_to(double position_deg, double) override { status_.target_deg = position_deg; }
-  void jog(double) override {}
   void halt() override { ++halts; }
   void reset_fault() override {
     ++fault_resets;

@@ -53,7 +53,7 @@ TEST(SimAxis, ADriveThatLosesItsMasterQuickStopsAfterTheHeartbeatTimeout) {
   limits.heartbeat_timeout_s = 0.1;
   SimAxis axis(limits, 0.0);
   axis.enable();
-  axis.jog(20.0);
+  axis.move_to(170.0, 20.0);  // far: still under way when contact is lost
   run(axis, 0.0, 1.0);
   axis.set_communication_lost(true, at(1.0));
   run(axis, 1.0, 1.05);

@@ -37,8 +37,6 @@ class Axis {
   // Moves to `position_deg` at up to `speed_dps` (the drive's acceleration
   // limits apply). A new command replaces the one in progress.
   virtual void move_to(double position_deg, double speed_dps) = 0;
-  // Turns continuously at `speed_dps` (signed) until halted or commanded.
-  virtual void jog(double speed_dps) = 0;
   // Decelerates to standstill and holds.
   virtual void halt() = 0;
   // Clears a latched drive fault, where the cause has gone.

@@ -19,7 +19,6 @@ class BenchAxis final : public hal::Axis {
   void enable() override;
   void disable() override;
   void move_to(double position_deg, double speed_dps) override;
-  void jog(double speed_dps) override;
   void halt() override;
   void reset_fault() override;
   hal::AxisStatus status() const override;

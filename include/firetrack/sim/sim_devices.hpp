@@ -30,7 +30,6 @@ class SimAxis final : public hal::Axis {
   void enable() override;
   void disable() override;
   void move_to(double position_deg, double speed_dps) override;
-  void jog(double speed_dps) override;
   void halt() override;
   void reset_fault() override;
   hal::AxisStatus status() const override;
@@ -51,7 +50,7 @@ class SimAxis final : public hal::Axis {
   }
 
  private:
-  enum class Mode { halt, position, jog };
+  enum class Mode { halt, position };
   AxisLimits limits_;
   bool enabled_ = false;
   Mode mode_ = Mode::halt;

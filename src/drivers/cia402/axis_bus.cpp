@@ -47,7 +47,7 @@ AxisBus::AxisBus(const Cia402AxisConfig& config, CanTransport& transport, AxisSh
           hal::from_seconds(config.heartbeat_period_ms * config.heartbeat_timeout_factor / 1000.0)),
       sdo_(transport, node_, std::chrono::milliseconds(config.sdo_timeout_ms),
            [this](const can_frame& frame) { handle_frame(frame); }),
-      motion_(std::chrono::seconds(1), transition_timeout_),
+      motion_(transition_timeout_),
       velocity_(
           std::max<hal::Duration>(std::chrono::milliseconds(50),
                                   2 * std::chrono::milliseconds(config.tpdo_event_timer_ms))) {}
@@ -134,7 +134,7 @@ void AxisBus::cycle(hal::Timestamp now) {
 
   std::int32_t target_counts = position_counts_;
   if (operating) {
-    if (auto error = motion_.update(statusword_, position_counts_, now)) {
+    if (auto error = motion_.update(statusword_, now)) {
       raise_drive_fault(node_text() + ": " + *error);
     } else if (motion_.requesting() && !ensure_profile_velocity()) {
       motion_.hold(position_counts_);
@@ -296,7 +296,6 @@ void AxisBus::take_motion(const AxisCommands& commands, PowerState state, bool o
     const double speed_dps = std::min(std::abs(command.speed_dps), config_.max_speed_dps);
     request.speed_counts_per_s = to_counts(speed_dps, config_.counts_per_deg);
     request.target_counts = to_position_counts(command.position_deg);
-    request.direction = command.speed_dps < 0.0 ? -1 : 1;
     motion_.command(request, position_counts_);
     return;
   }

@@ -16,7 +16,7 @@ namespace firetrack::drivers {
 struct AxisMotionCommand {
   cia402::MotionRequest::Kind kind = cia402::MotionRequest::Kind::hold;
   double position_deg = 0.0;  // move
-  double speed_dps = 0.0;     // move, jog (signed for jog)
+  double speed_dps = 0.0;     // move
 };
 
 struct AxisCommands {

@@ -112,16 +112,6 @@ void Cia402Axis::move_to(double position_deg, double speed_dps) {
   command({Kind::move, position_deg, speed_dps});
 }
 
-void Cia402Axis::jog(double speed_dps) {
-  if (!std::isfinite(speed_dps)) {
-    reject("a jog with a speed that is not a finite number");
-    return;
-  }
-  std::lock_guard lock(shared_->mutex);
-  if (!shared_->commands.enable_requested) return;
-  command({speed_dps == 0.0 ? Kind::halt : Kind::jog, 0.0, speed_dps});
-}
-
 void Cia402Axis::halt() {
   std::lock_guard lock(shared_->mutex);
   command({Kind::halt, 0.0, 0.0});

@@ -4,18 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <limits>
 
 #include "firetrack/drivers/cia402/power_state.hpp"
 
 namespace firetrack::drivers::cia402 {
 
 namespace {
-
-std::int32_t clamp_counts(std::int64_t counts) {
-  return static_cast<std::int32_t>(std::clamp<std::int64_t>(
-      counts, std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()));
-}
 
 std::string handshake_error(const char* what, hal::Duration timeout, std::uint16_t statusword) {
   char text[160];
@@ -26,9 +20,8 @@ std::string handshake_error(const char* what, hal::Duration timeout, std::uint16
 
 }  // namespace
 
-ProfilePositionMotion::ProfilePositionMotion(hal::Duration jog_lead,
-                                             hal::Duration handshake_timeout)
-    : jog_lead_(jog_lead), handshake_timeout_(handshake_timeout) {}
+ProfilePositionMotion::ProfilePositionMotion(hal::Duration handshake_timeout)
+    : handshake_timeout_(handshake_timeout) {}
 
 void ProfilePositionMotion::hold(std::int32_t actual_counts) {
   kind_ = MotionRequest::Kind::hold;
@@ -37,14 +30,6 @@ void ProfilePositionMotion::hold(std::int32_t actual_counts) {
   requested_.reset();
   followed_.reset();
   sent_target_counts_ = actual_counts;
-}
-
-Setpoint ProfilePositionMotion::jog_setpoint(std::int32_t actual_counts) const {
-  const double lead_counts = static_cast<double>(jog_speed_counts_per_s_) *
-                             std::chrono::duration<double>(jog_lead_).count();
-  const auto lead = std::max<std::int64_t>(1, static_cast<std::int64_t>(lead_counts));
-  return {clamp_counts(std::int64_t{actual_counts} + jog_direction_ * lead),
-          jog_speed_counts_per_s_};
 }
 
 void ProfilePositionMotion::command(const MotionRequest& request, std::int32_t actual_counts) {
@@ -69,20 +54,6 @@ void ProfilePositionMotion::command(const MotionRequest& request, std::int32_t a
       followed_ = setpoint;
       return;
     }
-    case MotionRequest::Kind::jog: {
-      const int direction = request.direction < 0 ? -1 : 1;
-      const std::uint32_t speed = std::max<std::uint32_t>(1, request.speed_counts_per_s);
-      if (kind_ == MotionRequest::Kind::jog && jog_direction_ == direction &&
-          jog_speed_counts_per_s_ == speed) {
-        return;
-      }
-      kind_ = MotionRequest::Kind::jog;
-      jog_direction_ = direction;
-      jog_speed_counts_per_s_ = speed;
-      queued_ = jog_setpoint(actual_counts);
-      followed_ = queued_;
-      return;
-    }
   }
 }
 
@@ -94,7 +65,6 @@ void ProfilePositionMotion::start_request(const Setpoint& setpoint, hal::Timesta
 }
 
 std::optional<std::string> ProfilePositionMotion::update(std::uint16_t statusword,
-                                                         std::int32_t actual_counts,
                                                          hal::Timestamp now) {
   const bool acknowledged = statusword & statusword::kSetpointAcknowledge;
   if (phase_ == Phase::requesting) {
@@ -117,17 +87,6 @@ std::optional<std::string> ProfilePositionMotion::update(std::uint16_t statuswor
       requested_.reset();
       return handshake_error("the drive did not withdraw its set-point acknowledge",
                              handshake_timeout_, statusword);
-    }
-  }
-  if (kind_ == MotionRequest::Kind::jog && !queued_ && phase_ == Phase::idle && followed_) {
-    // Keep the target ahead: renew it once half of the lead is used up.
-    const std::int64_t remaining =
-        std::abs(std::int64_t{followed_->target_counts} - std::int64_t{actual_counts});
-    const std::int64_t lead =
-        std::abs(std::int64_t{jog_setpoint(actual_counts).target_counts} - actual_counts);
-    if (2 * remaining < lead) {
-      queued_ = jog_setpoint(actual_counts);
-      followed_ = queued_;
     }
   }
   if (phase_ == Phase::idle && queued_ && kind_ != MotionRequest::Kind::halt) {
@@ -156,7 +115,7 @@ std::optional<std::int32_t> ProfilePositionMotion::move_target() const {
 
 bool ProfilePositionMotion::settled(std::uint16_t statusword, std::int32_t actual_counts,
                                     std::uint32_t tolerance_counts, bool standstill) const {
-  if (kind_ == MotionRequest::Kind::jog || !standstill) return false;
+  if (!standstill) return false;
   if (!(statusword & statusword::kTargetReached)) return false;
   if (kind_ != MotionRequest::Kind::move) return true;
   if (queued_ || phase_ != Phase::idle || !followed_) return false;

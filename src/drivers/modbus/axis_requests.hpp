@@ -8,11 +8,9 @@
 namespace firetrack::drivers::modbus_detail {
 
 struct MotionRequest {
-  enum class Kind { halt, move, jog };
+  enum class Kind { halt, move };
   Kind kind = Kind::halt;
-  // move: the target, clamped to the travel; jog: the end of travel it
-  // heads for (a jog is a move toward that end).
-  double target_deg = 0.0;
+  double target_deg = 0.0;  // move: the target, clamped to the travel
   std::int32_t target_counts = 0;
   std::uint64_t speed_units = 0;
 

@@ -62,21 +62,6 @@ void ModbusAxis::move_to(double position_deg, double speed_dps) {
   set_motion(motion);
 }
 
-void ModbusAxis::jog(double speed_dps) {
-  if (!std::isfinite(speed_dps)) return;
-  if (speed_dps == 0.0) {
-    halt();
-    return;
-  }
-  MotionRequest motion;
-  motion.kind = MotionRequest::Kind::jog;
-  motion.target_deg = speed_dps > 0.0 ? config_.travel_max_deg : config_.travel_min_deg;
-  motion.target_counts = degrees_to_counts(motion.target_deg, config_.counts_per_deg);
-  motion.speed_units = speed_to_units(std::min(std::abs(speed_dps), config_.max_speed_dps),
-                                      config_.speed_units_per_dps, config_.speed_words);
-  set_motion(motion);
-}
-
 void ModbusAxis::halt() { set_motion(MotionRequest{}); }
 
 void ModbusAxis::reset_fault() {

@@ -24,7 +24,6 @@ class ModbusAxis final : public hal::Axis {
   void enable() override;
   void disable() override;
   void move_to(double position_deg, double speed_dps) override;
-  void jog(double speed_dps) override;
   void halt() override;
   void reset_fault() override;
   // The last snapshot; communication_lost as well when the bus thread has

@@ -1,6 +1,6 @@
 // The axis against the simulated drive: set-up, the power state machine,
-// moves in degrees, the set-point handshake, halt, jog, disable and the
-// shutdown at the end.
+// moves in degrees, the set-point handshake, halt, disable and the shutdown
+// at the end.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -141,24 +141,6 @@ TEST_F(Cia402AxisTest, HaltStopsTheMoveAndSettles) {
   EXPECT_TRUE(wait_settled_at(from + 1.0));
 }
 
-TEST_F(Cia402AxisTest, JogKeepsTurningUntilHalted) {
-  start();
-  enable();
-  axis->jog(60.0);
-  // Beyond the first target (one second ahead): the target was renewed.
-  ASSERT_TRUE(wait_for([&] { return axis->status().position_deg > 70.0; }));
-  EXPECT_GT(axis->status().velocity_dps, 30.0);
-  EXPECT_FALSE(axis->status().settled);
-  EXPECT_GE(drive->state().setpoints_accepted, 2);
-  axis->halt();
-  ASSERT_TRUE(wait_for([&] { return axis->status().settled; }));
-  const double stopped = axis->status().position_deg;
-  axis->jog(-60.0);
-  EXPECT_TRUE(wait_for([&] { return axis->status().position_deg < stopped - 5.0; }));
-  axis->jog(0.0);  // a zero jog halts
-  EXPECT_TRUE(wait_for([&] { return axis->status().settled; }));
-}
-
 TEST_F(Cia402AxisTest, DisableSwitchesThePowerStageOffAndIgnoresMoves) {
   start();
   enable();
@@ -216,7 +198,6 @@ TEST_F(Cia402AxisTest, NonFiniteCommandsAreIgnored) {
   enable();
   axis->move_to(std::numeric_limits<double>::quiet_NaN(), 10.0);
   axis->move_to(10.0, std::numeric_limits<double>::infinity());
-  axis->jog(std::numeric_limits<double>::infinity());
   axis->move_to(2.0, 45.0);
   ASSERT_TRUE(wait_settled_at(2.0));
   EXPECT_EQ(drive->state().setpoints_accepted, 1);

@@ -1,4 +1,4 @@
-// The set-point handshake, halt and jog as pure logic: statuswords in,
+// The set-point handshake and halt as pure logic: statuswords in,
 // controlword bits and targets out.
 
 #include "firetrack/drivers/cia402/profile_position.hpp"
@@ -20,15 +20,15 @@ constexpr std::uint16_t kReached = statusword::kTargetReached;
 
 class Cia402ProfilePosition : public ::testing::Test {
  protected:
-  ProfilePositionMotion motion{1s, 100ms};
+  ProfilePositionMotion motion{100ms};
   Timestamp now{};
 
   void move(std::int32_t target, std::uint32_t speed, std::int32_t actual = 0) {
-    motion.command({MotionRequest::Kind::move, target, speed, 1}, actual);
+    motion.command({MotionRequest::Kind::move, target, speed}, actual);
   }
-  std::optional<std::string> update(std::uint16_t statusword, std::int32_t actual = 0) {
+  std::optional<std::string> update(std::uint16_t statusword) {
     now += 10ms;
-    return motion.update(statusword, actual, now);
+    return motion.update(statusword, now);
   }
 };
 
@@ -47,7 +47,7 @@ TEST_F(Cia402ProfilePosition, HandshakeRaisesNewSetpointUntilAcknowledged) {
   EXPECT_EQ(motion.controlword_bits() & controlword::kNewSetpoint, 0);
   EXPECT_FALSE(motion.requesting());
   EXPECT_FALSE(motion.settled(kEnabled | kAck | kReached, 5000, 10, true));
-  EXPECT_FALSE(update(kEnabled, 2500));
+  EXPECT_FALSE(update(kEnabled));
   EXPECT_FALSE(motion.settled(kEnabled, 2500, 10, true));
   EXPECT_TRUE(motion.settled(kEnabled | kReached, 4995, 10, true));
   EXPECT_FALSE(motion.settled(kEnabled | kReached, 4900, 10, true));
@@ -97,34 +97,17 @@ TEST_F(Cia402ProfilePosition, HaltSetsBit8AndSettlesAtStandstill) {
   move(5000, 200);
   update(kEnabled);
   update(kEnabled | kAck);
-  motion.command({MotionRequest::Kind::halt, 0, 0, 1}, 1200);
-  update(kEnabled, 1200);
+  motion.command({MotionRequest::Kind::halt, 0, 0}, 1200);
+  update(kEnabled);
   EXPECT_TRUE(motion.controlword_bits() & controlword::kHalt);
   EXPECT_FALSE(motion.move_target());
   EXPECT_FALSE(motion.settled(kEnabled, 1300, 10, true));
   EXPECT_TRUE(motion.settled(kEnabled | kReached, 1300, 10, true));
   // A move clears the halt.
   move(0, 200, 1300);
-  update(kEnabled, 1300);
+  update(kEnabled);
   EXPECT_EQ(motion.controlword_bits() & controlword::kHalt, 0);
   EXPECT_TRUE(motion.requesting());
-}
-
-TEST_F(Cia402ProfilePosition, JogKeepsItsTargetAhead) {
-  motion.hold(0);
-  motion.command({MotionRequest::Kind::jog, 0, 1000, -1}, 0);
-  update(kEnabled);
-  // One second of travel ahead, in the jog's direction.
-  EXPECT_EQ(motion.target_counts(), -1000);
-  update(kEnabled | kAck, -10);
-  update(kEnabled, -20);
-  EXPECT_FALSE(motion.requesting());
-  update(kEnabled, -400);
-  EXPECT_FALSE(motion.requesting());
-  update(kEnabled, -600);  // more than half the lead used: renewed
-  ASSERT_TRUE(motion.requesting());
-  EXPECT_EQ(motion.target_counts(), -1600);
-  EXPECT_FALSE(motion.settled(kEnabled | kReached, -600, 10, true));
 }
 
 TEST_F(Cia402ProfilePosition, HoldForgetsTheHandshake) {

@@ -1,7 +1,8 @@
 // The Modbus axis driver over loopback TCP against simulated drives served
-// by libmodbus: moves and scaling in both word orders, settling, halt, jog,
-// drive faults and their reset, lost communication and its recovery,
-// exception responses, slow answers, and two drives on one connection.
+// by libmodbus: moves and scaling in both word orders, settling, halt, the
+// velocity estimate, drive faults and their reset, lost communication and
+// its recovery, exception responses, slow answers, and two drives on one
+// connection.
 
 #include <gtest/gtest.h>
 
@@ -159,20 +160,18 @@ TEST(ModbusTcpAxis, HaltStopsTheMoveAndSettlesWhereItStopped) {
   EXPECT_EQ(rig.drive().control_words().back(), 0x05);
 }
 
-TEST(ModbusTcpAxis, JogsTowardTheEndOfTravelUntilHalted) {
+TEST(ModbusTcpAxis, TheVelocityEstimateFollowsAMove) {
   TcpRig rig({compact_axis(1, WordOrder::high_first)});
   rig.axis().enable();
   ASSERT_TRUE(enabled_without_fault(rig.axis()));
-  rig.axis().jog(-20.0);
+  rig.axis().move_to(-170.0, 20.0);
   ASSERT_TRUE(wait_for([&] { return rig.axis().status().position_deg < -0.5; }));
-  EXPECT_DOUBLE_EQ(rig.drive().target_deg(), -180.0);
-  EXPECT_FALSE(rig.axis().status().settled);
-  // The velocity estimate follows the motion (loosely: the machine is busy).
+  // Loosely: the machine is busy.
   ASSERT_TRUE(wait_for([&] {
     const double velocity = rig.axis().status().velocity_dps;
     return velocity < -5.0 && velocity > -80.0;
   }));
-  rig.axis().jog(0.0);
+  rig.axis().halt();
   ASSERT_TRUE(wait_for([&] { return rig.axis().status().settled; }));
   EXPECT_FALSE(rig.drive().moving());
 }
@@ -330,7 +329,6 @@ TEST(ModbusTcpAxis, HalCallsReturnWhileTheDriveHoldsItsAnswer) {
   auto calls = std::async(std::launch::async, [&axis] {
     axis.enable();
     axis.move_to(30.0, 50.0);
-    axis.jog(5.0);
     axis.halt();
     axis.reset_fault();
     axis.move_to(12.0, 50.0);

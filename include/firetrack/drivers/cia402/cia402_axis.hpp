@@ -47,7 +47,6 @@ class Cia402Axis final : public hal::Axis {
   void enable() override;
   void disable() override;
   void move_to(double position_deg, double speed_dps) override;
-  void jog(double speed_dps) override;
   void halt() override;
   // Clears a drive fault (rising edge of controlword bit 7), a communication
   // fault or a failed set-up (by running the set-up again), and a latched

@@ -19,7 +19,7 @@ struct Cia402AxisConfig {
   std::string interface = "can0";
   int node_id = 1;                              // 1..127
   double counts_per_deg = 0.0;                  // encoder counts per degree of the joint
-  double max_speed_dps = 60.0;                  // 0x6081 at set-up; caps move_to and jog speeds
+  double max_speed_dps = 60.0;                  // 0x6081 at set-up; caps move_to speeds
   double acceleration_dps2 = 120.0;             // 0x6083
   double deceleration_dps2 = 120.0;             // 0x6084 (halt uses it too)
   double quick_stop_deceleration_dps2 = 240.0;  // 0x6085

@@ -3,8 +3,8 @@
 // (counts, counts/s): the new-set-point handshake (controlword bit 4 up,
 // statusword bit 12 acknowledges, bit 4 down, bit 12 falls), "change set
 // immediately" (bit 5) so that a new target replaces the one in progress,
-// halt (bit 8), and jogging as a target kept ahead of the axis. Pure logic:
-// the bus thread feeds it statuswords and sends what it asks for.
+// halt (bit 8). Pure logic: the bus thread feeds it statuswords and sends
+// what it asks for.
 
 #include <cstdint>
 #include <optional>
@@ -15,11 +15,10 @@
 namespace firetrack::drivers::cia402 {
 
 struct MotionRequest {
-  enum class Kind { hold, move, jog, halt };
+  enum class Kind { hold, move, halt };
   Kind kind = Kind::hold;
   std::int32_t target_counts = 0;        // move
-  std::uint32_t speed_counts_per_s = 0;  // move and jog (a magnitude, at least 1)
-  int direction = 1;                     // jog: +1 or -1
+  std::uint32_t speed_counts_per_s = 0;  // move (at least 1)
 };
 
 struct Setpoint {
@@ -29,9 +28,8 @@ struct Setpoint {
 
 class ProfilePositionMotion {
  public:
-  // `jog_lead` is how far ahead of the axis a jog keeps its target, in
-  // travel time; `handshake_timeout` bounds each half of the handshake.
-  ProfilePositionMotion(hal::Duration jog_lead, hal::Duration handshake_timeout);
+  // `handshake_timeout` bounds each half of the handshake.
+  explicit ProfilePositionMotion(hal::Duration handshake_timeout);
 
   // Enabled afresh, or after a fault: hold where the drive stands and forget
   // any handshake in progress.
@@ -41,8 +39,7 @@ class ProfilePositionMotion {
   void command(const MotionRequest& request, std::int32_t actual_counts);
   // One cycle with the latest statusword. Returns what went wrong when the
   // drive does not answer the handshake in time.
-  std::optional<std::string> update(std::uint16_t statusword, std::int32_t actual_counts,
-                                    hal::Timestamp now);
+  std::optional<std::string> update(std::uint16_t statusword, hal::Timestamp now);
 
   // What RPDO1 carries: the motion bits of the controlword (4, 5, 8) and the target.
   std::uint16_t controlword_bits() const;
@@ -53,30 +50,25 @@ class ProfilePositionMotion {
 
   MotionRequest::Kind kind() const { return kind_; }
   // The set-point a move follows (latest, acknowledged or not); nullopt
-  // while holding, halted or jogging.
+  // while holding or halted.
   std::optional<std::int32_t> move_target() const;
   // The move (or halt) has finished: statusword bit 10 (target reached),
   // the handshake is over, within `tolerance_counts` of a move's target and
-  // at standstill. Never while jogging.
+  // at standstill.
   bool settled(std::uint16_t statusword, std::int32_t actual_counts, std::uint32_t tolerance_counts,
                bool standstill) const;
 
  private:
   enum class Phase { idle, requesting, releasing };
   void start_request(const Setpoint& setpoint, hal::Timestamp now);
-  Setpoint jog_setpoint(std::int32_t actual_counts) const;
-
-  hal::Duration jog_lead_;
   hal::Duration handshake_timeout_;
   MotionRequest::Kind kind_ = MotionRequest::Kind::hold;
   Phase phase_ = Phase::idle;
   hal::Timestamp phase_deadline_{};
   std::optional<Setpoint> queued_;     // waits for the handshake to be free
   std::optional<Setpoint> requested_;  // in the handshake now
-  std::optional<Setpoint> followed_;   // the latest set-point for a move or jog
+  std::optional<Setpoint> followed_;   // the latest set-point for a move
   std::int32_t sent_target_counts_ = 0;
-  std::uint32_t jog_speed_counts_per_s_ = 0;
-  int jog_direction_ = 1;
 };
 
 }  // namespace firetrack::drivers::cia402

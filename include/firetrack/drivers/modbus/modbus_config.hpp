@@ -73,8 +73,8 @@ struct ModbusAxisConfig {
   double counts_per_deg = 1.0;
   double speed_units_per_dps = 1.0;
   double max_speed_dps = 60.0;
-  double travel_min_deg = -180.0;  // move targets are clamped to the travel;
-  double travel_max_deg = 180.0;   // jog moves toward its ends
+  double travel_min_deg = -180.0;  // move targets are clamped to the travel
+  double travel_max_deg = 180.0;
   // settled also needs the position this close to the target, so that an
   // in-position bit left over from the previous move does not count.
   double in_position_tolerance_deg = 0.5;
