@@ -18,6 +18,11 @@ function(firetrack_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
 endfunction()
 
+# The tests' own hal::Clocks (tests/support/test_clocks.hpp), header only.
+add_library(firetrack_test_clocks INTERFACE)
+target_include_directories(firetrack_test_clocks INTERFACE ${PROJECT_SOURCE_DIR}/tests/support
+                                                           ${PROJECT_SOURCE_DIR}/include)
+
 add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(app)

@@ -43,7 +43,8 @@ struct DeviceSet::Parts {
   std::vector<std::string> description;
   std::unique_ptr<sim::SimWorld> world;
 
-  // A bench: the real clock and whichever parts are real or simulated.
+  // The real clock, for the drivers and a bench's simulated parts; first,
+  // so that it outlives every device.
   hal::MonotonicClock clock;
   std::unique_ptr<hal::FilterSwitch> filter;
   std::unique_ptr<hal::Camera> camera;
@@ -130,8 +131,10 @@ void open_filter(DeviceSet::Parts& parts, const FiretrackConfig& config) {
 void open_camera(DeviceSet::Parts& parts, const FiretrackConfig& config, const DriverSeams& seams,
                  std::vector<std::string>& problems) {
   const drivers::V4l2CameraConfig& v4l2 = *config.devices->v4l2;
-  auto camera = seams.v4l2 ? std::make_unique<drivers::V4l2Camera>(v4l2, *parts.filter, *seams.v4l2)
-                           : std::make_unique<drivers::V4l2Camera>(v4l2, *parts.filter);
+  auto camera =
+      seams.v4l2
+          ? std::make_unique<drivers::V4l2Camera>(v4l2, *parts.filter, parts.clock, *seams.v4l2)
+          : std::make_unique<drivers::V4l2Camera>(v4l2, *parts.filter, parts.clock);
   if (!camera->is_open()) problems.push_back(camera->error());
   parts.camera = std::move(camera);
   parts.description.push_back("camera: v4l2 " + v4l2.device);
@@ -144,7 +147,7 @@ void open_axes(DeviceSet::Parts& parts, const FiretrackConfig& config,
     const DevicesConfig::Cia402& cia402 = *devices.cia402;
     const auto open = [&](const drivers::Cia402AxisConfig& axis, const char* joint,
                           std::unique_ptr<drivers::Cia402Axis>& into) {
-      auto opened = drivers::open_cia402_axis(axis);
+      auto opened = drivers::open_cia402_axis(axis, parts.clock);
       if (!opened) {
         problems.push_back(std::string("axes: cia402 ") + joint + ": " + opened.error());
         return;
@@ -164,7 +167,7 @@ void open_axes(DeviceSet::Parts& parts, const FiretrackConfig& config,
     const DevicesConfig::Modbus& modbus = *devices.modbus;
     try {
       parts.modbus = std::make_unique<drivers::ModbusBus>(
-          modbus.bus, std::vector{modbus.azimuth, modbus.elevation});
+          modbus.bus, std::vector{modbus.azimuth, modbus.elevation}, parts.clock);
     } catch (const std::exception& error) {
       problems.push_back(std::string("axes: modbus: ") + error.what());
       return;

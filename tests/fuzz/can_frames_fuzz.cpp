@@ -26,6 +26,7 @@
 #include "firetrack/drivers/cia402/canopen.hpp"
 #include "firetrack/drivers/cia402/power_state.hpp"
 #include "firetrack/drivers/cia402/sdo_client.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "fuzz_input.hpp"
 
 namespace {
@@ -126,7 +127,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ::shutdown(sockets[1], SHUT_WR);
   {
     CanTransport transport(sockets[0]);
-    canopen::SdoClient client(transport, node, std::chrono::seconds(1),
+    const firetrack::hal::MonotonicClock clock;
+    canopen::SdoClient client(transport, node, std::chrono::seconds(1), clock,
                               [](const can_frame& frame) { sink = sink + frame.len; });
     run_transfer(client, kind, index, subindex, download);
   }

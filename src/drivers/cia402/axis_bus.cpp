@@ -36,16 +36,18 @@ std::string_view command_name(std::uint16_t controlword) {
 
 }  // namespace
 
-AxisBus::AxisBus(const Cia402AxisConfig& config, CanTransport& transport, AxisShared& shared)
+AxisBus::AxisBus(const Cia402AxisConfig& config, CanTransport& transport, AxisShared& shared,
+                 const hal::Clock& clock)
     : config_(config),
       transport_(transport),
       shared_(shared),
+      clock_(clock),
       node_(static_cast<std::uint8_t>(config.node_id)),
       period_(std::chrono::milliseconds(config.cycle_period_ms)),
       transition_timeout_(std::chrono::milliseconds(config.state_transition_timeout_ms)),
       heartbeat_timeout_(
           hal::from_seconds(config.heartbeat_period_ms * config.heartbeat_timeout_factor / 1000.0)),
-      sdo_(transport, node_, std::chrono::milliseconds(config.sdo_timeout_ms),
+      sdo_(transport, node_, std::chrono::milliseconds(config.sdo_timeout_ms), clock,
            [this](const can_frame& frame) { handle_frame(frame); }),
       motion_(transition_timeout_),
       velocity_(
@@ -62,23 +64,26 @@ bool AxisBus::stop_requested() const {
 }
 
 void AxisBus::run() {
-  hal::Timestamp next_cycle = clock_now();
+  hal::Timestamp next_cycle = clock_.now();
   while (!stop_requested()) {
-    if (clock_now() >= next_cycle) {
-      cycle(clock_now());
-      next_cycle = clock_now() + period_;
+    if (clock_.now() >= next_cycle) {
+      cycle(clock_.now());
+      next_cycle = clock_.now() + period_;
     }
     can_frame frame{};
-    switch (transport_.receive(frame, next_cycle - clock_now())) {
+    // The wait itself is the OS's (a poll on the CAN descriptor and the wake
+    // eventfd), so that frames and commands end it at once; only its length
+    // comes from the injected clock, which every deadline here is on.
+    switch (transport_.receive(frame, next_cycle - clock_.now())) {
       case ReceiveResult::frame:
         handle_frame(frame);
         break;
       case ReceiveResult::woken:
         // A command: act on it now rather than at the next period.
-        next_cycle = clock_now();
+        next_cycle = clock_.now();
         break;
       case ReceiveResult::malformed:
-        note_malformed(transport_.error(), clock_now());
+        note_malformed(transport_.error(), clock_.now());
         break;
       case ReceiveResult::failed: {
         raise_communication_fault("CAN: " + transport_.error());
@@ -105,7 +110,7 @@ void AxisBus::cycle(hal::Timestamp now) {
   take_requests(commands);
   if (setup_wanted_) {
     set_up(now);
-    now = clock_now();
+    now = clock_.now();
   }
   if (!set_up_) {
     take_motion(commands, PowerState::unknown, false);
@@ -170,7 +175,8 @@ void AxisBus::set_up(hal::Timestamp now) {
   pending_step_.reset();
   reset_phase_ = ResetPhase::none;
   spdlog::info("{}: setting the drive up", node_text());
-  auto result = set_up_drive(sdo_, transport_, config_, [this] { return stop_requested(); });
+  auto result =
+      set_up_drive(sdo_, transport_, config_, clock_, [this] { return stop_requested(); });
   if (!result) {
     setup_error_ = result.error().message;
     setup_fault_ = result.error().fault;
@@ -183,7 +189,7 @@ void AxisBus::set_up(hal::Timestamp now) {
   communication_fault_.reset();
   statusword_ = identity_.statusword;
   position_counts_ = identity_.position_counts;
-  const hal::Timestamp done = std::max(now, clock_now());
+  const hal::Timestamp done = std::max(now, clock_.now());
   position_at_ = started_at_ = last_heartbeat_at_ = last_tpdo_at_ = done;
   velocity_.clear();
   velocity_.add(done, position_counts_ / config_.counts_per_deg);
@@ -439,18 +445,18 @@ void AxisBus::publish(PowerState state) {
 
 void AxisBus::shut_down() {
   if (!set_up_) return;
-  const hal::Timestamp now = clock_now();
+  const hal::Timestamp now = clock_.now();
   if (!communication_fault_ &&
       cia402::decode_power_state(statusword_) == PowerState::operation_enabled) {
     // Stop before the power stage goes off, within the transition timeout.
     const hal::Timestamp deadline = now + transition_timeout_;
     do {
-      send_rpdo(cw::kEnableOperation | cw::kHalt, position_counts_, clock_now());
+      send_rpdo(cw::kEnableOperation | cw::kHalt, position_counts_, clock_.now());
       sdo_.pump(period_);
-    } while (clock_now() < deadline &&
+    } while (clock_.now() < deadline &&
              std::abs(velocity_.velocity_dps()) > config_.standstill_speed_dps);
   }
-  send_rpdo(cw::kShutdown, position_counts_, clock_now());
+  send_rpdo(cw::kShutdown, position_counts_, clock_.now());
   transport_.send(canopen::nmt_frame(canopen::NmtCommand::enter_pre_operational, node_));
   spdlog::info("{}: shut down", node_text());
 }

@@ -22,7 +22,9 @@ namespace firetrack::drivers {
 
 class AxisBus {
  public:
-  AxisBus(const Cia402AxisConfig& config, CanTransport& transport, AxisShared& shared);
+  // `clock` outlives this; every deadline and time stamp is on it.
+  AxisBus(const Cia402AxisConfig& config, CanTransport& transport, AxisShared& shared,
+          const hal::Clock& clock);
   // Until AxisShared::stop; then halts and shuts the drive down.
   void run();
 
@@ -59,6 +61,7 @@ class AxisBus {
   const Cia402AxisConfig config_;
   CanTransport& transport_;
   AxisShared& shared_;
+  const hal::Clock& clock_;
   const std::uint8_t node_;
   const hal::Duration period_;
   const hal::Duration transition_timeout_;

@@ -10,7 +10,7 @@
 namespace firetrack::drivers {
 
 void AxisBus::handle_frame(const can_frame& frame) {
-  const hal::Timestamp now = clock_now();
+  const hal::Timestamp now = clock_.now();
   if (frame.can_id & CAN_ERR_FLAG) {
     if (auto report = canopen::decode_error_frame(frame)) handle_bus_error(*report);
     return;

@@ -9,7 +9,6 @@
 #include "axis_shared.hpp"
 #include "firetrack/drivers/cia402/canopen.hpp"
 #include "firetrack/drivers/cia402/socketcan.hpp"
-#include "text_and_time.hpp"
 
 namespace firetrack::drivers {
 
@@ -25,8 +24,10 @@ std::string joined(const std::vector<std::string>& problems) {
 
 }  // namespace
 
-Cia402Axis::Cia402Axis(const Cia402AxisConfig& config, CanTransport transport)
+Cia402Axis::Cia402Axis(const Cia402AxisConfig& config, CanTransport transport,
+                       const hal::Clock& clock)
     : config_(config),
+      clock_(clock),
       shared_(std::make_unique<AxisShared>()),
       transport_(std::make_unique<CanTransport>(std::move(transport))) {
   if (const auto problems = validate(config); !problems.empty()) {
@@ -37,7 +38,7 @@ Cia402Axis::Cia402Axis(const Cia402AxisConfig& config, CanTransport transport)
     spdlog::error("{}", shared_->status.fault_detail);
     return;
   }
-  bus_ = std::make_unique<AxisBus>(config_, *transport_, *shared_);
+  bus_ = std::make_unique<AxisBus>(config_, *transport_, *shared_, clock_);
   thread_ = std::thread([this] { run_bus(); });
 }
 
@@ -79,7 +80,7 @@ void Cia402Axis::reject(const char* what) {
   bool log = false;
   {
     std::lock_guard lock(shared_->mutex);
-    log = shared_->rejected_command_log.allow(clock_now(), suppressed);
+    log = shared_->rejected_command_log.allow(clock_.now(), suppressed);
   }
   // Outside the lock: the bus thread never waits on a log sink.
   if (log) {
@@ -133,8 +134,8 @@ Cia402Diagnostics Cia402Axis::diagnostics() const {
   return shared_->diagnostics;
 }
 
-Expected<std::unique_ptr<Cia402Axis>, std::string> open_cia402_axis(
-    const Cia402AxisConfig& config) {
+Expected<std::unique_ptr<Cia402Axis>, std::string> open_cia402_axis(const Cia402AxisConfig& config,
+                                                                    const hal::Clock& clock) {
   if (const auto problems = validate(config); !problems.empty()) {
     return unexpected("cia402 node " + std::to_string(config.node_id) +
                       ": invalid configuration: " + joined(problems));
@@ -142,7 +143,7 @@ Expected<std::unique_ptr<Cia402Axis>, std::string> open_cia402_axis(
   auto transport = open_socketcan(
       config.interface, canopen::master_filters(static_cast<std::uint8_t>(config.node_id)));
   if (!transport) return unexpected(transport.error());
-  return std::make_unique<Cia402Axis>(config, std::move(transport.value()));
+  return std::make_unique<Cia402Axis>(config, std::move(transport.value()), clock);
 }
 
 }  // namespace firetrack::drivers

@@ -175,6 +175,7 @@ std::uint32_t to_counts(double value_deg, double counts_per_deg) {
 
 Expected<DriveIdentity, SetupFailure> set_up_drive(canopen::SdoClient& sdo, CanTransport& transport,
                                                    const Cia402AxisConfig& config,
+                                                   const hal::Clock& clock,
                                                    const std::function<bool()>& stop_requested) {
   const auto node = static_cast<std::uint8_t>(config.node_id);
   Sequence steps(sdo, config.node_id, stop_requested);
@@ -208,12 +209,12 @@ Expected<DriveIdentity, SetupFailure> set_up_drive(canopen::SdoClient& sdo, CanT
   }
 
   steps.write<std::int8_t>(0x6060, 0, kProfilePositionMode, "mode of operation 0x6060:00");
-  const auto mode_deadline = std::chrono::steady_clock::now() +
-                             std::chrono::milliseconds(config.state_transition_timeout_ms);
+  const hal::Timestamp mode_deadline =
+      clock.now() + std::chrono::milliseconds(config.state_transition_timeout_ms);
   for (;;) {
     const auto mode = steps.read<std::int8_t>(0x6061, 0, "mode of operation display 0x6061:00");
     if (!steps.ok() || mode == kProfilePositionMode) break;
-    if (std::chrono::steady_clock::now() > mode_deadline) {
+    if (clock.now() > mode_deadline) {
       steps.fail(hal::AxisFault::drive_fault,
                  "the drive did not enter profile position mode: 0x6061 reads " +
                      std::to_string(mode) + " " +

@@ -35,8 +35,10 @@ struct SetupFailure {
 // with the factor group at its defaults).
 std::uint32_t to_counts(double value_deg, double counts_per_deg);
 
+// The wait for the mode of operation is on `clock`.
 Expected<DriveIdentity, SetupFailure> set_up_drive(canopen::SdoClient& sdo, CanTransport& transport,
                                                    const Cia402AxisConfig& config,
+                                                   const hal::Clock& clock,
                                                    const std::function<bool()>& stop_requested);
 
 }  // namespace firetrack::drivers

@@ -50,17 +50,14 @@ bool names_object(const can_frame& frame, std::uint16_t index, std::uint8_t subi
          frame.data[3] == subindex;
 }
 
-hal::Timestamp now() {
-  return std::chrono::time_point_cast<hal::Duration>(std::chrono::steady_clock::now());
-}
-
 }  // namespace
 
 SdoClient::SdoClient(CanTransport& transport, std::uint8_t node_id, hal::Duration timeout,
-                     FrameHandler other_frames)
+                     const hal::Clock& clock, FrameHandler other_frames)
     : transport_(transport),
       node_id_(node_id),
       timeout_(timeout),
+      clock_(clock),
       other_frames_(std::move(other_frames)) {}
 
 SdoError SdoClient::error(SdoError::Kind kind, std::string_view what, std::uint16_t index,
@@ -93,9 +90,11 @@ void SdoClient::send_abort(std::uint16_t index, std::uint8_t subindex, std::uint
 }
 
 SdoClient::Wait SdoClient::wait_for_answer(can_frame& answer) {
-  const hal::Timestamp deadline = now() + timeout_;
+  // The deadline is on the injected clock; the wait for each frame is the
+  // OS's poll, bounded by what is left of it.
+  const hal::Timestamp deadline = clock_.now() + timeout_;
   for (;;) {
-    const hal::Duration remaining = deadline - now();
+    const hal::Duration remaining = deadline - clock_.now();
     if (remaining <= hal::Duration::zero()) return Wait::timeout;
     can_frame frame{};
     switch (transport_.receive(frame, remaining)) {
@@ -155,9 +154,9 @@ SdoResult SdoClient::await_answer(std::string_view what, std::uint16_t index, st
 }
 
 void SdoClient::pump(hal::Duration duration) {
-  const hal::Timestamp until = now() + duration;
+  const hal::Timestamp until = clock_.now() + duration;
   for (hal::Duration remaining = duration; remaining > hal::Duration::zero();
-       remaining = until - now()) {
+       remaining = until - clock_.now()) {
     can_frame frame{};
     const ReceiveResult result = transport_.receive(frame, remaining);
     if (result == ReceiveResult::frame && other_frames_) other_frames_(frame);

@@ -1,6 +1,6 @@
 #pragma once
 // Small helpers the driver's files share: hexadecimal and millisecond text
-// for messages, and the monotonic clock as a hal::Timestamp.
+// for messages.
 
 #include <chrono>
 #include <cstdio>
@@ -20,10 +20,6 @@ inline std::string hex_text(unsigned value, int digits) {
 inline std::string ms_text(hal::Duration duration) {
   return std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(duration).count()) +
          " ms";
-}
-
-inline hal::Timestamp clock_now() {
-  return std::chrono::time_point_cast<hal::Duration>(std::chrono::steady_clock::now());
 }
 
 }  // namespace firetrack::drivers

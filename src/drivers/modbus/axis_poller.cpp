@@ -5,15 +5,15 @@
 #include <cstdio>
 #include <thread>
 
-#include "monotonic_time.hpp"
 #include "register_codec.hpp"
 
 namespace firetrack::drivers::modbus_detail {
 
 AxisPoller::AxisPoller(const ModbusAxisConfig& config, const ModbusBusConfig& bus,
-                       std::string where, hal::Timestamp started)
+                       std::string where, const hal::Clock& clock, hal::Timestamp started)
     : config_(config),
       where_(std::move(where)),
+      clock_(clock),
       health_(bus.lost_after_failed_polls, hal::from_seconds(bus.lost_after_s), started) {}
 
 RequestResult AxisPoller::poll(ModbusLink& link, const AxisRequests& requests) {
@@ -31,7 +31,7 @@ RequestResult AxisPoller::poll(ModbusLink& link, const AxisRequests& requests) {
 RequestResult AxisPoller::read_sample(ModbusLink& link, Sample& sample) {
   const RegisterRef& status = config_.status_word;
   const RegisterRef& position = config_.actual_position;
-  const hal::Timestamp before = monotonic_now();
+  const hal::Timestamp before = clock_.now();
   RequestResult result;
   std::uint16_t position_words[2] = {0, 0};
   // Adjacent registers of one type come in one request.
@@ -52,7 +52,7 @@ RequestResult AxisPoller::read_sample(ModbusLink& link, Sample& sample) {
   }
   if (!result.ok()) return result;
   sample.position_counts = decode_int32(position_words[0], position_words[1], config_.word_order);
-  const hal::Timestamp after = monotonic_now();
+  const hal::Timestamp after = clock_.now();
   sample.taken = before + (after - before) / 2;
   return result;
 }
@@ -119,6 +119,8 @@ RequestResult AxisPoller::write_sequence(ModbusLink& link,
                                          const std::vector<std::uint16_t>& sequence) {
   for (std::size_t index = 0; index < sequence.size(); ++index) {
     if (index > 0 && config_.sequence_step_delay_s > 0.0) {
+      // Real time between two writes, for the drive to act on the first: a
+      // pause the drive needs, not a deadline, so not on the injected clock.
       std::this_thread::sleep_for(hal::from_seconds(config_.sequence_step_delay_s));
     }
     RequestResult result =

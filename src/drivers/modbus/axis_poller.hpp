@@ -23,8 +23,9 @@ namespace firetrack::drivers::modbus_detail {
 
 class AxisPoller {
  public:
+  // Samples are stamped on `clock`, which outlives the poller.
   AxisPoller(const ModbusAxisConfig& config, const ModbusBusConfig& bus, std::string where,
-             hal::Timestamp started);
+             const hal::Clock& clock, hal::Timestamp started);
 
   // One poll; the first failure ends it. The snapshot keeps what was read.
   RequestResult poll(ModbusLink& link, const AxisRequests& requests);
@@ -60,6 +61,7 @@ class AxisPoller {
 
   const ModbusAxisConfig config_;
   const std::string where_;
+  const hal::Clock& clock_;
   AxisHealth health_;
   ModbusRequestCounters counters_;
 

@@ -4,18 +4,18 @@
 #include <cmath>
 #include <cstdio>
 
-#include "monotonic_time.hpp"
 #include "register_codec.hpp"
 
 namespace firetrack::drivers::modbus_detail {
 
 ModbusAxis::ModbusAxis(const ModbusAxisConfig& config, std::string where, hal::Duration lost_after,
-                       std::function<void()> wake)
+                       const hal::Clock& clock, std::function<void()> wake)
     : config_(config),
       where_(std::move(where)),
       lost_after_(lost_after),
+      clock_(clock),
       wake_(std::move(wake)),
-      last_good_poll_(monotonic_now()) {}
+      last_good_poll_(clock.now()) {}
 
 void ModbusAxis::enable() {
   {
@@ -85,7 +85,7 @@ hal::AxisStatus ModbusAxis::status() const {
       status.settled = false;
     }
   }
-  const hal::Duration silent = monotonic_now() - last_good;
+  const hal::Duration silent = clock_.now() - last_good;
   if (status.fault != hal::AxisFault::communication_lost && silent >= lost_after_) {
     char detail[64];
     std::snprintf(detail, sizeof detail, ": no good answer for %.2f s", hal::seconds(silent));

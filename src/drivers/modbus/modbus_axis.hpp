@@ -17,9 +17,10 @@ namespace firetrack::drivers::modbus_detail {
 class ModbusAxis final : public hal::Axis {
  public:
   // `wake` tells the bus thread that a request changed; `where` names the
-  // drive in messages ("unit 1 on /dev/ttyUSB0").
+  // drive in messages ("unit 1 on /dev/ttyUSB0"); `lost_after` is measured
+  // on `clock`, which outlives the axis.
   ModbusAxis(const ModbusAxisConfig& config, std::string where, hal::Duration lost_after,
-             std::function<void()> wake);
+             const hal::Clock& clock, std::function<void()> wake);
 
   void enable() override;
   void disable() override;
@@ -44,6 +45,7 @@ class ModbusAxis final : public hal::Axis {
   const ModbusAxisConfig config_;
   const std::string where_;
   const hal::Duration lost_after_;
+  const hal::Clock& clock_;
   const std::function<void()> wake_;
 
   mutable std::mutex mutex_;

@@ -11,7 +11,6 @@
 #include "backoff.hpp"
 #include "modbus_axis.hpp"
 #include "modbus_link.hpp"
-#include "monotonic_time.hpp"
 
 namespace firetrack::drivers {
 
@@ -21,7 +20,6 @@ using modbus_detail::Backoff;
 using modbus_detail::Failure;
 using modbus_detail::ModbusAxis;
 using modbus_detail::ModbusLink;
-using modbus_detail::monotonic_now;
 using modbus_detail::RequestResult;
 
 namespace {
@@ -45,16 +43,20 @@ std::string where(const ModbusAxisConfig& axis, const ModbusLink& link) {
 }  // namespace
 
 struct ModbusBus::Impl {
-  Impl(ModbusBusConfig bus_config, std::vector<ModbusAxisConfig> axis_configs)
+  Impl(ModbusBusConfig bus_config, std::vector<ModbusAxisConfig> axis_configs,
+       const hal::Clock& bus_clock)
       : config(std::move(bus_config)),
+        clock(bus_clock),
         link(config),
         reconnect(hal::from_seconds(config.reconnect_min_s),
                   hal::from_seconds(config.reconnect_max_s)) {
-    const hal::Timestamp started = monotonic_now();
+    const hal::Timestamp started = clock.now();
     for (const ModbusAxisConfig& axis : axis_configs) {
-      axes.push_back(std::make_unique<ModbusAxis>(
-          axis, where(axis, link), hal::from_seconds(config.lost_after_s), [this] { wake(); }));
-      pollers.push_back(std::make_unique<AxisPoller>(axis, config, where(axis, link), started));
+      axes.push_back(std::make_unique<ModbusAxis>(axis, where(axis, link),
+                                                  hal::from_seconds(config.lost_after_s), clock,
+                                                  [this] { wake(); }));
+      pollers.push_back(
+          std::make_unique<AxisPoller>(axis, config, where(axis, link), clock, started));
       axis_backoff.emplace_back(hal::from_seconds(config.reconnect_min_s),
                                 hal::from_seconds(config.reconnect_max_s));
       next_attempt.push_back(started);
@@ -95,7 +97,8 @@ struct ModbusBus::Impl {
   bool wait_until(hal::Timestamp deadline);
 
   const ModbusBusConfig config;
-  ModbusLink link;  // the bus thread's alone
+  const hal::Clock& clock;  // every time stamp and deadline of the bus
+  ModbusLink link;          // the bus thread's alone
   std::vector<std::unique_ptr<ModbusAxis>> axes;
   std::vector<std::unique_ptr<AxisPoller>> pollers;
   std::vector<Backoff> axis_backoff;
@@ -116,15 +119,15 @@ struct ModbusBus::Impl {
 };
 
 void ModbusBus::Impl::run() {
-  next_connect = monotonic_now();
+  next_connect = clock.now();
   for (;;) {
-    const hal::Timestamp cycle_start = monotonic_now();
+    const hal::Timestamp cycle_start = clock.now();
     if (!link.connected() && cycle_start >= next_connect) connect(cycle_start);
     if (link.connected()) {
       serve_axes();
     } else {
       for (std::size_t index = 0; index < pollers.size(); ++index) {
-        publish(index, pollers[index]->record_unpolled(monotonic_now()));
+        publish(index, pollers[index]->record_unpolled(clock.now()));
       }
     }
     if (!wait_until(cycle_start + hal::from_seconds(config.poll_period_s))) break;
@@ -133,9 +136,11 @@ void ModbusBus::Impl::run() {
 }
 
 // Waits for the next cycle or a new request; false when the bus is stopping.
+// The deadline is on the injected clock; the wait is the OS's, for what is
+// left of it, so that a request or the stop still ends it at once.
 bool ModbusBus::Impl::wait_until(hal::Timestamp deadline) {
   std::unique_lock lock(wake_mutex);
-  wake_condition.wait_until(lock, deadline, [this] { return stopping || woken; });
+  wake_condition.wait_for(lock, deadline - clock.now(), [this] { return stopping || woken; });
   woken = false;
   return !stopping;
 }
@@ -178,7 +183,7 @@ void ModbusBus::Impl::connect(hal::Timestamp now) {
 void ModbusBus::Impl::serve_axes() {
   for (std::size_t index = 0; index < pollers.size(); ++index) {
     AxisPoller& poller = *pollers[index];
-    const hal::Timestamp now = monotonic_now();
+    const hal::Timestamp now = clock.now();
     // A drive that has gone quiet on a live bus is asked less often, so
     // that its timeouts do not starve the others.
     if (poller.lost() && now < next_attempt[index]) {
@@ -186,7 +191,7 @@ void ModbusBus::Impl::serve_axes() {
       continue;
     }
     const RequestResult result = poller.poll(link, axes[index]->requests());
-    const hal::Timestamp done = monotonic_now();
+    const hal::Timestamp done = clock.now();
     publish(index, poller.record(result, done));
     if (result.ok()) {
       reconnect.reset();
@@ -203,7 +208,7 @@ void ModbusBus::Impl::serve_axes() {
   for (const auto& poller : pollers) all_lost = all_lost && poller->lost();
   // Nobody answers: the port itself may be what is wrong (a dead TCP
   // connection, an adapter re-enumerated), so it is reopened.
-  if (all_lost) disconnect(monotonic_now(), "no drive answers");
+  if (all_lost) disconnect(clock.now(), "no drive answers");
 }
 
 void ModbusBus::Impl::disconnect(hal::Timestamp now, const std::string& why) {
@@ -235,9 +240,10 @@ void ModbusBus::Impl::publish(std::size_t index, AxisHealth::Change change) {
   }
 }
 
-ModbusBus::ModbusBus(ModbusBusConfig bus, std::vector<ModbusAxisConfig> axes) {
+ModbusBus::ModbusBus(ModbusBusConfig bus, std::vector<ModbusAxisConfig> axes,
+                     const hal::Clock& clock) {
   check_settings(bus, axes);
-  impl_ = std::make_unique<Impl>(std::move(bus), std::move(axes));
+  impl_ = std::make_unique<Impl>(std::move(bus), std::move(axes), clock);
 }
 
 ModbusBus::~ModbusBus() = default;

@@ -45,9 +45,10 @@ std::string_view position_name(hal::FilterPosition position) {
 }  // namespace
 
 V4l2Camera::V4l2Camera(V4l2CameraConfig config, const hal::FilterSwitch& filter,
-                       V4l2Syscalls& syscalls)
+                       const hal::Clock& clock, V4l2Syscalls& syscalls)
     : config_(std::move(config)),
       filter_(filter),
+      clock_(clock),
       syscalls_(syscalls),
       drop_log_(std::make_unique<LogThrottle>(kDropLogInterval)),
       failure_log_(std::make_unique<LogThrottle>(kDropLogInterval)) {
@@ -128,7 +129,7 @@ void V4l2Camera::count(std::uint64_t V4l2CameraStats::*counter, std::uint64_t am
 }
 
 hal::CameraResult V4l2Camera::fail(const std::string& message, bool device_lost) {
-  if (auto held_back = failure_log_->allow(std::chrono::steady_clock::now())) {
+  if (auto held_back = failure_log_->allow(clock_.now())) {
     spdlog::error("{}{}", message, held_back_note(*held_back));
   }
   if (device_lost) close_session();
@@ -152,7 +153,7 @@ hal::CameraResult V4l2Camera::wait_unguarded(hal::Duration timeout, hal::Frame& 
   if (!session_) {
     // Closed after a loss (or never opened): the reason stays in error().
     // The caller's wait still passes, so that a loop paced by the camera
-    // does not spin while it is gone.
+    // does not spin while it is gone: a real sleep, whatever the clock.
     std::this_thread::sleep_for(std::clamp(timeout, hal::Duration::zero(), kLongestWait));
     const std::lock_guard lock(status_mutex_);
     ++stats_.failures;
@@ -163,15 +164,15 @@ hal::CameraResult V4l2Camera::wait_unguarded(hal::Duration timeout, hal::Frame& 
   apply_profile_if_requested_changed();
   if (!session_) return hal::CameraResult::failed;
 
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::clamp(timeout, hal::Duration::zero(), kLongestWait);
+  const hal::Timestamp deadline =
+      clock_.now() + std::clamp(timeout, hal::Duration::zero(), kLongestWait);
   for (bool first = true;; first = false) {
     // Dropped frames use up the caller's time, not more.
-    if (!first && std::chrono::steady_clock::now() >= deadline) {
+    if (!first && clock_.now() >= deadline) {
       count(&V4l2CameraStats::timeouts);
       return hal::CameraResult::timeout;
     }
-    auto polled = session_->wait_readable(deadline);
+    auto polled = session_->wait_readable(deadline, clock_);
     if (!polled) return fail(polled.error().message, polled.error().device_lost);
     if (!polled->ready) {
       count(&V4l2CameraStats::timeouts);
@@ -251,7 +252,7 @@ std::uint64_t V4l2Camera::track_sequence(std::uint32_t kernel_sequence) {
     if (step > 1 && step < 0x80000000U) {
       advance = step;
       count(&V4l2CameraStats::frames_dropped, step - 1);
-      if (auto held_back = drop_log_->allow(std::chrono::steady_clock::now())) {
+      if (auto held_back = drop_log_->allow(clock_.now())) {
         spdlog::warn("{}: {} frames dropped before sequence {}{}", session_->label(), step - 1,
                      kernel_sequence, held_back_note(*held_back));
       }
@@ -276,14 +277,14 @@ hal::Timestamp V4l2Camera::capture_time(const DequeuedBuffer& buffer) {
         "when dequeued instead, later than their exposure",
         session_->label(), buffer.flags);
   }
-  return std::chrono::time_point_cast<hal::Duration>(std::chrono::steady_clock::now());
+  return clock_.now();
 }
 
 V4l2Camera::Outcome V4l2Camera::drop(const DequeuedBuffer& buffer,
                                      std::uint64_t V4l2CameraStats::*counter,
                                      const std::string& problem) {
   count(counter);
-  if (auto held_back = drop_log_->allow(std::chrono::steady_clock::now())) {
+  if (auto held_back = drop_log_->allow(clock_.now())) {
     spdlog::warn("{}: frame {} dropped: {}{}", session_->label(), buffer.sequence, problem,
                  held_back_note(*held_back));
   }

@@ -327,13 +327,15 @@ std::optional<std::string> V4l2Session::start_streaming(const V4l2CameraConfig& 
   return std::nullopt;
 }
 
-Expected<PollResult, SessionError> V4l2Session::wait_readable(
-    std::chrono::steady_clock::time_point deadline) {
+Expected<PollResult, SessionError> V4l2Session::wait_readable(hal::Timestamp deadline,
+                                                              const hal::Clock& clock) {
   pollfd descriptor{};
   descriptor.fd = fd_;
   descriptor.events = POLLIN;
   for (int attempt = 0; attempt < kMaxInterruptedRetries; ++attempt) {
-    const auto remaining = deadline - std::chrono::steady_clock::now();
+    // The wait is the kernel's poll, so that a frame ends it at once; how
+    // long it may last comes from the camera's clock.
+    const auto remaining = deadline - clock.now();
     // Rounded up, so that a wait never spins on a zero timeout.
     const auto remaining_ms = std::chrono::ceil<std::chrono::milliseconds>(remaining).count();
     const int timeout_ms = static_cast<int>(std::clamp<std::int64_t>(remaining_ms, 0, INT_MAX));

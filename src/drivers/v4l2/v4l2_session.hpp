@@ -3,7 +3,6 @@
 // format and rate negotiation, the mmap buffers and the stream. Everything it
 // set up is released by its destructor, in the order the kernel wants.
 
-#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -14,6 +13,7 @@
 #include "firetrack/drivers/v4l2/v4l2_camera.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
 #include "firetrack/drivers/v4l2/v4l2_syscalls.hpp"
+#include "firetrack/hal/clock.hpp"
 
 namespace firetrack::drivers::v4l2_detail {
 
@@ -52,8 +52,10 @@ class V4l2Session {
   const V4l2StreamInfo& info() const { return info_; }
   const std::string& label() const { return label_; }
 
-  // Waits until a buffer is ready or `deadline` passes; EINTR is retried.
-  Expected<PollResult, SessionError> wait_readable(std::chrono::steady_clock::time_point deadline);
+  // Waits until a buffer is ready or `deadline` (on `clock`) passes; EINTR
+  // is retried.
+  Expected<PollResult, SessionError> wait_readable(hal::Timestamp deadline,
+                                                   const hal::Clock& clock);
   // nullopt where nothing was ready after all (EAGAIN).
   Expected<std::optional<DequeuedBuffer>, SessionError> dequeue(short poll_error_events);
   std::optional<SessionError> requeue(std::uint32_t index);

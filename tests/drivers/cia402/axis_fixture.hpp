@@ -1,7 +1,9 @@
 #pragma once
 // A Cia402Axis on one end of a socketpair, the simulated drive on the
 // other; settings generous enough that a busy machine never trips a
-// deadline the test did not mean to trip.
+// deadline the test did not mean to trip, and a clock that a test skips
+// ahead over the deadline it does mean to trip (the simulated drive keeps
+// real time).
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>
@@ -14,6 +16,7 @@
 
 #include "firetrack/drivers/cia402/cia402_axis.hpp"
 #include "sim_drive.hpp"
+#include "test_clocks.hpp"
 #include "wait_for.hpp"
 
 namespace firetrack::drivers::cia402_sim {
@@ -61,7 +64,8 @@ class Cia402AxisTest : public ::testing::Test {
     options.node_id = static_cast<std::uint8_t>(config.node_id);
     drive = std::make_unique<SimDrive>(fds[1], options);
     if (before_axis) before_axis(*drive);
-    axis = std::make_unique<Cia402Axis>(config, CanTransport(fds[0]));
+    axis_node_id = config.node_id;
+    axis = std::make_unique<Cia402Axis>(config, CanTransport(fds[0]), clock);
   }
   void TearDown() override {
     axis.reset();  // first: its shutdown talks to the drive
@@ -85,7 +89,29 @@ class Cia402AxisTest : public ::testing::Test {
   bool wait_detail(const std::string& part) {
     return wait_for([&] { return axis->status().fault_detail.find(part) != std::string::npos; });
   }
+  // Waits until the axis has taken in every frame the drive sent so far:
+  // frames arrive in order, and a marker sent after them (a heartbeat of two
+  // bytes, which the axis counts as malformed) has arrived. A skip after
+  // this cannot be undone by a frame stamped late.
+  void wait_caught_up() {
+    const std::uint64_t before = axis->diagnostics().malformed_frames;
+    can_frame marker{};
+    marker.can_id = canopen::heartbeat_cob_id(static_cast<std::uint8_t>(axis_node_id));
+    marker.len = 2;
+    marker.data[0] = 0x05;
+    drive->send_frame(marker);
+    ASSERT_TRUE(wait_for([&] { return axis->diagnostics().malformed_frames > before; }));
+  }
+  // The controlwords the drive has received include `controlword`.
+  bool wait_controlword(std::uint16_t controlword) {
+    return wait_for([&] {
+      const std::vector<std::uint16_t> words = drive->state().controlwords;
+      return std::find(words.begin(), words.end(), controlword) != words.end();
+    });
+  }
 
+  testing_support::SkipAheadClock clock;  // outlives the axis
+  int axis_node_id = 0;
   std::unique_ptr<SimDrive> drive;
   std::unique_ptr<Cia402Axis> axis;
 };

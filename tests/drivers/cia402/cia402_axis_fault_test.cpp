@@ -31,8 +31,11 @@ TEST_F(Cia402AxisTest, DriveFaultIsDecodedAndResetOnARisingEdge) {
   EXPECT_FALSE(status.settled);
   EXPECT_THAT(axis->diagnostics().last_emergency, HasSubstr("0x2310"));
 
-  // The cause is still there: the reset does not clear it.
+  // The cause is still there: the reset does not clear it (bit 7 stays up
+  // its timeout, skipped over).
   axis->reset_fault();
+  ASSERT_TRUE(wait_controlword(0x0080));
+  clock.skip(std::chrono::milliseconds(450));
   ASSERT_TRUE(wait_detail("the fault reset did not clear it"));
   EXPECT_EQ(axis->status().fault, hal::AxisFault::drive_fault);
   EXPECT_EQ(drive->state().fault_resets, 0);
@@ -66,6 +69,8 @@ TEST_F(Cia402AxisTest, MissedHeartbeatIsCommunicationLostAndResetSetsUpAgain) {
   enable();
   const int writes_before = drive->state().profile_velocity_writes;
   drive->stop_heartbeat(true);
+  wait_caught_up();
+  clock.skip(std::chrono::milliseconds(1050));  // past the 1 s heartbeat timeout
   ASSERT_TRUE(wait_fault(hal::AxisFault::communication_lost));
   EXPECT_THAT(axis->status().fault_detail, HasSubstr("no heartbeat from node 3"));
   // The joint is halted, still powered.
@@ -85,6 +90,8 @@ TEST_F(Cia402AxisTest, SilentDriveIsCommunicationLost) {
   start();
   enable();
   drive->set_silent(true);
+  wait_caught_up();
+  clock.skip(std::chrono::milliseconds(1050));
   ASSERT_TRUE(wait_fault(hal::AxisFault::communication_lost));
   EXPECT_THAT(axis->status().fault_detail,
               AnyOf(HasSubstr("no heartbeat from node 3"), HasSubstr("no TPDO1 from node 3")));
@@ -174,6 +181,8 @@ TEST_F(Cia402AxisTest, TransitionThatTimesOutIsADriveFault) {
   config.state_transition_timeout_ms = 300;
   start({}, config, [](SimDrive& drive) { drive.refuse_operation(true); });
   axis->enable();
+  ASSERT_TRUE(wait_controlword(0x000F));  // "enable operation", not obeyed
+  clock.skip(std::chrono::milliseconds(350));
   ASSERT_TRUE(wait_fault(hal::AxisFault::drive_fault));
   const std::string detail = axis->status().fault_detail;
   EXPECT_THAT(detail,
@@ -196,6 +205,8 @@ TEST_F(Cia402AxisTest, SetpointNotAcknowledgedIsADriveFault) {
   enable();
   drive->ignore_setpoints(true);
   axis->move_to(5.0, 45.0);
+  ASSERT_TRUE(wait_controlword(0x003F));  // enabled, new set-point, change set immediately
+  clock.skip(std::chrono::milliseconds(350));
   ASSERT_TRUE(wait_fault(hal::AxisFault::drive_fault));
   EXPECT_THAT(axis->status().fault_detail,
               HasSubstr("did not acknowledge a new set-point within 300 ms"));

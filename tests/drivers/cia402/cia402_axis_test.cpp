@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "axis_fixture.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers::cia402_sim {
 namespace {
@@ -208,7 +209,8 @@ TEST(Cia402AxisConfigCheck, InvalidConfigurationIsReportedWithoutABusThread) {
   ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, fds), 0);
   Cia402AxisConfig config = test_axis_config();
   config.counts_per_deg = 0.0;
-  Cia402Axis axis(config, CanTransport(fds[0]));
+  const hal::MonotonicClock clock;
+  Cia402Axis axis(config, CanTransport(fds[0]), clock);
   axis.enable();
   axis.move_to(1.0, 1.0);
   const hal::AxisStatus status = axis.status();
@@ -221,7 +223,8 @@ TEST(Cia402AxisConfigCheck, InvalidConfigurationIsReportedWithoutABusThread) {
 TEST(Cia402AxisOpen, MissingInterfaceIsAClearError) {
   Cia402AxisConfig config = test_axis_config();
   config.interface = "nosuchcan7";
-  auto axis = open_cia402_axis(config);
+  const hal::MonotonicClock clock;
+  auto axis = open_cia402_axis(config, clock);
   ASSERT_FALSE(axis);
   EXPECT_THAT(axis.error(), HasSubstr("no network interface 'nosuchcan7'"));
 }

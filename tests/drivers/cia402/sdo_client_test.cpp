@@ -9,12 +9,14 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <thread>
 
 #include "firetrack/drivers/cia402/canopen.hpp"
 #include "sim_drive.hpp"
+#include "test_clocks.hpp"
 
 namespace {
 
@@ -22,9 +24,35 @@ using namespace firetrack::drivers;
 using namespace std::chrono_literals;
 using canopen::SdoClient;
 using canopen::SdoError;
+using firetrack::testing_support::SkipAheadClock;
 using testing::HasSubstr;
 
 constexpr std::uint8_t kNode = 3;
+
+// While a transfer waits for an answer that never comes: skips the client's
+// clock ahead and wakes its wait every millisecond, so that the timeout
+// passes in a few milliseconds instead of its whole length.
+class RunAhead {
+ public:
+  RunAhead(SkipAheadClock& clock, CanTransport& transport)
+      : thread_([this, &clock, &transport] {
+          while (!stop_) {
+            clock.skip(50ms);
+            transport.wake();
+            std::this_thread::sleep_for(1ms);
+          }
+        }) {}
+  ~RunAhead() {
+    stop_ = true;
+    thread_.join();
+  }
+  RunAhead(const RunAhead&) = delete;
+  RunAhead& operator=(const RunAhead&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
 
 std::pair<int, int> socket_pair() {
   int fds[2];
@@ -39,7 +67,7 @@ class Cia402SdoWithDrive : public ::testing::Test {
     options.node_id = kNode;
     drive = std::make_unique<cia402_sim::SimDrive>(far, options);
     transport = std::make_unique<CanTransport>(near);
-    client = std::make_unique<SdoClient>(*transport, kNode, 500ms,
+    client = std::make_unique<SdoClient>(*transport, kNode, 500ms, clock,
                                          [this](const can_frame&) { ++other_frames; });
   }
   void TearDown() override {
@@ -48,6 +76,7 @@ class Cia402SdoWithDrive : public ::testing::Test {
     drive.reset();
   }
 
+  SkipAheadClock clock;
   std::unique_ptr<cia402_sim::SimDrive> drive;
   std::unique_ptr<CanTransport> transport;
   std::unique_ptr<SdoClient> client;
@@ -138,7 +167,10 @@ TEST_F(Cia402SdoWithDrive, TypedReadOfTheWrongSizeIsAProtocolError) {
 TEST_F(Cia402SdoWithDrive, SilenceIsATimeoutAndTheNextTransferWorks) {
   start();
   drive->set_silent(true);
-  auto result = client->read<std::uint32_t>(0x1000, 0);
+  auto result = [&] {
+    const RunAhead ahead(clock, *transport);
+    return client->read<std::uint32_t>(0x1000, 0);
+  }();
   ASSERT_FALSE(result);
   EXPECT_EQ(result.error().kind, SdoError::Kind::timeout);
   EXPECT_THAT(result.error().message, HasSubstr("SDO upload of 0x1000:00 from node 3"));
@@ -163,7 +195,7 @@ class Cia402SdoWithScript : public ::testing::Test {
     auto [near, far] = socket_pair();
     peer_fd = far;
     transport = std::make_unique<CanTransport>(near);
-    client = std::make_unique<SdoClient>(*transport, kNode, 300ms, nullptr);
+    client = std::make_unique<SdoClient>(*transport, kNode, 300ms, clock, nullptr);
     peer = std::thread([this, answer] {
       can_frame request{};
       while (::read(peer_fd, &request, sizeof request) == sizeof request) {
@@ -191,6 +223,7 @@ class Cia402SdoWithScript : public ::testing::Test {
     return frame;
   }
 
+  SkipAheadClock clock;
   int peer_fd = -1;
   std::unique_ptr<CanTransport> transport;
   std::unique_ptr<SdoClient> client;
@@ -219,7 +252,10 @@ TEST_F(Cia402SdoWithScript, WrongToggleIsAProtocolErrorAndAborted) {
 
 TEST_F(Cia402SdoWithScript, TimeoutAbortsTheTransfer) {
   start([](const can_frame&) -> std::vector<can_frame> { return {}; });  // hears, never answers
-  auto result = client->write<std::uint32_t>(0x6081, 0, 1000);
+  auto result = [&] {
+    const RunAhead ahead(clock, *transport);
+    return client->write<std::uint32_t>(0x6081, 0, 1000);
+  }();
   ASSERT_TRUE(result);
   EXPECT_EQ(result->kind, SdoError::Kind::timeout);
   EXPECT_THAT(result->message,

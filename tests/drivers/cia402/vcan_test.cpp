@@ -14,6 +14,7 @@
 
 #include "firetrack/drivers/cia402/canopen.hpp"
 #include "firetrack/drivers/cia402/cia402_axis.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "sim_drive.hpp"
 #include "wait_for.hpp"
 
@@ -75,6 +76,7 @@ class Cia402VcanTest : public ::testing::Test {
     options.node_id = node_id;
     return std::make_unique<SimDrive>(fd, options);
   }
+  const hal::MonotonicClock clock_;
   static bool settled_at(const Cia402Axis& axis, double position_deg) {
     return wait_for([&] {
       const auto status = axis.status();
@@ -86,7 +88,7 @@ class Cia402VcanTest : public ::testing::Test {
 TEST_F(Cia402VcanTest, AxisMovesADriveOnTheBus) {
   auto drive = start_drive(3);
   ASSERT_TRUE(drive);
-  auto axis = open_cia402_axis(bus_config(3));
+  auto axis = open_cia402_axis(bus_config(3), clock_);
   ASSERT_TRUE(axis) << axis.error();
   Cia402Axis& joint = *axis.value();
   joint.enable();
@@ -101,8 +103,8 @@ TEST_F(Cia402VcanTest, TwoAxesShareTheBus) {
   auto drive_a = start_drive(3);
   auto drive_b = start_drive(4);
   ASSERT_TRUE(drive_a && drive_b);
-  auto axis_a = open_cia402_axis(bus_config(3));
-  auto axis_b = open_cia402_axis(bus_config(4));
+  auto axis_a = open_cia402_axis(bus_config(3), clock_);
+  auto axis_b = open_cia402_axis(bus_config(4), clock_);
   ASSERT_TRUE(axis_a && axis_b);
   Cia402Axis& a = *axis_a.value();
   Cia402Axis& b = *axis_b.value();

@@ -2,8 +2,8 @@
 # lines of a gpio-sim chip where the kernel offers one (label hardware).
 add_library(drivers_gpio_test_support STATIC fake_gpio.cpp)
 target_include_directories(drivers_gpio_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drivers_gpio_test_support PUBLIC firetrack_driver_gpio spdlog::spdlog
-                                                PRIVATE firetrack_warnings)
+target_link_libraries(drivers_gpio_test_support
+  PUBLIC firetrack_driver_gpio firetrack_test_clocks spdlog::spdlog PRIVATE firetrack_warnings)
 
 firetrack_add_test(drivers_gpio_test
   SOURCES gpio_config_test.cpp gpio_input_test.cpp gpio_output_test.cpp filter_sequencer_test.cpp
@@ -12,5 +12,5 @@ firetrack_add_test(drivers_gpio_test
 
 firetrack_add_test(drivers_gpio_hardware_test
   SOURCES gpio_sim_test.cpp gpio_sim_chip.cpp
-  LIBRARIES firetrack_driver_gpio spdlog::spdlog
+  LIBRARIES firetrack_driver_gpio firetrack_test_clocks spdlog::spdlog
   LABELS hardware)

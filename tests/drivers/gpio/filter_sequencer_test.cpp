@@ -15,9 +15,9 @@ namespace firetrack::drivers {
 namespace {
 
 using hal::FilterPosition;
-using testing::FakeClock;
 using testing::FakeGpio;
 using testing::LogCapture;
+using testing::ManualClock;
 
 const LineAddress kSelect{"gpiochip0", std::string("SELECT")};
 const LineAddress kDirection{"gpiochip0", std::string("DIR")};
@@ -25,7 +25,7 @@ const LineAddress kEnable{"gpiochip0", std::string("EN")};
 const LineAddress kLimitIn{"gpiochip0", std::string("LIMIT_IN")};
 const LineAddress kLimitOut{"gpiochip0", std::string("LIMIT_OUT")};
 
-hal::Timestamp at(double seconds_value) { return FakeClock::at_s(seconds_value); }
+hal::Timestamp at(double seconds_value) { return ManualClock::at_s(seconds_value); }
 
 class GpioFilterSequencerTest : public ::testing::Test {
  protected:

@@ -13,8 +13,8 @@ namespace {
 
 using hal::FilterPosition;
 using testing::eventually;
-using testing::FakeClock;
 using testing::FakeGpio;
+using testing::ManualClock;
 
 LineAddress named(const std::string& name) { return {"gpiochip0", name}; }
 
@@ -44,7 +44,7 @@ class GpioDevicesTest : public ::testing::Test {
   }
 
   std::shared_ptr<FakeGpio> gpio;
-  FakeClock clock;
+  ManualClock clock;
   GpioConfig config;
 };
 

@@ -17,8 +17,8 @@ namespace {
 
 using hal::FilterPosition;
 using testing::eventually;
-using testing::FakeClock;
 using testing::FakeGpio;
+using testing::ManualClock;
 
 const LineAddress kDirection{"gpiochip0", std::string("DIR")};
 const LineAddress kEnable{"gpiochip0", std::string("EN")};
@@ -47,7 +47,7 @@ class GpioFilterSwitchTest : public ::testing::Test {
   }
 
   FakeGpio gpio;
-  FakeClock clock;
+  ManualClock clock;
 };
 
 TEST_F(GpioFilterSwitchTest, ARequestShowsAtOnceAndTheMoveEndsWhenTheLimitSwitchCloses) {
@@ -63,7 +63,7 @@ TEST_F(GpioFilterSwitchTest, ARequestShowsAtOnceAndTheMoveEndsWhenTheLimitSwitch
   clock.advance_s(0.2);
   gpio.set_level(kLimitIn, true);
   ASSERT_TRUE(eventually([&] { return filter->status().position == FilterPosition::ir_in; }));
-  EXPECT_EQ(filter->status().settled_at, FakeClock::at_s(1.2));
+  EXPECT_EQ(filter->status().settled_at, ManualClock::at_s(1.2));
   EXPECT_FALSE(filter->status().fault);
   EXPECT_FALSE(gpio.level(kEnable));
   EXPECT_TRUE(gpio.level(kDirection));
@@ -77,7 +77,7 @@ TEST_F(GpioFilterSwitchTest, WithoutLimitSwitchesTheMoveEndsAfterTheTravelTime) 
   EXPECT_TRUE(gpio.level(kEnable));
   clock.advance_s(0.5);
   ASSERT_TRUE(eventually([&] { return filter->status().position == FilterPosition::visible; }));
-  EXPECT_EQ(filter->status().settled_at, FakeClock::at_s(2.5));
+  EXPECT_EQ(filter->status().settled_at, ManualClock::at_s(2.5));
   EXPECT_FALSE(gpio.level(kEnable));
 }
 

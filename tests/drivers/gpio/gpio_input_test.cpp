@@ -12,9 +12,9 @@
 namespace firetrack::drivers {
 namespace {
 
-using testing::FakeClock;
 using testing::FakeGpio;
 using testing::LogCapture;
+using testing::ManualClock;
 
 const LineAddress kAlarm{"gpiochip0", std::string("FIRE_ALARM")};
 const LineAddress kEstop{"gpiochip0", 1u};
@@ -34,7 +34,7 @@ class GpioInputTest : public ::testing::Test {
   }
 
   std::shared_ptr<FakeGpio> gpio;
-  FakeClock clock;
+  ManualClock clock;
 };
 
 TEST_F(GpioInputTest, ReadsTheElectricalLevelAsItIs) {

@@ -12,9 +12,9 @@
 namespace firetrack::drivers {
 namespace {
 
-using testing::FakeClock;
 using testing::FakeGpio;
 using testing::LogCapture;
+using testing::ManualClock;
 
 const LineAddress kValve{"gpiochip0", std::string("VALVE")};
 const LineAddress kFaultRelay{"gpiochip0", 1u};
@@ -34,7 +34,7 @@ class GpioOutputTest : public ::testing::Test {
   }
 
   std::shared_ptr<FakeGpio> gpio;
-  FakeClock clock;
+  ManualClock clock;
 };
 
 TEST_F(GpioOutputTest, IsRequestedAtItsSafeLevelAndDrivesWhatItIsGiven) {

@@ -7,6 +7,7 @@
 #include "firetrack/drivers/gpio/gpio_input.hpp"
 #include "firetrack/drivers/gpio/gpio_output.hpp"
 #include "firetrack/drivers/gpio/libgpiod_line_provider.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "gpio_sim_chip.hpp"
 #include "test_support.hpp"
 
@@ -16,13 +17,6 @@ namespace {
 using hal::FilterPosition;
 using testing::eventually;
 using testing::GpioSimChip;
-
-class SteadyClock final : public hal::Clock {
- public:
-  hal::Timestamp now() const override {
-    return std::chrono::time_point_cast<hal::Duration>(std::chrono::steady_clock::now());
-  }
-};
 
 const std::vector<std::string> kLineNames{
     "FT_FIRE_ALARM", "FT_ESTOP",     "FT_FLOW",  "FT_VALVE",      "FT_PUMP",
@@ -58,7 +52,7 @@ class GpioSimTest : public ::testing::Test {
 
   std::unique_ptr<GpioSimChip> sim;
   std::shared_ptr<LibgpiodLineProvider> provider = std::make_shared<LibgpiodLineProvider>();
-  SteadyClock clock;
+  hal::MonotonicClock clock;
 };
 
 TEST_F(GpioSimTest, AnInputReadsTheLevelTheOutsideDrives) {

@@ -37,7 +37,7 @@ TEST(GpioLibgpiodLineProvider, TheFactoryOnTheRealProviderNamesEveryRole) {
         &config.relay_fire_confirmed, &config.relay_spraying, &config.relay_fault}) {
     line->address = {"/dev/firetrack-test-no-such-chip", offset++};
   }
-  testing::FakeClock clock;
+  testing::ManualClock clock;
   GpioOpenResult opened = open_gpio_devices(config, clock);
   ASSERT_FALSE(opened.has_value());
   ASSERT_EQ(opened.error().size(), 8u);

@@ -1,6 +1,6 @@
 #pragma once
-// A clock the tests set (safe to read from the filter's thread), a bounded
-// wait for a condition, and a capture of what the driver logs.
+// The clock the tests set (safe to read from the filter's thread), a
+// bounded wait for a condition, and a capture of what the driver logs.
 
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
@@ -15,21 +15,11 @@
 #include <thread>
 
 #include "firetrack/hal/clock.hpp"
+#include "test_clocks.hpp"
 
 namespace firetrack::drivers::testing {
 
-class FakeClock final : public hal::Clock {
- public:
-  hal::Timestamp now() const override { return hal::Timestamp(hal::Duration(now_ns_.load())); }
-  void advance(hal::Duration step) { now_ns_ += step.count(); }
-  void advance_s(double seconds_value) { advance(hal::from_seconds(seconds_value)); }
-  static hal::Timestamp at_s(double seconds_value) {
-    return hal::Timestamp(hal::from_seconds(seconds_value));
-  }
-
- private:
-  std::atomic<std::int64_t> now_ns_{0};
-};
+using testing_support::ManualClock;
 
 // Polls `condition` until it holds or a generous deadline passes; the
 // result says which, so that a test fails instead of hanging.

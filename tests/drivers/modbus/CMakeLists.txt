@@ -7,7 +7,7 @@ add_library(firetrack_modbus_test_support STATIC
   pseudo_terminal.cpp
   test_configs.cpp)
 target_link_libraries(firetrack_modbus_test_support
-  PUBLIC firetrack_driver_modbus PkgConfig::MODBUS Threads::Threads
+  PUBLIC firetrack_driver_modbus firetrack_test_clocks PkgConfig::MODBUS Threads::Threads
   PRIVATE firetrack_warnings)
 
 firetrack_add_test(drivers_modbus_config_tests

@@ -10,6 +10,7 @@
 
 #include "firetrack/config/toml_reader.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers {
 namespace {
@@ -351,7 +352,8 @@ TEST(ModbusConfig, TheBusRefusesInvalidSettingsBeforeStarting) {
   ModbusBusConfig bus;    // RTU without a device
   ModbusAxisConfig axis;  // no command sequences
   try {
-    ModbusBus refused(bus, {axis});
+    const hal::MonotonicClock clock;
+    ModbusBus refused(bus, {axis}, clock);
     FAIL() << "the bus started with invalid settings";
   } catch (const std::invalid_argument& error) {
     const std::string message = error.what();

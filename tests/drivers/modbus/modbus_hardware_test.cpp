@@ -18,6 +18,7 @@
 #include "firetrack/config/toml_reader.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
 #include "firetrack/drivers/modbus/modbus_config.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers {
 namespace {
@@ -58,7 +59,8 @@ TEST(ModbusHardware, ReadsStatusAndPositionFromTheDrive) {
   std::string why_not;
   const std::optional<HardwareSettings> settings = hardware_settings(why_not);
   if (!settings) GTEST_SKIP() << why_not;
-  ModbusBus bus(settings->bus, {settings->axis});
+  const hal::MonotonicClock clock;
+  ModbusBus bus(settings->bus, {settings->axis}, clock);
   ASSERT_TRUE(wait_for([&] { return bus.counters(0).good_answers > 3; }, 5.0))
       << bus.axis(0).status().fault_detail << " / " << bus.counters(0).last_error;
   const hal::AxisStatus status = bus.axis(0).status();
@@ -78,7 +80,8 @@ TEST(ModbusHardware, MovesByASmallStepAndBack) {
   }
   const char* step_text = std::getenv("FIRETRACK_MODBUS_TEST_MOVE_DEG");
   const double step_deg = step_text != nullptr ? std::atof(step_text) : 1.0;
-  ModbusBus bus(settings->bus, {settings->axis});
+  const hal::MonotonicClock clock;
+  ModbusBus bus(settings->bus, {settings->axis}, clock);
   hal::Axis& axis = bus.axis(0);
   ASSERT_TRUE(wait_for([&] { return bus.counters(0).good_answers > 3; }, 5.0));
   axis.enable();

@@ -11,6 +11,7 @@
 #include "drive_server.hpp"
 #include "drive_simulator.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "pseudo_terminal.hpp"
 #include "test_configs.hpp"
 #include "wait_for.hpp"
@@ -30,7 +31,7 @@ struct RtuRig {
     server->start();
     ModbusBusConfig config = rtu_bus(line->slave_path());
     if (tune) tune(config);
-    bus = std::make_unique<ModbusBus>(config, axes);
+    bus = std::make_unique<ModbusBus>(config, axes, clock);
   }
   ~RtuRig() {
     server->release();
@@ -40,6 +41,7 @@ struct RtuRig {
   hal::Axis& axis(std::size_t index = 0) { return bus->axis(index); }
   DriveSimulator& drive(std::size_t index = 0) { return *drives.at(index); }
 
+  const hal::MonotonicClock clock;  // outlives the bus
   std::unique_ptr<PseudoTerminal> line;
   std::unique_ptr<DriveServer> server;
   std::vector<std::unique_ptr<DriveSimulator>> drives;

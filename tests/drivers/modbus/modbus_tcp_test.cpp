@@ -15,6 +15,8 @@
 #include "drive_server.hpp"
 #include "drive_simulator.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
+#include "test_clocks.hpp"
 #include "test_configs.hpp"
 #include "wait_for.hpp"
 
@@ -32,7 +34,7 @@ struct TcpRig {
     server->start();
     ModbusBusConfig config = tcp_bus(server->port());
     if (tune) tune(config);
-    bus = std::make_unique<ModbusBus>(config, axes);
+    bus = std::make_unique<ModbusBus>(config, axes, clock);
   }
   ~TcpRig() {
     server->release();  // a test that fails while answers are held still ends
@@ -42,6 +44,9 @@ struct TcpRig {
   hal::Axis& axis(std::size_t index = 0) { return bus->axis(index); }
   DriveSimulator& drive(std::size_t index = 0) { return *drives.at(index); }
 
+  // The bus's clock, which a test skips over a deadline it means to pass
+  // (libmodbus's own response timeout stays real); outlives the bus.
+  testing_support::SkipAheadClock clock;
   std::unique_ptr<DriveServer> server;
   std::vector<std::unique_ptr<DriveSimulator>> drives;
   std::unique_ptr<ModbusBus> bus;
@@ -284,6 +289,10 @@ TEST(ModbusTcpAxis, NoGoodAnswerWithinTheConfiguredTimeIsCommunicationLost) {
   });
   ASSERT_TRUE(wait_for([&] { return rig.bus->counters(0).good_answers > 0; }));
   rig.server->set_silent(true);
+  // Silence in effect (a poll has failed), then past lost_after_s at once.
+  const std::uint64_t failed = rig.bus->counters(0).failed_polls;
+  ASSERT_TRUE(wait_for([&] { return rig.bus->counters(0).failed_polls > failed; }));
+  rig.clock.skip(std::chrono::milliseconds(500));
   ASSERT_TRUE(
       wait_for([&] { return rig.axis().status().fault == hal::AxisFault::communication_lost; }));
   EXPECT_NE(rig.axis().status().fault_detail.find("no good answer for"), std::string::npos)
@@ -400,7 +409,8 @@ TEST(ModbusTcpAxis, ReportsAnAbsentServerAsCommunicationLost) {
   const int port = closed->port();
   closed.reset();
   ModbusBusConfig config = tcp_bus(port);
-  ModbusBus bus(config, {compact_axis(1, WordOrder::high_first)});
+  const hal::MonotonicClock clock;
+  ModbusBus bus(config, {compact_axis(1, WordOrder::high_first)}, clock);
   ASSERT_TRUE(
       wait_for([&] { return bus.axis(0).status().fault == hal::AxisFault::communication_lost; }));
   EXPECT_NE(bus.axis(0).status().fault_detail.find("cannot open 127.0.0.1:"), std::string::npos)

@@ -8,7 +8,7 @@ target_link_libraries(firetrack_v4l2_fake PUBLIC firetrack_driver_v4l2 opencv_co
 firetrack_add_test(drivers_v4l2_tests
   SOURCES v4l2_config_test.cpp v4l2_open_test.cpp v4l2_capture_test.cpp v4l2_conversion_test.cpp
           v4l2_controls_test.cpp v4l2_unplug_test.cpp frame_converter_test.cpp
-  LIBRARIES firetrack_v4l2_fake firetrack_driver_v4l2 firetrack_config)
+  LIBRARIES firetrack_v4l2_fake firetrack_driver_v4l2 firetrack_config firetrack_test_clocks)
 # frame_converter_test.cpp tests the driver's own converter header.
 target_include_directories(drivers_v4l2_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/drivers/v4l2)
 

@@ -1,6 +1,8 @@
 #pragma once
-// What the camera tests share: a config for the fake device and a check
-// that the camera spoke the V4L2 protocol correctly.
+// What the camera tests share: a config for the fake device, a check that
+// the camera spoke the V4L2 protocol correctly, and the clock the tests set
+// (the fake device never makes the camera wait, so the camera's clock only
+// moves where a test moves it).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,8 +12,11 @@
 #include "fake_v4l2_device.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
 #include "firetrack/hal/clock.hpp"
+#include "test_clocks.hpp"
 
 namespace firetrack::drivers::testing {
+
+using testing_support::ManualClock;
 
 // Generous: the fake never makes the camera wait, so this only bounds a
 // broken test.

@@ -19,10 +19,11 @@ class V4l2CaptureTest : public ::testing::Test {
 
   FakeV4l2Device device_;
   FakeFilterSwitch filter_{hal::FilterPosition::ir_in};
+  ManualClock clock_;
 };
 
 TEST_F(V4l2CaptureTest, GreyFramesComeStraightFromTheMmapBuffer) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::grey8);
@@ -43,7 +44,7 @@ TEST_F(V4l2CaptureTest, GreyFramesComeStraightFromTheMmapBuffer) {
 }
 
 TEST_F(V4l2CaptureTest, ZeroCopyBufferGoesBackOnlyWhenTheNextFrameIsAsked) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
   hal::Frame first;
   ASSERT_EQ(camera.wait_for_frame(kWait, first), hal::CameraResult::frame) << camera.error();
   const std::uint32_t first_sequence = device_.last_sequence();
@@ -59,14 +60,14 @@ TEST_F(V4l2CaptureTest, ZeroCopyBufferGoesBackOnlyWhenTheNextFrameIsAsked) {
 }
 
 TEST_F(V4l2CaptureTest, ConvertedFramesGiveTheBufferBackAtOnce) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter_, clock_, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(device_.queued_count(), 4U);
 }
 
 TEST_F(V4l2CaptureTest, FramesCarryTheKernelsMonotonicTimestamp) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   hal::Frame frame;
   for (int index = 0; index < 3; ++index) {
     ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
@@ -77,17 +78,18 @@ TEST_F(V4l2CaptureTest, FramesCarryTheKernelsMonotonicTimestamp) {
 
 TEST_F(V4l2CaptureTest, WithoutAMonotonicTimestampFramesAreStampedWhenDequeued) {
   device_.options().timestamp_flags = V4L2_BUF_FLAG_TIMESTAMP_COPY;
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   hal::Frame frame;
-  const auto before = std::chrono::steady_clock::now();
+  clock_.advance_s(1234.5);
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
-  const auto after = std::chrono::steady_clock::now();
-  EXPECT_GE(frame.captured, before);
-  EXPECT_LE(frame.captured, after);
+  EXPECT_EQ(frame.captured, ManualClock::at_s(1234.5));  // the camera's clock, not the kernel's
+  clock_.advance(std::chrono::milliseconds(40));
+  ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
+  EXPECT_EQ(frame.captured, ManualClock::at_s(1234.5) + std::chrono::milliseconds(40));
 }
 
 TEST_F(V4l2CaptureTest, SequenceGapsAreCountedAsDroppedFrames) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push_frame({});
   device_.push_frame(FakeFrame::after_lost(2));  // two frames lost in between
   device_.push_frame({});
@@ -103,7 +105,7 @@ TEST_F(V4l2CaptureTest, SequenceGapsAreCountedAsDroppedFrames) {
 }
 
 TEST_F(V4l2CaptureTest, ErrorFlaggedFramesAreRequeuedAndCounted) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push_frame(FakeFrame::flagged());
   device_.push_frame(FakeFrame::flagged());
   device_.push_frame({});
@@ -118,7 +120,7 @@ TEST_F(V4l2CaptureTest, ErrorFlaggedFramesAreRequeuedAndCounted) {
 }
 
 TEST_F(V4l2CaptureTest, ShortBuffersAreDroppedAndCounted) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
   device_.push_frame(FakeFrame::with_bytes_used(100));
   device_.push_frame({});
   hal::Frame frame;
@@ -129,7 +131,7 @@ TEST_F(V4l2CaptureTest, ShortBuffersAreDroppedAndCounted) {
 }
 
 TEST_F(V4l2CaptureTest, BytesUsedBeyondTheBufferIsCorrupt) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter_, clock_, device_);
   device_.push_frame(FakeFrame::with_bytes_used(1U << 30));
   device_.push_frame({});
   hal::Frame frame;
@@ -138,7 +140,7 @@ TEST_F(V4l2CaptureTest, BytesUsedBeyondTheBufferIsCorrupt) {
 }
 
 TEST_F(V4l2CaptureTest, PollTimeoutIsATimeoutAndTheStreamGoesOn) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push(FakeEvent::poll_timeout);
   hal::Frame frame;
   EXPECT_EQ(camera.wait_for_frame(std::chrono::milliseconds(50), frame),
@@ -148,7 +150,7 @@ TEST_F(V4l2CaptureTest, PollTimeoutIsATimeoutAndTheStreamGoesOn) {
 }
 
 TEST_F(V4l2CaptureTest, InterruptedPollIsRetried) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push(FakeEvent::poll_interrupted);
   device_.push(FakeEvent::poll_interrupted);
   device_.push(FakeEvent::poll_interrupted);
@@ -159,7 +161,7 @@ TEST_F(V4l2CaptureTest, InterruptedPollIsRetried) {
 }
 
 TEST_F(V4l2CaptureTest, IoErrorFailsOneWaitAndTheStreamGoesOn) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push(FakeEvent::dqbuf_io_error);
   hal::Frame frame;
   EXPECT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::failed);
@@ -172,7 +174,7 @@ TEST_F(V4l2CaptureTest, IoErrorFailsOneWaitAndTheStreamGoesOn) {
 }
 
 TEST_F(V4l2CaptureTest, DroppedFramesDoNotStretchTheWait) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push_frame(FakeFrame::flagged());
   device_.push_frame({});
   hal::Frame frame;
@@ -184,7 +186,7 @@ TEST_F(V4l2CaptureTest, DroppedFramesDoNotStretchTheWait) {
 }
 
 TEST_F(V4l2CaptureTest, StatisticsAddUp) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   device_.push_frame({});
   device_.push(FakeEvent::poll_timeout);
   device_.push_frame(FakeFrame::flagged());

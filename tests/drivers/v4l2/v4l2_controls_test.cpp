@@ -39,11 +39,12 @@ class V4l2ControlsTest : public ::testing::Test {
 
   FakeV4l2Device device_;
   FakeFilterSwitch filter_{hal::FilterPosition::ir_in};
+  ManualClock clock_;
   hal::Frame frame_;
 };
 
 TEST_F(V4l2ControlsTest, EachFilterSwitchAppliesItsProfileOnce) {
-  V4l2Camera camera(profiled_config(), filter_, device_);
+  V4l2Camera camera(profiled_config(), filter_, clock_, device_);
   ASSERT_EQ(next_frame(camera), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(device_.control_writes(), (Writes{{kExposureAuto, 1}, {kExposure, 20}, {kGain, 4}}));
   device_.clear_control_writes();
@@ -69,7 +70,7 @@ TEST_F(V4l2ControlsTest, EachFilterSwitchAppliesItsProfileOnce) {
 
 TEST_F(V4l2ControlsTest, ARefusedControlIsCountedAndTheOthersStillApply) {
   device_.options().refused_controls = {kGain};
-  V4l2Camera camera(profiled_config(), filter_, device_);
+  V4l2Camera camera(profiled_config(), filter_, clock_, device_);
   ASSERT_EQ(next_frame(camera), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(device_.control_writes(), (Writes{{kExposureAuto, 1}, {kExposure, 20}}));
   EXPECT_EQ(camera.stats().controls_refused, 1U);
@@ -83,7 +84,8 @@ TEST_F(V4l2ControlsTest, ARefusedControlIsCountedAndTheOthersStillApply) {
 
 TEST_F(V4l2ControlsTest, NoProfileUntilAPositionIsRequested) {
   FakeFilterSwitch filter(hal::FilterPosition::unknown);
-  V4l2Camera camera(profiled_config(), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(profiled_config(), filter, clock, device_);
   ASSERT_EQ(next_frame(camera), hal::CameraResult::frame) << camera.error();
   EXPECT_TRUE(device_.control_writes().empty());
   filter.request(hal::FilterPosition::visible);
@@ -92,7 +94,7 @@ TEST_F(V4l2ControlsTest, NoProfileUntilAPositionIsRequested) {
 }
 
 TEST_F(V4l2ControlsTest, ReopenAppliesTheProfileAgain) {
-  V4l2Camera camera(profiled_config(), filter_, device_);
+  V4l2Camera camera(profiled_config(), filter_, clock_, device_);
   ASSERT_EQ(next_frame(camera), hal::CameraResult::frame) << camera.error();
   device_.clear_control_writes();
   ASSERT_TRUE(camera.reopen()) << camera.error();

@@ -48,7 +48,8 @@ class V4l2ConversionTest : public ::testing::Test {
 
 TEST_F(V4l2ConversionTest, YuyvThroughTheIrFilterIsItsLumaPlane) {
   FakeFilterSwitch filter(hal::FilterPosition::ir_in);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::grey8);
@@ -66,7 +67,8 @@ TEST_F(V4l2ConversionTest, YuyvThroughTheIrFilterIsItsLumaPlane) {
 
 TEST_F(V4l2ConversionTest, YuyvWithoutTheFilterIsBgr) {
   FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::bgr8);
@@ -84,7 +86,8 @@ TEST_F(V4l2ConversionTest, YuyvWithoutTheFilterIsBgr) {
 TEST_F(V4l2ConversionTest, WhileTheFilterMovesTheRequestedPositionDecides) {
   FakeFilterSwitch filter(hal::FilterPosition::ir_in);
   filter.request(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::yuyv), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::bgr8);
@@ -96,7 +99,8 @@ TEST_F(V4l2ConversionTest, WhileTheFilterMovesTheRequestedPositionDecides) {
 
 TEST_F(V4l2ConversionTest, GreyStaysGreyWithoutTheFilter) {
   FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::grey8);
@@ -104,7 +108,8 @@ TEST_F(V4l2ConversionTest, GreyStaysGreyWithoutTheFilter) {
 
 TEST_F(V4l2ConversionTest, MjpegThroughTheIrFilterDecodesToGrey) {
   FakeFilterSwitch filter(hal::FilterPosition::ir_in);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::grey8);
@@ -123,7 +128,8 @@ TEST_F(V4l2ConversionTest, MjpegThroughTheIrFilterDecodesToGrey) {
 
 TEST_F(V4l2ConversionTest, MjpegWithoutTheFilterDecodesToBgr) {
   FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device_);
   hal::Frame frame;
   ASSERT_EQ(camera.wait_for_frame(kWait, frame), hal::CameraResult::frame) << camera.error();
   EXPECT_EQ(frame.format, hal::PixelFormat::bgr8);
@@ -132,7 +138,8 @@ TEST_F(V4l2ConversionTest, MjpegWithoutTheFilterDecodesToBgr) {
 
 TEST_F(V4l2ConversionTest, CorruptJpegsAreDroppedAndCounted) {
   FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device_);
   device_.push_frame(FakeFrame::with_jpeg(FakeJpeg::garbage));
   device_.push_frame(FakeFrame::with_jpeg(FakeJpeg::truncated));
   device_.push_frame(FakeFrame::with_jpeg(FakeJpeg::wrong_size));
@@ -148,7 +155,8 @@ TEST_F(V4l2ConversionTest, CorruptJpegsAreDroppedAndCounted) {
 
 TEST_F(V4l2ConversionTest, PaddingAfterTheJpegIsIgnored) {
   FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device_);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device_);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   // Some cameras report the whole buffer as used; the fake fills it with 0xEE.
   device_.push_frame(FakeFrame::with_bytes_used(camera.stream_info()->image_size_bytes));

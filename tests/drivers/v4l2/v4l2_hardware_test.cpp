@@ -10,6 +10,7 @@
 
 #include "fake_filter_switch.hpp"
 #include "firetrack/drivers/v4l2/v4l2_camera.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers {
 namespace {
@@ -33,7 +34,8 @@ TEST(V4l2HardwareTest, StreamsFramesFromARealCamera) {
   config.width_px = 640;
   config.height_px = 480;
   testing::FakeFilterSwitch filter(hal::FilterPosition::visible);
-  V4l2Camera camera(config, filter);
+  const hal::MonotonicClock clock;
+  V4l2Camera camera(config, filter, clock);
   ASSERT_TRUE(camera.is_open()) << camera.error();
 
   hal::Frame frame;

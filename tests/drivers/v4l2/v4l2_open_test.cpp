@@ -25,7 +25,8 @@ void expect_released(const FakeV4l2Device& device) {
 TEST(V4l2OpenTest, NegotiatesFormatRateAndBuffers) {
   FakeV4l2Device device;
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   const std::optional<V4l2StreamInfo> info = camera.stream_info();
   ASSERT_TRUE(info.has_value());
@@ -54,7 +55,8 @@ TEST(V4l2OpenTest, NodeCapabilitiesRuleWhereTheDeviceReportsThem) {
   options.device_caps = V4L2_CAP_META_CAPTURE | V4L2_CAP_STREAMING;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("camera /dev/fake-video0"));
   EXPECT_THAT(camera.error(), HasSubstr("no V4L2_CAP_VIDEO_CAPTURE"));
@@ -67,7 +69,8 @@ TEST(V4l2OpenTest, WholeDeviceCapabilitiesCountWithoutDeviceCaps) {
   options.device_caps = 0;                                             // then meaningless
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_TRUE(camera.is_open()) << camera.error();
 }
 
@@ -76,7 +79,8 @@ TEST(V4l2OpenTest, DeviceWithoutStreamingIsRefused) {
   options.device_caps = V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_READWRITE;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("/dev/fake-video0"));
   EXPECT_THAT(camera.error(), HasSubstr("no V4L2_CAP_STREAMING"));
@@ -88,7 +92,8 @@ TEST(V4l2OpenTest, FormatTheDeviceDoesNotOfferIsNamedWithWhatItOffers) {
   options.formats = {V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_GREY};
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("does not offer MJPG"));
   EXPECT_THAT(camera.error(), HasSubstr("it offers YUYV, GREY"));
@@ -100,7 +105,8 @@ TEST(V4l2OpenTest, MjpegAcceptsACameraThatCallsItJpeg) {
   options.formats = {V4L2_PIX_FMT_JPEG};
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(V4l2PixelFormat::mjpeg), filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_EQ(camera.stream_info()->fourcc, "JPEG");
 }
@@ -110,7 +116,8 @@ TEST(V4l2OpenTest, RefusedFormatIsAClearError) {
   options.refuse_format = true;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("VIDIOC_S_FMT 64x48 YUYV refused"));
   EXPECT_THAT(camera.error(), HasSubstr("EINVAL"));
@@ -122,7 +129,8 @@ TEST(V4l2OpenTest, AlteredSizeIsAClearError) {
   options.forced_size = std::make_pair(32U, 24U);
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("set 32x24 YUYV instead of the configured 64x48 YUYV"));
   expect_released(device);
@@ -133,7 +141,8 @@ TEST(V4l2OpenTest, AlteredFormatIsAClearError) {
   options.forced_format = V4L2_PIX_FMT_GREY;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("set 64x48 GREY instead of the configured 64x48 YUYV"));
 }
@@ -143,7 +152,8 @@ TEST(V4l2OpenTest, ReportsTheFrameRateTheDeviceSet) {
   options.forced_timeperframe = v4l2_fract{1, 15};
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_DOUBLE_EQ(camera.stream_info()->fps, 15.0);
 }
@@ -153,7 +163,8 @@ TEST(V4l2OpenTest, FractionalFrameRateIsAskedAsAFraction) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.fps = 7.5;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_DOUBLE_EQ(camera.stream_info()->fps, 7.5);
 }
@@ -165,7 +176,8 @@ TEST(V4l2OpenTest, FixedRateDeviceStillOpensAndReportsItsRate) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.fps = 60.0;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_DOUBLE_EQ(camera.stream_info()->fps, 30.0);  // the fake's own rate
 }
@@ -175,7 +187,8 @@ TEST(V4l2OpenTest, FewerThanFourBuffersIsAClearError) {
   options.max_buffers = 3;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("granted only 3 of 4 mmap buffers"));
   EXPECT_EQ(device.buffer_count(), 0U);  // handed back with REQBUFS 0
@@ -187,7 +200,8 @@ TEST(V4l2OpenTest, UsesEveryBufferAsked) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.buffer_count = 6;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_EQ(camera.stream_info()->buffer_count, 6);
   EXPECT_EQ(device.mapping_count(), 6U);
@@ -198,7 +212,8 @@ TEST(V4l2OpenTest, MissingDeviceNamesPathAndErrno) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.device = "/dev/fake-video9";
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("cannot open camera /dev/fake-video9"));
   EXPECT_THAT(camera.error(), HasSubstr("ENOENT"));
@@ -213,7 +228,8 @@ TEST(V4l2OpenTest, PermissionProblemSaysWhatToDo) {
   options.open_error = EACCES;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   EXPECT_THAT(camera.error(), HasSubstr("EACCES"));
   EXPECT_THAT(camera.error(), HasSubstr("'video' group"));
 }
@@ -224,7 +240,8 @@ TEST(V4l2OpenTest, MisconfiguredCameraIsNotOpened) {
   V4l2CameraConfig config = fake_config();
   config.buffer_count = 2;
   config.width_px = 63;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   EXPECT_FALSE(camera.is_open());
   EXPECT_THAT(camera.error(), HasSubstr("camera /dev/fake-video0 is misconfigured"));
   EXPECT_THAT(camera.error(), HasSubstr("buffer_count"));
@@ -238,7 +255,8 @@ TEST(V4l2OpenTest, ReopenSucceedsOnceTheProblemIsGone) {
   options.refuse_format = true;
   FakeV4l2Device device(options);
   FakeFilterSwitch filter;
-  V4l2Camera camera(fake_config(), filter, device);
+  ManualClock clock;
+  V4l2Camera camera(fake_config(), filter, clock, device);
   ASSERT_FALSE(camera.is_open());
   device.options().refuse_format = false;
   EXPECT_TRUE(camera.reopen()) << camera.error();
@@ -275,7 +293,8 @@ TEST_F(V4l2SymlinkTest, OpensTheNodeTheLinkPointsTo) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.device = link_;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   ASSERT_TRUE(camera.is_open()) << camera.error();
   EXPECT_EQ(camera.stream_info()->device, link_);
   EXPECT_EQ(camera.stream_info()->resolved_path, node_);
@@ -289,7 +308,8 @@ TEST_F(V4l2SymlinkTest, ErrorsNameTheLinkAndTheNode) {
   FakeFilterSwitch filter;
   V4l2CameraConfig config = fake_config();
   config.device = link_;
-  V4l2Camera camera(config, filter, device);
+  ManualClock clock;
+  V4l2Camera camera(config, filter, clock, device);
   EXPECT_THAT(camera.error(), HasSubstr("camera " + link_ + " (" + node_ + ")"));
 }
 

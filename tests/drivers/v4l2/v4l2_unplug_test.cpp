@@ -18,11 +18,12 @@ class V4l2UnplugTest : public ::testing::Test {
 
   FakeV4l2Device device_;
   FakeFilterSwitch filter_{hal::FilterPosition::ir_in};
+  ManualClock clock_;
   hal::Frame frame_;
 };
 
 TEST_F(V4l2UnplugTest, UnplugMidStreamFailsUntilReopenAfterReplug) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
   ASSERT_EQ(camera.wait_for_frame(kWait, frame_), hal::CameraResult::frame) << camera.error();
   const std::uint64_t before_unplug = frame_.sequence;
 
@@ -61,7 +62,7 @@ TEST_F(V4l2UnplugTest, UnplugMidStreamFailsUntilReopenAfterReplug) {
 }
 
 TEST_F(V4l2UnplugTest, HangUpAtPollNamesTheEventsAndErrno) {
-  V4l2Camera camera(fake_config(), filter_, device_);
+  V4l2Camera camera(fake_config(), filter_, clock_, device_);
   ASSERT_EQ(camera.wait_for_frame(kWait, frame_), hal::CameraResult::frame) << camera.error();
   device_.push(FakeEvent::unplug_at_poll);
   ASSERT_EQ(camera.wait_for_frame(kWait, frame_), hal::CameraResult::failed);
@@ -75,7 +76,7 @@ TEST_F(V4l2UnplugTest, HangUpAtPollNamesTheEventsAndErrno) {
 }
 
 TEST_F(V4l2UnplugTest, ReopenOfAHealthyCameraStartsAFreshStream) {
-  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+  V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
   ASSERT_EQ(camera.wait_for_frame(kWait, frame_), hal::CameraResult::frame) << camera.error();
   ASSERT_TRUE(camera.reopen()) << camera.error();
   EXPECT_EQ(device_.successful_opens(), 2);
@@ -87,7 +88,7 @@ TEST_F(V4l2UnplugTest, ReopenOfAHealthyCameraStartsAFreshStream) {
 
 TEST_F(V4l2UnplugTest, DestructionReleasesTheDevice) {
   {
-    V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, device_);
+    V4l2Camera camera(fake_config(V4l2PixelFormat::grey), filter_, clock_, device_);
     ASSERT_EQ(camera.wait_for_frame(kWait, frame_), hal::CameraResult::frame) << camera.error();
   }
   EXPECT_EQ(device_.open_fd_count(), 0);

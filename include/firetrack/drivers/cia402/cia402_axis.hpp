@@ -14,6 +14,7 @@
 #include "firetrack/drivers/cia402/can_transport.hpp"
 #include "firetrack/drivers/cia402/cia402_config.hpp"
 #include "firetrack/hal/axis.hpp"
+#include "firetrack/hal/clock.hpp"
 
 namespace firetrack::drivers {
 
@@ -37,7 +38,10 @@ class Cia402Axis final : public hal::Axis {
  public:
   // Starts the bus thread on `transport` (a SocketCAN socket filtered for
   // this node, or a socketpair in the tests); the set-up begins at once.
-  Cia402Axis(const Cia402AxisConfig& config, CanTransport transport);
+  // Every deadline (cycle, heartbeat, SDO, transitions) and time stamp is on
+  // `clock`, which outlives the axis; the thread still waits on the OS, so
+  // a clock that stood still would let no timeout expire.
+  Cia402Axis(const Cia402AxisConfig& config, CanTransport transport, const hal::Clock& clock);
   // Halts, switches the power stage off, puts the node in pre-operational
   // and stops the thread (bounded by the state transition timeout).
   ~Cia402Axis() override;
@@ -63,6 +67,7 @@ class Cia402Axis final : public hal::Axis {
   void reject(const char* what);
 
   const Cia402AxisConfig config_;
+  const hal::Clock& clock_;
   std::unique_ptr<AxisShared> shared_;
   std::unique_ptr<CanTransport> transport_;
   std::unique_ptr<AxisBus> bus_;
@@ -71,6 +76,7 @@ class Cia402Axis final : public hal::Axis {
 
 // Opens SocketCAN on config.interface (filtered for the node) and starts the
 // axis; the error names the interface and what failed.
-Expected<std::unique_ptr<Cia402Axis>, std::string> open_cia402_axis(const Cia402AxisConfig& config);
+Expected<std::unique_ptr<Cia402Axis>, std::string> open_cia402_axis(const Cia402AxisConfig& config,
+                                                                    const hal::Clock& clock);
 
 }  // namespace firetrack::drivers

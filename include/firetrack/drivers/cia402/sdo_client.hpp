@@ -42,8 +42,9 @@ class SdoClient {
  public:
   using FrameHandler = std::function<void(const can_frame&)>;
 
+  // `timeout` is measured on `clock`, which outlives the client.
   SdoClient(CanTransport& transport, std::uint8_t node_id, hal::Duration timeout,
-            FrameHandler other_frames);
+            const hal::Clock& clock, FrameHandler other_frames);
 
   Expected<std::vector<std::uint8_t>, SdoError> upload(std::uint16_t index, std::uint8_t subindex);
   SdoResult download(std::uint16_t index, std::uint8_t subindex,
@@ -81,6 +82,7 @@ class SdoClient {
   CanTransport& transport_;
   std::uint8_t node_id_;
   hal::Duration timeout_;
+  const hal::Clock& clock_;
   FrameHandler other_frames_;
   std::uint64_t malformed_frames_ = 0;
 };

@@ -21,6 +21,7 @@
 #include "firetrack/drivers/modbus/modbus_config.hpp"
 #include "firetrack/drivers/modbus/modbus_counters.hpp"
 #include "firetrack/hal/axis.hpp"
+#include "firetrack/hal/clock.hpp"
 
 namespace firetrack::drivers {
 
@@ -28,7 +29,10 @@ class ModbusBus {
  public:
   // Checks the settings (throws std::invalid_argument listing every problem)
   // and starts the bus thread, which opens the port and keeps reopening it.
-  ModbusBus(ModbusBusConfig bus, std::vector<ModbusAxisConfig> axes);
+  // Poll periods, lost_after_s, reconnect back-off and the status time
+  // stamps are on `clock`, which outlives the bus; libmodbus's response
+  // timeout is its own (real time, in the socket's select).
+  ModbusBus(ModbusBusConfig bus, std::vector<ModbusAxisConfig> axes, const hal::Clock& clock);
   // Stops the thread (within one response timeout) and closes the port.
   ~ModbusBus();
 

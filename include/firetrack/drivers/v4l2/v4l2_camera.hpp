@@ -19,6 +19,7 @@
 #include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
 #include "firetrack/drivers/v4l2/v4l2_syscalls.hpp"
 #include "firetrack/hal/camera.hpp"
+#include "firetrack/hal/clock.hpp"
 #include "firetrack/hal/filter_switch.hpp"
 
 namespace firetrack::drivers {
@@ -60,7 +61,10 @@ class V4l2Camera final : public hal::Camera {
  public:
   // Runs the open sequence at once; where it fails, is_open() is false,
   // error() says why and wait_for_frame() returns failed until reopen().
-  V4l2Camera(V4l2CameraConfig config, const hal::FilterSwitch& filter,
+  // Waits, log intervals and the stamp of a frame without the kernel's own
+  // are on `clock`, which outlives the camera (CLOCK_MONOTONIC on the
+  // robot, like the kernel's stamps).
+  V4l2Camera(V4l2CameraConfig config, const hal::FilterSwitch& filter, const hal::Clock& clock,
              V4l2Syscalls& syscalls = real_v4l2_syscalls());
   ~V4l2Camera() override;
   V4l2Camera(const V4l2Camera&) = delete;
@@ -99,6 +103,7 @@ class V4l2Camera final : public hal::Camera {
 
   const V4l2CameraConfig config_;
   const hal::FilterSwitch& filter_;
+  const hal::Clock& clock_;
   V4l2Syscalls& syscalls_;
 
   // Owned by the thread that calls wait_for_frame().
