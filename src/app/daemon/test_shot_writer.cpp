@@ -90,9 +90,6 @@ void TestShotWriter::write(const control::TestShotRun& run) {
     }
     write_file_durably(path, format_shots_file(run, utc_now("%Y-%m-%d %H:%M:%S UTC")));
     spdlog::info("test shots: {} written", path.string());
-    const std::lock_guard lock(mutex_);
-    last_file_ = path;
-    ++files_written_;
   } catch (const std::exception& error) {
     spdlog::error("test shots: file not written: {}", error.what());
   }
@@ -151,16 +148,6 @@ void TestShotWriter::stopping(const control::Controller& controller,
   }
   wake_.notify_all();
   stop_writer();
-}
-
-std::uint32_t TestShotWriter::files_written() const {
-  const std::lock_guard lock(mutex_);
-  return files_written_;
-}
-
-std::optional<std::filesystem::path> TestShotWriter::last_file() const {
-  const std::lock_guard lock(mutex_);
-  return last_file_;
 }
 
 }  // namespace firetrack::app

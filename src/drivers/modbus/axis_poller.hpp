@@ -43,7 +43,6 @@ class AxisPoller {
   hal::AxisStatus status(const AxisRequests& requests) const;
   const ModbusRequestCounters& counters() const { return counters_; }
   const std::string& where() const { return where_; }
-  bool drive_faulted() const { return drive_faulted_; }
 
  private:
   struct Sample {

@@ -30,12 +30,10 @@ class SystemdNotifier {
   }
   void ready();
   void stopping();
-  // The watchdog interval systemd asked for (WATCHDOG_USEC); zero: none.
-  std::chrono::microseconds watchdog_interval() const { return watchdog_; }
 
  private:
   void run();
-  std::chrono::microseconds watchdog_{0};
+  std::chrono::microseconds watchdog_{0};  // what systemd asked for (WATCHDOG_USEC); zero: none
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<int> state_{0};
   std::mutex mutex_;

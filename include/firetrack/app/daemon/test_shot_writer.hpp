@@ -32,10 +32,6 @@ class TestShotWriter final : public CycleObserver {
   void stopping(const control::Controller& controller,
                 std::chrono::steady_clock::time_point deadline) override;
 
-  // The files written so far (from any thread).
-  std::uint32_t files_written() const;
-  std::optional<std::filesystem::path> last_file() const;
-
  private:
   void run();
   void stop_writer();
@@ -45,11 +41,9 @@ class TestShotWriter final : public CycleObserver {
   std::uint32_t handled_run_ = 0;
   std::uint32_t announced_run_ = 0;
   std::size_t logged_shots_ = 0;
-  mutable std::mutex mutex_;
+  std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<control::TestShotRun> pending_;
-  std::optional<std::filesystem::path> last_file_;
-  std::uint32_t files_written_ = 0;
   bool stop_ = false;
   std::thread writer_;
 };
