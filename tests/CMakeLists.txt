@@ -25,6 +25,12 @@ add_library(firetrack_no_illegal_transitions OBJECT
 target_link_libraries(firetrack_no_illegal_transitions PUBLIC firetrack_control GTest::gtest
                       PRIVATE firetrack_warnings)
 
+# The tests' own hal::Clocks (tests/support/test_clocks.hpp), header only.
+add_library(firetrack_test_clocks INTERFACE)
+target_include_directories(firetrack_test_clocks INTERFACE ${PROJECT_SOURCE_DIR}/tests/support
+                                                           ${PROJECT_SOURCE_DIR}/include)
+
+add_subdirectory(common)
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)

@@ -112,7 +112,6 @@ class FakeAxis final : public hal::Axis {
     status_.target_deg = position_deg;
     if (reaches_target) status_.position_deg = position_deg;
   }
-  void jog(double) override {}
   void halt() override { ++halts; }
   void reset_fault() override {
     ++fault_resets;

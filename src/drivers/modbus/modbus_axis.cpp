@@ -4,18 +4,18 @@
 #include <cmath>
 #include <cstdio>
 
-#include "monotonic_time.hpp"
 #include "register_codec.hpp"
 
 namespace firetrack::drivers::modbus_detail {
 
 ModbusAxis::ModbusAxis(const ModbusAxisConfig& config, std::string where, hal::Duration lost_after,
-                       std::function<void()> wake)
+                       const hal::Clock& clock, std::function<void()> wake)
     : config_(config),
       where_(std::move(where)),
       lost_after_(lost_after),
+      clock_(clock),
       wake_(std::move(wake)),
-      last_good_poll_(monotonic_now()) {}
+      last_good_poll_(clock.now()) {}
 
 void ModbusAxis::enable() {
   {
@@ -62,21 +62,6 @@ void ModbusAxis::move_to(double position_deg, double speed_dps) {
   set_motion(motion);
 }
 
-void ModbusAxis::jog(double speed_dps) {
-  if (!std::isfinite(speed_dps)) return;
-  if (speed_dps == 0.0) {
-    halt();
-    return;
-  }
-  MotionRequest motion;
-  motion.kind = MotionRequest::Kind::jog;
-  motion.target_deg = speed_dps > 0.0 ? config_.travel_max_deg : config_.travel_min_deg;
-  motion.target_counts = degrees_to_counts(motion.target_deg, config_.counts_per_deg);
-  motion.speed_units = speed_to_units(std::min(std::abs(speed_dps), config_.max_speed_dps),
-                                      config_.speed_units_per_dps, config_.speed_words);
-  set_motion(motion);
-}
-
 void ModbusAxis::halt() { set_motion(MotionRequest{}); }
 
 void ModbusAxis::reset_fault() {
@@ -100,7 +85,7 @@ hal::AxisStatus ModbusAxis::status() const {
       status.settled = false;
     }
   }
-  const hal::Duration silent = monotonic_now() - last_good;
+  const hal::Duration silent = clock_.now() - last_good;
   if (status.fault != hal::AxisFault::communication_lost && silent >= lost_after_) {
     char detail[64];
     std::snprintf(detail, sizeof detail, ": no good answer for %.2f s", hal::seconds(silent));

@@ -1,11 +1,12 @@
-#include "errno_text.hpp"
+#include "firetrack/common/errno_text.hpp"
 
 #include <cstring>
 
-namespace firetrack::app::records::detail {
+namespace firetrack {
 
 std::string errno_text(int error_number) {
-  // The glibc _np functions are thread-safe, unlike strerror().
+  // The glibc _np functions return static strings (or null), so they are
+  // thread-safe where strerror() is not.
   const char* description = strerrordesc_np(error_number);
   const char* symbol = strerrorname_np(error_number);
   const std::string number = "errno " + std::to_string(error_number);
@@ -13,4 +14,4 @@ std::string errno_text(int error_number) {
   return std::string(description) + " (" + (symbol != nullptr ? std::string(symbol) : number) + ")";
 }
 
-}  // namespace firetrack::app::records::detail
+}  // namespace firetrack
