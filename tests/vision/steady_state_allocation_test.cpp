@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <string>
 
 #include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/flame_detector.hpp"
@@ -70,7 +71,9 @@ TEST_F(SteadyStateAllocation, FlameDetectionAllocatesOnlyInsideOpenCvOnceWarm) {
   const long before = g_allocations.load();
   for (int index = 2; index < 6; ++index)
     detector.detect(frames[static_cast<std::size_t>(index)], detection);
-  EXPECT_LE(g_allocations.load() - before, 4 * kOpenCvAllocationsPerFrame);
+  const long allocations = g_allocations.load() - before;
+  RecordProperty("allocations_in_4_frames", std::to_string(allocations));
+  EXPECT_LE(allocations, 4 * kOpenCvAllocationsPerFrame);
   EXPECT_FALSE(detection.candidates.empty());
 }
 
@@ -84,13 +87,18 @@ TEST_F(SteadyStateAllocation, LandingDetectionAllocatesOnlyInsideOpenCvOnceWarm)
     frames.push_back(synthetic::render_visible_frame(scene, index, 1));
   LandingPointDetector detector;
   JetDetection detection;
+  const long warm_up_start = g_allocations.load();
   detector.detect(frames[0], scene.jet.nozzle_px, detection);
   detector.detect(frames[1], scene.jet.nozzle_px, detection);
   const long before = g_allocations.load();
   for (int index = 2; index < 6; ++index) {
     detector.detect(frames[static_cast<std::size_t>(index)], scene.jet.nozzle_px, detection);
   }
-  EXPECT_LE(g_allocations.load() - before, 4 * kOpenCvAllocationsPerFrame);
+  const long allocations = g_allocations.load() - before;
+  // Recorded after counting: recording allocates.
+  RecordProperty("allocations_in_2_warm_up_frames", std::to_string(before - warm_up_start));
+  RecordProperty("allocations_in_4_frames", std::to_string(allocations));
+  EXPECT_LE(allocations, 4 * kOpenCvAllocationsPerFrame);
   EXPECT_TRUE(detection.found);
 }
 
