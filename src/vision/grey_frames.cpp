@@ -4,6 +4,13 @@
 
 namespace firetrack::vision {
 
+cv::Size reduced_size(cv::Size frame_size, int reduction) {
+  if (reduction > 1 && frame_size.width >= 2 * reduction && frame_size.height >= 2 * reduction) {
+    return {frame_size.width / reduction, frame_size.height / reduction};
+  }
+  return frame_size;
+}
+
 GreyFrames make_grey_frames(const cv::Mat& frame, int reduction, cv::Mat& grey_buffer,
                             cv::Mat& reduced) {
   GreyFrames frames;
@@ -13,9 +20,9 @@ GreyFrames make_grey_frames(const cv::Mat& frame, int reduction, cv::Mat& grey_b
     frames.full = &grey_buffer;
   }
   const cv::Mat& grey = *frames.full;
-  if (reduction > 1 && grey.cols >= 2 * reduction && grey.rows >= 2 * reduction) {
-    cv::resize(grey, reduced, cv::Size(grey.cols / reduction, grey.rows / reduction), 0, 0,
-               cv::INTER_AREA);
+  const cv::Size reduced_to = reduced_size(grey.size(), reduction);
+  if (reduced_to != grey.size()) {
+    cv::resize(grey, reduced, reduced_to, 0, 0, cv::INTER_AREA);
   } else {
     grey.copyTo(reduced);
   }

@@ -12,6 +12,11 @@ struct GreyFrames {
   double scale = 1.0;             // full-resolution pixels per reduced pixel
 };
 
+// The reduced copy's size for a frame of frame_size: each side divided by
+// the reduction, or the frame's own size where that would leave fewer than
+// 2 pixels a side.
+cv::Size reduced_size(cv::Size frame_size, int reduction);
+
 // frame must be CV_8UC1 or CV_8UC3. The buffers are reused between calls.
 GreyFrames make_grey_frames(const cv::Mat& frame, int reduction, cv::Mat& grey_buffer,
                             cv::Mat& reduced);

@@ -5,12 +5,43 @@
 // Internal to the landing detector (src/vision/landing_detector.cpp).
 
 #include <cstddef>
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
-#include "firetrack/vision/landing_detector.hpp"
 #include "landing_path.hpp"
 
 namespace firetrack::vision::detail {
+
+// Splash candidates looked at along the walk, nozzle side first.
+inline constexpr std::size_t kMaxSplashCandidates = 4;
+
+// The walk's record, kept between frames.
+struct WalkBuffers {
+  std::vector<double> offset;         // per step: the water's offset across the path
+  std::vector<double> width;          // per step: how many pixels across are water
+  std::vector<std::uint8_t> droplet;  // per step: 1 where a droplet was seen
+  std::vector<double> band;           // scratch: the band's grey, for the ground's median
+};
+
+// Where along the walk the water widens into a splash.
+struct SplashCandidate {
+  double along_a = 0.0;    // the run's widest step, along the path's line
+  double offset_px = 0.0;  // the water's offset across the path there
+  double first_a = 0.0;    // the run's first and last steps
+  double last_a = 0.0;
+};
+
+// The splash search's buffers, kept between frames.
+struct SplashBuffers {
+  std::vector<double> smoothed;  // the walk's water width, averaged along
+  std::vector<SplashCandidate> candidates;
+  std::vector<float> map;             // contrast over the ground, row-major over `box`
+  std::vector<std::uint8_t> samples;  // scratch: grey samples for the ground's median
+  std::vector<double> ring_sum;
+  std::vector<double> ring_count;
+  cv::Rect box;
+};
 
 struct WalkSettings {
   double jet_width_px = 6.0;            // the coherent jet's, across it

@@ -221,6 +221,33 @@ TEST(LandingDetection, ReportsTheFittedLineAndTheSplash) {
   EXPECT_NEAR(detection.points.front().y, 719.0, 1.0);
 }
 
+// A copy, or a detector assigned another, keeps that one's parameters and
+// detects as it does, with buffers of its own.
+TEST(LandingDetection, ACopyDetectsAsItsOriginal) {
+  VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {640.0, 300.0};
+  const cv::Mat frame = synthetic::render_visible_frame(scene, 0, 8);
+  LandingDetectorParams strict_params;
+  strict_params.max_splash_radius_px_at_720p = 1.0;  // no real splash passes
+  const LandingPointDetector strict(strict_params);
+  LandingPointDetector lenient;
+  JetDetection from_lenient;
+  lenient.detect(frame, scene.jet.nozzle_px, from_lenient);
+  ASSERT_TRUE(from_lenient.found);
+
+  LandingPointDetector copy(strict);
+  EXPECT_EQ(copy.params().max_splash_radius_px_at_720p, 1.0);
+  JetDetection detection;
+  copy.detect(frame, scene.jet.nozzle_px, detection);
+  EXPECT_FALSE(detection.found);
+  copy = lenient;
+  copy.detect(frame, scene.jet.nozzle_px, detection);
+  ASSERT_TRUE(detection.found);
+  EXPECT_EQ(detection.landing_px, from_lenient.landing_px);
+  EXPECT_EQ(detection.points, from_lenient.points);
+}
+
 // The splash's radius search sums rings 0 to 3 for the centre; where its
 // reach was shorter (a frame a few rows high, or a small
 // max_splash_radius_px_at_720p) it read past its ring buffers. Found by the

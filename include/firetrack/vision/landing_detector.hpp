@@ -10,40 +10,15 @@
 // the water passes its checks (docs/vision.md).
 
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
 #include "firetrack/vision/frame_quality.hpp"
 
 namespace firetrack::vision::detail {
-
-// Buffers of the walk beyond the coherent jet and of the splash search,
-// kept between frames (src/vision/landing_splash.cpp).
-struct WalkBuffers {
-  std::vector<double> offset;         // per step: the water's offset across the path
-  std::vector<double> width;          // per step: how many pixels across are water
-  std::vector<std::uint8_t> droplet;  // per step: 1 where a droplet was seen
-  std::vector<double> band;           // scratch: the band's grey, for the ground's median
-};
-
-// Where along the walk the water widens into a splash.
-struct SplashCandidate {
-  double along_a = 0.0;    // the run's widest step, along the path's line
-  double offset_px = 0.0;  // the water's offset across the path there
-  double first_a = 0.0;    // the run's first and last steps
-  double last_a = 0.0;
-};
-
-struct SplashBuffers {
-  std::vector<double> smoothed;  // the walk's water width, averaged along
-  std::vector<SplashCandidate> candidates;
-  std::vector<float> map;             // contrast over the ground, row-major over `box`
-  std::vector<std::uint8_t> samples;  // scratch: grey samples for the ground's median
-  std::vector<double> ring_sum;
-  std::vector<double> ring_count;
-  cv::Rect box;
-};
-
+// The detector's buffers, kept between frames (src/vision/landing_workspace.hpp).
+struct LandingWorkspace;
 }  // namespace firetrack::vision::detail
 
 namespace firetrack::vision {
@@ -170,6 +145,10 @@ struct PatchColour {
 class LandingPointDetector {
  public:
   explicit LandingPointDetector(const LandingDetectorParams& params = {});
+  // A copy has the same parameters and buffers of its own.
+  LandingPointDetector(const LandingPointDetector& other);
+  LandingPointDetector& operator=(const LandingPointDetector& other);
+  ~LandingPointDetector();
 
   // frame: CV_8UC3 (BGR); a grey frame works without the colour term.
   // nozzle_px: where the jet enters the image, from the camera's mounting.
@@ -179,21 +158,7 @@ class LandingPointDetector {
 
  private:
   LandingDetectorParams params_;
-  cv::Mat grey_;
-  cv::Mat reduced_;
-  cv::Mat binary_;
-  cv::Mat labels_;
-  cv::Mat stats_;
-  cv::Mat centroids_;
-  GreyStatistics statistics_;
-  std::vector<PatchColour> trace_colours_;
-  std::vector<double> water_width_px_;  // per trace step
-  std::vector<double> jet_peak_grey_;   // per trace step: the grey at M_i
-  std::vector<double> water_ground_;    // per trace step: the local ground's grey
-  std::vector<double> band_values_;
-  std::vector<double> band_sorted_;
-  detail::WalkBuffers walk_;
-  detail::SplashBuffers splash_;
+  std::unique_ptr<detail::LandingWorkspace> workspace_;
 };
 
 }  // namespace firetrack::vision
