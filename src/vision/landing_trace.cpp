@@ -10,8 +10,6 @@ namespace {
 
 // Values within this of the maximum belong to a flat top's run.
 constexpr double kRunTolerance = 6.0;
-// M_i's window holds at most this many samples.
-constexpr int kMaxWindowSamples = 64;
 
 }  // namespace
 
@@ -82,7 +80,7 @@ TracePoint maximum_grey_point(const cv::Mat& grey, const TracePlan& plan, int sc
   const int centre = static_cast<int>(std::lround(previous_cross));
   const int low = std::max(0, centre - plan.half_window);
   const int high = std::min(plan.cross_size - 1, centre + plan.half_window);
-  const int count = std::min(kMaxWindowSamples, high - low + 1);
+  const int count = high - low + 1;
   // Sized for the frame before the trace; this only guards a plan wider
   // than that.
   if (window_grey.size() < static_cast<std::size_t>(count)) {

@@ -51,7 +51,7 @@ double termination_t1(const PatchColour& later, const PatchColour& earlier);
 
 // The trace's record and scratch, kept between frames.
 struct TraceBuffers {
-  std::vector<double> window_grey;     // M_i's window
+  std::vector<double> window_grey;     // M_i's window, 2 half widths + 1 (sized per frame size)
   std::vector<PatchColour> colours;    // per step: eq 10's patch at M_i
   std::vector<double> water_width_px;  // per step: the water's width across the band
   std::vector<double> peak_grey;       // per step: the grey at M_i

@@ -39,7 +39,7 @@ void LandingWorkspace::prepare(const LandingDetectorParams& params, cv::Size fra
 
   // The trace: at most one step per row or column, its band and window
   // across.
-  trace.window_grey.resize(64);
+  trace.window_grey.resize(static_cast<std::size_t>(2 * scales.half_window + 1));
   const auto trace_capacity = static_cast<std::size_t>(
       std::max({frame_size.width, frame_size.height, 2 * scales.band_half_width + 1}));
   for (std::vector<double>* buffer : {&trace.water_width_px, &trace.peak_grey, &trace.ground_grey,

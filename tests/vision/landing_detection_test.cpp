@@ -248,6 +248,41 @@ TEST(LandingDetection, ACopyDetectsAsItsOriginal) {
   EXPECT_EQ(detection.points, from_lenient.points);
 }
 
+// The trace's first window is ± window_half_width_px_at_720p about the
+// nozzle pixel, scaled with the rows: at 1080p and the configuration's
+// largest value (30) that is ± 45 px, 91 samples. A jet 40 px from the
+// nozzle pixel is inside it on either side. The window was once cut at 64
+// samples, which dropped its right side: a jet to the right of the nozzle
+// pixel went unseen.
+TEST(LandingDetection, TheTraceWindowIsAsWideAsConfiguredAt1080p) {
+  LandingDetectorParams params;
+  params.window_half_width_px_at_720p = 30;
+  LandingPointDetector detector(params);
+  VisibleScene scene;
+  scene.size = {1920, 1080};
+  scene.jet.nozzle_px = {900.0, 1079.0};
+  scene.jet.landing_px = {980.0, 480.0};
+  scene.jet.width_px = 9.0;
+  scene.jet.splash_radius_px = 30.0;
+  scene.imaging.noise_sigma = 2.0;
+  for (const std::uint64_t seed : {21, 22, 23, 24, 25}) {
+    VisibleFrameTruth truth;
+    const cv::Mat frame = synthetic::render_visible_frame(scene, 0, seed, &truth);
+    for (const double nozzle_offset_px : {-40.0, 40.0}) {
+      JetDetection detection;
+      detector.detect(frame, scene.jet.nozzle_px + cv::Point2d(nozzle_offset_px, 0.0), detection);
+      EXPECT_TRUE(detection.found)
+          << "nozzle pixel " << nozzle_offset_px << " px off the jet, seed " << seed << ", status "
+          << static_cast<int>(detection.status);
+      if (!detection.found) continue;
+      // The trace starts on the jet, not at the nozzle pixel.
+      EXPECT_NEAR(detection.points.front().x, scene.jet.nozzle_px.x, 3.0) << nozzle_offset_px;
+      EXPECT_LE(cv::norm(detection.landing_px - truth.landing_px), 0.01 * frame.rows)
+          << nozzle_offset_px;
+    }
+  }
+}
+
 // The splash's radius search sums rings 0 to 3 for the centre; where its
 // reach was shorter (a frame a few rows high, or a small
 // max_splash_radius_px_at_720p) it read past its ring buffers. Found by the
