@@ -85,7 +85,7 @@ LandingStatus status_without_landing(const detail::SplashChoice& choice,
 
 }  // namespace
 
-LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params)
+LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params, cv::Size frame_size)
     : params_(params), workspace_(std::make_unique<detail::LandingWorkspace>()) {
   params_.reduction = std::clamp(params_.reduction, 1, 4);
   params_.along_average_px = std::max(1, params_.along_average_px | 1);
@@ -94,15 +94,18 @@ LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params)
   // Below 0.5 a splash that fails a check would be reported.
   params_.min_confidence = std::clamp(params_.min_confidence, 0.5, 1.0);
   params_.max_splash_radius_px_at_720p = std::max(1.0, params_.max_splash_radius_px_at_720p);
+  if (!frame_size.empty()) workspace_->prepare(params_, frame_size);
 }
 
 LandingPointDetector::LandingPointDetector(const LandingPointDetector& other)
-    : params_(other.params_), workspace_(std::make_unique<detail::LandingWorkspace>()) {}
+    : LandingPointDetector(other.params_, other.workspace_->scales.frame_size) {}
 
 LandingPointDetector& LandingPointDetector::operator=(const LandingPointDetector& other) {
   if (this != &other) {
     params_ = other.params_;
     workspace_ = std::make_unique<detail::LandingWorkspace>();
+    const cv::Size frame_size = other.workspace_->scales.frame_size;
+    if (!frame_size.empty()) workspace_->prepare(params_, frame_size);
   }
   return *this;
 }

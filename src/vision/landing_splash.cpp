@@ -127,7 +127,7 @@ cv::Point2d plain_centroid(const MapView& view, cv::Point2d centre, double radiu
 double faded_radius(const MapView& view, cv::Point2d centre, cv::Point2d direction,
                     const SplashSettings& settings, SplashBuffers& buffers, bool& at_limit) {
   const int reach = static_cast<int>(std::ceil(kRadiusSearchFactor * settings.max_radius_px));
-  const std::size_t rings = std::max(static_cast<std::size_t>(reach) + 1, kCentreRings);
+  const std::size_t rings = splash_ring_count(settings.max_radius_px);
   buffers.ring_sum.assign(rings, 0.0);
   buffers.ring_count.assign(rings, 0.0);
   const cv::Rect box = box_about(centre, reach, view.box);
@@ -210,6 +210,11 @@ cv::Point2d stream_free_centroid(const MapView& view, const JetPath& path, cv::P
 }
 
 }  // namespace
+
+std::size_t splash_ring_count(double max_radius_px) {
+  const int reach = static_cast<int>(std::ceil(kRadiusSearchFactor * max_radius_px));
+  return std::max(static_cast<std::size_t>(reach) + 1, kCentreRings);
+}
 
 void walk_path(const cv::Mat& frame, const cv::Mat& grey, const JetPath& path, double start_a,
                const WalkSettings& settings, WalkBuffers& buffers, WalkResult& result) {

@@ -88,6 +88,10 @@ void list_splash_candidates(const WalkResult& walk, const WalkBuffers& walk_buff
                             const SplashSettings& settings, std::size_t max_candidates,
                             SplashBuffers& buffers);
 
+// The rings the splash's radius search sums over (SplashBuffers::ring_sum),
+// for a largest splash of max_radius_px.
+std::size_t splash_ring_count(double max_radius_px);
+
 struct SplashFinding {
   bool located = false;
   cv::Point2d centre_px;

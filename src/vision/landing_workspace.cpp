@@ -65,6 +65,8 @@ void LandingWorkspace::prepare(const LandingDetectorParams& params, cv::Size fra
       2 * (std::ceil(2.0 * params.max_splash_radius_px_at_720p * scales.rows_scale) + 1) + 2);
   splash.map.reserve(map_side * map_side);
   splash.samples.reserve((map_side / 3 + 1) * (map_side / 3 + 1));
+  splash.ring_sum.reserve(splash_ring_count(scales.max_splash_radius_px));
+  splash.ring_count.reserve(splash_ring_count(scales.max_splash_radius_px));
 }
 
 }  // namespace firetrack::vision::detail

@@ -1,8 +1,8 @@
 #pragma once
 // The landing detector's workspace: every buffer its stages use, kept
-// between frames and sized once for a frame size (by the first frame of a
-// size), so that a steady stream of frames allocates nothing of the
-// detector's own.
+// between frames and sized once for a frame size (at construction where
+// the frame size is given, else by the first frame of a size), so that a
+// steady stream of frames allocates nothing of the detector's own.
 // Internal to the landing detector.
 
 #include <cstddef>

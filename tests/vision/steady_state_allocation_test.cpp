@@ -102,5 +102,24 @@ TEST_F(SteadyStateAllocation, LandingDetectionAllocatesOnlyInsideOpenCvOnceWarm)
   EXPECT_TRUE(detection.found);
 }
 
+// Given the frame size at construction, as the controller gives the
+// camera's, the detector sizes its buffers there: its first frame
+// allocates only inside OpenCV and for the caller's new point list.
+TEST_F(SteadyStateAllocation, LandingDetectorSizedAtConstructionAllocatesNoBufferInItsFirstFrame) {
+  synthetic::VisibleScene scene;
+  scene.jet.nozzle_px = {600.0, 719.0};
+  scene.jet.landing_px = {660.0, 320.0};
+  scene.imaging.noise_sigma = 3.0;
+  const cv::Mat frame = synthetic::render_visible_frame(scene, 0, 1);
+  LandingPointDetector detector(LandingDetectorParams{}, frame.size());
+  JetDetection detection;
+  const long before = g_allocations.load();
+  detector.detect(frame, scene.jet.nozzle_px, detection);
+  const long allocations = g_allocations.load() - before;
+  RecordProperty("allocations_in_first_frame", std::to_string(allocations));
+  EXPECT_LE(allocations, kOpenCvAllocationsPerFrame + 1);
+  EXPECT_TRUE(detection.found);
+}
+
 }  // namespace
 }  // namespace firetrack::vision

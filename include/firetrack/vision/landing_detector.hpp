@@ -144,7 +144,10 @@ struct PatchColour {
 
 class LandingPointDetector {
  public:
-  explicit LandingPointDetector(const LandingDetectorParams& params = {});
+  // frame_size: the frames' size where it is known (the camera's), so that
+  // the buffers are sized here; without it, and for frames of another size,
+  // the first frame of a size sizes them.
+  explicit LandingPointDetector(const LandingDetectorParams& params = {}, cv::Size frame_size = {});
   // A copy has the same parameters and buffers of its own.
   LandingPointDetector(const LandingPointDetector& other);
   LandingPointDetector& operator=(const LandingPointDetector& other);
