@@ -119,9 +119,12 @@ int sample_band(const cv::Mat& grey, const TracePlan& plan, int scan, int centre
                 std::vector<double>& band_grey) {
   const int band_low = std::max(0, centre - plan.band_half_width);
   const int band_high = std::min(plan.cross_size - 1, centre + plan.band_half_width);
-  band_grey.clear();
+  // Reserved for the widest band: no allocation, and no capacity test per
+  // sample.
+  band_grey.resize(static_cast<std::size_t>(band_high - band_low + 1));
+  double* const values = band_grey.data();
   for (int c = band_low; c <= band_high; ++c) {
-    band_grey.push_back(grey.at<std::uint8_t>(to_image(plan.by_rows, scan, c)));
+    values[c - band_low] = grey.at<std::uint8_t>(to_image(plan.by_rows, scan, c));
   }
   return band_low;
 }
