@@ -31,6 +31,7 @@ target_include_directories(firetrack_test_clocks INTERFACE ${PROJECT_SOURCE_DIR}
                                                            ${PROJECT_SOURCE_DIR}/include)
 
 add_subdirectory(common)
+add_subdirectory(config)
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)

@@ -1,7 +1,10 @@
 #include "firetrack/config/toml_reader.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace firetrack::config {
@@ -11,6 +14,26 @@ struct TomlDocument::State {
   toml::table root;
   bool parsed = false;
   std::vector<ConfigIssue> issues;
+};
+
+struct TableReader::Impl {
+  Impl(const toml::table* table, std::string path, TomlDocument::State* document)
+      : table(table), path(std::move(path)), document(document) {}
+
+  const toml::node* take(std::string_view key);
+  std::string key_path(std::string_view key) const;
+  int line() const;
+  int line_of(std::string_view key) const;
+  void report_at(int line, std::string_view key, std::string message);
+  void report(std::string_view key, std::string message);
+  TableReader child(const toml::table* table, std::string path) const {
+    return TableReader(std::make_unique<Impl>(table, std::move(path), document));
+  }
+
+  const toml::table* table;
+  std::string path;
+  TomlDocument::State* document;
+  std::set<std::string, std::less<>> read_keys;
 };
 
 namespace {
@@ -39,27 +62,11 @@ std::string_view type_name(const toml::node& node) {
   return "nothing";
 }
 
-std::string format_number(double value) {
-  std::ostringstream text;
-  text.precision(12);
-  text << value;
-  return text.str();
-}
+std::string format_number(double value) { return NumberRange::format(value); }
 
 int line_of_node(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
 
 }  // namespace
-
-bool NumberRange::contains(double value) const {
-  const bool above_min = min_exclusive ? value > min : value >= min;
-  const bool below_max = max_exclusive ? value < max : value <= max;
-  return above_min && below_max;
-}
-
-std::string NumberRange::describe() const {
-  return std::string(min_exclusive ? "greater than " : "at least ") + format_number(min) +
-         (max_exclusive ? " and less than " : " and at most ") + format_number(max);
-}
 
 TomlDocument::TomlDocument(std::unique_ptr<State> state) : state_(std::move(state)) {}
 TomlDocument::TomlDocument(TomlDocument&&) noexcept = default;
@@ -93,7 +100,9 @@ TomlDocument TomlDocument::load(const std::filesystem::path& path) {
   return parse(contents.str(), path.string());
 }
 
-TableReader TomlDocument::root() { return TableReader(&state_->root, "", state_.get()); }
+TableReader TomlDocument::root() {
+  return TableReader(std::make_unique<TableReader::Impl>(&state_->root, "", state_.get()));
+}
 bool TomlDocument::parsed() const { return state_->parsed; }
 const std::vector<ConfigIssue>& TomlDocument::issues() const { return state_->issues; }
 
@@ -101,61 +110,167 @@ void TomlDocument::throw_if_issues() const {
   if (!state_->issues.empty()) throw ConfigError(state_->issues);
 }
 
-TableReader::TableReader(const toml::table* table, std::string path, TomlDocument::State* document)
-    : table_(table), path_(std::move(path)), document_(document) {}
+TableReader::TableReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+TableReader::TableReader(TableReader&&) noexcept = default;
+TableReader& TableReader::operator=(TableReader&&) noexcept = default;
+TableReader::~TableReader() = default;
 
-std::string TableReader::key_path(std::string_view key) const {
-  if (path_.empty()) return std::string(key);
-  if (key.empty()) return path_;
-  return path_ + "." + std::string(key);
+std::string TableReader::Impl::key_path(std::string_view key) const {
+  if (path.empty()) return std::string(key);
+  if (key.empty()) return path;
+  return path + "." + std::string(key);
 }
 
-int TableReader::line() const {
-  const int table_line = line_of_node(*table_);
+int TableReader::Impl::line() const {
+  const int table_line = line_of_node(*table);
   return table_line > 0 ? table_line : 1;
 }
 
-int TableReader::line_of(std::string_view key) const {
-  if (const toml::node* node = table_->get(key)) {
-    const int node_line = line_of_node(*node);
-    if (node_line > 0) return node_line;
+int TableReader::Impl::line_of(std::string_view key) const {
+  // A dotted key is a key of a table below this one; where any part of it
+  // is missing, the nearest table that exists gives the line.
+  const toml::table* within = table;
+  int nearest_line = line();
+  while (true) {
+    const std::size_t dot = key.find('.');
+    const toml::node* node = within->get(key.substr(0, dot));
+    if (node == nullptr) return nearest_line;
+    if (line_of_node(*node) > 0) nearest_line = line_of_node(*node);
+    if (dot == std::string_view::npos || !node->is_table()) return nearest_line;
+    within = node->as_table();
+    key.remove_prefix(dot + 1);
   }
-  return line();
 }
 
-void TableReader::report_at(int line, std::string_view key, std::string message) {
-  document_->issues.push_back({document_->source_name, line, key_path(key), std::move(message)});
+void TableReader::Impl::report_at(int line, std::string_view key, std::string message) {
+  document->issues.push_back({document->source_name, line, key_path(key), std::move(message)});
 }
 
-void TableReader::report(std::string_view key, std::string message) {
+void TableReader::Impl::report(std::string_view key, std::string message) {
   report_at(key.empty() ? line() : line_of(key), key, std::move(message));
 }
 
-bool TableReader::has(std::string_view key) const { return table_->get(key) != nullptr; }
+const toml::node* TableReader::Impl::take(std::string_view key) {
+  read_keys.emplace(key);
+  return table->get(key);
+}
+
+const std::string& TableReader::path() const { return impl_->path; }
+int TableReader::line() const { return impl_->line(); }
+
+void TableReader::report(std::string_view key, std::string message) {
+  impl_->report(key, std::move(message));
+}
+
+bool TableReader::has(std::string_view key) const { return impl_->table->get(key) != nullptr; }
+
+bool TableReader::has_issue(std::string_view key) const {
+  const std::string path = impl_->key_path(key);
+  for (const ConfigIssue& issue : impl_->document->issues) {
+    if (issue.key.empty()) continue;
+    if (issue.key == path) return true;
+    // A table that was itself wrong or missing covers every key in it.
+    if (path.size() > issue.key.size() && path.compare(0, issue.key.size(), issue.key) == 0 &&
+        path[issue.key.size()] == '.') {
+      return true;
+    }
+  }
+  return false;
+}
 
 void TableReader::reject_retired_key(std::string_view key, std::string why) {
-  if (take(key) != nullptr) report(key, std::move(why));
+  if (impl_->take(key) != nullptr) impl_->report(key, std::move(why));
 }
 
-const toml::node* TableReader::take(std::string_view key) {
-  read_keys_.emplace(key);
-  return table_->get(key);
-}
+namespace {
 
-std::optional<TableReader> TableReader::optional_table(std::string_view key) {
-  const toml::node* node = take(key);
+std::optional<double> read_number(TableReader::Impl& impl, std::string_view key,
+                                  const NumberRange& range) {
+  const toml::node* node = impl.take(key);
   if (node == nullptr) return std::nullopt;
-  if (!node->is_table()) {
-    report(key, "must be a table, not " + std::string(type_name(*node)));
+  if (!node->is_number()) {
+    impl.report(key, "must be a number, not " + std::string(type_name(*node)));
     return std::nullopt;
   }
-  return TableReader(node->as_table(), key_path(key), document_);
+  const double value = node->value<double>().value_or(std::nan(""));
+  if (!std::isfinite(value)) {
+    impl.report(key, "must be a finite number");
+    return std::nullopt;
+  }
+  if (!range.contains(value)) {
+    impl.report(key, "must be " + range.describe() + " (got " + format_number(value) + ")");
+    return std::nullopt;
+  }
+  return value;
+}
+
+}  // namespace
+
+namespace {
+
+std::optional<std::vector<double>> read_numbers(TableReader::Impl& impl, std::string_view key,
+                                                std::size_t exact_size, const NumberRange& range) {
+  const toml::node* node = impl.take(key);
+  if (node == nullptr) return std::nullopt;
+  if (!node->is_array()) {
+    impl.report(key, "must be an array of numbers, not " + std::string(type_name(*node)));
+    return std::nullopt;
+  }
+  const toml::array& array = *node->as_array();
+  if (exact_size != 0 && array.size() != exact_size) {
+    impl.report(key, "must have exactly " + std::to_string(exact_size) + " numbers (got " +
+                         std::to_string(array.size()) + ")");
+    return std::nullopt;
+  }
+  if (array.empty()) {
+    impl.report(key, "must not be empty");
+    return std::nullopt;
+  }
+  std::vector<double> values;
+  values.reserve(array.size());
+  bool all_valid = true;
+  for (std::size_t index = 0; index < array.size(); ++index) {
+    const toml::node& element = *array.get(index);
+    const std::string element_name = "element " + std::to_string(index + 1);
+    const int element_line = line_of_node(element) > 0 ? line_of_node(element) : impl.line_of(key);
+    if (!element.is_number()) {
+      impl.report_at(element_line, key,
+                     element_name + " must be a number, not " + std::string(type_name(element)));
+      all_valid = false;
+      continue;
+    }
+    const double value = element.value<double>().value_or(std::nan(""));
+    if (!std::isfinite(value)) {
+      impl.report_at(element_line, key, element_name + " must be a finite number");
+      all_valid = false;
+    } else if (!range.contains(value)) {
+      impl.report_at(
+          element_line, key,
+          element_name + " must be " + range.describe() + " (got " + format_number(value) + ")");
+      all_valid = false;
+    }
+    values.push_back(value);
+  }
+  if (!all_valid) return std::nullopt;
+  return values;
+}
+
+}  // namespace
+
+std::optional<TableReader> TableReader::optional_table(std::string_view key) {
+  const toml::node* node = impl_->take(key);
+  if (node == nullptr) return std::nullopt;
+  if (!node->is_table()) {
+    impl_->report(key, "must be a table, not " + std::string(type_name(*node)));
+    return std::nullopt;
+  }
+  return impl_->child(node->as_table(), impl_->key_path(key));
 }
 
 std::optional<TableReader> TableReader::required_table(std::string_view key) {
   if (!has(key)) {
-    report_at(line(), key, "required table is missing");
-    read_keys_.emplace(key);
+    impl_->report_at(impl_->line(), key, "required table is missing");
+    impl_->read_keys.emplace(key);
     return std::nullopt;
   }
   return optional_table(key);
@@ -163,124 +278,117 @@ std::optional<TableReader> TableReader::required_table(std::string_view key) {
 
 std::vector<TableReader> TableReader::table_array(std::string_view key) {
   std::vector<TableReader> tables;
-  const toml::node* node = take(key);
+  const toml::node* node = impl_->take(key);
   if (node == nullptr) return tables;
   if (!node->is_array_of_tables()) {
-    report(key, "must be an array of tables ([[" + key_path(key) + "]])");
+    impl_->report(key, "must be an array of tables ([[" + impl_->key_path(key) + "]])");
     return tables;
   }
   const toml::array& array = *node->as_array();
   for (std::size_t index = 0; index < array.size(); ++index) {
-    tables.push_back(TableReader(array.get(index)->as_table(),
-                                 key_path(key) + "[" + std::to_string(index) + "]", document_));
+    tables.push_back(impl_->child(array.get(index)->as_table(),
+                                  impl_->key_path(key) + "[" + std::to_string(index) + "]"));
   }
   return tables;
 }
 
 std::vector<TableReader> TableReader::table_or_array(std::string_view key) {
-  const toml::node* node = table_->get(key);
+  const toml::node* node = impl_->table->get(key);
   if (node != nullptr && node->is_table()) {
     std::vector<TableReader> one;
     if (std::optional<TableReader> table = optional_table(key)) one.push_back(std::move(*table));
     return one;
   }
   if (node == nullptr || node->is_array_of_tables()) return table_array(key);
-  report(key, "must be a table ([" + key_path(key) + "]) or an array of tables ([[" +
-                  key_path(key) + "]])");
-  take(key);
+  impl_->report(key, "must be a table ([" + impl_->key_path(key) + "]) or an array of tables ([[" +
+                         impl_->key_path(key) + "]])");
+  impl_->take(key);
   return {};
-}
-
-std::optional<double> TableReader::read_number(std::string_view key, const NumberRange& range) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return std::nullopt;
-  if (!node->is_number()) {
-    report(key, "must be a number, not " + std::string(type_name(*node)));
-    return std::nullopt;
-  }
-  const double value = node->value<double>().value_or(std::nan(""));
-  if (!std::isfinite(value)) {
-    report(key, "must be a finite number");
-    return std::nullopt;
-  }
-  if (!range.contains(value)) {
-    report(key, "must be " + range.describe() + " (got " + format_number(value) + ")");
-    return std::nullopt;
-  }
-  return value;
 }
 
 double TableReader::required_number(std::string_view key, const NumberRange& range) {
   if (!has(key)) {
-    report_at(line(), key, "required key is missing");
-    read_keys_.emplace(key);
+    impl_->report_at(impl_->line(), key, "required key is missing");
+    impl_->read_keys.emplace(key);
     return range.min;
   }
-  return read_number(key, range).value_or(range.min);
+  return read_number(*impl_, key, range).value_or(range.min);
 }
 
 double TableReader::number_or(std::string_view key, double default_value,
                               const NumberRange& range) {
-  return read_number(key, range).value_or(default_value);
+  return read_number(*impl_, key, range).value_or(default_value);
 }
 
 std::optional<double> TableReader::optional_number(std::string_view key, const NumberRange& range) {
-  return read_number(key, range);
+  return read_number(*impl_, key, range);
 }
 
-long long TableReader::integer_or(std::string_view key, long long default_value, long long min,
-                                  long long max) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return default_value;
+std::optional<long long> TableReader::optional_integer(std::string_view key, long long min,
+                                                       long long max) {
+  const toml::node* node = impl_->take(key);
+  if (node == nullptr) return std::nullopt;
   if (!node->is_integer()) {
-    report(key, "must be a whole number, not " + std::string(type_name(*node)));
-    return default_value;
+    impl_->report(key, "must be a whole number, not " + std::string(type_name(*node)));
+    return std::nullopt;
   }
-  const long long value = node->value<long long>().value_or(default_value);
+  const long long value = node->value<long long>().value_or(min);
   if (value < min || value > max) {
-    report(key, "must be at least " + std::to_string(min) + " and at most " + std::to_string(max) +
-                    " (got " + std::to_string(value) + ")");
-    return default_value;
+    impl_->report(key, "must be at least " + std::to_string(min) + " and at most " +
+                           std::to_string(max) + " (got " + std::to_string(value) + ")");
+    return std::nullopt;
   }
   return value;
 }
 
+long long TableReader::integer_or(std::string_view key, long long default_value, long long min,
+                                  long long max) {
+  return optional_integer(key, min, max).value_or(default_value);
+}
+
 long long TableReader::required_integer(std::string_view key, long long min, long long max) {
   if (!has(key)) {
-    report_at(line(), key, "required key is missing");
-    read_keys_.emplace(key);
+    impl_->report_at(impl_->line(), key, "required key is missing");
+    impl_->read_keys.emplace(key);
     return min;
   }
   return integer_or(key, min, min, max);
 }
 
-bool TableReader::boolean_or(std::string_view key, bool default_value) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return default_value;
+std::optional<bool> TableReader::optional_boolean(std::string_view key) {
+  const toml::node* node = impl_->take(key);
+  if (node == nullptr) return std::nullopt;
   if (!node->is_boolean()) {
-    report(key, "must be true or false, not " + std::string(type_name(*node)));
-    return default_value;
+    impl_->report(key, "must be true or false, not " + std::string(type_name(*node)));
+    return std::nullopt;
   }
-  return node->value<bool>().value_or(default_value);
+  return node->value<bool>();
+}
+
+bool TableReader::boolean_or(std::string_view key, bool default_value) {
+  return optional_boolean(key).value_or(default_value);
+}
+
+std::optional<std::string> TableReader::optional_string(std::string_view key) {
+  const toml::node* node = impl_->take(key);
+  if (node == nullptr) return std::nullopt;
+  if (!node->is_string()) {
+    impl_->report(key, "must be a string, not " + std::string(type_name(*node)));
+    return std::nullopt;
+  }
+  return node->value<std::string>();
 }
 
 std::string TableReader::string_or(std::string_view key, std::string default_value) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return default_value;
-  if (!node->is_string()) {
-    report(key, "must be a string, not " + std::string(type_name(*node)));
-    return default_value;
-  }
-  return node->value<std::string>().value_or(default_value);
+  return optional_string(key).value_or(std::move(default_value));
 }
 
-std::vector<std::string> TableReader::strings_or(std::string_view key,
-                                                 std::vector<std::string> default_value) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return default_value;
+std::optional<std::vector<std::string>> TableReader::optional_strings(std::string_view key) {
+  const toml::node* node = impl_->take(key);
+  if (node == nullptr) return std::nullopt;
   if (!node->is_array()) {
-    report(key, "must be an array of strings, not " + std::string(type_name(*node)));
-    return default_value;
+    impl_->report(key, "must be an array of strings, not " + std::string(type_name(*node)));
+    return std::nullopt;
   }
   std::vector<std::string> values;
   bool all_valid = true;
@@ -288,22 +396,29 @@ std::vector<std::string> TableReader::strings_or(std::string_view key,
   for (std::size_t index = 0; index < array.size(); ++index) {
     const toml::node& element = *array.get(index);
     if (!element.is_string()) {
-      const int element_line = line_of_node(element) > 0 ? line_of_node(element) : line_of(key);
-      report_at(element_line, key,
-                "element " + std::to_string(index + 1) + " must be a string, not " +
-                    std::string(type_name(element)));
+      const int element_line =
+          line_of_node(element) > 0 ? line_of_node(element) : impl_->line_of(key);
+      impl_->report_at(element_line, key,
+                       "element " + std::to_string(index + 1) + " must be a string, not " +
+                           std::string(type_name(element)));
       all_valid = false;
       continue;
     }
     values.push_back(element.value<std::string>().value_or(std::string()));
   }
-  return all_valid ? values : default_value;
+  if (!all_valid) return std::nullopt;
+  return values;
+}
+
+std::vector<std::string> TableReader::strings_or(std::string_view key,
+                                                 std::vector<std::string> default_value) {
+  return optional_strings(key).value_or(std::move(default_value));
 }
 
 std::string TableReader::required_string(std::string_view key) {
   if (!has(key)) {
-    report_at(line(), key, "required key is missing");
-    read_keys_.emplace(key);
+    impl_->report_at(impl_->line(), key, "required key is missing");
+    impl_->read_keys.emplace(key);
     return {};
   }
   return string_or(key, {});
@@ -321,80 +436,38 @@ std::string TableReader::choice_or(std::string_view key, std::string default_val
   for (const std::string& candidate : allowed) {
     choices += (choices.empty() ? "\"" : ", \"") + candidate + "\"";
   }
-  report(key, "must be one of " + choices + " (got \"" + value + "\")");
+  impl_->report(key, "must be one of " + choices + " (got \"" + value + "\")");
   return default_value;
-}
-
-std::optional<std::vector<double>> TableReader::read_numbers(std::string_view key,
-                                                             std::size_t exact_size,
-                                                             const NumberRange& range) {
-  const toml::node* node = take(key);
-  if (node == nullptr) return std::nullopt;
-  if (!node->is_array()) {
-    report(key, "must be an array of numbers, not " + std::string(type_name(*node)));
-    return std::nullopt;
-  }
-  const toml::array& array = *node->as_array();
-  if (exact_size != 0 && array.size() != exact_size) {
-    report(key, "must have exactly " + std::to_string(exact_size) + " numbers (got " +
-                    std::to_string(array.size()) + ")");
-    return std::nullopt;
-  }
-  if (array.empty()) {
-    report(key, "must not be empty");
-    return std::nullopt;
-  }
-  std::vector<double> values;
-  values.reserve(array.size());
-  bool all_valid = true;
-  for (std::size_t index = 0; index < array.size(); ++index) {
-    const toml::node& element = *array.get(index);
-    const std::string element_name = "element " + std::to_string(index + 1);
-    const int element_line = line_of_node(element) > 0 ? line_of_node(element) : line_of(key);
-    if (!element.is_number()) {
-      report_at(element_line, key,
-                element_name + " must be a number, not " + std::string(type_name(element)));
-      all_valid = false;
-      continue;
-    }
-    const double value = element.value<double>().value_or(std::nan(""));
-    if (!std::isfinite(value)) {
-      report_at(element_line, key, element_name + " must be a finite number");
-      all_valid = false;
-    } else if (!range.contains(value)) {
-      report_at(
-          element_line, key,
-          element_name + " must be " + range.describe() + " (got " + format_number(value) + ")");
-      all_valid = false;
-    }
-    values.push_back(value);
-  }
-  if (!all_valid) return std::nullopt;
-  return values;
 }
 
 std::vector<double> TableReader::required_numbers(std::string_view key, std::size_t exact_size,
                                                   const NumberRange& range) {
   if (!has(key)) {
-    report_at(line(), key, "required key is missing");
-    read_keys_.emplace(key);
+    impl_->report_at(impl_->line(), key, "required key is missing");
+    impl_->read_keys.emplace(key);
     return {};
   }
-  return read_numbers(key, exact_size, range).value_or(std::vector<double>{});
+  return read_numbers(*impl_, key, exact_size, range).value_or(std::vector<double>{});
+}
+
+std::optional<std::vector<double>> TableReader::optional_numbers(std::string_view key,
+                                                                 std::size_t exact_size,
+                                                                 const NumberRange& range) {
+  return read_numbers(*impl_, key, exact_size, range);
 }
 
 std::vector<double> TableReader::numbers_or(std::string_view key, std::vector<double> default_value,
                                             std::size_t exact_size, const NumberRange& range) {
-  return read_numbers(key, exact_size, range).value_or(std::move(default_value));
+  return read_numbers(*impl_, key, exact_size, range).value_or(std::move(default_value));
 }
 
 void TableReader::reject_unknown_keys() {
-  for (auto&& [key, node] : *table_) {
-    if (read_keys_.contains(key.str())) continue;
+  for (auto&& [key, node] : *impl_->table) {
+    if (impl_->read_keys.contains(key.str())) continue;
     const int key_line = key.source().begin.line > 0 ? static_cast<int>(key.source().begin.line)
                                                      : line_of_node(node);
-    report_at(key_line > 0 ? key_line : line(), key.str(),
-              node.is_table() ? "unknown table" : "unknown key");
+    impl_->report_at(key_line > 0 ? key_line : impl_->line(), key.str(),
+                     node.is_table() ? "unknown table" : "unknown key");
   }
 }
 

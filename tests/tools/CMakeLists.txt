@@ -34,13 +34,14 @@ firetrack_add_test(firetrack_shots_tool_tests SOURCES shots_cli_test.cpp
 add_dependencies(firetrack_shots_tool_tests firetrack-calibrate)
 
 firetrack_add_test(firetrack_install_tool_tests SOURCES install_cli_test.cpp
-                   LIBRARIES firetrack_test_support firetrack_app nlohmann_json::nlohmann_json)
+                   LIBRARIES firetrack_test_support firetrack_app nlohmann_json::nlohmann_json
+                             tomlplusplus::tomlplusplus)
 add_dependencies(firetrack_install_tool_tests firetrack-calibrate)
 
 firetrack_add_test(firetrack_intrinsics_tool_tests SOURCES intrinsics_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_synthetic_chessboard opencv_imgcodecs
                              firetrack_app
-                             nlohmann_json::nlohmann_json)
+                             nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 add_dependencies(firetrack_intrinsics_tool_tests firetrack-calibrate)
 
 # The live view in headless Chromium (Debian's chromium and chromium-driver),

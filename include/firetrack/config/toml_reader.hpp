@@ -2,34 +2,20 @@
 // Reads a TOML document against the schema its caller spells out key by
 // key: every value is checked for type, range and finiteness as it is read,
 // every key left unread is reported as unknown, and every problem is kept
-// (not just the first) so that one run lists all of them.
-
-#include <toml++/toml.h>
+// (not just the first) so that one run lists all of them. toml++ stays in
+// the .cpp: a header that names a TableReader does not pull it in.
 
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "firetrack/config/config_error.hpp"
+#include "firetrack/config/number_range.hpp"
 
 namespace firetrack::config {
-
-// Allowed values for a number; bounds inclusive unless said otherwise.
-struct NumberRange {
-  double min;
-  double max;
-  bool min_exclusive = false;
-  bool max_exclusive = false;
-
-  static NumberRange positive(double max) { return {0.0, max, true, false}; }
-  static NumberRange between(double min, double max) { return {min, max}; }
-  bool contains(double value) const;
-  std::string describe() const;
-};
 
 class TableReader;
 
@@ -60,6 +46,10 @@ class TomlDocument {
 
 class TableReader {
  public:
+  TableReader(TableReader&&) noexcept;
+  TableReader& operator=(TableReader&&) noexcept;
+  ~TableReader();
+
   // The sub-table at key. A missing required table is an issue; a missing
   // optional one yields nullopt.
   std::optional<TableReader> required_table(std::string_view key);
@@ -71,6 +61,15 @@ class TableReader {
   std::vector<TableReader> table_or_array(std::string_view key);
 
   bool has(std::string_view key) const;
+
+  // A key's value where it is present and right; nullopt where it is absent
+  // (nothing recorded) or wrong (the problem recorded).
+  std::optional<long long> optional_integer(std::string_view key, long long min, long long max);
+  std::optional<bool> optional_boolean(std::string_view key);
+  std::optional<std::string> optional_string(std::string_view key);
+  std::optional<std::vector<double>> optional_numbers(std::string_view key, std::size_t exact_size,
+                                                      const NumberRange& range);
+  std::optional<std::vector<std::string>> optional_strings(std::string_view key);
 
   // Numbers: integers are accepted where a real number is asked for.
   // On any problem an issue is recorded and the fallback returned, so that
@@ -99,8 +98,13 @@ class TableReader {
                                  std::size_t exact_size, const NumberRange& range);
 
   // Records an issue at this table's key (or the table itself where key is
-  // empty): for rules that span several keys.
+  // empty): for rules that span several keys. A dotted key ("scan.gain")
+  // names a key of a table below this one, and its line.
   void report(std::string_view key, std::string message);
+
+  // Whether a problem has been recorded at this table's key already, or at
+  // a table that holds it.
+  bool has_issue(std::string_view key) const;
 
   // A key that used to mean something: where the file still has it, it is
   // reported with `why` (what replaced it), and not again as unknown.
@@ -109,25 +113,17 @@ class TableReader {
   // Reports every key of this table that nobody read. Call once, last.
   void reject_unknown_keys();
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const;
   int line() const;
+
+  // Defined in the .cpp: the toml++ table, the keys read so far.
+  struct Impl;
 
  private:
   friend class TomlDocument;
-  TableReader(const toml::table* table, std::string path, TomlDocument::State* document);
+  explicit TableReader(std::unique_ptr<Impl> impl);
 
-  const toml::node* take(std::string_view key);
-  std::string key_path(std::string_view key) const;
-  int line_of(std::string_view key) const;
-  void report_at(int line, std::string_view key, std::string message);
-  std::optional<double> read_number(std::string_view key, const NumberRange& range);
-  std::optional<std::vector<double>> read_numbers(std::string_view key, std::size_t exact_size,
-                                                  const NumberRange& range);
-
-  const toml::table* table_;
-  std::string path_;
-  TomlDocument::State* document_;
-  std::set<std::string, std::less<>> read_keys_;
+  std::unique_ptr<Impl> impl_;
 };
 
 // Reads a whole document: `read_root(TableReader&)` reads the root table's

@@ -1,0 +1,1 @@
+firetrack_add_test(config_keys_reader_test SOURCES read_keys_test.cpp LIBRARIES firetrack_config)
