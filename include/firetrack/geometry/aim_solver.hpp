@@ -18,7 +18,7 @@ struct AimLimits {
   double joint1_min_deg = -180.0;
   double joint1_max_deg = 180.0;
   double joint2_min_deg = 0.0;
-  double joint2_max_deg = 90.0;
+  double joint2_max_deg = 120.0;
 };
 
 enum class AimFailure {

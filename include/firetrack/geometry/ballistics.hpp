@@ -22,7 +22,8 @@ struct JetParameters {
   double nozzle_velocity_coefficient = 0.97;  // exit speed over Bernoulli's ideal
   // Quadratic drag: deceleration = drag_per_m * |v - wind| * (v - wind). An
   // effective figure for a jet breaking into drops; fitted, not derived.
-  double drag_per_m = 0.0;
+  // The default is the configuration's ([jet] drag_per_m).
+  double drag_per_m = 0.012;
   Eigen::Vector2d wind_mps = Eigen::Vector2d::Zero();
   double gravity_mps2 = kStandardGravityMps2;
   double water_density_kg_per_m3 = kWaterDensityKgPerM3;
