@@ -1,5 +1,6 @@
 # Configuration and wiring: builds the other layers' objects from config.
-add_library(firetrack_app aim_map_store.cpp config.cpp control_section.cpp devices_section.cpp vision_config.cpp
+add_library(firetrack_app aim_map_store.cpp config.cpp config_reference.cpp control_section.cpp devices_section.cpp
+                          geometry_section.cpp vision_section.cpp
                           daemon/daemon_section.cpp)
 target_include_directories(firetrack_app PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_app PUBLIC firetrack_common firetrack_geometry firetrack_config firetrack_vision firetrack_control

@@ -26,5 +26,5 @@ add_library(firetrack_control STATIC
 )
 target_include_directories(firetrack_control PUBLIC ${PROJECT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(firetrack_control PUBLIC firetrack_geometry firetrack_vision
+target_link_libraries(firetrack_control PUBLIC firetrack_geometry firetrack_vision firetrack_config_keys
                                         PRIVATE firetrack_warnings)

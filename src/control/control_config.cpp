@@ -1,38 +1,279 @@
 #include "firetrack/control/control_config.hpp"
 
-#include <cmath>
-#include <sstream>
-
 namespace firetrack::control {
 namespace {
 
-class Checker {
- public:
-  void positive(const char* key, double value) {
-    if (!(value > 0.0) || !std::isfinite(value)) add(key, value, "must be positive");
+using config::Keys;
+using config::NumberRange;
+
+// Bounds that catch a unit slip (milliseconds for seconds, a percentage for
+// a share) while leaving any real installation room.
+const NumberRange kSeconds = NumberRange::between(0.0, 600.0);
+const NumberRange kPositiveSeconds = NumberRange::positive(600.0);
+const NumberRange kShortTime = NumberRange::positive(10.0);
+const NumberRange kSpeed = NumberRange::positive(360.0);
+const NumberRange kAzimuth = NumberRange::between(-720.0, 720.0);
+
+Keys<ControlConfig> root_keys() {
+  return {config::number("frame_rate_hz", &ControlConfig::frame_rate_hz,
+                         NumberRange::positive(1000.0), "frames/s",
+                         "the camera's frame rate: scan speeds and timeouts follow from it")};
+}
+
+Keys<InputWiring> input_keys() {
+  return {config::boolean("active_high", &InputWiring::active_high,
+                          "the electrical level that means asserted is high"),
+          config::number("debounce_s", &InputWiring::debounce_s, NumberRange::between(0.0, 10.0),
+                         "s", "how long a change must last before it counts")};
+}
+
+Keys<ControlConfig> output_keys() {
+  return {
+      config::boolean("valve_active_high", &ControlConfig::valve_active_high,
+                      "a high level opens the valve"),
+      config::boolean("pump_active_high", &ControlConfig::pump_active_high,
+                      "a high level runs the pump"),
+      config::boolean("relays_active_high", &ControlConfig::relays_active_high,
+                      "a high level closes the fire-confirmed and spraying relays"),
+      config::boolean("fault_relay_active_high", &ControlConfig::fault_relay_active_high,
+                      "a high level closes the fault relay (active low: energised while healthy)"),
+  };
+}
+
+Keys<ScanConfig> scan_keys() {
+  return {
+      config::number("azimuth_min_deg", &ScanConfig::azimuth_min_deg, kAzimuth, "deg",
+                     "start of the azimuth sector to sweep (joint 1)"),
+      config::number("azimuth_max_deg", &ScanConfig::azimuth_max_deg, kAzimuth, "deg",
+                     "end of the azimuth sector to sweep (joint 1)"),
+      config::number("ring_overlap_fraction", &ScanConfig::ring_overlap_fraction,
+                     NumberRange::between(0.0, 0.5), "",
+                     "share of the camera's vertical field by which neighbouring rings overlap"),
+      config::integer("frames_in_view", &ScanConfig::frames_in_view, 1, 1000, "frames",
+                      "every ground point stays in view this long as the camera sweeps past"),
+      config::number("max_speed_dps", &ScanConfig::max_speed_dps, kSpeed, "deg/s",
+                     "top sweep speed"),
+      config::number("min_range_m", &ScanConfig::min_range_m, NumberRange::between(0.0, 500.0), "m",
+                     "nearest ground range to cover (0: down to the point below the robot)"),
+  };
+}
+
+Keys<LocateConfig> locate_keys() {
+  return {
+      config::integer("max_confirm_frames", &LocateConfig::max_confirm_frames, 1, 1000, "frames",
+                      "frames to confirm a candidate once stopped on it"),
+      config::choice("choice", &LocateConfig::choice,
+                     {{"largest_first", FireChoice::largest_first},
+                      {"nearest_first", FireChoice::nearest_first}},
+                     "which fire first when several burn"),
+      config::number("ignore_radius_m", &LocateConfig::ignore_radius_m,
+                     NumberRange::between(0.0, 50.0), "m",
+                     "a candidate this close to one rejected before does not stop the scan"),
+      config::number("retry_rejected_after_s", &LocateConfig::retry_rejected_after_s, kSeconds, "s",
+                     "a rejected candidate is tried again after this long"),
+  };
+}
+
+Keys<CompensateConfig> compensate_keys() {
+  return {
+      config::number("move_speed_dps", &CompensateConfig::move_speed_dps, kSpeed, "deg/s",
+                     "speed of the move to the compensated aim"),
+      config::number("on_target_tolerance_deg", &CompensateConfig::on_target_tolerance_deg,
+                     NumberRange::positive(5.0), "deg",
+                     "both axes within this of their targets count as on aim"),
+      config::boolean("use_pump", &CompensateConfig::use_pump, "run the pump with the valve"),
+      config::number("flow_confirm_timeout_s", &CompensateConfig::flow_confirm_timeout_s,
+                     kPositiveSeconds, "s",
+                     "the flow switch must confirm water this long after the valve opens"),
+  };
+}
+
+Keys<TrackConfig> track_keys() {
+  return {
+      config::number("gain", &TrackConfig::gain, NumberRange::positive(1.0), "",
+                     "share of the landing error corrected per step"),
+      config::number("flight_time_factor", &TrackConfig::flight_time_factor,
+                     NumberRange::between(1.0, 10.0), "",
+                     "after an aim change, wait the predicted time of flight times this"),
+      config::number("settle_margin_s", &TrackConfig::settle_margin_s, kSeconds, "s",
+                     "and this much more before the landing point counts as settled"),
+      config::integer("landing_samples", &TrackConfig::landing_samples, 1, 100, "",
+                      "settled landing points per correction"),
+      config::number("max_landing_spread_m", &TrackConfig::max_landing_spread_m,
+                     NumberRange::positive(50.0), "m", "the spread those points may show"),
+      config::number("landing_gate_m", &TrackConfig::landing_gate_m, NumberRange::positive(100.0),
+                     "m",
+                     "a landing point this far from where the jet model expects it is a false "
+                     "detection"),
+      config::number("deadband_m", &TrackConfig::deadband_m, NumberRange::between(0.0, 10.0), "m",
+                     "no correction below this error"),
+      config::boolean("follow_drift", &TrackConfig::follow_drift,
+                      "follow a steady drift of the water (pressure or wind changing)"),
+      config::number("max_drift_mps", &TrackConfig::max_drift_mps, NumberRange::between(0.0, 10.0),
+                     "m/s", "the fastest drift followed"),
+      config::number("min_drift_mps", &TrackConfig::min_drift_mps, NumberRange::between(0.0, 10.0),
+                     "m/s", "a slower drift is noise"),
+      config::number("drift_max_aim_change_deg", &TrackConfig::drift_max_aim_change_deg,
+                     NumberRange::positive(10.0), "deg",
+                     "windows fitted for the drift lie within this of each other's aim"),
+      config::number("max_step_deg", &TrackConfig::max_step_deg, NumberRange::positive(30.0), "deg",
+                     "largest correction per step"),
+      config::number("max_total_correction_deg", &TrackConfig::max_total_correction_deg,
+                     NumberRange::between(0.0, 45.0), "deg",
+                     "largest correction in total from the first aim"),
+      config::number("correction_speed_dps", &TrackConfig::correction_speed_dps, kSpeed, "deg/s",
+                     "speed of a correction move"),
+      config::number("ir_check_period_s", &TrackConfig::ir_check_period_s, kPositiveSeconds, "s",
+                     "period of the IR checks of the fire while spraying"),
+      config::integer("ir_check_frames", &TrackConfig::ir_check_frames, 1, 100, "frames",
+                      "frames per IR check"),
+      config::integer("absent_checks_to_soak", &TrackConfig::absent_checks_to_soak, 1, 100, "",
+                      "the flame absent on this many checks in a row: soak"),
+      config::number("open_loop_check_after_s", &TrackConfig::open_loop_check_after_s,
+                     kPositiveSeconds, "s",
+                     "aiming open loop with the fire out of view, turn the camera to it after "
+                     "this long"),
+      config::number("fire_match_radius_m", &TrackConfig::fire_match_radius_m,
+                     NumberRange::positive(50.0), "m",
+                     "a flame this close to the fire being sprayed is that fire"),
+  };
+}
+
+Keys<SoakConfig> soak_keys() {
+  return {config::number("soak_s", &SoakConfig::soak_s, kSeconds, "s",
+                         "keep spraying this long after the flame is gone"),
+          config::number("verify_s", &SoakConfig::verify_s, kPositiveSeconds, "s",
+                         "then watch the fire for this long")};
+}
+
+Keys<AimMapConfig> aim_map_keys() {
+  return {
+      config::boolean("enabled", &AimMapConfig::enabled, "learn and use the site's aim map"),
+      config::number("azimuth_bin_deg", &AimMapConfig::azimuth_bin_deg,
+                     NumberRange::positive(180.0), "deg", "bin width in ground azimuth"),
+      config::number("range_bin_m", &AimMapConfig::range_bin_m, NumberRange::positive(100.0), "m",
+                     "bin width in ground range"),
+      config::number("max_correction_deg", &AimMapConfig::max_correction_deg,
+                     NumberRange::between(0.0, 10.0), "deg",
+                     "the map never moves the first shot further than this from the model"),
+      config::integer("min_samples", &AimMapConfig::min_samples, 1, 1000, "",
+                      "a bin is used once this many shots taught it"),
+      config::integer("max_weight_samples", &AimMapConfig::max_weight_samples, 1, 1000, "",
+                      "the running mean's weight never falls below 1 / this"),
+      config::retired<AimMapConfig>("learn_within_m",
+                                    "no longer used: every settled shot teaches the map, wherever "
+                                    "it landed (docs/aim-map.md); remove the key"),
+  };
+}
+
+Keys<TestShotsConfig> test_shots_keys() {
+  const NumberRange any_angle = NumberRange::between(-360.0, 360.0);
+  return {
+      config::boolean("enabled", &TestShotsConfig::enabled,
+                      "the sequence may be fired (firetrackd --test-shots, BMS command 5)"),
+      config::numbers("azimuths_deg", &TestShotsConfig::azimuths_deg, 0, any_angle, "deg",
+                      "joint 1 commands, within [robot]'s limits"),
+      config::numbers("elevations_deg", &TestShotsConfig::elevations_deg, 0, any_angle, "deg",
+                      "joint 2 commands, every one at each azimuth, within [robot]'s limits"),
+      config::number("spray_s", &TestShotsConfig::spray_s, kPositiveSeconds, "s",
+                     "the valve open this long per shot"),
+      config::retired<TestShotsConfig>(
+          "max_spray_s",
+          "replaced by spray_s: the valve now stays open for spray_s per shot, and the shot "
+          "records the landing point settled by then"),
+      config::number("pause_s", &TestShotsConfig::pause_s, kSeconds, "s",
+                     "the valve closed between shots"),
+  };
+}
+
+Keys<FaultConfig> fault_keys() {
+  return {
+      config::number("camera_stall_s", &FaultConfig::camera_stall_s, kShortTime, "s",
+                     "no usable frame for this long is a camera stall"),
+      config::number("filter_leave_s", &FaultConfig::filter_leave_s, kShortTime, "s",
+                     "a filter move must leave its end position within this"),
+      config::number("filter_travel_s", &FaultConfig::filter_travel_s, kShortTime, "s",
+                     "and arrive within this"),
+      config::number("filter_settle_s", &FaultConfig::filter_settle_s,
+                     NumberRange::between(0.0, 10.0), "s",
+                     "frames are trusted this long after the filter arrived"),
+      config::number("flow_loss_s", &FaultConfig::flow_loss_s, kShortTime, "s",
+                     "while the valve is open the flow switch may drop for at most this long"),
+      config::number("fail_operational_max_s", &FaultConfig::fail_operational_max_s,
+                     kPositiveSeconds, "s", "kept water (keep_water) stays on at most this long"),
+  };
+}
+
+const std::vector<std::pair<std::string, SafeState>>& safe_state_names() {
+  static const std::vector<std::pair<std::string, SafeState>> names = {
+      {"stop", SafeState::stop},
+      {"stop_and_disable", SafeState::stop_and_disable},
+      {"keep_water", SafeState::keep_water}};
+  return names;
+}
+
+std::string_view name(SafeState safe_state) {
+  for (const auto& [text, named] : safe_state_names()) {
+    if (named == safe_state) return text;
   }
-  void non_negative(const char* key, double value) {
-    if (!(value >= 0.0) || !std::isfinite(value)) add(key, value, "must be zero or more");
+  return "stop";
+}
+
+// One key per fault reason, each naming its safe state; absent: stop.
+Keys<FaultConfig> safe_state_keys() {
+  Keys<FaultConfig> keys;
+  std::vector<std::string> choices;
+  for (const auto& named : safe_state_names()) choices.push_back(named.first);
+  for (std::size_t index = 0; index < kTransitionReasonCount; ++index) {
+    const auto fault = static_cast<TransitionReason>(index);
+    if (!is_fault_reason(fault)) continue;
+    keys.push_back(config::choice<FaultConfig>(
+        std::string(name(fault)),
+        [fault](const FaultConfig& faults) -> std::optional<std::string> {
+          const auto found = faults.safe_state.find(fault);
+          return std::string(
+              name(found == faults.safe_state.end() ? SafeState::stop : found->second));
+        },
+        [fault](FaultConfig& faults, const std::string& text) {
+          for (const auto& [choice, safe_state] : safe_state_names()) {
+            if (choice == text) faults.safe_state[fault] = safe_state;
+          }
+        },
+        choices, "the safe state after this fault"));
   }
-  void at_least(const char* key, double value, double minimum) {
-    if (!(value >= minimum)) {
-      std::ostringstream rule;
-      rule << "must be at least " << minimum;
-      add(key, value, rule.str());
+  return keys;
+}
+
+Keys<IncidentConfig> incident_keys() {
+  return {
+      config::choice("on_alarm_cleared", &IncidentConfig::on_alarm_cleared,
+                     {{"stop", AlarmClearedAction::stop}, {"finish", AlarmClearedAction::finish}},
+                     "the alarm clearing: water off at once, or the fire being sprayed put out "
+                     "first"),
+      config::choice(
+          "after_fires_out", &IncidentConfig::after_fires_out,
+          {{"keep_scanning", AfterFiresOut::keep_scanning}, {"idle", AfterFiresOut::idle}},
+          "after the last fire is out: scan on while the alarm lasts, or idle once a "
+          "full scan finds none"),
+  };
+}
+
+// The faults whose water may be kept, for the message that refuses others.
+std::string fail_operational_faults() {
+  std::vector<std::string> names;
+  for (std::size_t index = 0; index < kTransitionReasonCount; ++index) {
+    const auto fault = static_cast<TransitionReason>(index);
+    if (is_fault_reason(fault) && fail_operational_allowed(fault)) {
+      names.emplace_back(name(fault));
     }
   }
-  void fraction(const char* key, double value) {
-    if (!(value > 0.0 && value <= 1.0)) add(key, value, "must be in (0, 1]");
+  std::string text;
+  for (std::size_t index = 0; index < names.size(); ++index) {
+    if (index > 0) text += index + 1 == names.size() ? " and " : ", ";
+    text += names[index];
   }
-  std::vector<std::string> problems;
-
- private:
-  void add(const char* key, double value, const std::string& rule) {
-    std::ostringstream line;
-    line << key << " = " << value << ": " << rule;
-    problems.push_back(line.str());
-  }
-};
+  return text;
+}
 
 }  // namespace
 
@@ -59,65 +300,67 @@ SafeState safe_state_for(const FaultConfig& faults, TransitionReason fault) {
   return found->second;
 }
 
-std::vector<std::string> validate(const ControlConfig& config) {
-  Checker check;
-  check.positive("frame_rate_hz", config.frame_rate_hz);
-  for (const auto& [key, wiring] : {std::pair{"fire_alarm.debounce_s", config.fire_alarm},
-                                    std::pair{"estop.debounce_s", config.estop},
-                                    std::pair{"water_flow.debounce_s", config.water_flow}}) {
-    check.non_negative(key, wiring.debounce_s);
-  }
+const config::Tables<ControlConfig>& control_tables() {
+  static const config::Tables<ControlConfig> tables = [] {
+    const std::string doc = "docs/configuration.md";
+    const auto whole = [](const ControlConfig& control) -> const ControlConfig& { return control; };
+    const auto faults = [](const ControlConfig& control) -> const FaultConfig& {
+      return control.faults;
+    };
+    return config::Tables<ControlConfig>{
+        config::table<ControlConfig>("", doc, root_keys(), whole),
+        config::table<ControlConfig>("fire_alarm", doc, input_keys(), &ControlConfig::fire_alarm),
+        config::table<ControlConfig>("estop", doc, input_keys(), &ControlConfig::estop),
+        config::table<ControlConfig>("water_flow", doc, input_keys(), &ControlConfig::water_flow),
+        config::table<ControlConfig>("outputs", doc, output_keys(), whole),
+        config::table<ControlConfig>("scan", doc, scan_keys(), &ControlConfig::scan),
+        config::table<ControlConfig>("locate", doc, locate_keys(), &ControlConfig::locate),
+        config::table<ControlConfig>("compensate", doc, compensate_keys(),
+                                     &ControlConfig::compensate),
+        config::table<ControlConfig>("track", doc, track_keys(), &ControlConfig::track),
+        config::table<ControlConfig>("soak", doc, soak_keys(), &ControlConfig::soak),
+        config::table<ControlConfig>("aim_map", "docs/aim-map.md", aim_map_keys(),
+                                     &ControlConfig::aim_map),
+        config::table<ControlConfig>("test_shots", "docs/commissioning-shots.md", test_shots_keys(),
+                                     &ControlConfig::test_shots),
+        config::table<ControlConfig>("faults", doc, fault_keys(), faults),
+        config::table<ControlConfig>("faults.safe_state", doc, safe_state_keys(), faults),
+        config::table<ControlConfig>("incident", doc, incident_keys(), &ControlConfig::incident),
+    };
+  }();
+  return tables;
+}
+
+std::vector<config::KeyProblem> validate_keys(const ControlConfig& config) {
+  std::vector<config::KeyProblem> problems = config::check_tables(control_tables(), config);
+  const auto add = [&problems](std::string key, std::string message) {
+    problems.push_back({std::move(key), std::move(message)});
+  };
   if (!(config.scan.azimuth_max_deg > config.scan.azimuth_min_deg)) {
-    check.problems.push_back("scan.azimuth_max_deg must be above scan.azimuth_min_deg");
+    add("scan.azimuth_max_deg", "must be greater than scan.azimuth_min_deg");
   }
-  check.non_negative("scan.ring_overlap_fraction", config.scan.ring_overlap_fraction);
-  check.at_least("scan.frames_in_view", config.scan.frames_in_view, 1);
-  check.positive("scan.max_speed_dps", config.scan.max_speed_dps);
-  check.non_negative("scan.min_range_m", config.scan.min_range_m);
-  check.at_least("locate.max_confirm_frames", config.locate.max_confirm_frames,
-                 config.tracker.window_frames);
-  check.non_negative("locate.ignore_radius_m", config.locate.ignore_radius_m);
-  check.positive("compensate.move_speed_dps", config.compensate.move_speed_dps);
-  check.positive("compensate.on_target_tolerance_deg", config.compensate.on_target_tolerance_deg);
-  check.positive("compensate.flow_confirm_timeout_s", config.compensate.flow_confirm_timeout_s);
-  check.fraction("track.gain", config.track.gain);
-  check.at_least("track.flight_time_factor", config.track.flight_time_factor, 1.0);
-  check.non_negative("track.settle_margin_s", config.track.settle_margin_s);
-  check.at_least("track.landing_samples", config.track.landing_samples, 1);
-  check.positive("track.max_landing_spread_m", config.track.max_landing_spread_m);
-  check.positive("track.landing_gate_m", config.track.landing_gate_m);
-  check.non_negative("track.deadband_m", config.track.deadband_m);
-  check.non_negative("track.max_drift_mps", config.track.max_drift_mps);
-  check.positive("track.max_step_deg", config.track.max_step_deg);
-  check.non_negative("track.max_total_correction_deg", config.track.max_total_correction_deg);
-  check.positive("track.correction_speed_dps", config.track.correction_speed_dps);
-  check.positive("track.ir_check_period_s", config.track.ir_check_period_s);
-  check.at_least("track.ir_check_frames", config.track.ir_check_frames, 1);
-  check.at_least("track.absent_checks_to_soak", config.track.absent_checks_to_soak, 1);
-  check.positive("track.fire_match_radius_m", config.track.fire_match_radius_m);
-  check.positive("track.open_loop_check_after_s", config.track.open_loop_check_after_s);
-  check.non_negative("soak.soak_s", config.soak.soak_s);
-  check.positive("soak.verify_s", config.soak.verify_s);
-  check.positive("faults.camera_stall_s", config.faults.camera_stall_s);
-  check.positive("faults.filter_leave_s", config.faults.filter_leave_s);
-  check.positive("faults.filter_travel_s", config.faults.filter_travel_s);
-  check.non_negative("faults.filter_settle_s", config.faults.filter_settle_s);
-  check.positive("faults.flow_loss_s", config.faults.flow_loss_s);
-  check.positive("faults.fail_operational_max_s", config.faults.fail_operational_max_s);
+  if (config.locate.max_confirm_frames < config.tracker.window_frames) {
+    add("locate.max_confirm_frames",
+        "must be at least the flame tracker's window ([vision.tracker] window_frames = " +
+            std::to_string(config.tracker.window_frames) + ")");
+  }
   for (const auto& [fault, safe_state] : config.faults.safe_state) {
     const std::string key = "faults.safe_state." + std::string(name(fault));
     if (!is_fault_reason(fault)) {
-      check.problems.push_back(key + ": not a fault");
+      add(key, "not a fault");
     } else if (safe_state == SafeState::keep_water && !fail_operational_allowed(fault)) {
-      check.problems.push_back(key +
-                               " = \"keep_water\": not allowed for this fault (the water "
-                               "cannot be trusted to go where it was aimed, or must stop)");
+      add(key, "\"keep_water\" is not allowed for this fault: only " + fail_operational_faults() +
+                   " may keep the water on");
     }
   }
   if (const std::string tracker = vision::validate(config.tracker); !tracker.empty()) {
-    check.problems.push_back("tracker: " + tracker);
+    add("tracker", tracker);
   }
-  return check.problems;
+  return problems;
+}
+
+std::vector<std::string> validate(const ControlConfig& config) {
+  return config::as_lines(validate_keys(config));
 }
 
 }  // namespace firetrack::control

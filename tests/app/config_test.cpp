@@ -394,8 +394,9 @@ TEST(ControlConfig, RulesAcrossKeysAreChecked) {
 azimuth_min_deg = 90.0
 azimuth_max_deg = 10.0
 )");
-  EXPECT_THAT(message,
-              HasSubstr("control: scan.azimuth_max_deg must be above scan.azimuth_min_deg"));
+  // A rule across keys names the key and its line, like any other problem.
+  EXPECT_THAT(message, HasSubstr("site.toml:20: control.scan.azimuth_max_deg: must be greater "
+                                 "than scan.azimuth_min_deg"));
 }
 
 TEST(ControlConfig, TooFewConfirmFramesForTheTrackerWindowIsRefused) {

@@ -12,6 +12,7 @@
 
 #include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/cycle_stats.hpp"
+#include "firetrack/app/daemon/daemon_section.hpp"
 #include "firetrack/app/daemon/incident_event_feed.hpp"
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/records/event_reader.hpp"
@@ -217,7 +218,7 @@ TEST(DaemonConfig, KeysAreReadAndCheckedWithTheirLines) {
   config::TomlDocument document = config::TomlDocument::parse(
       "[daemon]\nrealtime_priority = 120\nlog_level = \"loud\"\n", "d.toml");
   auto table = document.root().required_table("daemon");
-  read_daemon_config(*table, ".");
+  read_daemon_section(*table, ".");
   ASSERT_EQ(document.issues().size(), 2u);
   EXPECT_EQ(document.issues()[0].to_string().rfind("d.toml:2: daemon.realtime_priority", 0), 0u);
   EXPECT_EQ(document.issues()[1].to_string().rfind("d.toml:3: daemon.log_level", 0), 0u);

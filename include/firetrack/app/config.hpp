@@ -1,7 +1,8 @@
 #pragma once
 // firetrack's configuration: what the controller believes about its robot,
-// camera, compensation and jet. Loaded from TOML (config/firetrack.toml
-// documents every key) and validated completely before anything uses it.
+// camera, compensation and jet. Loaded from TOML (docs/configuration.md
+// lists every key; config/firetrack.toml is the example) and validated
+// completely before anything uses it.
 
 #include <filesystem>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "firetrack/app/liveview/liveview_config.hpp"
 #include "firetrack/app/records/records_config.hpp"
 #include "firetrack/app/vision_config.hpp"
+#include "firetrack/config/config_keys.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
@@ -30,7 +32,8 @@ struct FiretrackConfig {
   geometry::RobotGeometry robot;
   geometry::AimLimits limits;
   geometry::CameraIntrinsics camera;
-  std::vector<double> compensation_breakpoints_deg;
+  std::vector<double> compensation_breakpoints_deg =
+      geometry::ElevationCompensation::default_breakpoints_deg();
   std::vector<double> compensation_slopes;
   geometry::JetParameters jet;
   VisionConfig vision;             // optional [vision] section
@@ -49,6 +52,19 @@ struct FiretrackConfig {
 // line and key.
 FiretrackConfig load_config(const std::filesystem::path& path);
 FiretrackConfig parse_config(std::string_view toml_text, std::string source_name);
+
+// The rules across keys and sections, each at its key from the document's
+// root ("control.scan.azimuth_max_deg"): the geometry's, the vision's, the
+// control layer's (control::validate_keys), the devices', and those that
+// span sections (test-shot aims within the joints' limits, the V4L2 camera
+// delivering the calibrated image size).
+std::vector<config::KeyProblem> validate(const FiretrackConfig& config);
+
+// Every table of the configuration file with its keys: type, range,
+// default, unit and doc, and the doc file that lists them. What the
+// reader reads; docs/configuration.md is its Markdown form
+// (firetrack-calibrate config-keys prints it).
+std::vector<config::SectionInfo> config_sections();
 
 // The geometry objects a validated configuration describes.
 struct GeometryModel {

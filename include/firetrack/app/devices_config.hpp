@@ -9,7 +9,6 @@
 #include <string>
 #include <string_view>
 
-#include "firetrack/config/toml_reader.hpp"
 #include "firetrack/drivers/cia402/cia402_config.hpp"
 #include "firetrack/drivers/gpio/gpio_config.hpp"
 #include "firetrack/drivers/modbus/modbus_config.hpp"
@@ -72,9 +71,5 @@ struct DevicesConfig {
            axes == AxesBackend::sim;
   }
 };
-
-// Reads the [devices] table; `config_folder` anchors relative paths.
-// Every problem is recorded in the table's document.
-DevicesConfig read_devices(config::TableReader& table, const std::filesystem::path& config_folder);
 
 }  // namespace firetrack::app

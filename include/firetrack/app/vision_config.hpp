@@ -2,7 +2,6 @@
 // The [vision] section of the configuration: the detectors' thresholds, all
 // optional, each defaulting to the value docs/vision.md explains.
 
-#include "firetrack/config/toml_reader.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/flame_tracker.hpp"
 #include "firetrack/vision/landing_detector.hpp"
@@ -14,7 +13,5 @@ struct VisionConfig {
   vision::FlameTrackerParams tracker;
   vision::LandingDetectorParams jet;
 };
-
-void read_vision(config::TableReader& table, VisionConfig& vision);
 
 }  // namespace firetrack::app

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "firetrack/config/config_keys.hpp"
 #include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/flame_tracker.hpp"
@@ -219,7 +220,17 @@ struct ControlConfig {
   vision::LandingDetectorParams jet;
 };
 
-// Every problem, one per line; empty when the configuration is usable.
+// The [control] tables (paths below [control]) and each key's descriptor:
+// range, unit, doc; the defaults are the initialisers above. The config
+// file's reader reads by them, and validate() checks by them.
+const config::Tables<ControlConfig>& control_tables();
+
+// Every problem with a configuration, each at its key below [control]:
+// values outside their ranges (for a configuration built in code; the
+// reader has refused those already), then the rules across keys. Empty
+// when the configuration is usable.
+std::vector<config::KeyProblem> validate_keys(const ControlConfig& config);
+// The same as "key: message" lines.
 std::vector<std::string> validate(const ControlConfig& config);
 
 }  // namespace firetrack::control

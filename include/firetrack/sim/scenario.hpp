@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "firetrack/config/config_keys.hpp"
+
 namespace firetrack::sim {
 
 struct ScenarioRobot {
@@ -124,5 +126,12 @@ struct Scenario {
 // key: unknown keys and tables, wrong types, values out of range.
 Scenario load_scenario(const std::filesystem::path& path);
 Scenario parse_scenario(std::string_view toml_text, std::string source_name);
+
+// The plain tables of a scenario file ([robot], [camera], [water] and each
+// [[fire]]) with their keys, ranges and defaults, from the descriptors the
+// reader reads them by (docs/simulator.md lists them). The root's keys and
+// [alarm], [[distractor]] and [[fault]] are read by hand: which keys apply
+// depends on the kind, and their times on the ones before.
+std::vector<config::SectionInfo> scenario_sections();
 
 }  // namespace firetrack::sim

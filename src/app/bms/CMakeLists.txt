@@ -4,7 +4,7 @@
 find_package(Threads REQUIRED)
 add_library(firetrack_bms STATIC
   bms_commands.cpp
-  bms_config.cpp
+  bms_section.cpp
   bms_server.cpp
   frame_buffer.cpp
   ipv4_network.cpp

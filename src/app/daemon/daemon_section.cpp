@@ -1,29 +1,40 @@
-#include "firetrack/app/daemon/daemon_config.hpp"
+#include "firetrack/app/daemon/daemon_section.hpp"
+
+#include "firetrack/config/read_keys.hpp"
 
 namespace firetrack::app {
 
-DaemonConfig read_daemon_config(config::TableReader& table,
-                                const std::filesystem::path& config_folder) {
+const config::Tables<DaemonConfig>& daemon_tables() {
   using config::NumberRange;
+  static const config::Tables<DaemonConfig> tables{{
+      "",
+      "docs/daemon.md",
+      {
+          config::integer("realtime_priority", &DaemonConfig::realtime_priority, 0, 99, "",
+                          "SCHED_FIFO priority of the control thread; 0: normal scheduling"),
+          config::boolean("lock_memory", &DaemonConfig::lock_memory,
+                          "mlockall, so that no page fault delays a cycle"),
+          config::number("cycle_budget_ms", &DaemonConfig::cycle_budget_ms,
+                         NumberRange::between(0.0, 10000.0), "ms",
+                         "a cycle whose own work takes longer is an overrun; 0: one frame period"),
+          config::choice("log_level", &DaemonConfig::log_level,
+                         {"debug", "info", "warning", "error"}, "the least severe level logged"),
+          config::number("log_repeat_window_s", &DaemonConfig::log_repeat_window_s,
+                         NumberRange::between(0.0, 3600.0), "s",
+                         "the same message again within this window is counted, not printed"),
+          config::path("aim_map_file", &DaemonConfig::aim_map_file,
+                       "where the learned aim map is kept"),
+          config::path("test_shots_directory", &DaemonConfig::test_shots_directory,
+                       "where each test-shot sequence's shots file is written"),
+      },
+  }};
+  return tables;
+}
+
+DaemonConfig read_daemon_section(config::TableReader& table,
+                                 const std::filesystem::path& config_folder) {
   DaemonConfig daemon;
-  daemon.realtime_priority =
-      static_cast<int>(table.integer_or("realtime_priority", daemon.realtime_priority, 0, 99));
-  daemon.lock_memory = table.boolean_or("lock_memory", daemon.lock_memory);
-  daemon.cycle_budget_ms = table.number_or("cycle_budget_ms", daemon.cycle_budget_ms,
-                                           NumberRange::between(0.0, 10000.0));
-  daemon.log_level =
-      table.choice_or("log_level", daemon.log_level, {"debug", "info", "warning", "error"});
-  daemon.log_repeat_window_s = table.number_or("log_repeat_window_s", daemon.log_repeat_window_s,
-                                               NumberRange::between(0.0, 3600.0));
-  if (table.has("aim_map_file")) {
-    const std::filesystem::path file = table.required_string("aim_map_file");
-    daemon.aim_map_file = file.is_absolute() ? file : config_folder / file;
-  }
-  if (table.has("test_shots_directory")) {
-    const std::filesystem::path folder = table.required_string("test_shots_directory");
-    daemon.test_shots_directory = folder.is_absolute() ? folder : config_folder / folder;
-  }
-  table.reject_unknown_keys();
+  config::read_section(table, daemon_tables(), daemon, config_folder);
   return daemon;
 }
 

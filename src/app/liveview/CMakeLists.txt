@@ -3,7 +3,7 @@
 # view itself is an observer of the daemon's loop with threads of its own:
 # an encoder fed by a one-slot mailbox, and cpp-httplib's server.
 find_package(Threads REQUIRED)
-add_library(firetrack_liveview_config STATIC liveview_config.cpp)
+add_library(firetrack_liveview_config STATIC liveview_section.cpp)
 target_include_directories(firetrack_liveview_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_liveview_config PUBLIC firetrack_config PRIVATE firetrack_warnings)
 

@@ -11,7 +11,7 @@ add_library(firetrack_records STATIC
   incident_log.cpp
   posix_record_files.cpp
   record_names.cpp
-  records_config.cpp
+  records_section.cpp
   snapshot_writer.cpp
   space_keeper.cpp
   status_board.cpp

@@ -9,6 +9,7 @@ add_library(firetrack_driver_cia402 STATIC
   canopen_frames.cpp
   cia402_axis.cpp
   cia402_config.cpp
+  cia402_section.cpp
   drive_setup.cpp
   emergency_codes.cpp
   power_state.cpp

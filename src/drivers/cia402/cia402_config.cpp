@@ -10,12 +10,8 @@ namespace firetrack::drivers {
 namespace {
 
 using config::NumberRange;
-using config::TableReader;
 
-struct Problem {
-  std::string key;
-  std::string message;
-};
+using Problem = config::KeyProblem;
 
 std::string number_text(double value) {
   std::string text = std::to_string(value);
@@ -35,10 +31,10 @@ void check_counts(std::vector<Problem>& problems, const char* key, double value_
   }
 }
 
-std::vector<Problem> problems_of(const Cia402AxisConfig& config) {
-  std::vector<Problem> problems;
+void check_rules(const Cia402AxisConfig& config, std::vector<Problem>& problems) {
   const double cpd = config.counts_per_deg;
-  if (!(cpd > 0.0)) return problems;  // reported by the reader already
+  if (config.interface.empty()) problems.push_back({"interface", "must name a CAN interface"});
+  if (!(cpd > 0.0)) return;  // out of its range, and reported as such
   check_counts(problems, "max_speed_dps", config.max_speed_dps, cpd, "0x6081");
   check_counts(problems, "acceleration_dps2", config.acceleration_dps2, cpd, "0x6083");
   check_counts(problems, "deceleration_dps2", config.deceleration_dps2, cpd, "0x6084");
@@ -60,78 +56,73 @@ std::vector<Problem> problems_of(const Cia402AxisConfig& config) {
   if (config.tpdo_inhibit_time_ms >= config.tpdo_event_timer_ms) {
     problems.push_back({"tpdo_inhibit_time_ms", "must be shorter than tpdo_event_timer_ms"});
   }
-  return problems;
-}
-
-int read_int(TableReader& table, std::string_view key, int current, int min, int max) {
-  return static_cast<int>(table.integer_or(key, current, min, max));
 }
 
 }  // namespace
 
-Cia402AxisConfig read_cia402_axis_config(TableReader& table) {
-  Cia402AxisConfig config;
-  config.interface = table.required_string("interface");
-  config.node_id = static_cast<int>(table.required_integer("node_id", 1, 127));
-  config.counts_per_deg = table.required_number("counts_per_deg", NumberRange::positive(1e9));
-  config.max_speed_dps =
-      table.number_or("max_speed_dps", config.max_speed_dps, NumberRange::positive(3600.0));
-  config.acceleration_dps2 =
-      table.number_or("acceleration_dps2", config.acceleration_dps2, NumberRange::positive(1e6));
-  // Deceleration defaults to the acceleration, quick stop to twice that.
-  config.deceleration_dps2 =
-      table.number_or("deceleration_dps2", config.acceleration_dps2, NumberRange::positive(1e6));
-  config.quick_stop_deceleration_dps2 = table.number_or(
-      "quick_stop_deceleration_dps2", 2.0 * config.deceleration_dps2, NumberRange::positive(1e6));
-  config.position_tolerance_deg = table.number_or(
-      "position_tolerance_deg", config.position_tolerance_deg, NumberRange::positive(10.0));
-  config.position_window_time_ms =
-      read_int(table, "position_window_time_ms", config.position_window_time_ms, 0, 65535);
-  config.standstill_speed_dps = table.number_or("standstill_speed_dps", config.standstill_speed_dps,
-                                                NumberRange::positive(100.0));
-  config.heartbeat_period_ms =
-      read_int(table, "heartbeat_period_ms", config.heartbeat_period_ms, 10, 10000);
-  config.heartbeat_timeout_factor =
-      table.number_or("heartbeat_timeout_factor", config.heartbeat_timeout_factor,
-                      NumberRange{1.0, 100.0, true, false});
-  config.sdo_timeout_ms = read_int(table, "sdo_timeout_ms", config.sdo_timeout_ms, 10, 10000);
-  config.state_transition_timeout_ms =
-      read_int(table, "state_transition_timeout_ms", config.state_transition_timeout_ms, 50, 60000);
-  config.pdo_mapping =
-      table.choice_or("pdo_mapping", "write", {"write", "preconfigured"}) == "preconfigured"
-          ? PdoMapping::preconfigured
-          : PdoMapping::write;
-  config.tpdo_event_timer_ms =
-      read_int(table, "tpdo_event_timer_ms", config.tpdo_event_timer_ms, 1, 10000);
-  config.tpdo_inhibit_time_ms = table.number_or("tpdo_inhibit_time_ms", config.tpdo_inhibit_time_ms,
-                                                NumberRange::between(0.0, 100.0));
-  config.cycle_period_ms = read_int(table, "cycle_period_ms", config.cycle_period_ms, 1, 1000);
-  for (Problem& problem : problems_of(config)) {
-    table.report(problem.key, std::move(problem.message));
-  }
-  table.reject_unknown_keys();
-  return config;
+const config::Tables<Cia402AxisConfig>& cia402_axis_tables() {
+  using Axis = Cia402AxisConfig;
+  const NumberRange rate = NumberRange::positive(1e6);
+  static const config::Tables<Axis> tables{{
+      "",
+      "docs/hardware-cia402.md",
+      {
+          config::text("interface", &Axis::interface, "SocketCAN interface, e.g. can0").required(),
+          config::integer("node_id", &Axis::node_id, 1, 127, "", "the drive's CANopen node id")
+              .required(),
+          config::number("counts_per_deg", &Axis::counts_per_deg, NumberRange::positive(1e9),
+                         "counts/deg", "encoder counts per degree of the joint (gearbox included)")
+              .required(),
+          config::number("max_speed_dps", &Axis::max_speed_dps, NumberRange::positive(3600.0),
+                         "deg/s", "profile velocity 0x6081; caps move_to and jog speeds"),
+          config::number("acceleration_dps2", &Axis::acceleration_dps2, rate, "deg/s^2",
+                         "profile acceleration 0x6083"),
+          config::number("deceleration_dps2", &Axis::deceleration_dps2, rate, "deg/s^2",
+                         "profile deceleration 0x6084 (halt too); absent: acceleration_dps2"),
+          config::number("quick_stop_deceleration_dps2", &Axis::quick_stop_deceleration_dps2, rate,
+                         "deg/s^2",
+                         "quick stop deceleration 0x6085; absent: twice deceleration_dps2"),
+          config::number("position_tolerance_deg", &Axis::position_tolerance_deg,
+                         NumberRange::positive(10.0), "deg",
+                         "position window 0x6067, and what settled allows"),
+          config::integer("position_window_time_ms", &Axis::position_window_time_ms, 0, 65535, "ms",
+                          "position window time 0x6068"),
+          config::number("standstill_speed_dps", &Axis::standstill_speed_dps,
+                         NumberRange::positive(100.0), "deg/s",
+                         "below this the axis counts as still"),
+          config::integer("heartbeat_period_ms", &Axis::heartbeat_period_ms, 10, 10000, "ms",
+                          "the drive's heartbeat 0x1017"),
+          config::number("heartbeat_timeout_factor", &Axis::heartbeat_timeout_factor,
+                         NumberRange{1.0, 100.0, true, false}, "",
+                         "a heartbeat is missed after the period times this"),
+          config::integer("sdo_timeout_ms", &Axis::sdo_timeout_ms, 10, 10000, "ms",
+                          "an SDO answer's deadline"),
+          config::integer("state_transition_timeout_ms", &Axis::state_transition_timeout_ms, 50,
+                          60000, "ms", "each power transition and handshake half"),
+          config::choice(
+              "pdo_mapping", &Axis::pdo_mapping,
+              {{"write", PdoMapping::write}, {"preconfigured", PdoMapping::preconfigured}},
+              "the driver maps the PDOs at set-up, or checks the drive's own mapping"),
+          config::integer("tpdo_event_timer_ms", &Axis::tpdo_event_timer_ms, 1, 10000, "ms",
+                          "TPDO1 at least this often (0x1800:05)"),
+          config::number("tpdo_inhibit_time_ms", &Axis::tpdo_inhibit_time_ms,
+                         NumberRange::between(0.0, 100.0), "ms",
+                         "TPDO1 at most this often (0x1800:03)"),
+          config::integer("cycle_period_ms", &Axis::cycle_period_ms, 1, 1000, "ms",
+                          "the bus thread's cycle: RPDO1 at least this often"),
+      },
+  }};
+  return tables;
+}
+
+std::vector<config::KeyProblem> validate_keys(const Cia402AxisConfig& config) {
+  std::vector<Problem> problems = config::check_tables(cia402_axis_tables(), config);
+  check_rules(config, problems);
+  return problems;
 }
 
 std::vector<std::string> validate(const Cia402AxisConfig& config) {
-  std::vector<std::string> messages;
-  if (config.interface.empty()) messages.push_back("interface: must name a CAN interface");
-  if (config.node_id < 1 || config.node_id > 127) messages.push_back("node_id: must be 1 to 127");
-  if (!(config.counts_per_deg > 0.0)) messages.push_back("counts_per_deg: must be positive");
-  if (!(config.heartbeat_timeout_factor > 1.0)) {
-    messages.push_back("heartbeat_timeout_factor: must be greater than 1");
-  }
-  if (config.heartbeat_period_ms <= 0 || config.sdo_timeout_ms <= 0 ||
-      config.state_transition_timeout_ms <= 0 || config.cycle_period_ms <= 0 ||
-      config.tpdo_event_timer_ms <= 0) {
-    messages.push_back(
-        "heartbeat_period_ms, sdo_timeout_ms, state_transition_timeout_ms, cycle_period_ms, "
-        "tpdo_event_timer_ms: must be positive");
-  }
-  for (const Problem& problem : problems_of(config)) {
-    messages.push_back(problem.key + ": " + problem.message);
-  }
-  return messages;
+  return config::as_lines(validate_keys(config));
 }
 
 }  // namespace firetrack::drivers

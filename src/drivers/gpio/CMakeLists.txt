@@ -4,7 +4,7 @@ add_library(firetrack_driver_gpio
   line_provider.cpp
   libgpiod_line_provider.cpp
   gpio_config.cpp
-  gpio_config_rules.cpp
+  gpio_section.cpp
   line_health.cpp
   gpio_input.cpp
   gpio_output.cpp

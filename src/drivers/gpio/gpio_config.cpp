@@ -1,13 +1,12 @@
 #include "firetrack/drivers/gpio/gpio_config.hpp"
 
-#include "gpio_config_rules.hpp"
+#include <cmath>
 
 namespace firetrack::drivers {
 
 namespace {
 
 using config::NumberRange;
-using config::TableReader;
 
 // Far more than any GPIO chip has lines: catches a pin number of another
 // numbering scheme (the legacy global sysfs numbers run into the hundreds).
@@ -15,125 +14,281 @@ constexpr long long kMaxLineOffset = 4095;
 constexpr double kMaxTravelS = 30.0;
 const std::vector<std::string> kLevels{"low", "high"};
 
-enum class LineKind { input, output, motor_enable };
+struct RoleLine {
+  std::string_view role;  // the key of its table in [devices.gpio]
+  const GpioLine* line;
+};
 
-void read_address(TableReader& table, const std::string& default_chip, const std::string& parent,
-                  GpioLine& line) {
-  const bool has_chip = table.has("chip");
-  line.address.chip = table.string_or("chip", default_chip);
-  if (line.address.chip.empty()) {
-    table.report("chip", has_chip ? "must not be empty"
-                                  : "required key is missing (give it here, or once as chip in [" +
-                                        parent + "])");
-  }
-  const bool has_name = table.has("line_name");
-  const bool has_offset = table.has("line_offset");
-  const std::string name = table.string_or("line_name", "");
-  // -1 marks an offset that was given wrong (and has been reported).
-  const long long offset = table.integer_or("line_offset", -1, 0, kMaxLineOffset);
-  if (has_name && has_offset) {
-    table.report("line_offset",
-                 "give the line either by name (line_name) or by offset (line_offset), not both");
-  } else if (has_name) {
-    if (name.empty()) table.report("line_name", "must not be empty");
-    line.address.line = name;
-  } else if (has_offset) {
-    if (offset >= 0) line.address.line = static_cast<unsigned int>(offset);
-  } else {
-    table.report("",
-                 "needs line_name (the line's name, as gpioinfo lists it) or line_offset (its "
-                 "number on the chip)");
-  }
+std::vector<RoleLine> role_lines(const GpioConfig& config);
+
+// A line whose chip or name is missing has been reported already and
+// compares equal to every other such line: leave it out of the comparison.
+bool complete(const GpioLine& line) {
+  if (line.address.chip.empty()) return false;
+  const auto* name = std::get_if<std::string>(&line.address.line);
+  return name == nullptr || !name->empty();
 }
 
-LineBias to_bias(const std::string& name) {
-  if (name == "disabled") return LineBias::disabled;
-  if (name == "pull_up") return LineBias::pull_up;
-  if (name == "pull_down") return LineBias::pull_down;
-  return LineBias::as_is;
-}
-
-std::optional<GpioLine> read_line(TableReader& gpio, std::string_view role, LineKind kind,
-                                  const std::string& default_chip, bool required) {
-  std::optional<TableReader> table =
-      required ? gpio.required_table(role) : gpio.optional_table(role);
-  if (!table) return std::nullopt;
-  GpioLine line;
-  read_address(*table, default_chip, gpio.path(), line);
-  switch (kind) {
-    case LineKind::input:
-      line.bias =
-          to_bias(table->choice_or("bias", "as_is", {"as_is", "disabled", "pull_up", "pull_down"}));
-      break;
-    case LineKind::output:
-      line.initial_high = table->choice_or("initial", "low", kLevels) == "high";
-      break;
-    case LineKind::motor_enable:
-      if (table->choice_or("initial", "low", kLevels) == "high") {
-        table->report("initial", "must be \"low\": the filter motor is off until a move");
+void check_shared_lines(const std::vector<RoleLine>& lines,
+                        std::vector<config::KeyProblem>& problems) {
+  for (std::size_t index = 0; index < lines.size(); ++index) {
+    if (!complete(*lines[index].line)) continue;
+    for (std::size_t earlier = 0; earlier < index; ++earlier) {
+      if (!complete(*lines[earlier].line)) continue;
+      if (lines[index].line->address == lines[earlier].line->address) {
+        problems.push_back({std::string(lines[index].role),
+                            "uses the same line as " + std::string(lines[earlier].role) + " (" +
+                                describe(lines[index].line->address) + ")"});
+        break;
       }
-      break;
+    }
   }
-  table->reject_unknown_keys();
-  return line;
 }
 
-GpioLine read_required_line(TableReader& gpio, std::string_view role, LineKind kind,
-                            const std::string& default_chip) {
-  return read_line(gpio, role, kind, default_chip, true).value_or(GpioLine{});
+void check_filter_lines(const GpioConfig& config, std::vector<config::KeyProblem>& problems) {
+  if (config.filter_limit_in.has_value() != config.filter_limit_out.has_value()) {
+    const bool has_in = config.filter_limit_in.has_value();
+    problems.push_back({has_in ? "filter_limit_in" : "filter_limit_out",
+                        std::string("limit switches go at both ends or at neither: ") +
+                            (has_in ? "filter_limit_out" : "filter_limit_in") + " is missing"});
+  }
+  struct FilterLine {
+    std::string_view role;
+    bool present;
+  };
+  const FilterLine filter_lines[] = {
+      {"filter_select", config.filter_select.has_value()},
+      {"filter_direction", config.filter_direction.has_value()},
+      {"filter_enable", config.filter_enable.has_value()},
+      {"filter_limit_in", config.filter_limit_in.has_value()},
+      {"filter_limit_out", config.filter_limit_out.has_value()},
+  };
+  if (!config.filter) {
+    for (const FilterLine& line : filter_lines) {
+      if (!line.present) continue;
+      problems.push_back({std::string(line.role),
+                          "is a filter line, but there is no [filter] table (give one with mode "
+                          "and travel_s, or remove this line)"});
+    }
+    return;
+  }
+  const bool select = config.filter->drive == FilterDrive::select;
+  const std::string mode = select ? "\"select\"" : "\"direction_enable\"";
+  // The first line drives in select mode, the next two in direction_enable.
+  for (std::size_t index = 0; index < 3; ++index) {
+    const FilterLine& line = filter_lines[index];
+    const bool needed = (index == 0) == select;
+    if (line.present && !needed) {
+      problems.push_back({std::string(line.role), "is not used with mode = " + mode});
+    } else if (!line.present && needed) {
+      problems.push_back({"filter", "mode = " + mode + " needs the line " + std::string(line.role) +
+                                        " (a " + std::string(line.role) +
+                                        " table beside this one)"});
+    }
+  }
 }
 
-std::optional<FilterSettings> read_filter(TableReader& gpio) {
-  std::optional<TableReader> table = gpio.optional_table("filter");
-  if (!table) return std::nullopt;
-  FilterSettings filter;
-  filter.drive = table->choice_or("mode", "select", {"select", "direction_enable"}) == "select"
-                     ? FilterDrive::select
-                     : FilterDrive::direction_enable;
-  filter.in_level_high = table->choice_or("in_level", "high", kLevels) == "high";
-  filter.limit_active_high = table->choice_or("limit_active_level", "high", kLevels) == "high";
-  filter.travel_s = table->required_number("travel_s", NumberRange::positive(kMaxTravelS));
-  filter.margin_s =
-      table->number_or("margin_s", filter.margin_s, NumberRange::between(0.0, kMaxTravelS));
-  filter.poll_interval_s = static_cast<double>(table->integer_or("poll_ms", 2, 1, 100)) / 1000.0;
-  table->reject_unknown_keys();
-  return filter;
+config::Key<GpioLine> level_key(std::string key, bool GpioLine::*member, std::string doc) {
+  return config::choice<GpioLine>(
+      std::move(key),
+      [member](const GpioLine& line) -> std::optional<std::string> {
+        return line.*member ? "high" : "low";
+      },
+      [member](GpioLine& line, const std::string& level) { line.*member = level == "high"; },
+      kLevels, std::move(doc));
+}
+
+config::Keys<GpioLine> line_keys(GpioLineKind kind) {
+  config::Keys<GpioLine> keys{
+      config::text<GpioLine>(
+          "chip",
+          [](const GpioLine& line) -> std::optional<std::string> {
+            if (line.address.chip.empty()) return std::nullopt;
+            return line.address.chip;
+          },
+          [](GpioLine& line, const std::string& chip) { line.address.chip = chip; },
+          "the chip of this line; absent: [devices.gpio] chip"),
+      config::text<GpioLine>(
+          "line_name",
+          [](const GpioLine& line) -> std::optional<std::string> {
+            const auto* name = std::get_if<std::string>(&line.address.line);
+            if (name == nullptr || name->empty()) return std::nullopt;
+            return *name;
+          },
+          [](GpioLine& line, const std::string& name) { line.address.line = name; },
+          "the line's name, as gpioinfo lists it"),
+      config::integer<GpioLine>(
+          "line_offset",
+          [](const GpioLine& line) -> std::optional<long long> {
+            const auto* offset = std::get_if<unsigned int>(&line.address.line);
+            if (offset == nullptr) return std::nullopt;
+            return *offset;
+          },
+          [](GpioLine& line, long long offset) {
+            line.address.line = static_cast<unsigned int>(offset);
+          },
+          0, kMaxLineOffset, "", "or its offset on the chip (not a legacy sysfs number)"),
+  };
+  if (kind == GpioLineKind::input) {
+    keys.push_back(config::choice("bias", &GpioLine::bias,
+                                  {{"as_is", LineBias::as_is},
+                                   {"disabled", LineBias::disabled},
+                                   {"pull_up", LineBias::pull_up},
+                                   {"pull_down", LineBias::pull_down}},
+                                  "the line's bias"));
+  } else {
+    keys.push_back(level_key("initial", &GpioLine::initial_high,
+                             kind == GpioLineKind::output
+                                 ? "the level requested at start and driven at shutdown"
+                                 : "must be low: the filter motor is off until a move"));
+  }
+  return keys;
+}
+
+config::Keys<FilterSettings> make_filter_keys() {
+  using Filter = FilterSettings;
+  const auto level = [](std::string key, bool Filter::*member, std::string doc) {
+    return config::choice<Filter>(
+        std::move(key),
+        [member](const Filter& filter) -> std::optional<std::string> {
+          return filter.*member ? "high" : "low";
+        },
+        [member](Filter& filter, const std::string& text) { filter.*member = text == "high"; },
+        kLevels, std::move(doc));
+  };
+  return {
+      config::choice(
+          "mode", &Filter::drive,
+          {{"select", FilterDrive::select}, {"direction_enable", FilterDrive::direction_enable}},
+          "one select line, or a motor's direction and enable lines"),
+      level("in_level", &Filter::in_level_high,
+            "the select level (or direction) that puts the IR filter in"),
+      level("limit_active_level", &Filter::limit_active_high,
+            "the level a limit switch reads at its end position"),
+      config::number("travel_s", &Filter::travel_s, NumberRange::positive(kMaxTravelS), "s",
+                     "how long a move takes")
+          .required(),
+      config::number("margin_s", &Filter::margin_s, NumberRange::between(0.0, kMaxTravelS), "s",
+                     "with limit switches, no confirmation within travel_s + margin_s is a fault"),
+      config::integer<Filter>(
+          "poll_ms",
+          [](const Filter& filter) -> std::optional<long long> {
+            return static_cast<long long>(std::lround(filter.poll_interval_s * 1000.0));
+          },
+          [](Filter& filter, long long ms) {
+            filter.poll_interval_s = static_cast<double>(ms) / 1000.0;
+          },
+          1, 100, "ms", "how often the limit switches are sampled during a move"),
+  };
 }
 
 }  // namespace
 
-GpioConfig read_gpio_config(TableReader& table) {
-  GpioConfig config;
-  const std::string default_chip = table.string_or("chip", "");
-  if (table.has("chip") && default_chip.empty()) table.report("chip", "must not be empty");
-
-  config.fire_alarm = read_required_line(table, "fire_alarm", LineKind::input, default_chip);
-  config.estop = read_required_line(table, "estop", LineKind::input, default_chip);
-  config.water_flow = read_required_line(table, "water_flow", LineKind::input, default_chip);
-  config.valve = read_required_line(table, "valve", LineKind::output, default_chip);
-  config.pump = read_required_line(table, "pump", LineKind::output, default_chip);
-  config.relay_fire_confirmed =
-      read_required_line(table, "relay_fire_confirmed", LineKind::output, default_chip);
-  config.relay_spraying =
-      read_required_line(table, "relay_spraying", LineKind::output, default_chip);
-  config.relay_fault = read_required_line(table, "relay_fault", LineKind::output, default_chip);
-
-  config.filter = read_filter(table);
-  config.filter_select = read_line(table, "filter_select", LineKind::output, default_chip, false);
-  config.filter_direction =
-      read_line(table, "filter_direction", LineKind::output, default_chip, false);
-  config.filter_enable =
-      read_line(table, "filter_enable", LineKind::motor_enable, default_chip, false);
-  config.filter_limit_in =
-      read_line(table, "filter_limit_in", LineKind::input, default_chip, false);
-  config.filter_limit_out =
-      read_line(table, "filter_limit_out", LineKind::input, default_chip, false);
-
-  for (const RuleViolation& problem : cross_key_problems(config)) {
-    table.report(problem.key, problem.message);
+const config::Keys<GpioLine>& gpio_line_keys(GpioLineKind kind) {
+  static const config::Keys<GpioLine> input = line_keys(GpioLineKind::input);
+  static const config::Keys<GpioLine> output = line_keys(GpioLineKind::output);
+  static const config::Keys<GpioLine> motor_enable = line_keys(GpioLineKind::motor_enable);
+  switch (kind) {
+    case GpioLineKind::input:
+      return input;
+    case GpioLineKind::output:
+      return output;
+    case GpioLineKind::motor_enable:
+      break;
   }
-  table.reject_unknown_keys();
-  return config;
+  return motor_enable;
+}
+
+namespace {
+
+std::vector<RoleLine> role_lines(const GpioConfig& config) {
+  std::vector<RoleLine> lines;
+  for (const GpioRole& role : gpio_roles()) {
+    if (role.required()) {
+      lines.push_back({role.key, &(config.*role.line)});
+    } else if (const std::optional<GpioLine>& line = config.*role.optional_line) {
+      lines.push_back({role.key, &*line});
+    }
+  }
+  return lines;
+}
+
+}  // namespace
+
+const std::vector<GpioRole>& gpio_roles() {
+  using Kind = GpioLineKind;
+  using Gpio = GpioConfig;
+  static const std::vector<GpioRole> roles{
+      {"fire_alarm", Kind::input, &Gpio::fire_alarm},
+      {"estop", Kind::input, &Gpio::estop},
+      {"water_flow", Kind::input, &Gpio::water_flow},
+      {"valve", Kind::output, &Gpio::valve},
+      {"pump", Kind::output, &Gpio::pump},
+      {"relay_fire_confirmed", Kind::output, &Gpio::relay_fire_confirmed},
+      {"relay_spraying", Kind::output, &Gpio::relay_spraying},
+      {"relay_fault", Kind::output, &Gpio::relay_fault},
+      {"filter_select", Kind::output, nullptr, &Gpio::filter_select},
+      {"filter_direction", Kind::output, nullptr, &Gpio::filter_direction},
+      {"filter_enable", Kind::motor_enable, nullptr, &Gpio::filter_enable},
+      {"filter_limit_in", Kind::input, nullptr, &Gpio::filter_limit_in},
+      {"filter_limit_out", Kind::input, nullptr, &Gpio::filter_limit_out},
+  };
+  return roles;
+}
+
+const config::Keys<FilterSettings>& gpio_filter_keys() {
+  static const config::Keys<FilterSettings> keys = make_filter_keys();
+  return keys;
+}
+
+const config::Tables<GpioConfig>& gpio_tables() {
+  static const config::Tables<GpioConfig> tables = [] {
+    const std::string doc = "docs/hardware-gpio.md";
+    config::Tables<GpioConfig> made{
+        {"",
+         doc,
+         {config::text<GpioConfig>(
+             "chip", [](const GpioConfig&) -> std::optional<std::string> { return std::nullopt; },
+             [](GpioConfig&, const std::string&) {},
+             "the default chip of every role below (gpiochip0, a label or a number)")}},
+        config::table<GpioConfig>("filter", doc, gpio_filter_keys(), &GpioConfig::filter),
+    };
+    for (const GpioRole& role : gpio_roles()) {
+      const std::string key(role.key);
+      const config::Keys<GpioLine>& keys = gpio_line_keys(role.kind);
+      made.push_back(role.required()
+                         ? config::table<GpioConfig>(key, doc, keys, role.line)
+                         : config::table<GpioConfig>(key, doc, keys, role.optional_line));
+    }
+    return made;
+  }();
+  return tables;
+}
+
+std::vector<config::KeyProblem> gpio_rule_problems(const GpioConfig& config) {
+  std::vector<config::KeyProblem> problems;
+  check_shared_lines(role_lines(config), problems);
+  check_filter_lines(config, problems);
+  return problems;
+}
+
+std::vector<config::KeyProblem> validate_keys(const GpioConfig& config) {
+  std::vector<config::KeyProblem> problems;
+  for (const RoleLine& entry : role_lines(config)) {
+    const std::string role(entry.role);
+    if (entry.line->address.chip.empty()) problems.push_back({role, "the chip is empty"});
+    const auto* name = std::get_if<std::string>(&entry.line->address.line);
+    if (name != nullptr && name->empty()) problems.push_back({role, "the line name is empty"});
+  }
+  const std::vector<config::KeyProblem> ranges = config::check_tables(gpio_tables(), config);
+  problems.insert(problems.end(), ranges.begin(), ranges.end());
+  const std::vector<config::KeyProblem> rules = gpio_rule_problems(config);
+  problems.insert(problems.end(), rules.begin(), rules.end());
+  return problems;
+}
+
+std::vector<std::string> validate(const GpioConfig& config) {
+  return config::as_lines(validate_keys(config));
 }
 
 }  // namespace firetrack::drivers

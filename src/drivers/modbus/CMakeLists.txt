@@ -3,10 +3,10 @@
 add_library(firetrack_driver_modbus
   axis_health.cpp
   axis_poller.cpp
-  config_rules.cpp
   modbus_axis.cpp
   modbus_bus.cpp
-  modbus_config_reader.cpp
+  modbus_config.cpp
+  modbus_section.cpp
   modbus_link.cpp
   register_codec.cpp)
 target_include_directories(firetrack_driver_modbus PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@ add_library(firetrack_driver_v4l2
   real_v4l2_syscalls.cpp
   v4l2_camera.cpp
   v4l2_camera_config.cpp
+  v4l2_camera_section.cpp
   v4l2_session.cpp)
 target_include_directories(firetrack_driver_v4l2 PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(firetrack_driver_v4l2

@@ -5,7 +5,7 @@
 #include <sstream>
 #include <utility>
 
-#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/config/read_keys.hpp"
 
 namespace firetrack::sim {
 
@@ -84,32 +84,110 @@ std::optional<Kind> read_kind(TableReader& table, const std::array<std::string_v
   return std::nullopt;
 }
 
-// numbers_or with exact_size always returns N numbers (the fallback has N
-// too); the size test only keeps the copy safe.
-template <std::size_t N>
-void copy_numbers(const std::vector<double>& values, std::array<double, N>& out) {
-  if (values.size() != N) return;
-  for (std::size_t index = 0; index < N; ++index) out[index] = values[index];
+// A fixed-size array member as an array key of exactly N numbers.
+template <typename Struct, std::size_t N>
+config::Key<Struct> array_key(std::string key, std::array<double, N> Struct::*member,
+                              NumberRange range, std::string unit, std::string doc) {
+  return config::numbers<Struct>(
+      std::move(key),
+      [member](const Struct& value) {
+        return std::vector<double>((value.*member).begin(), (value.*member).end());
+      },
+      [member](Struct& value, const std::vector<double>& read) {
+        for (std::size_t index = 0; index < N && index < read.size(); ++index) {
+          (value.*member)[index] = read[index];
+        }
+      },
+      N, range, std::move(unit), std::move(doc));
 }
 
-template <std::size_t N>
-std::vector<double> as_vector(const std::array<double, N>& values) {
-  return {values.begin(), values.end()};
+const config::Keys<ScenarioRobot>& robot_keys() {
+  using Robot = ScenarioRobot;
+  static const config::Keys<Robot> keys{
+      config::number("height_m", &Robot::height_m, NumberRange::between(1.0, 200.0), "m",
+                     "H: the real height of joint 2's axis above the ground"),
+      config::number("link_m", &Robot::link_m, NumberRange::between(0.0, 5.0), "m",
+                     "L: the real distance from joint 2's axis to the outlet"),
+      config::number("theta1_zero_error_deg", &Robot::theta1_zero_error_deg, kInstallErrorRange,
+                     "deg", "installation error of joint 1"),
+      config::number("theta2_zero_error_deg", &Robot::theta2_zero_error_deg, kInstallErrorRange,
+                     "deg", "installation error of joint 2"),
+      config::number("max_speed_dps", &Robot::max_speed_dps, NumberRange::positive(360.0), "deg/s",
+                     "the axes' top speed"),
+      config::number("max_acceleration_dps2", &Robot::max_acceleration_dps2,
+                     NumberRange::positive(3600.0), "deg/s^2", "and acceleration"),
+      config::number("encoder_resolution_deg", &Robot::encoder_resolution_deg,
+                     NumberRange::positive(1.0), "deg", "the joints' reported angles' step"),
+  };
+  return keys;
+}
+
+const config::Keys<ScenarioCamera>& camera_keys() {
+  using Camera = ScenarioCamera;
+  static const config::Keys<Camera> keys{
+      config::integer("width", &Camera::width, kMinImageSidePx, kMaxImageSidePx, "px",
+                      "image width (even)"),
+      config::integer("height", &Camera::height, kMinImageSidePx, kMaxImageSidePx, "px",
+                      "image height (even)"),
+      config::number("fps", &Camera::fps, NumberRange::between(1.0, 120.0), "frames/s",
+                     "frame rate"),
+      config::number("hfov_deg", &Camera::hfov_deg, NumberRange::between(5.0, 170.0), "deg",
+                     "horizontal field of view"),
+      config::number("noise_sigma", &Camera::noise_sigma, NumberRange::between(0.0, 50.0), "grey",
+                     "sensor noise"),
+      array_key("mount_error_deg", &Camera::mount_error_deg, kInstallErrorRange, "deg",
+                "the camera's real mounting error: roll, pitch, yaw"),
+      config::number("latency_ms", &Camera::latency_ms, NumberRange::between(0.0, 1000.0), "ms",
+                     "capture to delivery"),
+      array_key("distortion", &Camera::distortion, NumberRange::between(-10.0, 10.0), "",
+                "the lens's real distortion: k1, k2, p1, p2, k3"),
+  };
+  return keys;
+}
+
+const config::Keys<ScenarioWater>& water_keys() {
+  using Water = ScenarioWater;
+  static const config::Keys<Water> keys{
+      config::number("pressure_mpa", &Water::pressure_mpa, NumberRange::between(0.05, 5.0), "MPa",
+                     "the real pressure at the nozzle"),
+      config::number("pressure_drift", &Water::pressure_drift, NumberRange::between(0.0, 0.5), "",
+                     "its slow swing, a share of it"),
+      config::number("pressure_drift_period_s", &Water::pressure_drift_period_s,
+                     NumberRange::between(1.0, 3600.0), "s", "the swing's period"),
+      array_key("wind_mps", &Water::wind_mps, NumberRange::between(-30.0, 30.0), "m/s",
+                "the wind, x and y"),
+      config::number("drag_per_m", &Water::drag_per_m, NumberRange::between(0.0, 1.0), "1/m",
+                     "the real jet's quadratic drag"),
+      config::number("nozzle_velocity_coefficient", &Water::nozzle_velocity_coefficient,
+                     NumberRange::positive(1.0), "", "the real nozzle's exit speed coefficient"),
+  };
+  return keys;
+}
+
+const config::Keys<ScenarioFire>& fire_keys() {
+  using Fire = ScenarioFire;
+  static const config::Keys<Fire> keys{
+      config::number("x_m", &Fire::x_m, kCoordinateRange, "m", "the fire's centre, x").required(),
+      config::number("y_m", &Fire::y_m, kCoordinateRange, "m", "and y").required(),
+      config::number("diameter_m", &Fire::diameter_m, NumberRange::between(0.05, 20.0), "m",
+                     "the pan's diameter"),
+      config::number("start_s", &Fire::start_s, kTimeRange, "s", "when it starts burning"),
+      config::number("flame_height_m", &Fire::flame_height_m, NumberRange::positive(30.0), "m",
+                     "its flames' height"),
+      config::number("extinguish_dose_s", &Fire::extinguish_dose_s, NumberRange::positive(600.0),
+                     "s", "seconds of water on it that put it out"),
+      config::number<Fire>(
+          "reignite_after_s",
+          [](const Fire& fire) -> std::optional<double> { return fire.reignite_after_s; },
+          [](Fire& fire, double value) { fire.reignite_after_s = value; },
+          NumberRange::positive(kMaxDurationS), "s",
+          "it burns again this long after going out; absent: never"),
+  };
+  return keys;
 }
 
 void read_robot(TableReader& table, ScenarioRobot& robot) {
-  robot.height_m = table.number_or("height_m", robot.height_m, NumberRange::between(1.0, 200.0));
-  robot.link_m = table.number_or("link_m", robot.link_m, NumberRange::between(0.0, 5.0));
-  robot.theta1_zero_error_deg =
-      table.number_or("theta1_zero_error_deg", robot.theta1_zero_error_deg, kInstallErrorRange);
-  robot.theta2_zero_error_deg =
-      table.number_or("theta2_zero_error_deg", robot.theta2_zero_error_deg, kInstallErrorRange);
-  robot.max_speed_dps =
-      table.number_or("max_speed_dps", robot.max_speed_dps, NumberRange::positive(360.0));
-  robot.max_acceleration_dps2 = table.number_or(
-      "max_acceleration_dps2", robot.max_acceleration_dps2, NumberRange::positive(3600.0));
-  robot.encoder_resolution_deg = table.number_or(
-      "encoder_resolution_deg", robot.encoder_resolution_deg, NumberRange::positive(1.0));
+  config::read_keys(table, robot_keys(), robot);
   if (robot.link_m >= robot.height_m) {
     table.report("link_m", "must be shorter than height_m: the outlet would reach the ground");
   }
@@ -117,43 +195,16 @@ void read_robot(TableReader& table, ScenarioRobot& robot) {
 }
 
 void read_camera(TableReader& table, ScenarioCamera& camera) {
-  camera.width =
-      static_cast<int>(table.integer_or("width", camera.width, kMinImageSidePx, kMaxImageSidePx));
-  camera.height =
-      static_cast<int>(table.integer_or("height", camera.height, kMinImageSidePx, kMaxImageSidePx));
+  config::read_keys(table, camera_keys(), camera);
   // Video encoders and 4:2:0 pixel formats need even sides; recorded
   // simulator runs go through them.
   if (camera.width % 2 != 0) table.report("width", "must be even");
   if (camera.height % 2 != 0) table.report("height", "must be even");
-  camera.fps = table.number_or("fps", camera.fps, NumberRange::between(1.0, 120.0));
-  camera.hfov_deg = table.number_or("hfov_deg", camera.hfov_deg, NumberRange::between(5.0, 170.0));
-  camera.noise_sigma =
-      table.number_or("noise_sigma", camera.noise_sigma, NumberRange::between(0.0, 50.0));
-  copy_numbers(
-      table.numbers_or("mount_error_deg", as_vector(camera.mount_error_deg), 3, kInstallErrorRange),
-      camera.mount_error_deg);
-  camera.latency_ms =
-      table.number_or("latency_ms", camera.latency_ms, NumberRange::between(0.0, 1000.0));
-  copy_numbers(table.numbers_or("distortion", as_vector(camera.distortion), 5,
-                                NumberRange::between(-10.0, 10.0)),
-               camera.distortion);
   table.reject_unknown_keys();
 }
 
 void read_water(TableReader& table, ScenarioWater& water) {
-  water.pressure_mpa =
-      table.number_or("pressure_mpa", water.pressure_mpa, NumberRange::between(0.05, 5.0));
-  water.pressure_drift =
-      table.number_or("pressure_drift", water.pressure_drift, NumberRange::between(0.0, 0.5));
-  water.pressure_drift_period_s = table.number_or(
-      "pressure_drift_period_s", water.pressure_drift_period_s, NumberRange::between(1.0, 3600.0));
-  copy_numbers(
-      table.numbers_or("wind_mps", as_vector(water.wind_mps), 2, NumberRange::between(-30.0, 30.0)),
-      water.wind_mps);
-  water.drag_per_m =
-      table.number_or("drag_per_m", water.drag_per_m, NumberRange::between(0.0, 1.0));
-  water.nozzle_velocity_coefficient = table.number_or(
-      "nozzle_velocity_coefficient", water.nozzle_velocity_coefficient, NumberRange::positive(1.0));
+  config::read_keys(table, water_keys(), water);
   table.reject_unknown_keys();
 }
 
@@ -186,18 +237,8 @@ void read_alarm(TableReader& table, Reading& reading) {
 
 ScenarioFire read_fire(TableReader& table, const Reading& reading) {
   ScenarioFire fire;
-  fire.x_m = table.required_number("x_m", kCoordinateRange);
-  fire.y_m = table.required_number("y_m", kCoordinateRange);
-  fire.diameter_m =
-      table.number_or("diameter_m", fire.diameter_m, NumberRange::between(0.05, 20.0));
-  fire.start_s = table.number_or("start_s", fire.start_s, kTimeRange);
+  config::read_keys(table, fire_keys(), fire);
   check_before_end(table, "start_s", fire.start_s, reading);
-  fire.flame_height_m =
-      table.number_or("flame_height_m", fire.flame_height_m, NumberRange::positive(30.0));
-  fire.extinguish_dose_s =
-      table.number_or("extinguish_dose_s", fire.extinguish_dose_s, NumberRange::positive(600.0));
-  fire.reignite_after_s =
-      table.optional_number("reignite_after_s", NumberRange::positive(kMaxDurationS));
   table.reject_unknown_keys();
   return fire;
 }
@@ -276,6 +317,14 @@ std::string_view name(DistractorKind kind) {
 
 std::string_view name(FaultKind kind) {
   return name_at(kFaultNames, static_cast<std::size_t>(kind));
+}
+
+std::vector<config::SectionInfo> scenario_sections() {
+  const std::string doc = "docs/simulator.md";
+  return {{"robot", doc, config::describe_keys(robot_keys(), ScenarioRobot{})},
+          {"camera", doc, config::describe_keys(camera_keys(), ScenarioCamera{})},
+          {"water", doc, config::describe_keys(water_keys(), ScenarioWater{})},
+          {"fire", doc, config::describe_keys(fire_keys(), ScenarioFire{})}};
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {

@@ -1,11 +1,11 @@
 // Reading [bms]: the defaults, every key, and bad values reported with
 // their key and line.
 
-#include "firetrack/app/bms/bms_config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "firetrack/app/bms/bms_section.hpp"
 
 namespace firetrack::app::bms {
 namespace {
@@ -23,7 +23,7 @@ Read read(const std::string& text) {
   EXPECT_TRUE(document.parsed());
   auto table = document.root().required_table("bms");
   Read result;
-  if (table) result.bms = read_bms_config(*table);
+  if (table) result.bms = read_bms_section(*table);
   result.issues = document.issues();
   return result;
 }

@@ -2,8 +2,6 @@
 // with file, line and key; above all a listening address other than
 // loopback without a token.
 
-#include "firetrack/app/liveview/liveview_config.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,6 +9,7 @@
 #include <string>
 
 #include "firetrack/app/config.hpp"
+#include "firetrack/app/liveview/liveview_section.hpp"
 #include "firetrack/config/config_error.hpp"
 
 namespace firetrack::app::liveview {
@@ -30,7 +29,7 @@ Read read(const std::string& text) {
   EXPECT_TRUE(document.parsed());
   auto table = document.root().required_table("liveview");
   Read result;
-  if (table) result.live = read_liveview_config(*table);
+  if (table) result.live = read_liveview_section(*table);
   result.issues = document.issues();
   return result;
 }

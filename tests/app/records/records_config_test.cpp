@@ -1,13 +1,12 @@
 // The [records] table: defaults, every key, and each bad value reported
 // with file, line and key.
 
-#include "firetrack/app/records/records_config.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
 
+#include "firetrack/app/records/records_section.hpp"
 #include "firetrack/config/config_error.hpp"
 #include "firetrack/config/toml_reader.hpp"
 
@@ -24,7 +23,7 @@ RecordsConfig read(const std::string& text) {
   return config::read_document(document, [](TableReader& root) {
     RecordsConfig records;
     if (auto table = root.optional_table("records")) {
-      records = read_records_config(*table, "/etc/firetrack");
+      records = read_records_section(*table, "/etc/firetrack");
     }
     return records;
   });

@@ -1,12 +1,12 @@
 // Reading an axis's table: defaults, every key, and each kind of mistake
 // naming the key and its line.
 
-#include "firetrack/drivers/cia402/cia402_config.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
+
+#include "firetrack/drivers/cia402/cia402_section.hpp"
 
 namespace {
 
@@ -23,7 +23,7 @@ Read read(const std::string& text) {
   TomlDocument document = TomlDocument::parse(text, "test.toml");
   Read result;
   auto root = document.root();
-  result.config = read_cia402_axis_config(root);
+  result.config = read_cia402_axis_section(root);
   for (const auto& issue : document.issues()) result.issues.push_back(issue.to_string());
   return result;
 }
@@ -158,8 +158,10 @@ TEST(Cia402Config, ValidateChecksAStructBuiltInCode) {
   config.node_id = 200;
   config.heartbeat_timeout_factor = 0.5;
   const std::string text = joined(validate(config));
-  EXPECT_THAT(text, HasSubstr("counts_per_deg: must be positive"));
-  EXPECT_THAT(text, HasSubstr("node_id: must be 1 to 127"));
+  // The same ranges, and words, as the reader's.
+  EXPECT_THAT(text, HasSubstr("counts_per_deg: must be greater than 0 and at most 1000000000 "
+                              "(got 0)"));
+  EXPECT_THAT(text, HasSubstr("node_id: must be at least 1 and at most 127 (got 200)"));
   EXPECT_THAT(text, HasSubstr("heartbeat_timeout_factor"));
   config.counts_per_deg = 100.0;
   config.node_id = 5;

@@ -1,8 +1,6 @@
 // The [devices.gpio] reader: every role, the defaults, and the errors an
 // integrator can make, each reported with its key and line.
 
-#include "firetrack/drivers/gpio/gpio_config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <map>
@@ -10,6 +8,7 @@
 #include <vector>
 
 #include "firetrack/config/toml_reader.hpp"
+#include "firetrack/drivers/gpio/gpio_section.hpp"
 
 namespace firetrack::drivers {
 namespace {
@@ -45,7 +44,7 @@ ReadResult read(const std::string& text) {
   ReadResult result;
   auto devices = document.root().required_table("devices");
   auto gpio = devices ? devices->required_table("gpio") : std::nullopt;
-  if (gpio) result.config = read_gpio_config(*gpio);
+  if (gpio) result.config = read_gpio_section(*gpio);
   result.issues = document.issues();
   return result;
 }
@@ -306,7 +305,7 @@ TEST(GpioConfigValidate, NamesEveryProblemWithItsRole) {
   config.filter_limit_out = GpioLine{{"gpiochip0", 21u}};
   const std::vector<std::string> problems = validate(config);
   const std::vector<std::string> expected_starts{
-      "estop: the chip is empty", "water_flow: the line name is empty", "filter: travel_s",
+      "estop: the chip is empty", "water_flow: the line name is empty", "filter.travel_s: must be",
       "pump: uses the same line as valve", "filter_limit_out: limit switches go at both ends"};
   ASSERT_EQ(problems.size(), expected_starts.size());
   for (std::size_t index = 0; index < problems.size(); ++index) {

@@ -1,8 +1,6 @@
 // Reading the Modbus bus and axis tables: every key, the defaults, and bad
 // values reported with their key and line.
 
-#include "firetrack/drivers/modbus/modbus_config.hpp"
-
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -10,6 +8,7 @@
 
 #include "firetrack/config/toml_reader.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
+#include "firetrack/drivers/modbus/modbus_section.hpp"
 #include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers {
@@ -33,7 +32,7 @@ ReadBus read_bus(const std::string& text) {
   EXPECT_TRUE(document.parsed());
   auto table = document.root().required_table("bus");
   ReadBus result;
-  if (table) result.bus = read_modbus_bus_config(*table);
+  if (table) result.bus = read_modbus_bus_section(*table);
   result.issues = document.issues();
   return result;
 }
@@ -43,7 +42,7 @@ ReadAxis read_axis(const std::string& text) {
   EXPECT_TRUE(document.parsed());
   auto table = document.root().required_table("azimuth");
   ReadAxis result;
-  if (table) result.axis = read_modbus_axis_config(*table);
+  if (table) result.axis = read_modbus_axis_section(*table);
   result.issues = document.issues();
   return result;
 }

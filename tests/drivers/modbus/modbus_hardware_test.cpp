@@ -17,7 +17,7 @@
 
 #include "firetrack/config/toml_reader.hpp"
 #include "firetrack/drivers/modbus/modbus_bus.hpp"
-#include "firetrack/drivers/modbus/modbus_config.hpp"
+#include "firetrack/drivers/modbus/modbus_section.hpp"
 #include "firetrack/hal/monotonic_clock.hpp"
 
 namespace firetrack::drivers {
@@ -40,8 +40,8 @@ std::optional<HardwareSettings> hardware_settings(std::string& why_not) {
   config::TomlDocument document = config::TomlDocument::load(path);
   HardwareSettings settings;
   config::TableReader root = document.root();
-  if (auto bus = root.required_table("bus")) settings.bus = read_modbus_bus_config(*bus);
-  if (auto axis = root.required_table("axis")) settings.axis = read_modbus_axis_config(*axis);
+  if (auto bus = root.required_table("bus")) settings.bus = read_modbus_bus_section(*bus);
+  if (auto axis = root.required_table("axis")) settings.axis = read_modbus_axis_section(*axis);
   document.throw_if_issues();  // a broken file is a failure, not a skip
   return settings;
 }

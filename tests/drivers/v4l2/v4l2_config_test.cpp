@@ -5,7 +5,7 @@
 #include <string>
 
 #include "firetrack/config/toml_reader.hpp"
-#include "firetrack/drivers/v4l2/v4l2_camera_config.hpp"
+#include "firetrack/drivers/v4l2/v4l2_camera_section.hpp"
 
 namespace firetrack::drivers {
 namespace {
@@ -22,7 +22,7 @@ ReadResult read(const std::string& text) {
   TomlDocument document = TomlDocument::parse(text, "test.toml");
   ReadResult result;
   auto root = document.root();
-  if (auto table = root.required_table("camera")) result.config = read_v4l2_camera_config(*table);
+  if (auto table = root.required_table("camera")) result.config = read_v4l2_camera_section(*table);
   result.issues = document.issues();
   return result;
 }
@@ -160,7 +160,7 @@ gain = "high"
   EXPECT_EQ(gain->line, 9);
 }
 
-TEST(V4l2CameraConfigTest, CrossKeyRulesAreReportedOnTheTable) {
+TEST(V4l2CameraConfigTest, CrossKeyRulesAreReportedAtTheirKeys) {
   const ReadResult result = read(R"([camera]
 width_px = 641
 [camera.ir_controls]
@@ -173,20 +173,18 @@ gain = 3
 id = 0x00980913
 value = 4
 )");
-  std::string messages;
-  for (const ConfigIssue& issue : result.issues) {
-    EXPECT_EQ(issue.key, "camera") << issue.to_string();
-    EXPECT_EQ(issue.line, 1) << issue.to_string();
-    messages += issue.message + "\n";
-  }
-  EXPECT_EQ(result.issues.size(), 4U) << messages;
-  EXPECT_NE(messages.find("width_px: must be even for YUYV"), std::string::npos) << messages;
-  EXPECT_NE(messages.find("ir_controls.exposure_absolute_100us"), std::string::npos) << messages;
-  EXPECT_NE(messages.find("visible_controls.white_balance_temperature_k"), std::string::npos)
-      << messages;
+  EXPECT_EQ(result.issues.size(), 4U) << all_issues(result);
+  const auto expect_at = [&result](const std::string& key, int line, const std::string& text) {
+    const ConfigIssue* issue = issue_at(result, key);
+    ASSERT_NE(issue, nullptr) << key << "\n" << all_issues(result);
+    EXPECT_EQ(issue->line, line) << issue->to_string();
+    EXPECT_NE(issue->message.find(text), std::string::npos) << issue->to_string();
+  };
+  expect_at("camera.width_px", 2, "must be even for YUYV");
+  expect_at("camera.ir_controls.exposure_absolute_100us", 4, "manual exposure");
+  expect_at("camera.visible_controls.white_balance_temperature_k", 6, "automatic white balance");
   // 0x00980913 is V4L2_CID_GAIN: set by name and number, only one may win.
-  EXPECT_NE(messages.find("raw 0x00980913: the same control is set twice"), std::string::npos)
-      << messages;
+  expect_at("camera.visible_controls.raw 0x00980913", 5, "the same control is set twice");
 }
 
 TEST(V4l2CameraConfigTest, ValidateChecksConfigsBuiltInCode) {
@@ -196,10 +194,11 @@ TEST(V4l2CameraConfigTest, ValidateChecksConfigsBuiltInCode) {
   config.device.clear();
   config.fps = 0.0;
   const std::vector<std::string> problems = validate(config);
+  // The keys' ranges first (the reader's own), then the rules.
   ASSERT_EQ(problems.size(), 3U);
-  EXPECT_EQ(problems[0].rfind("device:", 0), 0U) << problems[0];
-  EXPECT_EQ(problems[1].rfind("fps:", 0), 0U) << problems[1];
-  EXPECT_EQ(problems[2].rfind("buffer_count:", 0), 0U) << problems[2];
+  EXPECT_EQ(problems[0].rfind("fps:", 0), 0U) << problems[0];
+  EXPECT_EQ(problems[1].rfind("buffer_count:", 0), 0U) << problems[1];
+  EXPECT_EQ(problems[2].rfind("device:", 0), 0U) << problems[2];
 }
 
 }  // namespace

@@ -5,8 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "firetrack/config/toml_reader.hpp"
-
 namespace firetrack::app::bms {
 
 struct BmsServerConfig {
@@ -21,9 +19,5 @@ struct BmsServerConfig {
   // send commands; empty: nobody.
   std::vector<std::string> allowed_clients;
 };
-
-// Reads [bms] into a config with the defaults above. Problems are recorded
-// in the table's document, as for every section.
-BmsServerConfig read_bms_config(config::TableReader& table);
 
 }  // namespace firetrack::app::bms

@@ -31,7 +31,7 @@ struct BmsServerCounters {
 class BmsServer {
  public:
   // Throws std::invalid_argument for a configuration that cannot work (an
-  // address or allowed client that is not IPv4), which read_bms_config
+  // address or allowed client that is not IPv4), which read_bms_section
   // already rejects. `status` and `commands` must outlive the server.
   BmsServer(BmsServerConfig config, const StatusPublisher& status, BmsCommands& commands);
   ~BmsServer();  // stops

@@ -5,8 +5,6 @@
 #include <filesystem>
 #include <string>
 
-#include "firetrack/config/toml_reader.hpp"
-
 namespace firetrack::app {
 
 struct DaemonConfig {
@@ -28,8 +26,5 @@ struct DaemonConfig {
   // firetrack-calibrate fit-compensation (relative as above).
   std::filesystem::path test_shots_directory = "/var/lib/firetrack/test-shots";
 };
-
-DaemonConfig read_daemon_config(config::TableReader& table,
-                                const std::filesystem::path& config_folder);
 
 }  // namespace firetrack::app

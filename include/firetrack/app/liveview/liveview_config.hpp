@@ -3,9 +3,8 @@
 // commissioning and watching an incident (docs/liveview.md). Off by
 // default; loopback unless configured, and then only with a token.
 
+#include <cstddef>
 #include <string>
-
-#include "firetrack/config/toml_reader.hpp"
 
 namespace firetrack::app::liveview {
 
@@ -23,10 +22,6 @@ struct LiveViewConfig {
 
 // Shorter tokens are refused: a token is all that guards a view of the site.
 inline constexpr std::size_t kMinTokenLength = 16;
-
-// Reads [liveview] into a config with the defaults above. Problems are
-// recorded in the table's document, as for every section.
-LiveViewConfig read_liveview_config(config::TableReader& table);
 
 // 127.0.0.0/8 or ::1 (and ::ffff:127.x.x.x): reachable from this machine only.
 bool is_loopback_address(const std::string& address);

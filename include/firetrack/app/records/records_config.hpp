@@ -4,8 +4,6 @@
 
 #include <filesystem>
 
-#include "firetrack/config/toml_reader.hpp"
-
 namespace firetrack::app::records {
 
 enum class SnapshotFormat { jpeg, png };
@@ -25,12 +23,6 @@ struct RecordsConfig {
   // the time its write and fsync take.
   int group_commit_ms = 50;
 };
-
-// Reads the [records] table (every key optional). A relative directory is
-// taken from the configuration file's folder. Problems are recorded in the
-// table's document; unknown keys are reported.
-RecordsConfig read_records_config(config::TableReader& table,
-                                  const std::filesystem::path& config_folder);
 
 const char* name(SnapshotFormat format);
 

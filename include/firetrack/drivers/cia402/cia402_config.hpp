@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/config/config_keys.hpp"
 
 namespace firetrack::drivers {
 
@@ -36,12 +36,14 @@ struct Cia402AxisConfig {
   int cycle_period_ms = 10;           // the bus thread's cycle: RPDO1 at least this often
 };
 
-// Reads every key of `table` (reporting unknown ones, so read any key of
-// your own, e.g. a driver selector, from the same reader first) and the
-// cross-key rules of validate().
-Cia402AxisConfig read_cia402_axis_config(config::TableReader& table);
+// The axis table's keys, each with its range, unit and doc; the defaults
+// are the initialisers above.
+const config::Tables<Cia402AxisConfig>& cia402_axis_tables();
 
-// Rules that span several keys, each as "key: message"; empty when valid.
+// Every problem: values outside their keys' ranges (for a struct built in
+// code), then the rules across keys. Empty when valid.
+std::vector<config::KeyProblem> validate_keys(const Cia402AxisConfig& config);
+// The same as "key: message" lines.
 std::vector<std::string> validate(const Cia402AxisConfig& config);
 
 }  // namespace firetrack::drivers

@@ -6,9 +6,10 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/config/config_keys.hpp"
 #include "firetrack/drivers/gpio/line_provider.hpp"
 
 namespace firetrack::drivers {
@@ -60,13 +61,44 @@ struct GpioConfig {
   std::optional<GpioLine> filter_limit_out;
 };
 
-// Reads the [devices.gpio] table (passed as `table`), records every problem
-// with its file, line and key, and rejects unknown keys in it and below it.
-GpioConfig read_gpio_config(config::TableReader& table);
+enum class GpioLineKind {
+  input,         // bias
+  output,        // initial level
+  motor_enable,  // initial level, which must be low
+};
 
-// The rules that span several keys (a line used by two roles, limit switches
-// for one end only, the filter drive's lines), and empty chips or names, for
-// a configuration built in code. Empty when it is sound.
+// One role's line: where it is (chip, line_name or line_offset) and its
+// bias or initial level.
+const config::Keys<GpioLine>& gpio_line_keys(GpioLineKind kind);
+
+struct GpioRole {
+  std::string_view key;  // its table in [devices.gpio]
+  GpioLineKind kind;
+  // A required role's line, or an optional role's (exactly one is set).
+  GpioLine GpioConfig::*line = nullptr;
+  std::optional<GpioLine> GpioConfig::*optional_line = nullptr;
+  bool required() const { return line != nullptr; }
+};
+// Every role, in the order of the documentation.
+const std::vector<GpioRole>& gpio_roles();
+
+// The [filter] table's keys.
+const config::Keys<FilterSettings>& gpio_filter_keys();
+
+// [devices.gpio]'s own keys, [filter], and every role's table, each key
+// with its range and doc; the defaults are the initialisers above.
+const config::Tables<GpioConfig>& gpio_tables();
+
+// The rules that span several keys (a line used by two roles, limit
+// switches for one end only, the filter drive's lines), each at its key
+// below [devices.gpio].
+std::vector<config::KeyProblem> gpio_rule_problems(const GpioConfig& config);
+
+// Every problem, each at its key below [devices.gpio]: empty chips or
+// names, values outside their ranges (for a configuration built in code),
+// then gpio_rule_problems(). Empty when sound.
+std::vector<config::KeyProblem> validate_keys(const GpioConfig& config);
+// The same as "key: message" lines.
 std::vector<std::string> validate(const GpioConfig& config);
 
 }  // namespace firetrack::drivers

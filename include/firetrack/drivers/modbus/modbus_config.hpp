@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/config/config_keys.hpp"
 
 namespace firetrack::drivers {
 
@@ -101,16 +101,23 @@ struct ModbusAxisConfig {
   bool use_write_single_register = true;
 };
 
-// Each reads one table, records every problem (file, line, key) in the
-// reader's document, including the cross-key rules of validate(), and
-// reports the table's unknown keys: a caller reads its own keys first.
-ModbusBusConfig read_modbus_bus_config(config::TableReader& table);
-ModbusAxisConfig read_modbus_axis_config(config::TableReader& table);
+// The bus table's keys and an axis table's, each with its range, unit and
+// doc; the defaults are the initialisers above.
+const config::Tables<ModbusBusConfig>& modbus_bus_tables();
+const config::Tables<ModbusAxisConfig>& modbus_axis_tables();
 
-// Rules across keys, as "key: problem" lines; empty when the settings hold.
+// Every problem: values outside their keys' ranges (for settings built in
+// code), then the rules across keys, each at its key. Empty when the
+// settings hold.
+std::vector<config::KeyProblem> validate_keys(const ModbusBusConfig& bus);
+std::vector<config::KeyProblem> validate_keys(const ModbusAxisConfig& axis);
+// The axes sharing one bus: distinct unit ids, in the transport's range;
+// each key names its axis ("elevation.unit_id").
+std::vector<config::KeyProblem> validate_keys(const ModbusBusConfig& bus,
+                                              const std::vector<ModbusAxisConfig>& axes);
+// The same as "key: problem" lines.
 std::vector<std::string> validate(const ModbusBusConfig& bus);
 std::vector<std::string> validate(const ModbusAxisConfig& axis);
-// The axes sharing one bus: distinct unit ids, in the transport's range.
 std::vector<std::string> validate(const ModbusBusConfig& bus,
                                   const std::vector<ModbusAxisConfig>& axes);
 

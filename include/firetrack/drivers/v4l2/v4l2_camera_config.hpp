@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "firetrack/config/toml_reader.hpp"
+#include "firetrack/config/config_keys.hpp"
 
 namespace firetrack::drivers {
 
@@ -51,12 +51,18 @@ struct V4l2NamedControl {
 };
 const std::vector<V4l2NamedControl>& v4l2_named_controls();
 
-// Reads the camera's table (device, pixel_format, width_px, height_px, fps,
-// buffer_count, [ir_controls], [visible_controls]); every problem is recorded
-// in the table's document, unknown keys included.
-V4l2CameraConfig read_v4l2_camera_config(config::TableReader& table);
+// The camera table's keys and its two control profiles' (ir_controls,
+// visible_controls, each with [[raw]] controls by number), each with its
+// range and doc; the defaults are the initialisers above.
+const config::Tables<V4l2CameraConfig>& v4l2_camera_tables();
 
-// Rules that span several keys; empty when the config is consistent.
+// The keys of one [[raw]] table of a profile: a control by its number.
+const config::Keys<V4l2ControlSetting>& v4l2_raw_control_keys();
+
+// Every problem: values outside their keys' ranges (for a struct built in
+// code), then the rules across keys. Empty when the config is consistent.
+std::vector<config::KeyProblem> validate_keys(const V4l2CameraConfig& config);
+// The same as "key: message" lines.
 std::vector<std::string> validate(const V4l2CameraConfig& config);
 
 }  // namespace firetrack::drivers
