@@ -1,4 +1,6 @@
 firetrack_add_test(firetrack_app_tests SOURCES config_test.cpp LIBRARIES firetrack_app)
+firetrack_add_test(app_config_keys_test SOURCES config_keys_test.cpp
+                   LIBRARIES firetrack_app firetrack_scenario tomlplusplus::tomlplusplus)
 firetrack_add_test(app_devices_test SOURCES devices_test.cpp
                    LIBRARIES firetrack_devices firetrack_control firetrack_v4l2_fake
                              drivers_gpio_test_support)
