@@ -92,6 +92,17 @@ LoadedAimMap AimMapStore::load() const {
 
 void AimMapStore::save(const control::AimMap& map) const {
   try {
+    // Its folder is made where missing, as the records' folders are: on a
+    // first run nothing may have made it yet.
+    const std::filesystem::path folder = path_.parent_path();
+    if (!folder.empty()) {
+      std::error_code error;
+      std::filesystem::create_directories(folder, error);
+      if (error) {
+        throw std::runtime_error("cannot create the folder " + folder.string() + ": " +
+                                 error.message());
+      }
+    }
     write_file_durably(path_, to_json(map).dump(1) + "\n");
   } catch (const std::runtime_error& error) {
     throw std::runtime_error(std::string("aim map: ") + error.what());

@@ -249,14 +249,38 @@ TEST_F(AimMapFile, AMapOfOtherBinSizesIsNotUsed) {
   EXPECT_NE(loaded.warning->find("not the configured ones"), std::string::npos) << *loaded.warning;
 }
 
-TEST_F(AimMapFile, ResetRemovesTheFileAndSavingIntoAMissingFolderThrows) {
+TEST_F(AimMapFile, ResetRemovesTheFile) {
   const app::AimMapStore store(path(), {});
   store.save(AimMap{});
   store.reset();
   EXPECT_FALSE(std::filesystem::exists(path()));
   store.reset();  // already gone: fine
-  EXPECT_THROW(app::AimMapStore(folder_ / "missing" / "aim_map.json", {}).save(AimMap{}),
-               std::runtime_error);
+}
+
+TEST_F(AimMapFile, SavingMakesAMissingFolder) {
+  // A first run: nothing has made the records' folder the map sits in yet.
+  const std::filesystem::path nested = folder_ / "records" / "site" / "aim_map.json";
+  AimMap map;
+  map.learn(polar(45.0, 47.5), {0.25, 1.5});
+  app::AimMapStore(nested, {}).save(map);
+  const app::LoadedAimMap loaded = app::AimMapStore(nested, {}).load();
+  ASSERT_FALSE(loaded.warning) << *loaded.warning;
+  EXPECT_EQ(loaded.map.bins().size(), 1u);
+}
+
+TEST_F(AimMapFile, AFolderThatCannotBeMadeIsAnErrorNamingIt) {
+  // A file where the folder should be.
+  std::ofstream(folder_ / "records") << "not a folder";
+  const std::filesystem::path blocked = folder_ / "records" / "aim_map.json";
+  try {
+    app::AimMapStore(blocked, {}).save(AimMap{});
+    FAIL() << "saved under a file";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what())
+                  .find("aim map: cannot create the folder " + (folder_ / "records").string()),
+              std::string::npos)
+        << error.what();
+  }
 }
 
 const std::string kMinimal = R"([robot]

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   bool exit_after_incident = false;
   std::optional<double> sim_speed;
   std::string records_directory;
+  std::string aim_map_file;
   bool test_shots = false;
   std::string test_shots_directory;
   app.add_option("--config", config_path, "the configuration file")->capture_default_str();
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--records", records_directory,
                  "the incident records' folder (overrides [records] directory)");
+  app.add_option("--aim-map-file", aim_map_file,
+                 "the learned aim map's file (overrides [daemon] aim_map_file)");
   app.add_flag("--test-shots", test_shots,
                "fire the [control.test_shots] sequence in maintenance, write its shots file, "
                "exit (a fire alarm aborts it and the daemon carries on as the fire controller)");
@@ -99,6 +102,7 @@ int main(int argc, char** argv) {
   }
   if (sim_speed && config.devices) config.devices->sim.speed = *sim_speed;
   if (!records_directory.empty()) config.records.directory = records_directory;
+  if (!aim_map_file.empty()) config.daemon.aim_map_file = aim_map_file;
   if (!test_shots_directory.empty()) config.daemon.test_shots_directory = test_shots_directory;
   if (test_shots && !config.control.test_shots.enabled) {
     std::cerr << config_path

@@ -26,7 +26,8 @@ class AimMapStore {
   // A missing file is an empty map; a file that cannot be read or used is
   // an empty map and a warning. Never throws.
   LoadedAimMap load() const;
-  // Throws std::runtime_error naming the path and the failing step.
+  // Makes the file's folder where missing. Throws std::runtime_error
+  // naming the path and the failing step.
   void save(const control::AimMap& map) const;
   // Forgets what was learned: removes the file (absent already is fine).
   void reset() const;
