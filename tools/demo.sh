@@ -9,7 +9,8 @@
 # simulated hardware through one incident, with its incident records.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build_dir="$("$here/tools/build.sh" release)"
+# Only the three programs it runs, in the build folder tools/test.sh uses.
+build_dir="$("$here/tools/build.sh" release firetrack-calibrate firetrack-sim firetrackd)"
 config="$here/config/sim.toml"
 echo "The paper's layout, H = 25 m, config $config"
 echo "Scan stop: camera at theta2 = 72 deg, theta1 = 3 deg past each fire's azimuth."
@@ -30,15 +31,15 @@ echo "  fire1_first_shot.png the visible frame when the first shot had landed"
 echo "  fire1_on_target.png  the visible frame once the water was on the fire"
 echo
 records_dir="$build_dir/demo-incidents"
-rm -rf "$records_dir"
 echo "firetrackd on simulated hardware ($config), the same incident at 4 times real time;"
 echo "watch it live at http://127.0.0.1:8081/ (the live view, docs/liveview.md) while it runs;"
 echo "its log (journald's form) below:"
-"$build_dir/bin/firetrackd" --config "$config" --exit-after-incident --sim-speed 4 \
-  --records "$records_dir"
-incident="$(find "$records_dir" -mindepth 1 -maxdepth 1 -type d | sort | tail -n 1)"
+"$here/tools/demo-daemon.sh" "$build_dir/bin" "$config" "$records_dir"
+summary="$(find "$records_dir" -mindepth 2 -maxdepth 2 -name summary.json | sort | tail -n 1)"
+incident="$(dirname "$summary")"
 echo
-echo "Its incident record is $incident:"
+echo "Its records are in $records_dir: the learned aim map (aim_map.json) and the incident"
+echo "record $incident:"
 echo "  events.jsonl    every event, one JSON object a line: alarm, detection, aim, valve, corrections"
 echo "  summary.json    the outcome:"
 sed 's/^/    /' "$incident/summary.json"

@@ -63,3 +63,8 @@ firetrack_add_test(firetrack_durability_tests SOURCES durability_test.cpp
                              nlohmann_json::nlohmann_json
                    LABELS durability)
 add_dependencies(firetrack_durability_tests firetrackd)
+
+# tools/demo.sh's daemon step on a fresh clone: no warning, the aim map kept.
+firetrack_add_test(firetrack_demo_tests SOURCES demo_daemon_test.cpp
+                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
+add_dependencies(firetrack_demo_tests firetrackd)
