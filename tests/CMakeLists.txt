@@ -1,15 +1,21 @@
 include(GoogleTest)
 
+# FIRETRACK_SOURCE_DIR and FIRETRACK_BINARY_DIR for every test, named on one
+# small file's command line only (support/source_paths.hpp says why).
+add_library(firetrack_test_paths STATIC ${PROJECT_SOURCE_DIR}/tests/support/source_paths.cpp)
+target_compile_definitions(firetrack_test_paths PRIVATE
+  FIRETRACK_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+  FIRETRACK_BINARY_DIR_PATH="${CMAKE_BINARY_DIR}")
+target_link_libraries(firetrack_test_paths PRIVATE firetrack_warnings)
+
 # firetrack_add_test(NAME SOURCES a.cpp b.cpp LIBRARIES lib... [LABELS label...])
 # One GoogleTest executable; every test case becomes its own CTest test.
 function(firetrack_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main
-                                        firetrack_warnings)
-  target_compile_definitions(${name} PRIVATE
-    FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                                        firetrack_test_paths firetrack_warnings)
+  target_compile_options(${name} PRIVATE -include ${PROJECT_SOURCE_DIR}/tests/support/source_paths.hpp)
   # Unit tests unless labelled otherwise (hil runs whole incidents).
   set(labels ${ARG_LABELS})
   if(NOT labels)

@@ -1,4 +1,4 @@
-add_executable(firetrack-sim main.cpp)
-target_compile_definitions(firetrack-sim PRIVATE
+add_executable(firetrack-sim main.cpp default_config.cpp)
+set_source_files_properties(default_config.cpp PROPERTIES COMPILE_DEFINITIONS
   FIRETRACK_DEFAULT_SIM_CONFIG="${PROJECT_SOURCE_DIR}/config/sim.toml")
 target_link_libraries(firetrack-sim PRIVATE firetrack_sim_incident CLI11::CLI11 firetrack_warnings)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <string>
 
+#include "default_config.hpp"
 #include "firetrack/app/config.hpp"
 #include "firetrack/app/sim_incident.hpp"
 #include "firetrack/config/config_error.hpp"
@@ -25,7 +26,7 @@ constexpr int kExitUsage = 2;
 int main(int argc, char** argv) {
   CLI::App app{"firetrack-sim: one simulated incident through the real control code"};
   std::string scenario_path;
-  std::string config_path = FIRETRACK_DEFAULT_SIM_CONFIG;
+  std::string config_path = default_sim_config();
   bool json = false;
   std::string record_dir;
   bool realtime = false;
