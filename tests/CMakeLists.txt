@@ -1,5 +1,11 @@
 include(GoogleTest)
 
+# What the default sanitizer pass runs (tools/asan-ci.sh): the tests
+# labelled unit or fuzz and the representative hil subset (label
+# hil_subset, tests/hil/CMakeLists.txt). This target builds only their
+# executables and the programs those run, not every test.
+add_custom_target(sanitizer_pass)
+
 # FIRETRACK_SOURCE_DIR and FIRETRACK_BINARY_DIR for every test, named on one
 # small file's command line only (support/source_paths.hpp says why).
 add_library(firetrack_test_paths STATIC ${PROJECT_SOURCE_DIR}/tests/support/source_paths.cpp)
@@ -22,6 +28,9 @@ function(firetrack_add_test name)
     set(labels unit)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
+  if("unit" IN_LIST labels)
+    add_dependencies(sanitizer_pass ${name})
+  endif()
 endfunction()
 
 add_subdirectory(geometry)

@@ -27,6 +27,7 @@ function(firetrack_add_fuzz_target name)
   target_include_directories(fuzz_${name}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${ARG_INCLUDES})
   add_test(NAME fuzz.${name}.replay COMMAND fuzz_${name}_replay ${seeds} ${regressions})
   set_tests_properties(fuzz.${name}.replay PROPERTIES LABELS fuzz TIMEOUT 60)
+  add_dependencies(sanitizer_pass fuzz_${name}_replay)
 
   if(FIRETRACK_BUILD_FUZZERS)
     add_executable(fuzz_${name} ${source})

@@ -18,3 +18,5 @@ add_test(NAME install.puts_every_file_in_place
                  -DSTAGE=${CMAKE_CURRENT_BINARY_DIR}/install-stage
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_install.cmake)
 set_tests_properties(install.puts_every_file_in_place PROPERTIES LABELS unit)
+# cmake --install needs every installed program built.
+add_dependencies(sanitizer_pass firetrackd firetrack-sim firetrack-detect firetrack-calibrate)
