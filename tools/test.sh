@@ -81,11 +81,12 @@ run_pass() {
   local log status=0 pass_started=$SECONDS
   log="$(mktemp)"
   "$@" 2>&1 | tee "$log" || status=$?
-  local total failures skips built
+  local total failures skips built why
   total="$(sed -n 's/.* tests failed out of \([0-9]*\)$/\1/p' "$log" | tail -n 1)"
   failures="$(sed -n 's/.* \([0-9]*\) tests failed out of [0-9]*$/\1/p' "$log" | tail -n 1)"
   skips="$(grep -cE '^[[:space:]]*[0-9]+ - .* \(Skipped\)$' "$log" || true)"
   built="$(sed -n 's/^build\.sh: [^ ]*: \(built .* in [0-9]* s\)$/\1/p' "$log" | tail -n 1)"
+  why="$(grep -m 1 -E '^[a-z-]+: cannot run' "$log" || true)"
   rm -f "$log"
   total="${total:-0}"
   failures="${failures:-0}"
@@ -93,8 +94,9 @@ run_pass() {
   passed=$((passed + total - failures - skips))
   failed=$((failed + failures))
   skipped=$((skipped + skips))
-  say "$name: $what: $total tests, $failures failed, $skips skipped${built:+; $built};" \
-    "$((SECONDS - pass_started)) s$( ((status == 0)) || echo ": FAILED")"
+  local outcome="$((SECONDS - pass_started)) s in all"
+  ((status == 0)) || outcome+=": FAILED (exit status $status)${why:+: $why}"
+  say "$name: $what: $total tests, $failures failed, $skips skipped${built:+; $built}; $outcome"
   return "$status"
 }
 
