@@ -33,6 +33,13 @@ function(firetrack_add_test name)
   endif()
 endfunction()
 
+# Linked into every test program that drives the supervisor: a test during
+# which a controller refused a transition fails (tests/support).
+add_library(firetrack_no_illegal_transitions OBJECT
+            ${PROJECT_SOURCE_DIR}/tests/support/no_illegal_transitions.cpp)
+target_link_libraries(firetrack_no_illegal_transitions PUBLIC firetrack_control GTest::gtest
+                      PRIVATE firetrack_warnings)
+
 add_subdirectory(geometry)
 add_subdirectory(app)
 add_subdirectory(vision)
@@ -44,6 +51,7 @@ add_subdirectory(tools)
 add_subdirectory(synthetic)
 add_subdirectory(format)
 add_subdirectory(systemd)
+add_subdirectory(package)
 add_subdirectory(load)
 add_subdirectory(soak)
 add_subdirectory(fuzz)

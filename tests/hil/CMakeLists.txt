@@ -1,13 +1,16 @@
-# Whole incidents through the simulator: label hil (not unit).
-firetrack_add_test(hil_test SOURCES hil_test.cpp LIBRARIES firetrack_sim_incident LABELS hil)
-firetrack_add_test(hil_test_shots_test SOURCES test_shots_test.cpp LIBRARIES firetrack_sim_incident
-                   LABELS hil)
+# Whole incidents through the simulator: label hil (not unit). Each links
+# the check that fails a test during which a transition was refused.
+firetrack_add_test(hil_test SOURCES hil_test.cpp
+                   LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
+firetrack_add_test(hil_test_shots_test SOURCES test_shots_test.cpp
+                   LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
 # The fault matrix: every fault kind in every state, one test per cell
 # (docs/fault-matrix.md); a full disk under the daemon.
 firetrack_add_test(hil_fault_matrix_test
                    SOURCES fault_matrix_test.cpp fault_matrix_run.cpp fault_matrix_cells.cpp
                            fault_edges_test.cpp
-                   LIBRARIES firetrack_sim_incident firetrack_daemon app_records_test_support
+                   LIBRARIES firetrack_harness firetrack_no_illegal_transitions firetrack_daemon
+                             app_records_test_support
                    LABELS hil)
 
 # The representative hil subset, label hil_subset (as well as hil): what the
@@ -60,6 +63,6 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${hil_subset_labels})
 add_dependencies(sanitizer_pass hil_test hil_fault_matrix_test)
 
 firetrack_add_test(hil_subset_test SOURCES hil_subset_test.cpp fault_matrix_cells.cpp
-                   LIBRARIES firetrack_sim_incident firetrack_test_support
+                   LIBRARIES firetrack_harness firetrack_test_support
                              nlohmann_json::nlohmann_json)
 target_compile_definitions(hil_subset_test PRIVATE FIRETRACK_CTEST_COMMAND="${CMAKE_CTEST_COMMAND}")

@@ -1,0 +1,377 @@
+// Runs one incident and measures it against the world's truth.
+
+#include "firetrack/harness/sim_incident.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "firetrack/app/device_factory.hpp"
+#include "firetrack/control/controller.hpp"
+#include "firetrack/harness/incident_pictures.hpp"
+#include "firetrack/sim/sim_world.hpp"
+
+namespace firetrack::harness {
+namespace {
+
+// A truth fire and a fire the controller confirmed are the same when this
+// close, m.
+constexpr double kSameFireM = 3.0;
+constexpr double kFinalWindowS = 10.0;
+constexpr double kRecordPeriodS = 0.1;
+
+double percentile(std::vector<double> values, double share) {
+  if (values.empty()) return 0.0;
+  const auto index = static_cast<std::size_t>(share * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(index),
+                   values.end());
+  return values[index];
+}
+
+double median(std::vector<double> values) { return percentile(std::move(values), 0.5); }
+
+struct FireTally {
+  std::vector<std::pair<double, double>> errors;  // (t, landing error) while spraying it
+  double spraying_after_reach_s = 0.0;
+  double covered_after_reach_s = 0.0;
+};
+
+// A ground circle's image: its centre's pixel and its radius in pixels.
+std::optional<FrameMarks::Circle> image_circle(const sim::SimWorld& world,
+                                               const Eigen::Vector2d& centre_m, double radius_m) {
+  const geometry::JointAngles joints = world.true_joints();
+  const auto centre = world.truth().pixel_from_ground(centre_m, joints);
+  if (!centre) return std::nullopt;
+  FrameMarks::Circle circle{{centre->x(), centre->y()}, 0.0};
+  const Eigen::Vector2d along = centre_m.norm() > 1e-6
+                                    ? Eigen::Vector2d(-centre_m.y(), centre_m.x()).normalized()
+                                    : Eigen::Vector2d::UnitX();
+  if (const auto edge = world.truth().pixel_from_ground(centre_m + radius_m * along, joints)) {
+    circle.radius_px = (*edge - *centre).norm();
+  }
+  return circle;
+}
+
+// The last frame annotated with the truth and with the controller's
+// detections of that frame's kind (flames on IR frames, the jet on visible).
+FrameMarks frame_marks(const sim::SimWorld& world, const control::Controller& controller) {
+  FrameMarks marks;
+  for (const sim::FireTruth& fire : world.fires()) {
+    if (!fire.burning) continue;
+    if (auto circle = image_circle(world, fire.ground_m, 0.5 * fire.diameter_m)) {
+      marks.fires_truth.push_back(*circle);
+    }
+  }
+  const sim::WaterTruth& water = world.water();
+  if (water.landing)
+    marks.landing_truth = image_circle(world, water.landing_m, water.splash_radius_m);
+  if (world.last_frame().channels() == 1) {
+    for (const vision::FlameCandidate& flame : controller.last_flames().candidates) {
+      marks.flames_seen.push_back(flame.bbox_px);
+    }
+  } else {
+    const vision::JetDetection& jet = controller.last_jet();
+    if (jet.found) {
+      marks.jet_seen.assign(jet.points.begin(), jet.points.end());
+      marks.landing_seen = jet.landing_px;
+    }
+    if (const auto& nozzle = controller.predicted_nozzle_px()) {
+      marks.nozzle_expected = cv::Point2d(nozzle->x(), nozzle->y());
+    }
+  }
+  return marks;
+}
+
+// A picture to take a little later, once the splash has formed.
+struct PendingShot {
+  double due_s = 0.0;
+  std::string name;
+  std::string caption;
+};
+
+}  // namespace
+
+IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scenario& scenario,
+                            const IncidentOptions& options) {
+  const auto wall_started = std::chrono::steady_clock::now();
+  const control::ControlConfig& control_config = config.control;
+  sim::SimWorld world(scenario, config.robot, app::sim_wiring(control_config));
+  const app::GeometryModel model(config);
+  control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
+                                 world.devices());
+  if (options.aim_map) controller.aim_map() = *options.aim_map;
+
+  IncidentReport report;
+  // One incident: the first alarm's.
+  const double alarm_s = scenario.alarms.empty() ? 0.0 : scenario.alarms.front().at_s;
+  const double radius_m = config.limits.monitoring_radius_m;
+  std::vector<FireTally> tallies(scenario.fires.size());
+  report.fires.resize(scenario.fires.size());
+  for (std::size_t i = 0; i < scenario.fires.size(); ++i) {
+    report.fires[i].truth_m = {scenario.fires[i].x_m, scenario.fires[i].y_m};
+    report.fires[i].inside_radius = report.fires[i].truth_m.norm() <= radius_m;
+  }
+  std::vector<double> cycle_ms;
+  std::vector<std::optional<double>> safe_at(0);
+  bool reached_any = false;
+  double previous_s = world.now_s();
+  std::size_t reported_transitions = 0;
+  double next_progress_s = 0.0;
+  std::optional<IncidentPictures> pictures;
+  if (options.record_dir) pictures.emplace(*options.record_dir);
+  double next_record_s = 0.0;
+  std::vector<PendingShot> pending_shots;
+  auto take_picture = [&](const std::string& name, const std::string& caption) {
+    if (pictures) {
+      pictures->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
+    }
+  };
+
+  while (world.now_s() < scenario.duration_s) {
+    controller.step();
+    const double now_s = world.now_s();
+    const double dt_s = now_s - previous_s;
+    previous_s = now_s;
+    cycle_ms.push_back(controller.status().last_cycle_ms);
+    const sim::WaterTruth& water = world.water();
+    const control::ControllerStatus& status = controller.status();
+
+    // Which truth fire the controller is spraying: the one nearest its target.
+    std::optional<std::size_t> sprayed;
+    if (status.target_m) {
+      double best = kSameFireM;
+      for (std::size_t i = 0; i < world.fires().size(); ++i) {
+        const double distance = (world.fires()[i].ground_m - *status.target_m).norm();
+        if (distance <= best) {
+          best = distance;
+          sprayed = i;
+        }
+      }
+    }
+    bool any_covered = false;
+    for (std::size_t i = 0; i < world.fires().size(); ++i) {
+      const sim::FireTruth& fire = world.fires()[i];
+      const bool covered = water.landing && fire.burning &&
+                           (water.landing_m - fire.ground_m).norm() <= water.splash_radius_m;
+      any_covered |= covered;
+      FireReport& out = report.fires[i];
+      if (covered && !out.water_on_target_s) {
+        out.water_on_target_s = now_s - alarm_s;
+        pending_shots.push_back({now_s + 0.5, "fire" + std::to_string(i + 1) + "_on_target",
+                                 "fire " + std::to_string(i + 1) + ": the water on the fire"});
+      }
+      if (fire.out_at_s && !out.extinguished_s) out.extinguished_s = *fire.out_at_s - alarm_s;
+    }
+    if (water.valve_open) {
+      report.water_released_s += dt_s;
+      if (!reached_any && !any_covered) report.false_spray_s += dt_s;
+    }
+    reached_any |= any_covered;
+    if (sprayed && water.landing) {
+      const sim::FireTruth& fire = world.fires()[*sprayed];
+      const double error_m = (water.landing_m - fire.ground_m).norm();
+      FireReport& out = report.fires[*sprayed];
+      if (!out.first_landing_error_m) {
+        pending_shots.push_back(
+            {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
+             "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
+        out.first_landing_error_m = error_m;
+      }
+      FireTally& tally = tallies[*sprayed];
+      tally.errors.emplace_back(now_s, error_m);
+      if (out.water_on_target_s && fire.burning) {
+        tally.spraying_after_reach_s += dt_s;
+        if (error_m <= water.splash_radius_m) tally.covered_after_reach_s += dt_s;
+      }
+    }
+
+    // Faults: seconds from taking effect to the safe state.
+    while (safe_at.size() < world.faults().size()) safe_at.emplace_back();
+    for (std::size_t i = 0; i < world.faults().size(); ++i) {
+      const auto safe_since = world.safe_since_s();
+      if (!safe_at[i] && now_s >= world.faults()[i].at_s && safe_since) {
+        safe_at[i] = std::max(*safe_since - world.faults()[i].at_s, 0.0);
+      }
+    }
+
+    reported_transitions = std::max(reported_transitions, controller.transitions().first());
+    for (; reported_transitions < controller.transitions().size(); ++reported_transitions) {
+      const control::TransitionRecord& record = controller.transitions()[reported_transitions];
+      TransitionReport transition{hal::seconds(record.at.time_since_epoch()) - alarm_s,
+                                  std::string(control::name(record.from)),
+                                  std::string(control::name(record.to)),
+                                  std::string(control::name(record.reason)), record.detail};
+      if (options.progress) {
+        std::ostringstream line;
+        line.precision(3);
+        line << std::fixed << "t=" << transition.t_s << " s  " << transition.from << " -> "
+             << transition.to << " (" << transition.reason
+             << (transition.detail.empty() ? "" : ": " + transition.detail) << ")";
+        options.progress(line.str());
+      }
+      if (record.reason == control::TransitionReason::fire_confirmed && sprayed) {
+        std::ostringstream caption;
+        caption.precision(2);
+        caption << std::fixed << "fire " << *sprayed + 1 << " confirmed at t = " << transition.t_s
+                << " s: " << transition.detail;
+        take_picture("fire" + std::to_string(*sprayed + 1) + "_detected", caption.str());
+      }
+      report.transitions.push_back(std::move(transition));
+    }
+    if (pictures) {
+      for (auto shot = pending_shots.begin(); shot != pending_shots.end();) {
+        if (now_s < shot->due_s) {
+          ++shot;
+          continue;
+        }
+        take_picture(shot->name, shot->caption);
+        shot = pending_shots.erase(shot);
+      }
+      if (now_s >= next_record_s) {
+        next_record_s = now_s + kRecordPeriodS;
+        const bool spraying = status.state == control::SupervisorState::spray_track ||
+                              status.state == control::SupervisorState::soak;
+        pictures->add_sample({now_s - alarm_s,
+                              water.landing ? std::optional(water.landing_m) : std::nullopt,
+                              water.splash_radius_m, spraying ? status.landing_m : std::nullopt});
+      }
+    }
+    if (options.progress && now_s >= next_progress_s) {
+      next_progress_s = now_s + 5.0;
+      std::ostringstream line;
+      line.precision(2);
+      line << std::fixed << "t=" << now_s - alarm_s << " s  " << control::name(status.state)
+           << "  theta1 " << status.joints.theta1_deg << "  theta2 " << status.joints.theta2_deg;
+      if (sprayed && water.landing) {
+        line << "  landing error " << (water.landing_m - world.fires()[*sprayed].ground_m).norm()
+             << " m";
+      }
+      options.progress(line.str());
+    }
+    if (options.realtime) {
+      const auto due =
+          wall_started + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(now_s));
+      std::this_thread::sleep_until(due);
+    }
+  }
+
+  for (std::size_t i = 0; i < report.fires.size(); ++i) {
+    FireReport& out = report.fires[i];
+    for (const control::KnownFire& known : controller.fires()) {
+      if ((known.ground_m - out.truth_m).norm() <= kSameFireM) {
+        out.estimate_m = known.ground_m;
+        out.localisation_error_m = (known.ground_m - out.truth_m).norm();
+        out.detected_s = hal::seconds(known.confirmed_at.time_since_epoch()) - alarm_s;
+        break;
+      }
+    }
+    const FireTally& tally = tallies[i];
+    if (!tally.errors.empty()) {
+      const double last_s = tally.errors.back().first;
+      std::vector<double> recent;
+      for (const auto& [t_s, error_m] : tally.errors) {
+        if (t_s >= last_s - kFinalWindowS) recent.push_back(error_m);
+      }
+      out.final_landing_error_m = median(recent);
+    }
+    if (tally.spraying_after_reach_s > 0.0) {
+      out.on_target_fraction = tally.covered_after_reach_s / tally.spraying_after_reach_s;
+    }
+  }
+  for (std::size_t i = 0; i < world.faults().size(); ++i) {
+    report.faults.push_back({std::string(sim::name(world.faults()[i].kind)),
+                             world.faults()[i].at_s - alarm_s, safe_at[i]});
+  }
+
+  const bool any_inside = std::any_of(report.fires.begin(), report.fires.end(),
+                                      [](const FireReport& fire) { return fire.inside_radius; });
+  const bool all_inside_out =
+      std::all_of(world.fires().begin(), world.fires().end(), [&](const sim::FireTruth& fire) {
+        return fire.ground_m.norm() > radius_m || (!fire.burning && fire.out_at_s);
+      });
+  const bool any_burning = std::any_of(world.fires().begin(), world.fires().end(),
+                                       [](const sim::FireTruth& fire) { return fire.burning; });
+  if (scenario.alarms.empty()) {
+    report.outcome = "no_alarm";
+  } else if (controller.state() == control::SupervisorState::fault) {
+    report.outcome = "fault";
+  } else if (any_inside && all_inside_out) {
+    report.outcome = "extinguished";
+  } else if (any_burning) {
+    report.outcome = "burning";
+  } else {
+    report.outcome = "no_fire_found";
+  }
+  if (pictures) {
+    std::vector<PictureFire> fires;
+    for (std::size_t i = 0; i < world.fires().size(); ++i) {
+      fires.push_back({world.fires()[i].ground_m, world.fires()[i].diameter_m,
+                       report.fires[i].estimate_m, world.fires()[i].burning});
+    }
+    report.recorded = pictures->finish(fires, "outcome: " + report.outcome);
+  }
+  if (options.aim_map) *options.aim_map = controller.aim_map();
+  report.frames = controller.status().frames;
+  report.illegal_transitions = controller.status().illegal_transitions;
+  report.cycle_ms_p50 = percentile(cycle_ms, 0.5);
+  report.cycle_ms_p99 = percentile(cycle_ms, 0.99);
+  report.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_started).count();
+  return report;
+}
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json point(const Eigen::Vector2d& p) { return nlohmann::json::array({p.x(), p.y()}); }
+
+}  // namespace
+
+nlohmann::json to_json(const IncidentReport& report) {
+  nlohmann::json out;
+  out["outcome"] = report.outcome;
+  out["fires"] = nlohmann::json::array();
+  for (const FireReport& fire : report.fires) {
+    out["fires"].push_back({
+        {"truth_m", point(fire.truth_m)},
+        {"inside_radius", fire.inside_radius},
+        {"estimate_m", fire.estimate_m ? point(*fire.estimate_m) : nlohmann::json(nullptr)},
+        {"localisation_error_m", optional_number(fire.localisation_error_m)},
+        {"detected_s", optional_number(fire.detected_s)},
+        {"water_on_target_s", optional_number(fire.water_on_target_s)},
+        {"first_landing_error_m", optional_number(fire.first_landing_error_m)},
+        {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
+        {"on_target_fraction", optional_number(fire.on_target_fraction)},
+        {"extinguished_s", optional_number(fire.extinguished_s)},
+    });
+  }
+  out["water_released_s"] = report.water_released_s;
+  out["false_spray_s"] = report.false_spray_s;
+  out["faults"] = nlohmann::json::array();
+  for (const FaultReport& fault : report.faults) {
+    out["faults"].push_back(
+        {{"kind", fault.kind}, {"at_s", fault.at_s}, {"safe_s", optional_number(fault.safe_s)}});
+  }
+  out["transitions"] = nlohmann::json::array();
+  for (const TransitionReport& transition : report.transitions) {
+    out["transitions"].push_back({{"t_s", transition.t_s},
+                                  {"from", transition.from},
+                                  {"to", transition.to},
+                                  {"reason", transition.reason},
+                                  {"detail", transition.detail}});
+  }
+  out["frames"] = report.frames;
+  out["illegal_transitions"] = report.illegal_transitions;
+  out["cycle_ms_p50"] = report.cycle_ms_p50;
+  out["cycle_ms_p99"] = report.cycle_ms_p99;
+  out["wall_s"] = report.wall_s;
+  return out;
+}
+
+}  // namespace firetrack::harness
