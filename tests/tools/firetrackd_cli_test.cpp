@@ -229,7 +229,9 @@ TEST(Firetrackd, TestShotsWriteAShotsFileThatFitCompensationReads) {
   ChildProcess daemon({firetrackd(), "--config", path.string(), "--test-shots",
                        "--test-shots-directory", folder.string(), "--records",
                        (folder / "records").string()});
-  const std::optional<int> exit_status = daemon.wait_for_exit(60s);
+  // The ten shots took 15 s in the release build on two shared cores, 43 s
+  // under the sanitizers (and 60 s got to the sixth on a busier machine).
+  const std::optional<int> exit_status = daemon.wait_for_exit(180s);
   ASSERT_TRUE(exit_status) << daemon.standard_error();
   ASSERT_EQ(*exit_status, 0) << daemon.standard_error();
   EXPECT_THAT(daemon.standard_error(), HasSubstr("sequence 1 complete, 10 shots"));
