@@ -1,21 +1,36 @@
 include(GoogleTest)
 
+# What the default sanitizer pass runs (tools/asan-ci.sh): the tests
+# labelled unit or fuzz and the representative hil subset (label
+# hil_subset, tests/hil/CMakeLists.txt). This target builds only their
+# executables and the programs those run, not every test.
+add_custom_target(sanitizer_pass)
+
+# FIRETRACK_SOURCE_DIR and FIRETRACK_BINARY_DIR for every test, named on one
+# small file's command line only (support/source_paths.hpp says why).
+add_library(firetrack_test_paths STATIC ${PROJECT_SOURCE_DIR}/tests/support/source_paths.cpp)
+target_compile_definitions(firetrack_test_paths PRIVATE
+  FIRETRACK_SOURCE_DIR_PATH="${PROJECT_SOURCE_DIR}"
+  FIRETRACK_BINARY_DIR_PATH="${CMAKE_BINARY_DIR}")
+target_link_libraries(firetrack_test_paths PRIVATE firetrack_warnings)
+
 # firetrack_add_test(NAME SOURCES a.cpp b.cpp LIBRARIES lib... [LABELS label...])
 # One GoogleTest executable; every test case becomes its own CTest test.
 function(firetrack_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main
-                                        firetrack_warnings)
-  target_compile_definitions(${name} PRIVATE
-    FIRETRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FIRETRACK_BINARY_DIR="${CMAKE_BINARY_DIR}")
+                                        firetrack_test_paths firetrack_warnings)
+  target_compile_options(${name} PRIVATE -include ${PROJECT_SOURCE_DIR}/tests/support/source_paths.hpp)
   # Unit tests unless labelled otherwise (hil runs whole incidents).
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}" TIMEOUT 300)
+  if("unit" IN_LIST labels)
+    add_dependencies(sanitizer_pass ${name})
+  endif()
 endfunction()
 
 # Linked into every test program that drives the supervisor: a test during
