@@ -1,0 +1,144 @@
+// A controller whose jet model is wrong (issue 17, part 3): the simulated
+// world's water has other drag, exit speed or pressure than config/sim.toml
+// believes. Every figure is the world's truth (where the water fell, whether
+// the fire went out), never the controller's own belief, and no test relies
+// on the world's jet being the model's equations with other numbers.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "firetrack/app/config.hpp"
+#include "firetrack/harness/sim_incident.hpp"
+#include "firetrack/sim/scenario.hpp"
+#include "sim_bench.hpp"
+
+namespace firetrack::app {
+namespace {
+
+using namespace harness;  // run_incident and its report
+
+const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
+
+// The water as the world has it and the controller does not know it.
+const std::string kDragTwiceSlower =  // twice the drag, 0.9 of the configured exit speed
+    "[water]\ndrag_per_m = 0.024\nnozzle_velocity_coefficient = 0.9\n";
+const std::string kDragHalfFaster =  // half the drag, a supply 30 % above the configured
+    "[water]\ndrag_per_m = 0.006\nnozzle_velocity_coefficient = 0.99\npressure_mpa = 1.04\n";
+
+std::string fire_at(double x_m, double y_m, const std::string& extra = {}) {
+  return "[[fire]]\nx_m = " + std::to_string(x_m) + "\ny_m = " + std::to_string(y_m) + "\n" + extra;
+}
+
+sim::Scenario scenario(const std::string& water, const std::string& fires,
+                       double duration_s = 180.0) {
+  return sim::parse_scenario(
+      "duration_s = " + std::to_string(duration_s) + "\n" + water + "[alarm]\nat_s = 1.0\n" + fires,
+      "wrong_model_test");
+}
+
+FiretrackConfig sim_config() { return load_config(kSource / "config" / "sim.toml"); }
+
+struct IncidentRun {
+  IncidentReport report;
+  std::string log;
+};
+
+IncidentRun run(const FiretrackConfig& config, const sim::Scenario& world) {
+  IncidentRun result{run_incident(config, world), {}};
+  result.log = to_json(result.report).dump(1);
+  return result;
+}
+
+void print_figures(const char* what, const IncidentRun& result) {
+  const FireReport& fire = result.report.fires.at(0);
+  std::printf(
+      "%s: first landing error %.2f m, final %.2f m, water on target at %s s, off target %.1f s, "
+      "%s\n",
+      what, fire.first_landing_error_m.value_or(-1.0), fire.final_landing_error_m.value_or(-1.0),
+      fire.water_on_target_s ? std::to_string(*fire.water_on_target_s).c_str() : "never",
+      result.report.false_spray_s, result.report.outcome.c_str());
+}
+
+// Twice the drag and 0.9 of the exit speed: the model's first shot at
+// (33, 33) falls about 7 m short, and the elevation the real jet needs is
+// about 11 degrees above the model's aim.
+TEST(HilWrongModel, TwiceTheDragAndASlowerJetStillPutTheWaterOnTheFire) {
+  const IncidentRun result = run(sim_config(), scenario(kDragTwiceSlower, fire_at(33.0, 33.0)));
+  print_figures("drag x2, Cv 0.9, fire (33, 33)", result);
+  const FireReport& fire = result.report.fires.at(0);
+  ASSERT_TRUE(fire.first_landing_error_m) << result.log;
+  EXPECT_GE(*fire.first_landing_error_m, 5.0) << "the model is not wrong enough here\n"
+                                              << result.log;
+  EXPECT_EQ(result.report.outcome, "extinguished") << result.log;
+  ASSERT_TRUE(fire.final_landing_error_m) << result.log;
+  EXPECT_LE(*fire.final_landing_error_m, 0.5) << result.log;
+  ASSERT_TRUE(fire.water_on_target_s) << result.log;
+  EXPECT_LE(*fire.water_on_target_s, 45.0) << result.log;
+}
+
+// Half the drag on a supply 30 % strong: the model's first shot at (42, 42)
+// flies about 15 m beyond the fire; the landing point is far from where the
+// model expected it, and the loop must believe its camera.
+TEST(HilWrongModel, TheLoopConvergesFromAFirstShot15MOff) {
+  const IncidentRun result = run(sim_config(), scenario(kDragHalfFaster, fire_at(42.0, 42.0)));
+  print_figures("drag x0.5, Cv 0.99, 1.04 MPa, fire (42, 42)", result);
+  const FireReport& fire = result.report.fires.at(0);
+  ASSERT_TRUE(fire.first_landing_error_m) << result.log;
+  EXPECT_GE(*fire.first_landing_error_m, 14.0) << "the model is not wrong enough here\n"
+                                               << result.log;
+  EXPECT_EQ(result.report.outcome, "extinguished") << result.log;
+  ASSERT_TRUE(fire.final_landing_error_m) << result.log;
+  EXPECT_LE(*fire.final_landing_error_m, 0.5) << result.log;
+  ASSERT_TRUE(fire.water_on_target_s) << result.log;
+  EXPECT_LE(*fire.water_on_target_s, 60.0) << result.log;
+}
+
+// Commissioning on the wrong jet: joint 2 stepped out to 88 degrees, where
+// the model's prediction is more than 8 m from where the water lands. Every
+// shot settles in view, and what the shots taught puts a later incident's
+// first shot much nearer the fire than the model alone does.
+TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
+  FiretrackConfig config = sim_config();
+  config.control.test_shots.enabled = true;
+  config.control.test_shots.azimuths_deg = {45.0};
+  config.control.test_shots.elevations_deg = {60.0, 67.0, 74.0, 81.0, 88.0};
+  hil::SimBench bench(
+      config, sim::parse_scenario("duration_s = 600.0\n" + kDragTwiceSlower, "wrong_model_test"));
+  control::Controller& controller = bench.controller();
+  controller.request_maintenance(true);
+  ASSERT_TRUE(bench.step_until(
+      [&] { return controller.state() == control::SupervisorState::maintenance; }, 1.0));
+  controller.request_test_shots();
+  ASSERT_TRUE(bench.step_until(
+      [&] { return controller.test_shots().phase != control::TestShotPhase::running; }, 300.0));
+  const control::TestShotRun& shots = controller.test_shots();
+  ASSERT_EQ(shots.phase, control::TestShotPhase::complete) << shots.abort_reason;
+  ASSERT_EQ(shots.shots.size(), 5u);
+  for (std::size_t i = 0; i < shots.shots.size(); ++i) {
+    EXPECT_TRUE(shots.shots[i].landing_m)
+        << "shot " << i + 1 << " at " << shots.shots[i].command.theta2_deg << " deg";
+  }
+
+  const sim::Scenario incident = scenario(kDragTwiceSlower, fire_at(33.0, 33.0));
+  const IncidentRun without = run(config, incident);
+  control::AimMap map = controller.aim_map();
+  IncidentOptions options;
+  options.aim_map = &map;
+  IncidentRun with{run_incident(config, incident, options), {}};
+  with.log = to_json(with.report).dump(1);
+  print_figures("drag x2, Cv 0.9, (33, 33), model alone", without);
+  print_figures("drag x2, Cv 0.9, (33, 33), after the test shots", with);
+  ASSERT_TRUE(without.report.fires.at(0).first_landing_error_m) << without.log;
+  ASSERT_TRUE(with.report.fires.at(0).first_landing_error_m) << with.log;
+  EXPECT_LE(*with.report.fires.at(0).first_landing_error_m, 1.5) << with.log;
+  EXPECT_EQ(with.report.outcome, "extinguished") << with.log;
+}
+
+}  // namespace
+}  // namespace firetrack::app
