@@ -3,6 +3,7 @@ add_library(firetrack_geometry
   aim_correction.cpp
   aim_solver.cpp
   ballistics.cpp
+  jet_fit.cpp
   camera_model.cpp
   compensation.cpp
   compensation_breakpoints.cpp

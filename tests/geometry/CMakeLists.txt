@@ -10,6 +10,7 @@ firetrack_add_test(firetrack_geometry_tests
     compensation_test.cpp
     compensation_breakpoints_test.cpp
     flame_base_test.cpp
+    jet_fit_test.cpp
     kinematics_test.cpp
     localisation_failure_test.cpp
     localisation_test.cpp
