@@ -15,9 +15,51 @@ namespace firetrack::app {
 namespace {
 
 constexpr const char* kFormat = "firetrack-aim-map";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;
+// Version 1 held the bins only: it still loads, with no learned jet.
+constexpr int kOldestVersion = 1;
 
-nlohmann::json to_json(const control::AimMap& map) {
+nlohmann::json to_json(const StoredJet& jet) {
+  nlohmann::json shots = nlohmann::json::array();
+  for (const geometry::JetShot& shot : jet.shots) {
+    shots.push_back({{"theta1_deg", shot.command.theta1_deg},
+                     {"theta2_deg", shot.command.theta2_deg},
+                     {"x_m", shot.landing_m.x()},
+                     {"y_m", shot.landing_m.y()}});
+  }
+  nlohmann::json fitted = nullptr;
+  if (jet.drag_per_m && jet.nozzle_velocity_coefficient) {
+    fitted = {{"drag_per_m", *jet.drag_per_m},
+              {"nozzle_velocity_coefficient", *jet.nozzle_velocity_coefficient}};
+  }
+  return {{"shots", std::move(shots)}, {"fitted", std::move(fitted)}};
+}
+
+double finite_number(const nlohmann::json& json, const char* key, const std::string& where) {
+  const double value = json.at(key).get<double>();
+  if (!std::isfinite(value)) throw std::invalid_argument(where + ": " + key + " is not finite");
+  return value;
+}
+
+StoredJet jet_from_json(const nlohmann::json& json) {
+  StoredJet jet;
+  std::size_t index = 0;
+  for (const nlohmann::json& entry : json.at("shots")) {
+    const std::string where = "jet shot " + std::to_string(++index);
+    jet.shots.push_back(
+        {{finite_number(entry, "theta1_deg", where), finite_number(entry, "theta2_deg", where)},
+         {finite_number(entry, "x_m", where), finite_number(entry, "y_m", where)}});
+  }
+  const nlohmann::json& fitted = json.at("fitted");
+  if (!fitted.is_null()) {
+    jet.drag_per_m = finite_number(fitted, "drag_per_m", "the jet's fit");
+    jet.nozzle_velocity_coefficient =
+        finite_number(fitted, "nozzle_velocity_coefficient", "the jet's fit");
+  }
+  return jet;
+}
+
+nlohmann::json to_json(const control::AimMap& map, const StoredJet& jet) {
   nlohmann::json bins = nlohmann::json::array();
   for (const control::AimMapBin& bin : map.bins()) {
     bins.push_back({{"azimuth_index", bin.azimuth_index},
@@ -30,21 +72,23 @@ nlohmann::json to_json(const control::AimMap& map) {
           {"version", kVersion},
           {"azimuth_bin_deg", map.config().azimuth_bin_deg},
           {"range_bin_m", map.config().range_bin_m},
-          {"bins", std::move(bins)}};
+          {"bins", std::move(bins)},
+          {"jet", to_json(jet)}};
 }
 
 bool same_size(double stored, double configured) {
   return std::abs(stored - configured) <= 1e-9 * std::max(1.0, std::abs(configured));
 }
 
-// The map a parsed file holds; throws std::exception with the reason.
-control::AimMap from_json(const nlohmann::json& json, const control::AimMapConfig& config) {
+// The map and jet a parsed file holds; throws std::exception with the reason.
+LoadedAimMap from_json(const nlohmann::json& json, const control::AimMapConfig& config) {
   if (!json.is_object() || json.value("format", std::string()) != kFormat) {
     throw std::invalid_argument("not an aim map (\"format\" is not \"firetrack-aim-map\")");
   }
-  if (json.at("version").get<int>() != kVersion) {
+  const int version = json.at("version").get<int>();
+  if (version < kOldestVersion || version > kVersion) {
     throw std::invalid_argument("version " + json.at("version").dump() + " is not " +
-                                std::to_string(kVersion));
+                                std::to_string(kOldestVersion) + " to " + std::to_string(kVersion));
   }
   const double azimuth_bin_deg = json.at("azimuth_bin_deg").get<double>();
   const double range_bin_m = json.at("range_bin_m").get<double>();
@@ -62,12 +106,22 @@ control::AimMap from_json(const nlohmann::json& json, const control::AimMapConfi
                     entry.at("delta_theta1_deg").get<double>(),
                     entry.at("delta_theta2_deg").get<double>(), entry.at("samples").get<int>()});
   }
-  control::AimMap map(config);
-  map.restore(std::move(bins));
-  return map;
+  LoadedAimMap loaded{control::AimMap(config), {}, std::nullopt};
+  loaded.map.restore(std::move(bins));
+  if (version >= 2) loaded.jet = jet_from_json(json.at("jet"));
+  return loaded;
 }
 
 }  // namespace
+
+StoredJet stored_jet(const control::JetLearning& jet) {
+  StoredJet stored{jet.shots(), std::nullopt, std::nullopt};
+  if (jet.fit()) {
+    stored.drag_per_m = jet.fit()->drag_per_m;
+    stored.nozzle_velocity_coefficient = jet.fit()->nozzle_velocity_coefficient;
+  }
+  return stored;
+}
 
 AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig& config)
     : path_(std::move(path)), config_(config) {}
@@ -75,22 +129,22 @@ AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig
 LoadedAimMap AimMapStore::load() const {
   std::error_code error;
   if (!std::filesystem::exists(path_, error)) {
-    return {control::AimMap(config_), std::nullopt};
+    return {control::AimMap(config_), {}, std::nullopt};
   }
   try {
     std::ifstream in(path_, std::ios::binary);
     if (!in) throw std::runtime_error("cannot be opened");
     const nlohmann::json json = nlohmann::json::parse(in);
-    return {from_json(json, config_), std::nullopt};
+    return from_json(json, config_);
   } catch (const std::exception& failure) {
-    return {control::AimMap(config_), "the aim map " + path_.string() +
-                                          " is not used, the first shots aim by the model "
-                                          "alone: " +
-                                          failure.what()};
+    return {control::AimMap(config_),
+            {},
+            "the aim map " + path_.string() +
+                " is not used, the first shots aim by the model alone: " + failure.what()};
   }
 }
 
-void AimMapStore::save(const control::AimMap& map) const {
+void AimMapStore::save(const control::AimMap& map, const StoredJet& jet) const {
   try {
     // Its folder is made where missing, as the records' folders are: on a
     // first run nothing may have made it yet.
@@ -103,7 +157,7 @@ void AimMapStore::save(const control::AimMap& map) const {
                                  error.message());
       }
     }
-    write_file_durably(path_, to_json(map).dump(1) + "\n");
+    write_file_durably(path_, to_json(map, jet).dump(1) + "\n");
   } catch (const std::runtime_error& error) {
     throw std::runtime_error(std::string("aim map: ") + error.what());
   }

@@ -2,6 +2,7 @@
 # vision and hal interfaces only, no drivers, no simulator, no files.
 add_library(firetrack_control STATIC
   aim_map.cpp
+  jet_learning.cpp
   aim_tracker.cpp
   control_config.cpp
   controller.cpp

@@ -118,6 +118,27 @@ geometry::JointAngles AimMap::lookup(const Eigen::Vector2d& ground_m) const {
   return out;
 }
 
+Eigen::Vector2d AimMap::centre_m(const AimMapBin& bin) const {
+  const double azimuth_rad =
+      ((bin.azimuth_index + 0.5) * config_.azimuth_bin_deg - 180.0) * M_PI / 180.0;
+  const double range_m = (bin.range_index + 0.5) * config_.range_bin_m;
+  return {range_m * std::cos(azimuth_rad), range_m * std::sin(azimuth_rad)};
+}
+
+void AimMap::rebase(
+    const std::function<std::optional<geometry::JointAngles>(const Eigen::Vector2d&)>& shift) {
+  std::vector<AimMapBin> kept;
+  for (AimMapBin bin : bins_) {
+    const auto by = shift(centre_m(bin));
+    if (!by || !std::isfinite(by->theta1_deg) || !std::isfinite(by->theta2_deg)) continue;
+    bin.delta_theta1_deg -= by->theta1_deg;
+    bin.delta_theta2_deg -= by->theta2_deg;
+    kept.push_back(bin);
+  }
+  bins_ = std::move(kept);
+  ++revision_;
+}
+
 void AimMap::restore(std::vector<AimMapBin> bins) {
   const int per_turn = bins_per_turn(config_.azimuth_bin_deg);
   std::sort(bins.begin(), bins.end(), [](const AimMapBin& a, const AimMapBin& b) {

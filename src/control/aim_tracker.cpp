@@ -89,6 +89,21 @@ void AimTracker::aim_changed(hal::Timestamp now, double settle_s) {
   landing_times_.clear();
 }
 
+void AimTracker::rebase(const geometry::JointAngles& command) {
+  open_loop_ = command_ = command;
+  ++corrections_;
+  forget_drift();
+}
+
+void AimTracker::forget_drift() {
+  offsets_.clear();
+  drift_mps_.setZero();
+}
+
+void AimTracker::shift_drift_offsets(const Eigen::Vector2d& by) {
+  for (TimedOffset& sample : offsets_) sample.offset_m += by;
+}
+
 void AimTracker::add_landing(const Eigen::Vector2d& landing_m, hal::Timestamp captured) {
   if (captured < settled_after_ || !landing_m.allFinite()) return;
   landings_m_.push_back(landing_m);

@@ -101,10 +101,15 @@ Keys<TrackConfig> track_keys() {
                       "settled landing points per correction"),
       config::number("max_landing_spread_m", &TrackConfig::max_landing_spread_m,
                      NumberRange::positive(50.0), "m", "the spread those points may show"),
-      config::number("landing_gate_m", &TrackConfig::landing_gate_m, NumberRange::positive(100.0),
-                     "m",
-                     "a landing point this far from where the jet model expects it is a false "
-                     "detection"),
+      config::number("landing_azimuth_tolerance_deg", &TrackConfig::landing_azimuth_tolerance_deg,
+                     NumberRange::positive(90.0), "deg",
+                     "a landing point traced from the nozzle to a splash is the jet's where its "
+                     "bearing is within this of the nozzle's azimuth"),
+      config::retired<TrackConfig>(
+          "landing_gate_m",
+          "no longer used: a landing point is judged by the image (traced from the nozzle to a "
+          "splash, on the ground, along the jet's azimuth: landing_azimuth_tolerance_deg), not "
+          "by its distance from the model's prediction; remove the key"),
       config::number("deadband_m", &TrackConfig::deadband_m, NumberRange::between(0.0, 10.0), "m",
                      "no correction below this error"),
       config::boolean("follow_drift", &TrackConfig::follow_drift,
@@ -163,6 +168,51 @@ Keys<AimMapConfig> aim_map_keys() {
       config::retired<AimMapConfig>("learn_within_m",
                                     "no longer used: every settled shot teaches the map, wherever "
                                     "it landed (docs/aim-map.md); remove the key"),
+  };
+}
+
+Keys<JetLearningConfig> jet_learning_keys() {
+  return {
+      config::boolean("enabled", &JetLearningConfig::enabled,
+                      "fit the real jet's drag and velocity coefficient to settled landings"),
+      config::integer("min_shots", &JetLearningConfig::min_shots, 1, 1000, "",
+                      "pairs (command, settled landing) before the jet is fitted"),
+      config::integer("max_shots", &JetLearningConfig::max_shots, 1, 1000, "",
+                      "the newest this many pairs are kept and fitted"),
+      config::number("drag_min_per_m", &JetLearningConfig::drag_min_per_m,
+                     NumberRange::positive(1.0), "1/m", "the least drag the fit may find"),
+      config::number("drag_max_per_m", &JetLearningConfig::drag_max_per_m,
+                     NumberRange::positive(1.0), "1/m", "the most drag the fit may find"),
+      config::number("velocity_coefficient_min", &JetLearningConfig::velocity_coefficient_min,
+                     NumberRange::positive(2.0), "",
+                     "the least exit speed over Bernoulli's at the configured pressure"),
+      config::number("velocity_coefficient_max", &JetLearningConfig::velocity_coefficient_max,
+                     NumberRange::positive(2.0), "",
+                     "the most (above 1 where the supply gives more than configured)"),
+  };
+}
+
+Keys<ReachConfig> reach_keys() {
+  return {
+      config::choice("beyond_reach", &ReachConfig::beyond_reach,
+                     {{"report", BeyondReach::report}, {"nearest", BeyondReach::nearest}},
+                     "a fire beyond the fitted reach: reported and the water stopped on it, or "
+                     "the water kept on the nearest point the jet reaches"),
+      config::integer("min_shots", &ReachConfig::min_shots, 1, 1000, "",
+                      "pairs the jet must be fitted to before a fire is called beyond its reach"),
+      config::number("margin_m", &ReachConfig::margin_m, NumberRange::between(0.0, 50.0), "m",
+                     "beyond reach: farther than the fitted reach by more than this"),
+      config::number("nearest_inside_m", &ReachConfig::nearest_inside_m,
+                     NumberRange::between(0.0, 20.0), "m",
+                     "\"nearest\" aims this far inside the fitted reach"),
+      config::number("not_reached_warning_s", &ReachConfig::not_reached_warning_s, kSeconds, "s",
+                     "water that has not reached the fire this long after the flow was confirmed "
+                     "raises a warning (0: never)"),
+      config::number("reached_within_m", &ReachConfig::reached_within_m,
+                     NumberRange::positive(20.0), "m",
+                     "the water has reached the fire once a settled landing lies this close"),
+      config::boolean("warnings_on_fault_relay", &ReachConfig::warnings_on_fault_relay,
+                      "the fault relay drops while a warning lasts, as in a fault"),
   };
 }
 
@@ -321,6 +371,9 @@ const config::Tables<ControlConfig>& control_tables() {
         config::table<ControlConfig>("soak", doc, soak_keys(), &ControlConfig::soak),
         config::table<ControlConfig>("aim_map", "docs/aim-map.md", aim_map_keys(),
                                      &ControlConfig::aim_map),
+        config::table<ControlConfig>("jet_learning", "docs/aim-map.md", jet_learning_keys(),
+                                     &ControlConfig::jet_learning),
+        config::table<ControlConfig>("reach", doc, reach_keys(), &ControlConfig::reach),
         config::table<ControlConfig>("test_shots", "docs/commissioning-shots.md", test_shots_keys(),
                                      &ControlConfig::test_shots),
         config::table<ControlConfig>("faults", doc, fault_keys(), faults),
@@ -352,6 +405,20 @@ std::vector<config::KeyProblem> validate_keys(const ControlConfig& config) {
       add(key, "\"keep_water\" is not allowed for this fault: only " + fail_operational_faults() +
                    " may keep the water on");
     }
+  }
+  const JetLearningConfig& jet = config.jet_learning;
+  if (!(jet.drag_max_per_m >= jet.drag_min_per_m)) {
+    add("jet_learning.drag_max_per_m", "must be at least jet_learning.drag_min_per_m");
+  }
+  if (!(jet.velocity_coefficient_max >= jet.velocity_coefficient_min)) {
+    add("jet_learning.velocity_coefficient_max",
+        "must be at least jet_learning.velocity_coefficient_min");
+  }
+  if (jet.max_shots < jet.min_shots) {
+    add("jet_learning.max_shots", "must be at least jet_learning.min_shots");
+  }
+  if (config.reach.min_shots > jet.max_shots) {
+    add("reach.min_shots", "must be at most jet_learning.max_shots (the pairs kept)");
   }
   if (const std::string tracker = vision::validate(config.tracker); !tracker.empty()) {
     add("tracker", tracker);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firetrack/geometry/aim_correction.hpp"
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/flame_base.hpp"
 #include "frame_view.hpp"
@@ -17,6 +18,12 @@ namespace {
 
 constexpr std::size_t kJointHistory = 32;
 constexpr double kTrajectorySampleS = 0.01;
+// Within this of the robot's axis a landing point's bearing means nothing.
+constexpr double kBearingMinRangeM = 2.0;
+
+double bearing_deg(const Eigen::Vector2d& ground_m) {
+  return geometry::degrees_from_radians(std::atan2(ground_m.y(), ground_m.x()));
+}
 
 }  // namespace
 
@@ -59,7 +66,8 @@ MissionContext::MissionContext(const ControlConfig& config_in, const ControlMode
              {},
              {}},
       aim_tracker(config_in.track),
-      aim_map(config_in.aim_map) {}
+      aim_map(config_in.aim_map),
+      jet_learning(config_in.jet_learning, model_in.jet, model_in.aim_solver.limits()) {}
 
 void MissionContext::request_filter(hal::FilterPosition position, hal::Timestamp now, bool retry) {
   if (read.filter.requested == position && !read.filter.fault && !retry) return;
@@ -136,8 +144,14 @@ void MissionContext::write_outputs() {
   write(devices.fire_confirmed_relay, fire_confirmed == config.relays_active_high,
         "fire-confirmed relay");
   write(devices.spraying_relay, spraying == config.relays_active_high, "spraying relay");
+  // The fault relay is the panel's trouble input: a fault, and where so
+  // configured a warning (the water not reaching the fire, a fire beyond
+  // reach), which leaves the water on.
+  const bool warning = config.reach.warnings_on_fault_relay &&
+                       (status.water_not_reaching || status.fire_out_of_reach);
   write(devices.fault_relay,
-        (status.state == SupervisorState::fault) == config.fault_relay_active_high, "fault relay");
+        (status.state == SupervisorState::fault || warning) == config.fault_relay_active_high,
+        "fault relay");
 }
 
 geometry::JointAngles MissionContext::view_command(const Eigen::Vector2d& ground_m) const {
@@ -181,7 +195,8 @@ void MissionContext::predict_jet(const geometry::JointAngles& at_command, bool a
   std::vector<Eigen::Vector3d> points;
   jet.nozzle_px.reset();
   jet.landing_m.reset();
-  const auto landing = model.jet.trajectory(at_command, kTrajectorySampleS, points);
+  const geometry::JetBallistics& jet_in_use = jet_learning.jet();
+  const auto landing = jet_in_use.trajectory(at_command, kTrajectorySampleS, points);
   if (landing) {
     jet.landing_m = landing->ground_m;
     jet.flight_time_s = landing->flight_time_s;
@@ -193,7 +208,7 @@ void MissionContext::predict_jet(const geometry::JointAngles& at_command, bool a
       }
     }
   }
-  if (const auto slope = model.jet.range_slope_m_per_deg(at_command); slope && *slope > 0.0) {
+  if (const auto slope = jet_in_use.range_slope_m_per_deg(at_command); slope && *slope > 0.0) {
     jet.range_slope_m_per_deg = *slope;
   }
   // The closed loop needs the fire and the landing point in view at once;
@@ -222,12 +237,25 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
   if (!jet.nozzle_px) return;
   vision.landing_detector.detect(frame_view(frame), {jet.nozzle_px->x(), jet.nozzle_px->y()},
                                  vision.jet);
-  if (!vision.jet.found) return;
+  // The image's evidence, not the model's: water traced from where the jet
+  // enters the image to a splash that passed its checks ...
+  if (!vision.jet.found || vision.jet.status != vision::LandingStatus::landed) return;
+  const geometry::JointAngles at_capture = joints_at(frame.captured);
+  // ... on the ground in view ...
   const auto landing = model.localiser.ground_from_pixel(
-      {vision.jet.landing_px.x, vision.jet.landing_px.y}, joints_at(frame.captured));
-  if (!landing) return;
-  if (!jet.landing_m || (*landing - *jet.landing_m).norm() > config.track.landing_gate_m) {
-    return;
+      {vision.jet.landing_px.x, vision.jet.landing_px.y}, at_capture);
+  if (!landing || !landing->allFinite()) return;
+  // ... and in front of the nozzle, along its azimuth. How far from the
+  // model's prediction it lies says nothing: that is widest exactly when
+  // the model is most wrong. The settling rule (AimTracker) then wants a
+  // window of these to agree.
+  if (landing->norm() >= kBearingMinRangeM) {
+    const double azimuth_deg =
+        model.localiser.kinematics().geometric_from_joint(at_capture).theta1_deg;
+    if (std::abs(geometry::wrap_degrees(bearing_deg(*landing) - azimuth_deg)) >
+        config.track.landing_azimuth_tolerance_deg) {
+      return;
+    }
   }
   status.landing_m = *landing;
   aim_tracker.add_landing(*landing, frame.captured);
@@ -238,18 +266,34 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   const bool steady = axes_on(command, config.compensate.on_target_tolerance_deg);
   if (!frame || !steady || !trusted(*frame, hal::FilterPosition::visible)) return steady;
   observe_landing(*frame);
-  const Eigen::Vector2d target = fires[target_fire].ground_m;
-  if (const auto settled = aim_tracker.settled_landing()) {
-    status.landing_error_m = (target - *settled).norm();
+  KnownFire& fire = fires[target_fire];
+  const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
+  bool jet_changed = false;
+  if (settled) {
+    const double error_m = (fire.ground_m - *settled).norm();
+    status.landing_error_m = error_m;
+    if (error_m <= config.reach.reached_within_m && !fire.reached_at) fire.reached_at = now;
     // Every settled aim teaches once, however far from the fire it landed:
-    // the pair is exact where the water went. A landing point far from
-    // where the jet was predicted never got this far (observe_landing's
-    // gate), and the map's bound caps what a wrong sample can do to a
-    // first shot.
+    // the pair is exact where the water went. What reaches this far is the
+    // image's evidence (observe_landing) agreed over a window; the jet's
+    // bounds and the map's cap what a wrong one can do.
     if (!aim_learned) {
-      teach_aim_map(*settled);
+      jet_changed = learn_from_landing(*settled);
       aim_learned = true;
     }
+  }
+  const Eigen::Vector2d target = water_target_m();
+  if (jet_changed) {
+    // The drift's offsets were taken against the old jet's prediction:
+    // against the new one's they differ by the prediction's move.
+    const std::optional<Eigen::Vector2d> predicted_before = jet.landing_m;
+    predict_jet(command, true);
+    if (predicted_before && jet.landing_m) {
+      aim_tracker.shift_drift_offsets(*predicted_before - *jet.landing_m);
+    } else {
+      aim_tracker.forget_drift();
+    }
+    if (!status.open_loop && reaim_with_learned_jet(now, *settled)) return steady;
   }
   if (!status.open_loop) {
     // The next correction's water is measured after the move, the flight
@@ -264,16 +308,147 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   return steady;
 }
 
+bool MissionContext::reaim_with_learned_jet(hal::Timestamp now,
+                                            const Eigen::Vector2d& settled_landing_m) {
+  const Eigen::Vector2d target = water_target_m();
+  const WaterAim aim = aim_for(target, command.theta1_deg);
+  if (aim.solution.failure) return false;
+  geometry::JointAngles next = aim.solution.command;
+  if (std::abs(next.theta2_deg - command.theta2_deg) <= config.track.max_step_deg) return false;
+  // The azimuth is not the jet's: keep what the loop found, and correct
+  // this window's error as a step of the loop would.
+  next.theta1_deg = command.theta1_deg;
+  if (const auto step = geometry::correction_from_ground_error(target, settled_landing_m,
+                                                               jet.range_slope_m_per_deg)) {
+    next.theta1_deg += std::clamp(config.track.gain * step->delta_theta1_deg,
+                                  -config.track.max_step_deg, config.track.max_step_deg);
+  }
+  aim_at(next, config.track.correction_speed_dps, now);
+  aim_tracker.rebase(next);
+  status.corrections = aim_tracker.corrections();
+  return true;
+}
+
+WaterAim MissionContext::aim_for(const Eigen::Vector2d& target_m, double current_theta1_deg,
+                                 bool with_map) const {
+  WaterAim aim;
+  aim.solution = model.aim_solver.aim(target_m, current_theta1_deg);
+  if (aim.solution.failure) return aim;
+  // Eq 9 was fitted to the configured jet: joint 2 needs what the jet in
+  // use needs at this range over what the configured one does.
+  const double range_m = target_m.norm();
+  if (const auto correction = jet_learning.elevation_correction_deg(range_m)) {
+    aim.solution.command.theta2_deg += *correction;
+  } else if (jet_learning.fitted()) {
+    const auto learned = jet_learning.range_table().theta2_for_range_deg(range_m);
+    if (learned) {
+      // Beyond the configured jet's reach but not the learned one's.
+      aim.solution.command.theta2_deg = *learned;
+    } else {
+      aim.beyond_reach = true;
+      aim.solution.command.theta2_deg = jet_learning.range_table().reach_theta2_deg();
+    }
+  }
+  if (with_map && !aim.beyond_reach) {
+    const geometry::JointAngles learned = aim_map.lookup(target_m);
+    aim.solution.command.theta1_deg += learned.theta1_deg;
+    aim.solution.command.theta2_deg += learned.theta2_deg;
+  }
+  return aim;
+}
+
+Eigen::Vector2d MissionContext::water_target_m() const {
+  const KnownFire& fire = fires[target_fire];
+  if (!fire.out_of_reach || config.reach.beyond_reach != BeyondReach::nearest ||
+      fire.ground_m.norm() <= 0.0) {
+    return fire.ground_m;
+  }
+  // The nearest point the jet reaches: on the fire's bearing, just inside
+  // the reach.
+  const double range_m =
+      std::clamp(jet_learning.reach_m() - config.reach.nearest_inside_m, 0.0, fire.ground_m.norm());
+  return fire.ground_m.normalized() * range_m;
+}
+
+void MissionContext::aim_water_target(hal::Timestamp now) {
+  const WaterAim aim = aim_for(water_target_m(), command.theta1_deg);
+  if (aim.solution.failure) return;
+  geometry::JointAngles next = aim.solution.command;
+  next.theta1_deg = command.theta1_deg;
+  aim_at(next, config.track.correction_speed_dps, now);
+  aim_tracker.rebase(next);
+  status.corrections = aim_tracker.corrections();
+}
+
+bool MissionContext::beyond_reach(const Eigen::Vector2d& ground_m) const {
+  if (!jet_learning.fitted() ||
+      static_cast<int>(jet_learning.shots().size()) < config.reach.min_shots) {
+    return false;
+  }
+  return ground_m.norm() > jet_learning.reach_m() + config.reach.margin_m;
+}
+
+bool MissionContext::mark_out_of_reach(hal::Timestamp now) {
+  if (target_fire >= fires.size()) return false;
+  KnownFire& fire = fires[target_fire];
+  if (fire.out_of_reach || !beyond_reach(fire.ground_m)) return false;
+  fire.out_of_reach = true;
+  fire.out_of_reach_at = now;
+  fire.reachable = false;
+  return true;
+}
+
+bool MissionContext::learn_from_landing(const Eigen::Vector2d& settled_landing_m) {
+  const JetLearning before = jet_learning;
+  const bool changed = jet_learning.learn(command, settled_landing_m);
+  if (changed && !aim_map.empty()) {
+    // The map holds what the aim (with the jet then in use) lacked: re-based
+    // on the new jet, each bin keeps the command it learned, now as what
+    // the new jet's aim lacks; a bin the new jet cannot place is dropped.
+    aim_map.rebase([&](const Eigen::Vector2d& centre_m) -> std::optional<geometry::JointAngles> {
+      const auto was = before.elevation_correction_deg(centre_m.norm());
+      const auto now_deg = jet_learning.elevation_correction_deg(centre_m.norm());
+      if (!was || !now_deg) return std::nullopt;
+      return geometry::JointAngles{0.0, *now_deg - *was};
+    });
+  }
+  teach_aim_map(settled_landing_m);
+  return changed;
+}
+
 void MissionContext::teach_aim_map(const Eigen::Vector2d& settled_landing_m) {
-  // The pair (command, observed landing point): what the model's aim for
-  // that very point lacks is the correction the site needs there. Taken at
-  // the landing point rather than the fire, it holds however far the loop
-  // still is from the fire, and for test shots aimed at no fire at all.
-  const geometry::AimSolution model_aim =
-      model.aim_solver.aim(settled_landing_m, command.theta1_deg);
-  if (model_aim.failure) return;
-  aim_map.learn(settled_landing_m, {command.theta1_deg - model_aim.command.theta1_deg,
-                                    command.theta2_deg - model_aim.command.theta2_deg});
+  // The pair (command, observed landing point): what the aim for that very
+  // point (the model's, with the jet in use) lacks is the correction the
+  // site needs there. Taken at the landing point rather than the fire, it
+  // holds however far the loop still is from the fire, and for test shots
+  // aimed at no fire at all.
+  const WaterAim aim = aim_for(settled_landing_m, command.theta1_deg, false);
+  if (aim.solution.failure || aim.beyond_reach) return;
+  aim_map.learn(settled_landing_m, {command.theta1_deg - aim.solution.command.theta1_deg,
+                                    command.theta2_deg - aim.solution.command.theta2_deg});
+}
+
+void MissionContext::update_status(hal::Timestamp now, bool in_incident) {
+  status.fire_out_of_reach =
+      in_incident && std::any_of(fires.begin(), fires.end(), [](const KnownFire& fire) {
+        return fire.out_of_reach && !fire.out;
+      });
+  bool not_reaching = false;
+  const double warning_s = config.reach.not_reached_warning_s;
+  if (warning_s > 0.0 && status.valve_open && water.confirmed && target_fire < fires.size() &&
+      (status.state == SupervisorState::spray_track || status.state == SupervisorState::soak)) {
+    const KnownFire& fire = fires[target_fire];
+    not_reaching =
+        fire.water_at && !fire.reached_at && now - *fire.water_at >= hal::from_seconds(warning_s);
+  }
+  status.water_not_reaching = not_reaching;
+  const geometry::JetParameters& jet_in_use = jet_learning.jet().parameters();
+  status.jet.fitted = jet_learning.fitted();
+  status.jet.drag_per_m = jet_in_use.drag_per_m;
+  status.jet.nozzle_velocity_coefficient = jet_in_use.nozzle_velocity_coefficient;
+  status.jet.reach_m = jet_learning.reach_m();
+  status.jet.shots = jet_learning.shots().size();
+  status.jet.rms_residual_m = jet_learning.fit() ? jet_learning.fit()->rms_residual_m : 0.0;
 }
 
 }  // namespace firetrack::control

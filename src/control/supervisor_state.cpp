@@ -48,6 +48,8 @@ std::string_view name(TransitionReason reason) {
       return "flame_absent";
     case TransitionReason::open_loop_check:
       return "open_loop_check";
+    case TransitionReason::fire_out_of_reach:
+      return "fire_out_of_reach";
     case TransitionReason::soak_complete:
       return "soak_complete";
     case TransitionReason::fire_out:

@@ -37,6 +37,8 @@ std::vector<Transition> build_table() {
       {S::spray_track, S::fault, R::flow_lost},
       {S::soak, S::verify, R::soak_complete},
       {S::spray_track, S::verify, R::open_loop_check},
+      {S::spray_track, S::scan, R::fire_out_of_reach},
+      {S::locate, S::scan, R::fire_out_of_reach},
       {S::soak, S::fault, R::flow_lost},
       {S::verify, S::scan, R::fire_out},
       {S::scan, S::idle, R::fires_out},

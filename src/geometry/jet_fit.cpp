@@ -82,9 +82,9 @@ class Problem {
     const Eigen::Index n = observed_.size();
     evaluation.residuals.resize(n + 2);
     evaluation.residuals.head(n) = observed_ - *predicted;
-    evaluation.residuals(n) = options_.prior_m * (unknowns.log_drag - prior_.log_drag);
+    evaluation.residuals(n) = drag_weight() * (unknowns.log_drag - prior_.log_drag);
     evaluation.residuals(n + 1) =
-        options_.prior_m * (unknowns.coefficient - prior_.coefficient) / prior_.coefficient;
+        coefficient_weight() * (unknowns.coefficient - prior_.coefficient);
     evaluation.cost = evaluation.residuals.squaredNorm();
     return evaluation;
   }
@@ -98,12 +98,16 @@ class Problem {
     if (!drag_moved || !coefficient_moved) return std::nullopt;
     jacobian.col(0).head(n) = -(*drag_moved - ranges) / kDerivativeStep;
     jacobian.col(1).head(n) = -(*coefficient_moved - ranges) / kDerivativeStep;
-    jacobian(n, 0) = options_.prior_m;
-    jacobian(n + 1, 1) = options_.prior_m / prior_.coefficient;
+    jacobian(n, 0) = drag_weight();
+    jacobian(n + 1, 1) = coefficient_weight();
     return jacobian;
   }
 
   Eigen::Index shot_count() const { return observed_.size(); }
+  double drag_weight() const { return options_.prior_m / options_.drag_log_spread; }
+  double coefficient_weight() const {
+    return options_.prior_m / (options_.coefficient_spread * prior_.coefficient);
+  }
 
  private:
   const RobotKinematics& kinematics_;
@@ -136,8 +140,10 @@ std::string check_inputs(const JetParameters& configured, std::span<const JetSho
   if (!(configured.drag_per_m > 0.0) || !(configured.nozzle_velocity_coefficient > 0.0)) {
     return "the configured jet needs a positive drag and velocity coefficient to start from";
   }
-  if (!(options.prior_m >= 0.0) || !(options.step_s > 0.0) || options.max_iterations < 1) {
-    return "the fit's options are invalid (negative pull, step or iterations)";
+  if (!(options.prior_m >= 0.0) || !(options.drag_log_spread > 0.0) ||
+      !(options.coefficient_spread > 0.0) || !(options.step_s > 0.0) ||
+      options.max_iterations < 1) {
+    return "the fit's options are invalid (a negative pull, spread, step or iterations)";
   }
   return {};
 }

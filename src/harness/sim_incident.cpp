@@ -92,6 +92,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   const app::GeometryModel model(config);
   control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
                                  world.devices());
+  // The jet first: the map's corrections are relative to it.
+  if (options.jet_shots) controller.jet_learning().restore(*options.jet_shots);
   if (options.aim_map) controller.aim_map() = *options.aim_map;
 
   IncidentReport report;
@@ -305,6 +307,7 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     report.recorded = pictures->finish(fires, "outcome: " + report.outcome);
   }
   if (options.aim_map) *options.aim_map = controller.aim_map();
+  if (options.jet_shots) *options.jet_shots = controller.jet_learning().shots();
   report.frames = controller.status().frames;
   report.illegal_transitions = controller.status().illegal_transitions;
   report.cycle_ms_p50 = percentile(cycle_ms, 0.5).value_or(0.0);

@@ -273,18 +273,21 @@ TEST(HilDeterminism, TheSameSeedGivesTheSameReport) {
   EXPECT_EQ(without_wall_clock(first), without_wall_clock(second));
 }
 
-// The aim map (docs/aim-map.md): with the compensation calibrated for the
-// wrong pressure, the first incident's closed loop teaches the map, and the
-// second incident's first shot in the same area lands at most half as far
-// from the fire as the first incident's did. The second fire is at
+// The aim map and the learned jet (docs/aim-map.md), carried from incident
+// to incident as the daemon keeps them: with the compensation calibrated
+// for the wrong pressure, the first incident's closed loop teaches them,
+// and the second incident's first shot in the same area lands at most half
+// as far from the fire as the first incident's did. The second fire is at
 // second_fire_m (the first's, where not given).
 void expect_the_second_first_shot_learns_from_the_first(
     const char* what, std::optional<Eigen::Vector2d> second_fire_m = std::nullopt) {
   const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
   const sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
   control::AimMap map(config.control.aim_map);
+  std::vector<geometry::JetShot> jet_shots;
   IncidentOptions options;
   options.aim_map = &map;
+  options.jet_shots = &jet_shots;
   const IncidentReport first = run_incident(config, scenario, options);
   ASSERT_FALSE(map.empty()) << to_json(first).dump(1);
   sim::Scenario again = scenario;

@@ -158,11 +158,15 @@ TEST(HilTestShots, TheShotsTeachTheAimMapForTheFirstShot) {
   ASSERT_EQ(bench.controller().test_shots().phase, control::TestShotPhase::complete);
   control::AimMap map = bench.controller().aim_map();
   ASSERT_FALSE(map.empty());
+  // The map is relative to the jet the shots taught: both go on.
+  std::vector<geometry::JetShot> jet_shots = bench.controller().jet_learning().shots();
+  ASSERT_EQ(jet_shots.size(), 5u);
 
   const sim::Scenario incident = sim::load_scenario(kSource / "scenarios" / "wrong_pressure.toml");
   const IncidentReport without = run_incident(config, incident);
   IncidentOptions options;
   options.aim_map = &map;
+  options.jet_shots = &jet_shots;
   const IncidentReport with = run_incident(config, incident, options);
   ASSERT_EQ(without.fires.size(), 1u);
   ASSERT_TRUE(without.fires[0].first_landing_error_m) << to_json(without).dump(1);

@@ -128,8 +128,11 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
   const sim::Scenario incident = scenario(kDragTwiceSlower, fire_at(33.0, 33.0));
   const IncidentRun without = run(config, incident);
   control::AimMap map = controller.aim_map();
+  std::vector<geometry::JetShot> jet_shots = controller.jet_learning().shots();
+  ASSERT_EQ(jet_shots.size(), 5u);
   IncidentOptions options;
   options.aim_map = &map;
+  options.jet_shots = &jet_shots;
   IncidentRun with{run_incident(config, incident, options), {}};
   with.log = to_json(with.report).dump(1);
   print_figures("drag x2, Cv 0.9, (33, 33), model alone", without);

@@ -52,8 +52,9 @@ class AimMapCommand : public Subcommand {
         return fail(error.what());
       }
       std::cerr << "aim map " << file.string()
-                << " removed: the first shots aim by the model alone until the loop teaches "
-                   "the map again. A firetrackd still running would save its map again: stop "
+                << " removed (the bins and the learned jet): the first shots aim by the model "
+                   "alone until the loop teaches them again. A firetrackd still running would save "
+                   "its map again: stop "
                    "it first, or reset through the BMS (command 6, in maintenance).\n";
       std::cout << nlohmann::json{{"file", file.string()}, {"reset", true}}.dump() << '\n';
       return 0;
@@ -72,10 +73,19 @@ class AimMapCommand : public Subcommand {
            {"delta_theta2_deg", bin.delta_theta2_deg},
            {"samples", bin.samples}});
     }
+    // The learned jet the bins are relative to (docs/aim-map.md).
+    nlohmann::json jet = {{"pairs", loaded.jet.shots.size()},
+                          {"drag_per_m", nullptr},
+                          {"nozzle_velocity_coefficient", nullptr}};
+    if (loaded.jet.drag_per_m && loaded.jet.nozzle_velocity_coefficient) {
+      jet["drag_per_m"] = *loaded.jet.drag_per_m;
+      jet["nozzle_velocity_coefficient"] = *loaded.jet.nozzle_velocity_coefficient;
+    }
     std::cout << nlohmann::json{{"file", file.string()},
                                 {"exists", std::filesystem::exists(file)},
                                 {"max_correction_deg", bins_config.max_correction_deg},
-                                {"bins", bins}}
+                                {"bins", bins},
+                                {"jet", jet}}
                      .dump()
               << '\n';
     return 0;

@@ -1,6 +1,8 @@
 // `firetrack-calibrate fit-compensation`: the eq 9 slopes fitted to test
 // shots (firetrack_calibration_shots does the work), printed as one JSON
-// object with the residuals and the [compensation] fragment for the config.
+// object with the residuals and the [compensation] fragment for the config;
+// and the real jet's drag and velocity coefficient fitted to the same shots,
+// with its reach and the [jet] fragment.
 
 #include <cmath>
 #include <fstream>
@@ -72,7 +74,8 @@ class FitCompensationCommand : public Subcommand {
   CLI::App* add(CLI::App& app) override {
     CLI::App* command = app.add_subcommand(
         "fit-compensation",
-        "eq 9 slopes fitted to test shots: slopes, residuals, the [compensation] fragment");
+        "eq 9 slopes and the jet fitted to test shots: slopes, residuals, the [compensation] "
+        "fragment; drag, velocity coefficient, reach, the [jet] fragment");
     command->add_option("--shots", shots_path_, "TOML file of [[shot]] tables")->required();
     command->add_option("--config", config_path_, "firetrack TOML configuration")->required();
     command->add_option("--breakpoints", breakpoints_text_,
@@ -82,6 +85,8 @@ class FitCompensationCommand : public Subcommand {
                         "last), starting from --breakpoints or the config's");
     command->add_option("--write-fragment", fragment_path_,
                         "write the [compensation] section to this file");
+    command->add_option("--write-jet-fragment", jet_fragment_path_,
+                        "write the fitted [jet] section to this file");
     command->add_option("--plot", plot_path_, "draw shots and fitted curve to this PNG");
     command->add_option("--plot-size", plot_size_text_,
                         "plot size WxH in pixels (default 900x600)");
@@ -152,11 +157,27 @@ class FitCompensationCommand : public Subcommand {
                           {"residual_m", shot.residual_m}});
     }
     output["shots"] = std::move(per_shot);
+    if (fit->jet) {
+      output["jet"] = {{"drag_per_m", fit->jet->drag_per_m},
+                       {"nozzle_velocity_coefficient", fit->jet->nozzle_velocity_coefficient},
+                       {"drag_at_bound", fit->jet->drag_at_bound},
+                       {"velocity_coefficient_at_bound", fit->jet->velocity_coefficient_at_bound},
+                       {"rms_residual_m", fit->jet->rms_residual_m},
+                       {"residuals_m", fit->jet->residuals_m},
+                       {"reach_m", fit->jet->reach_m},
+                       {"config_fragment", fit->jet->config_fragment}};
+    } else {
+      output["jet"] = nullptr;
+      output["jet_refusal"] = fit->jet_refusal;
+    }
     if (fit->start_rms_residual_deg) {
       output["start_breakpoints_deg"] = fit->start_breakpoints_deg;
       output["start_rms_residual_deg"] = *fit->start_rms_residual_deg;
     }
 
+    if (!jet_fragment_path_.empty() && !fit->jet) {
+      return fail("--write-jet-fragment: the jet could not be fitted: " + fit->jet_refusal);
+    }
     // The plot first: a fragment is only left behind by a run that succeeds.
     if (!plot_path_.empty()) {
       const auto plotted =
@@ -170,6 +191,12 @@ class FitCompensationCommand : public Subcommand {
       if (!file.flush()) return fail("cannot write the fragment to " + fragment_path_);
       output["fragment_file"] = fragment_path_;
     }
+    if (!jet_fragment_path_.empty()) {
+      std::ofstream file(jet_fragment_path_);
+      file << fit->jet->config_fragment;
+      if (!file.flush()) return fail("cannot write the jet fragment to " + jet_fragment_path_);
+      output["jet_fragment_file"] = jet_fragment_path_;
+    }
     std::cout << output.dump() << '\n';
     return 0;
   }
@@ -180,6 +207,7 @@ class FitCompensationCommand : public Subcommand {
   std::string breakpoints_text_;
   std::string free_breakpoints_text_;
   std::string fragment_path_;
+  std::string jet_fragment_path_;
   std::string plot_path_;
   std::string plot_size_text_ = "900x600";
 };

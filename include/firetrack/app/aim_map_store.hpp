@@ -1,19 +1,34 @@
 #pragma once
-// The site's aim map on disk (docs/aim-map.md): one JSON file, replaced
-// atomically (a temporary file in the same folder, fsynced, renamed over
-// the old one, the folder fsynced), so that a power cut leaves the old map
-// or the new one, never half of one.
+// The site's aim map and learned jet on disk (docs/aim-map.md): one JSON
+// file, replaced atomically (a temporary file in the same folder, fsynced,
+// renamed over the old one, the folder fsynced), so that a power cut leaves
+// the old map or the new one, never half of one, and the bins never apart
+// from the jet they are relative to.
 
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "firetrack/control/aim_map.hpp"
+#include "firetrack/control/jet_learning.hpp"
+#include "firetrack/geometry/jet_fit.hpp"
 
 namespace firetrack::app {
 
+// The learned jet as stored: the pairs it was fitted to, and what the fit
+// gave when saved (absent before a fit).
+struct StoredJet {
+  std::vector<geometry::JetShot> shots;
+  std::optional<double> drag_per_m;
+  std::optional<double> nozzle_velocity_coefficient;
+};
+
+StoredJet stored_jet(const control::JetLearning& jet);
+
 struct LoadedAimMap {
   control::AimMap map;
+  StoredJet jet;  // no pairs in a version 1 file
   // Why the stored map was not used (corrupt, another bin size): the map
   // is then empty and the controller aims by the model alone.
   std::optional<std::string> warning;
@@ -28,7 +43,7 @@ class AimMapStore {
   LoadedAimMap load() const;
   // Makes the file's folder where missing. Throws std::runtime_error
   // naming the path and the failing step.
-  void save(const control::AimMap& map) const;
+  void save(const control::AimMap& map, const StoredJet& jet = {}) const;
   // Forgets what was learned: removes the file (absent already is fine).
   void reset() const;
 

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "firetrack/control/control_config.hpp"
@@ -41,6 +43,14 @@ class AimMap {
   // (hypot of the two joints' corrections) exceeds max_correction_deg.
   // Zero where nothing was learned nearby or the map is disabled.
   geometry::JointAngles lookup(const Eigen::Vector2d& ground_m) const;
+
+  // The centre of a bin on the ground.
+  Eigen::Vector2d centre_m(const AimMapBin& bin) const;
+  // Re-bases every bin on another model (docs/aim-map.md): each bin's
+  // correction less `shift` at its centre; a bin where `shift` gives
+  // nothing is dropped. The samples stay.
+  void rebase(
+      const std::function<std::optional<geometry::JointAngles>(const Eigen::Vector2d&)>& shift);
 
   void reset() {
     bins_.clear();

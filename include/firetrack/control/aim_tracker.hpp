@@ -38,6 +38,15 @@ class AimTracker {
   void start(const geometry::JointAngles& open_loop_command, hal::Timestamp settled_after);
   // The aim changed at `now`; the landing point settles `settle_s` later.
   void aim_changed(hal::Timestamp now, double settle_s);
+  // A correction made from the learned jet rather than by a step of this
+  // loop: `command` is the new aim, and the total correction is bounded
+  // from it from now on. Counts as a correction.
+  void rebase(const geometry::JointAngles& command);
+  // The drift's offsets were taken against another jet's predictions:
+  // forgotten, or moved by `by` where the prediction at the same aim moved
+  // by -by.
+  void forget_drift();
+  void shift_drift_offsets(const Eigen::Vector2d& by);
 
   // One landing point, localised on the ground, from a frame captured at
   // `captured`. Points from before the settle time are ignored.

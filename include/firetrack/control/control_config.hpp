@@ -71,9 +71,13 @@ struct TrackConfig {
   // spread they may show, m.
   int landing_samples = 5;
   double max_landing_spread_m = 1.5;
-  // A landing point farther than this from where the jet model expects the
-  // water is taken for a false detection (a glint, a puddle), m.
-  double landing_gate_m = 8.0;
+  // A landing point is the jet's when the detector traced the water from
+  // its expected entry to a splash (vision::LandingStatus::landed), it lies
+  // on the ground in view, and its bearing from the robot is within this of
+  // the nozzle's azimuth (not checked within 2 m of the robot's axis, where
+  // a bearing means nothing): never by its distance from where the jet
+  // model expects it, which is widest when the model is most wrong, deg.
+  double landing_azimuth_tolerance_deg = 15.0;
   // No correction for errors below this, m.
   double deadband_m = 0.1;
   // Follow a steady drift of the water (the pressure or the wind changing):
@@ -118,6 +122,51 @@ struct AimMapConfig {
   int min_samples = 1;
   // The running mean's weight never falls below 1 / max_weight_samples.
   int max_weight_samples = 5;
+};
+
+// The real jet learned from settled landings (control::JetLearning,
+// docs/algorithms.md "the jet fit").
+struct JetLearningConfig {
+  bool enabled = true;
+  // The jet is fitted once this many pairs are kept: each is already the
+  // median of a settled window of landing points (landing_samples).
+  int min_shots = 1;
+  // The newest this many pairs are kept and fitted.
+  int max_shots = 40;
+  // The values the fit may take. The coefficient is the exit speed over
+  // Bernoulli's at the configured pressure, so it also takes up a supply
+  // that gives more or less than configured, and may exceed 1.
+  double drag_min_per_m = 0.002;
+  double drag_max_per_m = 0.06;
+  double velocity_coefficient_min = 0.6;
+  double velocity_coefficient_max = 1.25;
+};
+
+// A fire beyond the fitted jet's reach, and water that does not reach the
+// fire (docs/control.md).
+enum class BeyondReach {
+  report,   // marked out of reach, the water stopped on it, the other fires dealt with
+  nearest,  // marked out of reach, the water kept on the nearest point the jet reaches
+};
+
+struct ReachConfig {
+  BeyondReach beyond_reach = BeyondReach::report;
+  // A fire is beyond reach once the jet was fitted to at least this many
+  // pairs and its range exceeds the fitted reach by more than margin_m.
+  // The first settled landing is often the only one: at the elevation a
+  // far fire needs, the water may land out of the camera's view.
+  int min_shots = 1;
+  double margin_m = 1.0;
+  // "nearest" aims this far inside the fitted reach, on the fire's bearing, m.
+  double nearest_inside_m = 0.5;
+  // Water on a fire that has not landed within reached_within_m of it this
+  // long after the flow was confirmed raises a warning (the water stays
+  // on); 0: never, s.
+  double not_reached_warning_s = 45.0;
+  double reached_within_m = 1.0;
+  // The fault relay reports the warnings too (it drops while one lasts, as
+  // in a fault): the panel's trouble input hears of them.
+  bool warnings_on_fault_relay = true;
 };
 
 // A commissioning sequence in maintenance mode (docs/commissioning-shots.md):
@@ -212,6 +261,8 @@ struct ControlConfig {
   TrackConfig track;
   SoakConfig soak;
   AimMapConfig aim_map;
+  JetLearningConfig jet_learning;
+  ReachConfig reach;
   TestShotsConfig test_shots;
   FaultConfig faults;
   IncidentConfig incident;

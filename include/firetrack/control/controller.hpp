@@ -66,6 +66,11 @@ class Controller {
   // (app::AimMapStore). Replace or reset it only between cycles.
   AimMap& aim_map() { return mission_.aim_map; }
   const AimMap& aim_map() const { return mission_.aim_map; }
+  // The real jet as learned from every settled landing (test shots and
+  // incidents): the app stores its pairs beside the aim map and restores
+  // them before the first incident. Replace or reset it only between cycles.
+  JetLearning& jet_learning() { return mission_.jet_learning; }
+  const JetLearning& jet_learning() const { return mission_.jet_learning; }
   // The last test-shot sequence (docs/commissioning-shots.md).
   const TestShotRun& test_shots() const { return mission_.test_run; }
 

@@ -17,6 +17,7 @@
 #include "firetrack/control/aim_tracker.hpp"
 #include "firetrack/control/control_config.hpp"
 #include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/jet_learning.hpp"
 #include "firetrack/control/scan_planner.hpp"
 #include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/control/test_shots.hpp"
@@ -43,8 +44,23 @@ struct KnownFire {
   hal::Timestamp confirmed_at;
   bool inside_radius = true;
   bool reachable = true;
-  std::optional<hal::Timestamp> water_at;  // flow confirmed on it
+  std::optional<hal::Timestamp> water_at;  // flow confirmed on it (the latest time)
   bool out = false;                        // verified out
+  // Beyond the fitted jet's reach ([control.reach]): since when.
+  bool out_of_reach = false;
+  std::optional<hal::Timestamp> out_of_reach_at;
+  // A settled landing came within reached_within_m of it since water_at.
+  std::optional<hal::Timestamp> reached_at;
+};
+
+// What the controller has learned of its jet, for the status and the records.
+struct LearnedJetStatus {
+  bool fitted = false;
+  double drag_per_m = 0.0;  // the jet in use (the configured one before a fit)
+  double nozzle_velocity_coefficient = 0.0;
+  double reach_m = 0.0;  // within joint 2's limits
+  std::size_t shots = 0;
+  double rms_residual_m = 0.0;
 };
 
 struct ControllerStatus {
@@ -61,6 +77,12 @@ struct ControllerStatus {
   // Fire or landing point cannot both be in view at this aim: open loop.
   bool open_loop = false;
   int corrections = 0;
+  // Warnings ([control.reach]): the water on the target fire has not come
+  // within reached_within_m of it for not_reached_warning_s (the water
+  // stays on); a fire of this incident still burns beyond the jet's reach.
+  bool water_not_reaching = false;
+  bool fire_out_of_reach = false;
+  LearnedJetStatus jet;
   std::optional<TransitionReason> fault;
   // Every fault present at the last cycle, by reason: the first named the
   // transition to fault, the others act too, and a reset waits for all.
@@ -136,6 +158,15 @@ class IgnoredPlaces {
   std::vector<Place> places_;
 };
 
+// The aim at a ground point for water: eq 8 and 9, the learned jet's
+// elevation correction and the aim map's.
+struct WaterAim {
+  geometry::AimSolution solution;  // failure where the aim solver refuses the point
+  // The jet in use does not land that far within joint 2's limits: the
+  // command is then its farthest, on the point's bearing.
+  bool beyond_reach = false;
+};
+
 // What the controller's jet model predicts at the current command.
 struct JetPrediction {
   std::optional<Eigen::Vector2d> nozzle_px;  // where the jet enters the image
@@ -200,6 +231,7 @@ class MissionContext {
   JetPrediction jet;
   AimTracker aim_tracker;
   AimMap aim_map;
+  JetLearning jet_learning;
   bool aim_learned = false;  // the current aim has taught the map already
 
   struct Water {
@@ -249,6 +281,22 @@ class MissionContext {
   // How long after an aim is reached its water can be measured: the
   // flight, then the settling margin.
   double settle_after_flight_s() const;
+  // The aim for water at `target_m` (docs/aim-map.md): the aim solver's,
+  // joint 2 corrected for the learned jet, and the aim map's correction
+  // where `with_map`.
+  WaterAim aim_for(const Eigen::Vector2d& target_m, double current_theta1_deg,
+                   bool with_map = true) const;
+  // Where the water goes for the target fire: the fire, or for a fire
+  // beyond reach with beyond_reach = "nearest" the nearest point reached.
+  Eigen::Vector2d water_target_m() const;
+  // The jet has been fitted to enough pairs ([control.reach] min_shots)
+  // and `ground_m` lies farther than its reach by more than the margin.
+  bool beyond_reach(const Eigen::Vector2d& ground_m) const;
+  // Marks the target fire out of reach where it now is (once): true then.
+  bool mark_out_of_reach(hal::Timestamp now);
+  // Aims the water at water_target_m() by aim_for, the azimuth the loop
+  // found kept, the loop's total bound counted from there.
+  void aim_water_target(hal::Timestamp now);
   // The jet model's prediction at `command`; `aiming_at_fire` decides
   // whether the fire must be in view for the closed loop (test shots have
   // none).
@@ -260,9 +308,21 @@ class MissionContext {
   // The visible-frame part of the closed loop on the target fire; false
   // while the axes move.
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
-  // The map learns what the model's aim for that landing point lacked at
-  // the current command.
+  // After the jet in use changed: where the learned jet's aim for the water
+  // target lies more than one correction step from the current command,
+  // aim there (the azimuth the loop found kept, this window's azimuth error
+  // corrected), the loop's total bound counted from it. True where it did.
+  bool reaim_with_learned_jet(hal::Timestamp now, const Eigen::Vector2d& settled_landing_m);
+  // A settled landing at the current command: the jet learns the pair (and
+  // the aim map is re-based on a new jet), then the map learns what the aim
+  // for that landing point lacked. True where the jet in use changed.
+  bool learn_from_landing(const Eigen::Vector2d& settled_landing_m);
+  // The map learns what the aim for that landing point lacked at the
+  // current command.
   void teach_aim_map(const Eigen::Vector2d& settled_landing_m);
+  // The warnings and the learned jet's summary in the status, once a
+  // cycle; `in_incident`: an incident state.
+  void update_status(hal::Timestamp now, bool in_incident);
 };
 
 }  // namespace firetrack::control

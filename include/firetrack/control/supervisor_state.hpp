@@ -34,7 +34,8 @@ enum class TransitionReason {
   fire_out,   // verify saw no flame: look for further fires
   fires_out,  // a full scan after the last fire found no further one (configured to idle then)
   flame_reappeared,
-  open_loop_check,  // sprayed blind (fire out of view) for the configured time: look at it
+  open_loop_check,    // sprayed blind (fire out of view) for the configured time: look at it
+  fire_out_of_reach,  // beyond the fitted jet's reach, beyond_reach = "report": on to other fires
   maintenance_requested,
   maintenance_ended,
   reset,

@@ -37,11 +37,17 @@ struct JetFitBounds {
 };
 
 struct JetFitOptions {
-  // The pull toward the configured jet, in metres of range per unit of
-  // relative change (of the drag's logarithm, of the coefficient): weak
-  // beside real residuals, it decides only what the shots cannot (shots
-  // at one elevation fix one combination of drag and speed, not both).
+  // The pull toward the configured jet: a change of the drag's logarithm
+  // by drag_log_spread, or of the coefficient by coefficient_spread of
+  // itself, costs as much as prior_m of range residual. Weak beside real
+  // residuals, it decides only what the shots cannot: shots at one
+  // elevation fix one combination of drag and speed, not both, and then
+  // the drag, the less certain of the two (a jet's effective drag varies
+  // by several times with its break-up, a nozzle's coefficient by a few
+  // per cent and the supply pressure by tens), takes most of the change.
   double prior_m = 0.3;
+  double drag_log_spread = 0.6;
+  double coefficient_spread = 0.1;
   // The integration step the fit flies its candidate jets with: coarser
   // than the controller's, the landing interpolated to the integrator's
   // order all the same (JetBallistics).

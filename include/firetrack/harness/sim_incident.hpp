@@ -14,6 +14,7 @@
 #include "firetrack/app/config.hpp"
 #include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/control_config.hpp"
+#include "firetrack/geometry/jet_fit.hpp"
 #include "firetrack/sim/scenario.hpp"
 
 namespace firetrack::harness {
@@ -72,6 +73,9 @@ struct IncidentOptions {
   // starts with it and it holds what the controller learned at the end.
   // Null: the controller starts with an empty map, which is then lost.
   control::AimMap* aim_map = nullptr;
+  // The pairs the jet was learned from (control::JetLearning), carried the
+  // same way: the aim map is relative to the jet they fit, so carry both.
+  std::vector<geometry::JetShot>* jet_shots = nullptr;
 };
 
 IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scenario& scenario,

@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace firetrack::app {
 
 AimMapKeeper::AimMapKeeper(AimMapStore store)
@@ -19,10 +22,11 @@ void AimMapKeeper::stop_writer() {
   if (writer_.joinable()) writer_.join();
 }
 
-void AimMapKeeper::save(const control::AimMap& map) {
+void AimMapKeeper::save(const Learned& learned) {
   try {
-    store_.save(map);
-    spdlog::info("aim map saved: {} bins in {}", map.bins().size(), store_.path().string());
+    store_.save(learned.map, learned.jet);
+    spdlog::info("aim map saved: {} bins and {} jet pairs in {}", learned.map.bins().size(),
+                 learned.jet.shots.size(), store_.path().string());
   } catch (const std::exception& error) {
     spdlog::error("aim map not saved: {}", error.what());
   }
@@ -33,11 +37,59 @@ void AimMapKeeper::run() {
   for (;;) {
     wake_.wait(lock, [this] { return stop_ || pending_.has_value(); });
     if (!pending_) return;
-    const control::AimMap map = std::move(*pending_);
+    const Learned learned = std::move(*pending_);
     pending_.reset();
     lock.unlock();
-    save(map);
+    save(learned);
     lock.lock();
+  }
+}
+
+namespace {
+
+bool same_fit(const StoredJet& stored, const control::JetLearning& jet) {
+  const auto& fit = jet.fit();
+  if (!stored.drag_per_m || !fit) return !stored.drag_per_m && !fit;
+  const auto near = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
+  };
+  return near(*stored.drag_per_m, fit->drag_per_m) &&
+         near(*stored.nozzle_velocity_coefficient, fit->nozzle_velocity_coefficient);
+}
+
+}  // namespace
+
+void AimMapKeeper::load(control::Controller& controller) {
+  LoadedAimMap loaded = store_.load();
+  if (loaded.warning) spdlog::warn("aim map: {}", *loaded.warning);
+  // The jet first: the bins are relative to it.
+  control::JetLearning& jet = controller.jet_learning();
+  if (!loaded.jet.shots.empty()) {
+    jet.restore(loaded.jet.shots);
+    if (jet.fit()) {
+      spdlog::info(
+          "learned jet: drag {:.4f} 1/m, velocity coefficient {:.3f}, reach {:.1f} m, "
+          "from {} pairs in {}",
+          jet.fit()->drag_per_m, jet.fit()->nozzle_velocity_coefficient, jet.reach_m(),
+          jet.shots().size(), store_.path().string());
+    }
+  }
+  if (loaded.map.empty()) return;
+  if (!same_fit(loaded.jet, jet)) {
+    // The pairs fit another jet now (the [jet] configuration or the fit's
+    // bounds changed): the bins, relative to the stored one, would misaim.
+    spdlog::warn(
+        "aim map: the {} bins of {} are not used: they are relative to a learned jet "
+        "that the stored pairs no longer fit with this configuration",
+        loaded.map.bins().size(), store_.path().string());
+    return;
+  }
+  try {
+    controller.aim_map().restore(loaded.map.bins());
+    spdlog::info("aim map: {} learned bins from {}", loaded.map.bins().size(),
+                 store_.path().string());
+  } catch (const std::exception& error) {
+    spdlog::warn("aim map: {} not used: {}", store_.path().string(), error.what());
   }
 }
 
@@ -45,28 +97,22 @@ void AimMapKeeper::after_cycle(control::Controller& controller, const DaemonStat
   if (!loaded_) {
     // Before the first incident can aim: the first cycle is idle.
     loaded_ = true;
-    LoadedAimMap loaded = store_.load();
-    if (loaded.warning) spdlog::warn("aim map: {}", *loaded.warning);
-    if (!loaded.map.empty()) {
-      try {
-        controller.aim_map().restore(loaded.map.bins());
-        spdlog::info("aim map: {} learned bins from {}", loaded.map.bins().size(),
-                     store_.path().string());
-      } catch (const std::exception& error) {
-        spdlog::warn("aim map: {} not used: {}", store_.path().string(), error.what());
-      }
-    }
+    load(controller);
     // What is on disk needs no saving.
     saved_revision_ = controller.aim_map().revision();
+    saved_jet_revision_ = controller.jet_learning().revision();
   }
-  // Mid-incident the map changes with each settled shot; once is enough,
+  // Mid-incident they change with each settled shot; once is enough,
   // after it.
   const control::AimMap& map = controller.aim_map();
-  if (map.revision() != saved_revision_ && !status.in_incident) {
+  const control::JetLearning& jet = controller.jet_learning();
+  if ((map.revision() != saved_revision_ || jet.revision() != saved_jet_revision_) &&
+      !status.in_incident) {
     saved_revision_ = map.revision();
+    saved_jet_revision_ = jet.revision();
     {
       const std::lock_guard lock(mutex_);
-      pending_ = map;
+      pending_ = Learned{map, stored_jet(jet)};
     }
     wake_.notify_all();
   }
@@ -77,7 +123,7 @@ void AimMapKeeper::stopping(const control::Controller& controller,
   // The loop has stopped: writing here delays nothing that matters, once
   // the writer has finished what it was doing.
   stop_writer();
-  if (loaded_) save(controller.aim_map());
+  if (loaded_) save({controller.aim_map(), stored_jet(controller.jet_learning())});
 }
 
 }  // namespace firetrack::app

@@ -10,18 +10,13 @@ namespace firetrack::control {
 void CompensateState::enter(MissionContext& mission, hal::Timestamp now) {
   mission.target_fire = fire_;
   mission.scan.rings_since_fire_out.reset();
-  const Eigen::Vector2d target = mission.fires[fire_].ground_m;
-  mission.status.target_m = target;
-  const geometry::AimSolution aim =
-      mission.model.aim_solver.aim(target, mission.status.joints.theta1_deg);
-  mission.command = aim.command;
-  // The site's learned correction (bounded by the map itself): what the
-  // closed loop had to add here before, added before the first shot.
-  if (!aim.failure) {
-    const geometry::JointAngles learned = mission.aim_map.lookup(target);
-    mission.command.theta1_deg += learned.theta1_deg;
-    mission.command.theta2_deg += learned.theta2_deg;
-  }
+  mission.status.target_m = mission.fires[fire_].ground_m;
+  // Eq 8 and 9, joint 2 corrected for the learned jet, and the site's
+  // learned correction (bounded by the map itself): what the closed loop
+  // had to add here before, added before the first shot. At the fire, or
+  // at the nearest point reached for one beyond reach (as configured).
+  const WaterAim aim = mission.aim_for(mission.water_target_m(), mission.status.joints.theta1_deg);
+  mission.command = aim.solution.command;
   mission.aim_learned = false;
   mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
   mission.predict_jet(mission.command, true);
@@ -43,6 +38,7 @@ std::optional<Next> CompensateState::step(MissionContext& mission, const Cycle& 
   if (mission.status.water_flow) {
     mission.water.confirmed = true;
     mission.fires[fire_].water_at = now;
+    mission.fires[fire_].reached_at.reset();
     std::ostringstream detail;
     detail << "aim theta1 " << mission.command.theta1_deg << " theta2 "
            << mission.command.theta2_deg << " deg"

@@ -62,7 +62,19 @@ std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycl
   const geometry::AimSolution aim =
       mission.model.aim_solver.aim(*chosen_m, mission.status.joints.theta1_deg);
   fire.reachable = aim.reachable();
+  // Beyond what the learned jet reaches (test shots or an earlier incident
+  // taught it): known before any water.
+  if (fire.inside_radius && fire.reachable && mission.beyond_reach(*chosen_m)) {
+    fire.out_of_reach = true;
+    fire.out_of_reach_at = now;
+    if (mission.config.reach.beyond_reach == BeyondReach::report) fire.reachable = false;
+  }
   mission.fires.push_back(fire);
+  if (fire.out_of_reach && !fire.reachable) {
+    mission.ignored.add(*chosen_m, hal::Timestamp::max());
+    return Next{ScanState(ScanState::Start::resume), TransitionReason::fire_out_of_reach,
+                "fire at " + describe_point(*chosen_m) + ", beyond the jet's reach"};
+  }
   if (!fire.inside_radius || !fire.reachable) {
     // A fire that cannot be sprayed stays ignored for the whole incident.
     mission.ignored.add(*chosen_m, hal::Timestamp::max());

@@ -22,7 +22,11 @@ std::optional<Next> MaintenanceState::step(MissionContext& mission, const Cycle&
     // exit() ends a running sequence on the way out.
     return Next{IdleState(), TransitionReason::maintenance_ended, {}};
   }
-  if (mission.requests.aim_map_reset) mission.aim_map.reset();
+  if (mission.requests.aim_map_reset) {
+    // What the site taught, both halves: the map is relative to the jet.
+    mission.aim_map.reset();
+    mission.jet_learning.reset();
+  }
   if (mission.requests.test_shots && mission.test_run.phase != TestShotPhase::running) {
     shots_.emplace();
     shots_->enter(mission, cycle.now);

@@ -3,7 +3,9 @@
 // still there and where its base now is.
 
 #include <algorithm>
+#include <sstream>
 
+#include "describe_point.hpp"
 #include "firetrack/control/states.hpp"
 #include "frame_view.hpp"
 
@@ -37,6 +39,27 @@ std::optional<Next> SprayTrackState::step(MissionContext& mission, const Cycle& 
   if (phase_ == Phase::ir_check) return ir_check(mission, cycle);
   const hal::Timestamp now = cycle.now;
   const bool steady = mission.track_landing(now, cycle.frame);
+  if (mission.mark_out_of_reach(now)) {
+    const KnownFire& fire = mission.fires[mission.target_fire];
+    std::ostringstream detail;
+    detail.precision(3);
+    detail << "fire at " << describe_point(fire.ground_m) << ", " << fire.ground_m.norm()
+           << " m out; the jet reaches " << mission.jet_learning.reach_m() << " m";
+    if (mission.config.reach.beyond_reach == BeyondReach::report) {
+      // Water that cannot reach it is water taken from the other fires.
+      mission.ignored.add(fire.ground_m, hal::Timestamp::max());
+      mission.stop_water();
+      mission.water.valve_opened_at.reset();
+      mission.status.target_m.reset();
+      mission.status.landing_m.reset();
+      mission.status.landing_error_m.reset();
+      return Next{ScanState(ScanState::Start::resume), TransitionReason::fire_out_of_reach,
+                  detail.str()};
+    }
+    // "nearest": the water on the nearest point the jet reaches.
+    mission.aim_water_target(now);
+    return std::nullopt;
+  }
   const bool fire_in_view =
       mission.model.localiser
           .pixel_from_ground(mission.fires[mission.target_fire].ground_m, mission.status.joints)

@@ -103,7 +103,9 @@ std::optional<Next> TestShotSequence::step(MissionContext& mission, const Cycle&
         return std::nullopt;
       }
       mission.test_run.shots.push_back({mission.command, landing_m_, step_since_});
-      if (landing_m_) mission.teach_aim_map(*landing_m_);
+      // The pair teaches the jet and the aim map, as a settled landing in an
+      // incident does.
+      if (landing_m_) mission.learn_from_landing(*landing_m_);
       mission.stop_water();
       mission.water.valve_opened_at.reset();
       mission.write_outputs();

@@ -61,6 +61,23 @@ struct ShotResidual {
   double residual_m = 0.0;
 };
 
+// The real jet fitted to the same shots (geometry::fit_jet, within
+// [control.jet_learning]'s bounds): its drag and velocity coefficient,
+// what it reaches, and the [jet] fragment for the configuration.
+struct JetFitResult {
+  double drag_per_m = 0.0;
+  double nozzle_velocity_coefficient = 0.0;  // over Bernoulli's at the configured pressure
+  bool drag_at_bound = false;
+  bool velocity_coefficient_at_bound = false;
+  std::vector<double> residuals_m;  // per shot, observed range minus the fitted jet's
+  double rms_residual_m = 0.0;
+  double reach_m = 0.0;  // within joint 2's limits
+  // "[jet]\npressure_mpa = ...\nnozzle_velocity_coefficient = ...\ndrag_per_m = ...\n"; where
+  // the fitted coefficient exceeds 1 (the supply gives more than configured) the coefficient is
+  // 1 and the pressure raised to the same exit speed, since [jet] takes none above 1.
+  std::string config_fragment;
+};
+
 struct ShotsFitResult {
   std::vector<double> breakpoints_deg;  // as fitted where free_breakpoints asked
   std::vector<double> start_breakpoints_deg;
@@ -74,6 +91,10 @@ struct ShotsFitResult {
   // "[compensation]\nbreakpoints_deg = [...]\nslopes = [...]\n", as
   // config.cpp reads it.
   std::string config_fragment;
+  // The jet, where it could be fitted; else why not (the compensation fit
+  // stands either way).
+  std::optional<JetFitResult> jet;
+  std::string jet_refusal;
 };
 
 // Refuses, naming the shot (file line) or the segment: fewer shots than
@@ -83,6 +104,10 @@ struct ShotsFitResult {
 Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& shots,
                                                 const FiretrackConfig& config,
                                                 const ShotsFitOptions& options = {});
+
+// The TOML lines of the [jet] section for a fitted jet (see JetFitResult).
+std::string jet_fragment(const geometry::JetParameters& configured, double drag_per_m,
+                         double nozzle_velocity_coefficient);
 
 // The TOML lines of the [compensation] section for these values.
 std::string compensation_fragment(const std::vector<double>& breakpoints_deg,

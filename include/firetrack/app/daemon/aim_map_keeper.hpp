@@ -1,5 +1,6 @@
 #pragma once
-// Keeps the controller's aim map on disk: loaded before the first cycle,
+// Keeps the controller's aim map and learned jet on disk (one file, the
+// bins relative to the jet): loaded before the first cycle,
 // saved whenever it has changed and no incident is running (after each
 // incident, after test shots, after a reset: a copy, written by a thread of
 // its own, so the fsyncs never hold up a cycle) and once more when the
@@ -28,14 +29,21 @@ class AimMapKeeper final : public CycleObserver {
  private:
   void run();
   void stop_writer();
-  void save(const control::AimMap& map);
+  struct Learned {
+    control::AimMap map;
+    StoredJet jet;
+  };
+  void load(control::Controller& controller);
+  void save(const Learned& learned);
 
   AimMapStore store_;
   bool loaded_ = false;
-  std::uint64_t saved_revision_ = 0;  // the map's revision last handed to the writer
+  // The revisions last handed to the writer: the map's and the jet's.
+  std::uint64_t saved_revision_ = 0;
+  std::uint64_t saved_jet_revision_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::optional<control::AimMap> pending_;
+  std::optional<Learned> pending_;
   bool stop_ = false;
   std::thread writer_;
 };

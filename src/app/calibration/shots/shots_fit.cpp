@@ -13,6 +13,7 @@
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/compensation.hpp"
 #include "firetrack/geometry/compensation_breakpoints.hpp"
+#include "firetrack/geometry/jet_fit.hpp"
 
 namespace firetrack::app::calibration {
 
@@ -93,7 +94,68 @@ std::string check_shot(const TestShot& shot, std::size_t index, const FiretrackC
   return {};
 }
 
+// The jet fitted to the shots' (command, landing) pairs; a shot with only a
+// range lands on its command's azimuth, which is all the fit reads.
+Expected<JetFitResult, std::string> fit_shot_jet(const std::vector<TestShot>& shots,
+                                                 const FiretrackConfig& config) {
+  const geometry::RobotKinematics kinematics(config.robot);
+  std::vector<geometry::JetShot> pairs;
+  for (const TestShot& shot : shots) {
+    const geometry::JointAngles command{shot.theta1_deg, shot.theta2_deg};
+    Eigen::Vector2d landing_m;
+    if (shot.landing_m) {
+      landing_m = *shot.landing_m;
+    } else {
+      const double azimuth_rad =
+          geometry::radians_from_degrees(kinematics.geometric_from_joint(command).theta1_deg);
+      landing_m = shot.range_m * Eigen::Vector2d(std::cos(azimuth_rad), std::sin(azimuth_rad));
+    }
+    pairs.push_back({command, landing_m});
+  }
+  const control::JetLearningConfig& learning = config.control.jet_learning;
+  const auto fit =
+      geometry::fit_jet(kinematics, config.jet, pairs,
+                        {learning.drag_min_per_m, learning.drag_max_per_m,
+                         learning.velocity_coefficient_min, learning.velocity_coefficient_max});
+  if (!fit) return unexpected(fit.error());
+  JetFitResult result;
+  result.drag_per_m = fit->drag_per_m;
+  result.nozzle_velocity_coefficient = fit->nozzle_velocity_coefficient;
+  result.drag_at_bound = fit->drag_at_bound;
+  result.velocity_coefficient_at_bound = fit->velocity_coefficient_at_bound;
+  result.residuals_m = fit->residuals_m;
+  result.rms_residual_m = fit->rms_residual_m;
+  const geometry::JetBallistics fitted(
+      kinematics,
+      geometry::with_fit(config.jet, fit->drag_per_m, fit->nozzle_velocity_coefficient));
+  result.reach_m =
+      geometry::JetRangeTable(fitted, config.limits.joint2_min_deg, config.limits.joint2_max_deg)
+          .reach_m();
+  result.config_fragment =
+      jet_fragment(config.jet, fit->drag_per_m, fit->nozzle_velocity_coefficient);
+  return result;
+}
+
 }  // namespace
+
+std::string jet_fragment(const geometry::JetParameters& configured, double drag_per_m,
+                         double nozzle_velocity_coefficient) {
+  std::string text = "[jet]\n";
+  double pressure_mpa = configured.pressure_mpa;
+  double coefficient = nozzle_velocity_coefficient;
+  if (coefficient > 1.0) {
+    // The same exit speed, v = Cv sqrt(2 p / rho), with a coefficient [jet] takes.
+    text +=
+        "# The fitted exit speed is above Bernoulli's at the configured pressure: the supply\n"
+        "# gives more. The pressure is raised to match, with a coefficient of 1.\n";
+    pressure_mpa *= coefficient * coefficient;
+    coefficient = 1.0;
+  }
+  text += "pressure_mpa = " + number_text(pressure_mpa) + "\n";
+  text += "nozzle_velocity_coefficient = " + number_text(coefficient) + "\n";
+  text += "drag_per_m = " + number_text(drag_per_m) + "\n";
+  return text;
+}
 
 std::string compensation_fragment(const std::vector<double>& breakpoints_deg,
                                   const std::vector<double>& slopes) {
@@ -205,6 +267,11 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
   result.rms_residual_deg = fit.rms_residual_deg;
   result.rms_residual_m = std::sqrt(sum_squares_m / static_cast<double>(shots.size()));
   result.config_fragment = compensation_fragment(result.breakpoints_deg, result.slopes);
+  if (auto jet = fit_shot_jet(shots, config)) {
+    result.jet = std::move(*jet);
+  } else {
+    result.jet_refusal = jet.error();
+  }
   return result;
 }
 
