@@ -272,7 +272,7 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   if (settled) {
     const double error_m = (fire.ground_m - *settled).norm();
     status.landing_error_m = error_m;
-    if (error_m <= config.reach.reached_within_m && !fire.reached_at) fire.reached_at = now;
+    if (error_m <= config.reach.reached_within_m) fire.unreached_water_since.reset();
     // Every settled aim teaches once, however far from the fire it landed:
     // the pair is exact where the water went. What reaches this far is the
     // image's evidence (observe_landing) agreed over a window; the jet's
@@ -433,13 +433,17 @@ void MissionContext::update_status(hal::Timestamp now, bool in_incident) {
       in_incident && std::any_of(fires.begin(), fires.end(), [](const KnownFire& fire) {
         return fire.out_of_reach && !fire.out;
       });
+  // While a fire is dealt with (an open-loop check's look included), not
+  // only while the valve is open at this instant.
   bool not_reaching = false;
   const double warning_s = config.reach.not_reached_warning_s;
-  if (warning_s > 0.0 && status.valve_open && water.confirmed && target_fire < fires.size() &&
-      (status.state == SupervisorState::spray_track || status.state == SupervisorState::soak)) {
+  const SupervisorState state = status.state;
+  if (warning_s > 0.0 && target_fire < fires.size() &&
+      (state == SupervisorState::compensate || state == SupervisorState::spray_track ||
+       state == SupervisorState::soak || state == SupervisorState::verify)) {
     const KnownFire& fire = fires[target_fire];
-    not_reaching =
-        fire.water_at && !fire.reached_at && now - *fire.water_at >= hal::from_seconds(warning_s);
+    not_reaching = !fire.out && fire.unreached_water_since &&
+                   now - *fire.unreached_water_since >= hal::from_seconds(warning_s);
   }
   status.water_not_reaching = not_reaching;
   const geometry::JetParameters& jet_in_use = jet_learning.jet().parameters();

@@ -157,6 +157,9 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       }
       if (fire.out_at_s && !out.extinguished_s) out.extinguished_s = *fire.out_at_s - alarm_s;
     }
+    if (sprayed && water.valve_open && !report.fires[*sprayed].first_water_s) {
+      report.fires[*sprayed].first_water_s = now_s - alarm_s;
+    }
     if (water.valve_open) {
       report.water_released_s += dt_s;
       if (!reached_any && !any_covered) report.false_spray_s += dt_s;
@@ -258,6 +261,10 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
         out.estimate_m = known.ground_m;
         out.localisation_error_m = (known.ground_m - out.truth_m).norm();
         out.detected_s = hal::seconds(known.confirmed_at.time_since_epoch()) - alarm_s;
+        out.out_of_reach = known.out_of_reach;
+        if (known.out_of_reach_at) {
+          out.out_of_reach_s = hal::seconds(known.out_of_reach_at->time_since_epoch()) - alarm_s;
+        }
         break;
       }
     }
@@ -343,6 +350,9 @@ nlohmann::json to_json(const IncidentReport& report) {
         {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
         {"on_target_fraction", optional_number(fire.on_target_fraction)},
         {"extinguished_s", optional_number(fire.extinguished_s)},
+        {"first_water_s", optional_number(fire.first_water_s)},
+        {"out_of_reach", fire.out_of_reach},
+        {"out_of_reach_s", optional_number(fire.out_of_reach_s)},
     });
   }
   out["water_released_s"] = report.water_released_s;

@@ -13,9 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "firetrack/app/bms/register_map.hpp"
+#include "firetrack/app/bms/snapshot_fill.hpp"
 #include "firetrack/app/config.hpp"
 #include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
+#include "firetrack/sim/sim_devices.hpp"
 #include "sim_bench.hpp"
 
 namespace firetrack::app {
@@ -141,6 +144,130 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
   ASSERT_TRUE(with.report.fires.at(0).first_landing_error_m) << with.log;
   EXPECT_LE(*with.report.fires.at(0).first_landing_error_m, 1.5) << with.log;
   EXPECT_EQ(with.report.outcome, "extinguished") << with.log;
+}
+
+// Beyond reach ([control.reach], docs/reach.md). The jet with twice the
+// drag and 0.9 of the exit speed lands at most about 57 m out within joint
+// 2's limits; a fire at (45, 45) is 63.6 m out. Only the first shot's
+// settled landing (short, in view) tells the controller so: at the
+// elevations beyond it the water lands out of the camera's view.
+FiretrackConfig reach_config(control::BeyondReach beyond_reach) {
+  FiretrackConfig config = sim_config();
+  config.control.reach.beyond_reach = beyond_reach;
+  return config;
+}
+
+const TransitionReport* find_transition(const IncidentReport& report, const std::string& reason,
+                                        std::size_t from = 0) {
+  for (std::size_t i = from; i < report.transitions.size(); ++i) {
+    if (report.transitions[i].reason == reason) return &report.transitions[i];
+  }
+  return nullptr;
+}
+
+// "report": marked out of reach within 60 s of its first water, the water
+// stopped on it, and the robot goes on to the next fire and puts it out.
+TEST(HilReach, ReportMarksTheFireStopsItsWaterAndGoesOnToTheNext) {
+  const IncidentRun result =
+      run(reach_config(control::BeyondReach::report),
+          scenario(kDragTwiceSlower, fire_at(45.0, 45.0) + fire_at(-20.0, 25.0, "start_s = 30.0\n"),
+                   240.0));
+  const FireReport& far = result.report.fires.at(0);
+  const FireReport& near = result.report.fires.at(1);
+  ASSERT_TRUE(far.first_water_s) << result.log;
+  EXPECT_TRUE(far.out_of_reach) << result.log;
+  ASSERT_TRUE(far.out_of_reach_s) << result.log;
+  std::printf("report: the far fire marked out of reach %.1f s after its first water\n",
+              *far.out_of_reach_s - *far.first_water_s);
+  EXPECT_LE(*far.out_of_reach_s - *far.first_water_s, 60.0) << result.log;
+  EXPECT_FALSE(far.extinguished_s) << result.log;
+  EXPECT_FALSE(near.out_of_reach) << result.log;
+  // The water left the far fire: spray_track -> scan, then the next fire
+  // was confirmed, sprayed and put out.
+  const auto* left = find_transition(result.report, "fire_out_of_reach");
+  ASSERT_NE(left, nullptr) << result.log;
+  EXPECT_EQ(left->from, "spray_track") << result.log;
+  EXPECT_EQ(left->to, "scan") << result.log;
+  ASSERT_TRUE(near.extinguished_s) << result.log;
+  ASSERT_TRUE(near.first_water_s) << result.log;
+  EXPECT_GT(*near.first_water_s, *far.out_of_reach_s) << result.log;
+  // Water released: the far fire's few seconds and the near fire's.
+  EXPECT_LT(result.report.water_released_s, *far.out_of_reach_s - *far.first_water_s + 60.0)
+      << result.log;
+}
+
+// "nearest": marked out of reach, the water kept on the nearest point the
+// jet reaches, on the fire's bearing, far nearer the fire than the first
+// shot was.
+TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
+  const IncidentRun result = run(reach_config(control::BeyondReach::nearest),
+                                 scenario(kDragTwiceSlower, fire_at(45.0, 45.0), 150.0));
+  const FireReport& fire = result.report.fires.at(0);
+  EXPECT_TRUE(fire.out_of_reach) << result.log;
+  ASSERT_TRUE(fire.out_of_reach_s && fire.first_water_s) << result.log;
+  EXPECT_LE(*fire.out_of_reach_s - *fire.first_water_s, 60.0) << result.log;
+  EXPECT_EQ(find_transition(result.report, "fire_out_of_reach"), nullptr) << result.log;
+  ASSERT_TRUE(fire.first_landing_error_m && fire.final_landing_error_m) << result.log;
+  print_figures("nearest, fire (45, 45) beyond reach", result);
+  EXPECT_LE(*fire.final_landing_error_m, 0.6 * *fire.first_landing_error_m) << result.log;
+  // Most of the time after marking, the water flowed (only the open-loop
+  // checks' looks close it).
+  EXPECT_GT(result.report.water_released_s, 0.7 * (150.0 - 1.0 - *fire.out_of_reach_s))
+      << result.log;
+}
+
+// Water that has not reached the fire after not_reached_warning_s: the
+// warning in the status, BMS register 47 and the fault relay, while the
+// water flows on and the controller stays out of fault. Jet learning off,
+// the loop on the wrong jet stalls short of the fire at its total bound
+// (as before issue 17): a fire in reach whose water does not get there.
+TEST(HilReach, WaterThatDoesNotReachTheFireRaisesAWarningAndFlowsOn) {
+  FiretrackConfig config = sim_config();
+  config.control.jet_learning.enabled = false;
+  config.control.reach.not_reached_warning_s = 30.0;
+  hil::SimBench bench(config, scenario(kDragTwiceSlower, fire_at(33.0, 33.0), 150.0));
+  control::Controller& controller = bench.controller();
+  const auto& relay = dynamic_cast<const sim::SimDigitalOut&>(bench.world().devices().fault_relay);
+  std::optional<double> first_water_s;
+  std::optional<double> warned_s;
+  bool water_at_warning = false;
+  bool relay_dropped = false;
+  std::uint16_t warning_bits = 0;
+  ASSERT_TRUE(bench.step_until([&] { return warned_s.has_value(); }, 120.0,
+                               [&] {
+                                 const control::ControllerStatus& status = controller.status();
+                                 if (!first_water_s && status.water_flow)
+                                   first_water_s = bench.world().now_s();
+                                 EXPECT_FALSE(status.fire_out_of_reach);
+                                 if (!status.water_not_reaching) {
+                                   // Healthy and no warning: the relay is energised (active low).
+                                   EXPECT_TRUE(relay.high);
+                                   return;
+                                 }
+                                 warned_s = bench.world().now_s();
+                                 water_at_warning = bench.world().water().valve_open;
+                                 relay_dropped = !relay.high;
+                                 bms::StatusSnapshot snapshot;
+                                 bms::fill_status_snapshot(controller, {}, snapshot);
+                                 warning_bits =
+                                     bms::encode_status_registers(snapshot)[bms::reg::warnings];
+                               }));
+  ASSERT_TRUE(first_water_s);
+  std::printf("the warning %.2f s after the first water\n", *warned_s - *first_water_s);
+  EXPECT_GE(*warned_s - *first_water_s, 30.0);
+  EXPECT_LE(*warned_s - *first_water_s, 30.0 + 1.0);
+  EXPECT_NE(controller.state(), control::SupervisorState::fault);
+  EXPECT_TRUE(water_at_warning);
+  EXPECT_TRUE(relay_dropped);
+  EXPECT_EQ(warning_bits, bms::kWarningWaterNotReaching);
+  // The warning stops nothing: the water flows on, the warning stays.
+  bench.step_until([] { return false; }, 20.0,
+                   [&] {
+                     EXPECT_TRUE(bench.world().water().valve_open);
+                     EXPECT_TRUE(controller.status().water_not_reaching);
+                     EXPECT_FALSE(relay.high);
+                   });
+  EXPECT_EQ(controller.state(), control::SupervisorState::spray_track);
 }
 
 }  // namespace

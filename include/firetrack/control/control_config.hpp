@@ -160,8 +160,8 @@ struct ReachConfig {
   // "nearest" aims this far inside the fitted reach, on the fire's bearing, m.
   double nearest_inside_m = 0.5;
   // Water on a fire that has not landed within reached_within_m of it this
-  // long after the flow was confirmed raises a warning (the water stays
-  // on); 0: never, s.
+  // long after the flow was first confirmed on it raises a warning (the
+  // water stays on) until it does, or the fire is out or left; 0: never, s.
   double not_reached_warning_s = 45.0;
   double reached_within_m = 1.0;
   // The fault relay reports the warnings too (it drops while one lasts, as

@@ -49,8 +49,10 @@ struct KnownFire {
   // Beyond the fitted jet's reach ([control.reach]): since when.
   bool out_of_reach = false;
   std::optional<hal::Timestamp> out_of_reach_at;
-  // A settled landing came within reached_within_m of it since water_at.
-  std::optional<hal::Timestamp> reached_at;
+  // Water has been on it since, and no settled landing has come within
+  // reached_within_m of it yet: kept across the looks of an open-loop
+  // check, cleared once the water reaches it.
+  std::optional<hal::Timestamp> unreached_water_since;
 };
 
 // What the controller has learned of its jet, for the status and the records.

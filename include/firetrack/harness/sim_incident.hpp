@@ -30,6 +30,11 @@ struct FireReport {
   std::optional<double> final_landing_error_m;
   std::optional<double> on_target_fraction;
   std::optional<double> extinguished_s;
+  // When the valve first opened with the controller aiming at it.
+  std::optional<double> first_water_s;
+  // The controller marked it beyond its jet's reach ([control.reach]), and when.
+  bool out_of_reach = false;
+  std::optional<double> out_of_reach_s;
 };
 
 struct FaultReport {

@@ -65,6 +65,12 @@ StatusRegisters encode_status_registers(const StatusSnapshot& snapshot) {
   registers[reg::aim_map_bins] = snapshot.aim_map_bins;
   registers[reg::faults_present] = snapshot.faults_present_bits;
   registers[reg::illegal_transitions] = snapshot.illegal_transitions;
+  std::uint16_t warnings = 0;
+  if (snapshot.water_not_reaching) warnings |= kWarningWaterNotReaching;
+  if (snapshot.fire_out_of_reach) warnings |= kWarningFireOutOfReach;
+  registers[reg::warnings] = warnings;
+  registers[reg::fires_out_of_reach] = snapshot.fires_out_of_reach;
+  registers[reg::jet_reach_dm] = snapshot.jet_reach_dm;
   return registers;
 }
 

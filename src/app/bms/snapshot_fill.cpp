@@ -59,6 +59,10 @@ void fill_status_snapshot(const control::ControllerStatus& status, const LoopFig
   snapshot.fires_confirmed = clamped_count<std::uint16_t>(figures.fires_confirmed);
   snapshot.fires_out = clamped_count<std::uint16_t>(figures.fires_out);
   snapshot.illegal_transitions = clamped_count<std::uint16_t>(status.illegal_transitions);
+  snapshot.water_not_reaching = status.water_not_reaching;
+  snapshot.fire_out_of_reach = status.fire_out_of_reach;
+  snapshot.fires_out_of_reach = clamped_count<std::uint16_t>(figures.fires_out_of_reach);
+  snapshot.jet_reach_dm = clamped<std::uint16_t>(status.jet.reach_m * 10.0);
 
   snapshot.fire_valid = status.target_m.has_value();
   snapshot.fire_x_cm = snapshot.fire_valid ? clamped_cm(status.target_m->x()) : kAbsentInt16;
@@ -89,8 +93,10 @@ void fill_status_snapshot(const control::Controller& controller, LoopFigures fig
                           StatusSnapshot& snapshot) {
   figures.fires_confirmed = controller.fires().size();
   figures.fires_out = 0;
+  figures.fires_out_of_reach = 0;
   for (const control::KnownFire& fire : controller.fires()) {
     if (fire.out) ++figures.fires_out;
+    if (fire.out_of_reach) ++figures.fires_out_of_reach;
   }
   fill_status_snapshot(controller.status(), figures, snapshot);
   const control::TestShotRun& shots = controller.test_shots();

@@ -81,6 +81,9 @@ void IncidentEventFeed::begin(const control::Controller& controller, hal::Timest
   water_released_s_ = 0.0;
   corrections_seen_ = controller.status().corrections;
   fires_seen_ = 0;
+  out_of_reach_seen_.clear();
+  water_not_reaching_seen_ = false;
+  fire_out_of_reach_seen_ = false;
   incident_first_transition_ =
       controller.transitions().empty() ? 0 : controller.transitions().size() - 1;
   transitions_seen_ = incident_first_transition_;
@@ -172,6 +175,34 @@ void IncidentEventFeed::record_outputs(const control::Controller& controller, ha
   }
 }
 
+void IncidentEventFeed::record_reach(const control::Controller& controller) {
+  const auto& fires = controller.fires();
+  const control::ControllerStatus& status = controller.status();
+  out_of_reach_seen_.resize(fires.size(), false);
+  for (std::size_t id = 0; id < fires.size(); ++id) {
+    if (!fires[id].out_of_reach || out_of_reach_seen_[id]) continue;
+    out_of_reach_seen_[id] = true;
+    log_.event("fire_out_of_reach", {{"fire_id", id},
+                                     {"x_m", fires[id].ground_m.x()},
+                                     {"y_m", fires[id].ground_m.y()},
+                                     {"range_m", fires[id].ground_m.norm()},
+                                     {"reach_m", status.jet.reach_m},
+                                     {"jet_pairs", status.jet.shots}});
+  }
+  const auto warning = [this, &status](bool now, bool& seen, const char* name) {
+    if (now == seen) return;
+    seen = now;
+    log_.event("warning",
+               {{"warning", name},
+                {"raised", now},
+                {"valve_open", status.valve_open},
+                {"landing_error_m",
+                 status.landing_error_m ? json(*status.landing_error_m) : json(nullptr)}});
+  };
+  warning(status.water_not_reaching, water_not_reaching_seen_, "water_not_reaching");
+  warning(status.fire_out_of_reach, fire_out_of_reach_seen_, "fire_out_of_reach");
+}
+
 void IncidentEventFeed::take_snapshot(const control::Controller& controller,
                                       const std::string& caption) {
   const hal::Frame* frame = controller.last_frame();
@@ -188,6 +219,7 @@ void IncidentEventFeed::end(const control::Controller& controller, const std::st
                      {"y_m", fire.ground_m.y()},
                      {"inside_radius", fire.inside_radius},
                      {"reachable", fire.reachable},
+                     {"out_of_reach", fire.out_of_reach},
                      {"out", fire.out},
                      {"water", fire.water_at.has_value()}});
   }
@@ -225,6 +257,7 @@ void IncidentEventFeed::after_cycle(control::Controller& controller, const Daemo
   }
   record_transitions(controller);
   record_outputs(controller, now);
+  record_reach(controller);
   if (!status.in_incident) end(controller, "back_in_idle");
 }
 

@@ -12,8 +12,9 @@ void copy_status(const control::Controller& controller, const DaemonStatus& daem
   const std::vector<control::KnownFire>& fires = controller.fires();
   copy.fires.resize(fires.size());
   for (std::size_t i = 0; i < fires.size(); ++i) {
-    copy.fires[i] = {fires[i].ground_m, fires[i].inside_radius, fires[i].reachable,
-                     fires[i].water_at.has_value(), fires[i].out};
+    copy.fires[i] = {fires[i].ground_m,     fires[i].inside_radius,
+                     fires[i].reachable,    fires[i].water_at.has_value(),
+                     fires[i].out_of_reach, fires[i].out};
   }
 }
 

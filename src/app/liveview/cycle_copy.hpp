@@ -25,6 +25,7 @@ struct FireCopy {
   bool inside_radius = true;
   bool reachable = true;
   bool water = false;
+  bool out_of_reach = false;
   bool out = false;
 };
 

@@ -66,6 +66,7 @@ footer { color: #777; padding: 0.5em 1em 1em; }
 <span id="alarm">alarm</span><span id="estop">e-stop</span><span id="flow" class="water">flow</span>
 <span id="valve" class="water">valve</span><span id="pump" class="water">pump</span>
 <span id="fault">fault</span>
+<span id="not-reaching">water reaching</span><span id="out-of-reach">in reach</span>
 </div>
 <table>
 <tr><th>target</th><td id="target">-</td></tr>
@@ -73,6 +74,7 @@ footer { color: #777; padding: 0.5em 1em 1em; }
 <tr><th>landing error</th><td id="landing-error">-</td></tr>
 <tr><th>corrections</th><td id="corrections">-</td></tr>
 <tr><th>fires</th><td id="fires">-</td></tr>
+<tr><th>jet</th><td id="jet">-</td></tr>
 </table>
 <h2>Map (top-down, robot at the origin)</h2>
 <canvas id="map" width="420" height="420"></canvas>
@@ -271,13 +273,21 @@ function show(s) {
   flag("valve", s.valve_open, s.valve_open ? "valve open" : "valve closed");
   flag("pump", s.pump_on, s.pump_on ? "pump on" : "pump off");
   flag("fault", s.fault, s.fault ? "fault: " + s.fault : "no fault");
+  flag("not-reaching", s.warnings.water_not_reaching,
+       s.warnings.water_not_reaching ? "water not reaching the fire" : "water reaching");
+  flag("out-of-reach", s.warnings.fire_out_of_reach,
+       s.warnings.fire_out_of_reach ? "a fire out of reach" : "fires in reach");
   $("target").textContent = point(s.target_m);
   $("landing").textContent = point(s.landing_m) + (s.open_loop ? " (open loop)" : "");
   $("landing-error").textContent = number(s.landing_error_m, 2, " m");
   $("corrections").textContent = String(s.corrections);
   $("fires").textContent = s.fires.length === 0 ? "none found" : s.fires
-    .map((f) => point([f.x_m, f.y_m]) + (f.out ? " out" : f.water ? " water on" : " burning"))
+    .map((f) => point([f.x_m, f.y_m]) + (f.out ? " out" : f.water ? " water on" : " burning") +
+      (f.out_of_reach ? ", out of reach" : ""))
     .join("; ");
+  $("jet").textContent = (s.jet.fitted ? "learned from " + s.jet.pairs + " pairs: " : "configured: ") +
+    "drag " + number(s.jet.drag_per_m, 4, " 1/m") + ", Cv " + number(s.jet.nozzle_velocity_coefficient, 3, "") +
+    ", reach " + number(s.jet.reach_m, 1, " m");
   drawMap(s);
   showTimeline(s.timeline);
 }

@@ -87,6 +87,7 @@ json StatusDocument::build(const CycleCopy& copy) {
                      {"inside_radius", fire.inside_radius},
                      {"reachable", fire.reachable},
                      {"water", fire.water},
+                     {"out_of_reach", fire.out_of_reach},
                      {"out", fire.out}});
   }
   json landings = json::array();
@@ -121,6 +122,16 @@ json StatusDocument::build(const CycleCopy& copy) {
       {"landing_error_m", status.landing_error_m ? json(*status.landing_error_m) : json(nullptr)},
       {"open_loop", status.open_loop},
       {"corrections", status.corrections},
+      {"warnings",
+       {{"water_not_reaching", status.water_not_reaching},
+        {"fire_out_of_reach", status.fire_out_of_reach}}},
+      {"jet",
+       {{"fitted", status.jet.fitted},
+        {"drag_per_m", status.jet.drag_per_m},
+        {"nozzle_velocity_coefficient", status.jet.nozzle_velocity_coefficient},
+        {"reach_m", status.jet.reach_m},
+        {"pairs", status.jet.shots},
+        {"rms_residual_m", status.jet.rms_residual_m}}},
       {"fires", fires},
       {"landing_history_m", landings},
       {"site",

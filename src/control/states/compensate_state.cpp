@@ -38,7 +38,9 @@ std::optional<Next> CompensateState::step(MissionContext& mission, const Cycle& 
   if (mission.status.water_flow) {
     mission.water.confirmed = true;
     mission.fires[fire_].water_at = now;
-    mission.fires[fire_].reached_at.reset();
+    if (!mission.fires[fire_].unreached_water_since) {
+      mission.fires[fire_].unreached_water_since = now;
+    }
     std::ostringstream detail;
     detail << "aim theta1 " << mission.command.theta1_deg << " theta2 "
            << mission.command.theta2_deg << " deg"

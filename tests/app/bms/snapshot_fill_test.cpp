@@ -205,6 +205,30 @@ TEST(SnapshotFill, RefusedTransitionsAreCountedInRegister46AndSaturate) {
   EXPECT_EQ(encode_status_registers(snapshot)[reg::illegal_transitions], 65535);
 }
 
+TEST(SnapshotFill, TheReachWarningsAreRegister47sBitsAndTheReachRegister49) {
+  control::ControllerStatus status;
+  StatusSnapshot snapshot;
+  LoopFigures figures;
+  fill_status_snapshot(status, figures, snapshot);
+  StatusRegisters registers = encode_status_registers(snapshot);
+  EXPECT_EQ(registers[reg::warnings], 0);
+  EXPECT_EQ(registers[reg::fires_out_of_reach], 0);
+  status.water_not_reaching = true;
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::warnings], kWarningWaterNotReaching);
+  status.fire_out_of_reach = true;
+  status.jet.reach_m = 57.34;
+  figures.fires_out_of_reach = 2;
+  fill_status_snapshot(status, figures, snapshot);
+  registers = encode_status_registers(snapshot);
+  EXPECT_EQ(registers[reg::warnings], kWarningWaterNotReaching | kWarningFireOutOfReach);
+  EXPECT_EQ(registers[reg::fires_out_of_reach], 2);
+  EXPECT_EQ(registers[reg::jet_reach_dm], 573);
+  status.water_not_reaching = false;
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::warnings], kWarningFireOutOfReach);
+}
+
 TEST(RegisterMap, PacksWordsHighFirstAndSignsAsTwosComplement) {
   StatusSnapshot snapshot;
   fill_status_snapshot(spraying_status(), {}, snapshot);

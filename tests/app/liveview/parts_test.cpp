@@ -1,5 +1,6 @@
 // The live view's parts by themselves: the token and Host checks, the
-// one-slot mailbox, the latest frame and the stream client limit.
+// one-slot mailbox, the latest frame, the stream client limit and what
+// status.json says of the reach warnings and the learned jet.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "cycle_mailbox.hpp"
 #include "latest_view.hpp"
 #include "loopback_host.hpp"
+#include "status_json.hpp"
 #include "stream_clients.hpp"
 
 namespace firetrack::app::liveview {
@@ -107,6 +109,31 @@ TEST(LatestView, AReaderGetsOnlyNewerFramesAndIsWokenByStop) {
   EXPECT_FALSE(latest.frame_after(frame->number, 5s));
   EXPECT_LT(std::chrono::steady_clock::now() - before, 2s);
   stopper.join();
+}
+
+TEST(StatusDocument, SaysWhichFireIsOutOfReachTheWarningsAndTheJetInUse) {
+  CycleCopy copy;
+  copy.status.water_not_reaching = true;
+  copy.status.fire_out_of_reach = false;
+  copy.status.jet.fitted = true;
+  copy.status.jet.drag_per_m = 0.0246;
+  copy.status.jet.nozzle_velocity_coefficient = 0.91;
+  copy.status.jet.reach_m = 57.1;
+  copy.status.jet.shots = 3;
+  FireCopy far;
+  far.ground_m = {42.0, 42.0};
+  far.out_of_reach = true;
+  copy.fires = {FireCopy{}, far};
+  StatusDocument document(SiteView{});
+  const nlohmann::json status = document.build(copy);
+  EXPECT_EQ(status.at("warnings").at("water_not_reaching"), true);
+  EXPECT_EQ(status.at("warnings").at("fire_out_of_reach"), false);
+  ASSERT_EQ(status.at("fires").size(), 2u);
+  EXPECT_EQ(status.at("fires")[0].at("out_of_reach"), false);
+  EXPECT_EQ(status.at("fires")[1].at("out_of_reach"), true);
+  EXPECT_EQ(status.at("jet").at("fitted"), true);
+  EXPECT_DOUBLE_EQ(status.at("jet").at("reach_m").get<double>(), 57.1);
+  EXPECT_EQ(status.at("jet").at("pairs"), 3);
 }
 
 }  // namespace

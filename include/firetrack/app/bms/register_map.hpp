@@ -51,7 +51,10 @@ inline constexpr int test_shots_planned = 43;
 inline constexpr int aim_map_bins = 44;
 inline constexpr int faults_present = 45;
 inline constexpr int illegal_transitions = 46;
-inline constexpr int status_end = 47;  // one past the last status register
+inline constexpr int warnings = 47;            // bits, see kWarning*
+inline constexpr int fires_out_of_reach = 48;  // count
+inline constexpr int jet_reach_dm = 49;        // 0.1 m
+inline constexpr int status_end = 50;          // one past the last status register
 
 // The one writable register (functions 6 and 16); reads as 0.
 inline constexpr int command = 100;
@@ -64,6 +67,11 @@ inline constexpr std::uint16_t kFlagPublished = 1U << 0;  // the control loop ha
 inline constexpr std::uint16_t kFlagFireValid = 1U << 1;
 inline constexpr std::uint16_t kFlagLandingValid = 1U << 2;
 inline constexpr std::uint16_t kFlagLandingErrorValid = 1U << 3;
+
+// Bits of the warnings register: conditions that need someone, with the
+// water left as it is (docs/reach.md).
+inline constexpr std::uint16_t kWarningWaterNotReaching = 1U << 0;
+inline constexpr std::uint16_t kWarningFireOutOfReach = 1U << 1;
 
 using StatusRegisters = std::array<std::uint16_t, kStatusRegisterCount>;
 

@@ -17,9 +17,10 @@ struct LoopFigures {
   double cycle_max_us = 0.0;
   std::uint64_t overruns = 0;  // cycles that took longer than their period
   double uptime_s = 0.0;
-  std::uint64_t incidents = 0;        // incidents since start (or as recorded)
-  std::uint64_t fires_confirmed = 0;  // Controller::fires().size()
-  std::uint64_t fires_out = 0;        // of those, verified out
+  std::uint64_t incidents = 0;           // incidents since start (or as recorded)
+  std::uint64_t fires_confirmed = 0;     // Controller::fires().size()
+  std::uint64_t fires_out = 0;           // of those, verified out
+  std::uint64_t fires_out_of_reach = 0;  // of those, marked beyond the jet's reach
 };
 
 // Leaves the command fields alone: the server fills them.

@@ -106,6 +106,15 @@ struct StatusSnapshot {
   // software fault to report to the supplier; 0 in a healthy controller.
   std::uint16_t illegal_transitions = 0;
 
+  // Warnings ([control.reach]): the water on the fire has not reached it
+  // for not_reached_warning_s (still flowing); a fire of the incident burns
+  // beyond the jet's reach. Fires marked out of reach since start, and the
+  // reach of the jet in use (the learned one where fitted), 0.1 m.
+  bool water_not_reaching = false;
+  bool fire_out_of_reach = false;
+  std::uint16_t fires_out_of_reach = 0;
+  std::uint16_t jet_reach_dm = 0;
+
   // Filled by the server when it answers, from its configuration and
   // BmsCommands, so that a client reading right after its write sees it.
   bool commands_enabled = false;

@@ -1,7 +1,8 @@
 #pragma once
 // Turns what the controller did each cycle into the incident's records:
 // the events (alarm, detection, location, aim, valve, corrections, flame
-// out, faults, every transition), snapshots at detection and every few
+// out, faults, every transition, a fire out of reach, a warning raised or
+// cleared), snapshots at detection and every few
 // seconds of spraying, and the summary at the end. It compares the
 // controller's status with the last cycle's; the controller knows nothing
 // of it.
@@ -10,6 +11,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "firetrack/app/daemon/daemon.hpp"
 #include "firetrack/app/records/incident_log.hpp"
@@ -29,6 +31,7 @@ class IncidentEventFeed final : public CycleObserver {
   void begin(const control::Controller& controller, hal::Timestamp now);
   void record_transitions(const control::Controller& controller);
   void record_outputs(const control::Controller& controller, hal::Timestamp now);
+  void record_reach(const control::Controller& controller);
   void take_snapshot(const control::Controller& controller, const std::string& caption);
   void end(const control::Controller& controller, const std::string& reason);
 
@@ -37,6 +40,9 @@ class IncidentEventFeed final : public CycleObserver {
   bool open_ = false;
   std::size_t transitions_seen_ = 0;
   std::size_t fires_seen_ = 0;
+  std::vector<bool> out_of_reach_seen_;  // per fire
+  bool water_not_reaching_seen_ = false;
+  bool fire_out_of_reach_seen_ = false;
   int corrections_seen_ = 0;
   bool valve_was_open_ = false;
   std::optional<hal::Timestamp> last_cycle_at_;
