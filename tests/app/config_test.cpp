@@ -399,6 +399,37 @@ azimuth_max_deg = 10.0
                                  "than scan.azimuth_min_deg"));
 }
 
+TEST(ControlConfig, TheJetsBoundsAndTheReachAreReadAndChecked) {
+  const auto config = parse_config(kValid + R"(
+[control.jet_learning]
+drag_max_per_m = 0.05
+[control.reach]
+beyond_reach = "nearest"
+not_reached_warning_s = 20.0
+)",
+                                   "site.toml");
+  EXPECT_EQ(config.control.jet_learning.drag_max_per_m, 0.05);
+  EXPECT_EQ(config.control.reach.beyond_reach, firetrack::control::BeyondReach::nearest);
+  EXPECT_EQ(config.control.reach.not_reached_warning_s, 20.0);
+  const std::string message = error_of(kValid + R"(
+[control.jet_learning]
+drag_min_per_m = 0.05
+drag_max_per_m = 0.01
+max_shots = 3
+[control.reach]
+min_shots = 5
+beyond_reach = "closest"
+)");
+  EXPECT_THAT(message, HasSubstr("site.toml:20: control.jet_learning.drag_max_per_m: must be at "
+                                 "least jet_learning.drag_min_per_m"));
+  EXPECT_THAT(message, HasSubstr("site.toml:23: control.reach.min_shots: must be at most "
+                                 "jet_learning.max_shots"));
+  EXPECT_THAT(message, HasSubstr("site.toml:24: control.reach.beyond_reach:"));
+  // The gate by the model's prediction is gone, and says what replaced it.
+  EXPECT_THAT(error_of(kValid + "\n[control.track]\nlanding_gate_m = 8.0\n"),
+              HasSubstr("landing_azimuth_tolerance_deg"));
+}
+
 TEST(ControlConfig, TooFewConfirmFramesForTheTrackerWindowIsRefused) {
   const std::string message = error_of(kValid + R"(
 [control.locate]

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 #include <spdlog/logger.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include "firetrack/app/daemon/aim_map_keeper.hpp"
@@ -158,15 +160,25 @@ TEST(Daemon, KeepsTheLearnedAimMapAcrossRuns) {
   const LoadedAimMap saved = store.load();
   ASSERT_FALSE(saved.warning) << *saved.warning;
   ASSERT_FALSE(saved.map.empty());
+  // The learned jet beside it: the pairs of the incident's settled landings.
+  ASSERT_FALSE(saved.jet.shots.empty());
+  ASSERT_TRUE(saved.jet.drag_per_m);
 
   class FirstCycle final : public CycleObserver {
    public:
     void after_cycle(control::Controller& controller, const DaemonStatus&) override {
-      if (!seen) bins = controller.aim_map().bins().size();
+      if (!seen) {
+        bins = controller.aim_map().bins().size();
+        pairs = controller.jet_learning().shots().size();
+        if (controller.jet_learning().fit())
+          drag_per_m = controller.jet_learning().fit()->drag_per_m;
+      }
       seen = true;
     }
     bool seen = false;
     std::size_t bins = 0;
+    std::size_t pairs = 0;
+    std::optional<double> drag_per_m;
   } first_cycle;
   DeviceSet devices(config);
   Daemon daemon(config, devices, {.exit_after_incident = true});
@@ -176,6 +188,57 @@ TEST(Daemon, KeepsTheLearnedAimMapAcrossRuns) {
   DaemonSignals signals;
   ASSERT_EQ(daemon.run(signals), 0);
   EXPECT_EQ(first_cycle.bins, saved.map.bins().size());
+  EXPECT_EQ(first_cycle.pairs, saved.jet.shots.size());
+  EXPECT_EQ(first_cycle.drag_per_m, saved.jet.drag_per_m);
+}
+
+// Bins stored beside a learned jet that the stored pairs no longer fit
+// (the [jet] configuration changed since) would misaim: they are dropped,
+// the pairs kept.
+TEST(Daemon, DropsStoredBinsWhoseLearnedJetThePairsNoLongerFit) {
+  FiretrackConfig config = simulated("paper_25_25.toml");
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() /
+      ("firetrack-daemon-aim-map-stale-" + std::to_string(::getpid()) + ".json");
+  std::filesystem::remove(file);
+  const AimMapStore store(file, config.control.aim_map);
+  control::AimMap map(config.control.aim_map);
+  map.learn({20.0, 20.0}, {0.0, 1.0});
+  StoredJet jet;
+  jet.shots = {{{45.0, 74.0}, {28.0, 28.0}}};
+  jet.drag_per_m = 0.03;  // not what these pairs fit to with this configuration
+  jet.nozzle_velocity_coefficient = 0.9;
+  store.save(map, jet);
+  DaemonSignals signals;
+  class FirstCycle final : public CycleObserver {
+   public:
+    explicit FirstCycle(DaemonSignals& signals) : signals_(signals) {}
+    void after_cycle(control::Controller& controller, const DaemonStatus&) override {
+      if (seen) return;
+      seen = true;
+      bins = controller.aim_map().bins().size();
+      pairs = controller.jet_learning().shots().size();
+      signals_.stop = true;  // the first cycle is all this needs
+    }
+    bool seen = false;
+    std::size_t bins = 99;
+    std::size_t pairs = 0;
+
+   private:
+    DaemonSignals& signals_;
+  } first_cycle(signals);
+  {
+    DeviceSet devices(config);
+    Daemon daemon(config, devices, {});
+    AimMapKeeper keeper(store);
+    daemon.add_observer(keeper);  // before the probe: it loads at the first cycle
+    daemon.add_observer(first_cycle);
+    ASSERT_EQ(daemon.run(signals), 0);
+  }
+  std::filesystem::remove(file);
+  EXPECT_TRUE(first_cycle.seen);
+  EXPECT_EQ(first_cycle.bins, 0u);
+  EXPECT_EQ(first_cycle.pairs, 1u);
 }
 
 TEST(CycleStats, MedianPercentileMaximumAndOverruns) {

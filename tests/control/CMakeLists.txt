@@ -5,6 +5,8 @@ firetrack_add_test(control_safety_test SOURCES controller_safety_test.cpp
                    LIBRARIES firetrack_control firetrack_app firetrack_no_illegal_transitions)
 firetrack_add_test(control_aim_map_test SOURCES aim_map_test.cpp
                    LIBRARIES firetrack_control firetrack_app firetrack_no_illegal_transitions)
+firetrack_add_test(control_jet_learning_test SOURCES jet_learning_test.cpp
+                   LIBRARIES firetrack_control)
 firetrack_add_test(control_transition_log_test SOURCES transition_log_test.cpp
                    LIBRARIES firetrack_control)
 firetrack_add_test(control_states_test SOURCES states_test.cpp

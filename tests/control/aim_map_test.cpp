@@ -183,6 +183,40 @@ TEST_F(AimMapFile, WhatIsSavedLoadsTheSame) {
   }
 }
 
+TEST_F(AimMapFile, TheLearnedJetIsSavedBesideTheBinsAndLoadsTheSame) {
+  AimMap map;
+  map.learn(polar(45.0, 47.5), {0.25, 1.5});
+  app::StoredJet jet;
+  jet.shots = {{{45.0, 74.0}, {27.7, 27.8}}, {{45.5, 81.25}, {31.0, 31.5}}};
+  jet.drag_per_m = 0.024612345678;
+  jet.nozzle_velocity_coefficient = 0.9101;
+  const app::AimMapStore store(path(), {});
+  store.save(map, jet);
+  const app::LoadedAimMap loaded = store.load();
+  ASSERT_FALSE(loaded.warning) << *loaded.warning;
+  ASSERT_EQ(loaded.map.bins().size(), 1u);
+  ASSERT_EQ(loaded.jet.shots.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(loaded.jet.shots[i].command.theta1_deg, jet.shots[i].command.theta1_deg);
+    EXPECT_EQ(loaded.jet.shots[i].command.theta2_deg, jet.shots[i].command.theta2_deg);
+    EXPECT_EQ(loaded.jet.shots[i].landing_m, jet.shots[i].landing_m);
+  }
+  // Exactly: the daemon compares the stored fit with a fit of the same pairs.
+  EXPECT_EQ(loaded.jet.drag_per_m, jet.drag_per_m);
+  EXPECT_EQ(loaded.jet.nozzle_velocity_coefficient, jet.nozzle_velocity_coefficient);
+}
+
+TEST_F(AimMapFile, AVersion1FileLoadsWithNoLearnedJet) {
+  write(R"({"format": "firetrack-aim-map", "version": 1, "azimuth_bin_deg": 10, "range_bin_m": 5,
+            "bins": [{"azimuth_index": 22, "range_index": 9, "delta_theta1_deg": 0.01,
+                      "delta_theta2_deg": 1.2, "samples": 3}]})");
+  const app::LoadedAimMap loaded = app::AimMapStore(path(), {}).load();
+  ASSERT_FALSE(loaded.warning) << *loaded.warning;
+  EXPECT_EQ(loaded.map.bins().size(), 1u);
+  EXPECT_TRUE(loaded.jet.shots.empty());
+  EXPECT_FALSE(loaded.jet.drag_per_m);
+}
+
 TEST_F(AimMapFile, SavingReplacesTheWholeFileAndLeavesNoTemporary) {
   const app::AimMapStore store(path(), {});
   AimMap map;
@@ -218,8 +252,15 @@ TEST_F(AimMapFile, ACorruptFileIsAnEmptyMapAndAClearWarning) {
   const char* const corrupt[] = {
       "{\"format\": \"firetr",  // cut short
       "[1, 2, 3]",
+      R"({"format": "firetrack-aim-map", "version": 3, "azimuth_bin_deg": 10, "range_bin_m": 5,
+          "bins": [], "jet": {"shots": [], "fitted": null}})",
+      // Version 2 keeps the learned jet beside the bins: without it, or with a
+      // pair that is not a number, the file is not used.
       R"({"format": "firetrack-aim-map", "version": 2, "azimuth_bin_deg": 10, "range_bin_m": 5,
           "bins": []})",
+      R"({"format": "firetrack-aim-map", "version": 2, "azimuth_bin_deg": 10, "range_bin_m": 5,
+          "bins": [], "jet": {"shots": [{"theta1_deg": 45, "theta2_deg": 74, "x_m": null,
+                                         "y_m": 27}], "fitted": null}})",
       R"({"format": "firetrack-aim-map", "version": 1, "azimuth_bin_deg": 10, "range_bin_m": 5,
           "bins": [{"azimuth_index": 0, "range_index": 0, "delta_theta1_deg": 0,
                     "delta_theta2_deg": 1, "samples": 0}]})",

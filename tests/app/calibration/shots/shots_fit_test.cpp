@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <sstream>
 
+#include "firetrack/geometry/jet_fit.hpp"
 #include "shots_fixture.hpp"
 
 namespace firetrack::app::calibration {
@@ -141,6 +144,56 @@ TEST_F(ShotsFit, BallisticShotsGiveTheGeometryFitAndTrueResidualsInMetres) {
     EXPECT_NEAR(residual.residual_m, miss_m, 0.05 + 0.3 * std::abs(miss_m)) << "shot " << i + 1;
   }
   EXPECT_GT(compared, 60);
+}
+
+// The jet fitted beside the slopes: shots of a jet with other drag and exit
+// speed than configured give that jet back, its reach and a [jet] fragment
+// the configuration reads.
+TEST_F(ShotsFit, FitsTheRealJetToTheSameShotsWithItsReachAndFragment) {
+  const GeometryModel model(config);
+  const geometry::JetBallistics real(model.kinematics, geometry::with_fit(config.jet, 0.02, 0.93));
+  std::vector<TestShot> shots;
+  for (double theta2_deg = 5.0; theta2_deg <= 95.0; theta2_deg += 5.0) {
+    const auto landing = real.landing({45.0, theta2_deg});
+    ASSERT_TRUE(landing.has_value()) << theta2_deg;
+    shots.push_back({static_cast<int>(shots.size()) + 1, 45.0, theta2_deg, landing->ground_m,
+                     landing->range_m()});
+  }
+  const auto fit = fit_shots(shots, config);
+  ASSERT_TRUE(fit.has_value()) << fit.error();
+  ASSERT_TRUE(fit->jet) << fit->jet_refusal;
+  EXPECT_NEAR(fit->jet->drag_per_m, 0.02, 0.02 * 0.03);
+  EXPECT_NEAR(fit->jet->nozzle_velocity_coefficient, 0.93, 0.01);
+  EXPECT_LT(fit->jet->rms_residual_m, 0.05);
+  ASSERT_EQ(fit->jet->residuals_m.size(), shots.size());
+  const geometry::JetRangeTable table(real, config.limits.joint2_min_deg,
+                                      config.limits.joint2_max_deg);
+  EXPECT_NEAR(fit->jet->reach_m, table.reach_m(), 0.5);
+
+  // sim.toml with its [jet] section replaced by the fragment.
+  std::ifstream file(kSimConfig);
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string toml = text.str();
+  const std::size_t start = toml.find("[jet]");
+  const std::size_t end = toml.find("\n[", start + 1);
+  ASSERT_NE(start, std::string::npos);
+  toml.replace(start, end + 1 - start, fit->jet->config_fragment + "\n");
+  const FiretrackConfig read_back = parse_config(toml, "jet-fragment.toml");
+  EXPECT_NEAR(read_back.jet.drag_per_m, fit->jet->drag_per_m, 1e-6);
+  EXPECT_NEAR(read_back.jet.nozzle_velocity_coefficient, fit->jet->nozzle_velocity_coefficient,
+              1e-6);
+  EXPECT_EQ(read_back.jet.pressure_mpa, config.jet.pressure_mpa);
+}
+
+TEST(JetFragment, AnExitSpeedAboveBernoullisRaisesThePressureInstead) {
+  geometry::JetParameters configured;
+  configured.pressure_mpa = 0.8;
+  const std::string fragment = jet_fragment(configured, 0.006, 1.1);
+  EXPECT_THAT(fragment, HasSubstr("nozzle_velocity_coefficient = 1.0\n"));
+  // The same exit speed: 1.1 sqrt(0.8) = 1.0 sqrt(0.968).
+  EXPECT_THAT(fragment, HasSubstr("pressure_mpa = 0.968\n"));
+  EXPECT_THAT(fragment, HasSubstr("drag_per_m = 0.006\n"));
 }
 
 TEST_F(ShotsFit, RefusesASegmentWithoutShotsNamingIt) {
