@@ -112,8 +112,14 @@ void JetLearning::refit() {
     fitted_table_.reset();
     return;
   }
-  auto fit =
-      geometry::fit_jet(model_->kinematics(), model_->parameters(), shots_, bounds_of(config_));
+  // From the previous fit where there is one: one more pair moves it little.
+  geometry::JetFitOptions options;
+  if (fit_) {
+    options.start_drag_per_m = fit_->drag_per_m;
+    options.start_velocity_coefficient = fit_->nozzle_velocity_coefficient;
+  }
+  auto fit = geometry::fit_jet(model_->kinematics(), model_->parameters(), shots_,
+                               bounds_of(config_), options);
   if (!fit) {
     // Kept as before: the pairs stay, and the next one may fit.
     return;

@@ -23,8 +23,10 @@ struct Unknowns {
 constexpr double kDerivativeStep = 1e-4;
 constexpr double kInitialDamping = 1e-3;
 constexpr double kMaxDamping = 1e10;
-constexpr double kConverged = 1e-8;
-constexpr double kTableStepS = 0.01;
+// A step this small in ln(drag) and the coefficient changes no range by a
+// millimetre: converged.
+constexpr double kConverged = 1e-6;
+constexpr double kTableStepS = 0.02;
 
 Unknowns clamp_to(const Unknowns& unknowns, const JetFitBounds& bounds) {
   return {std::clamp(unknowns.log_drag, std::log(bounds.drag_min_per_m),
@@ -170,7 +172,17 @@ Expected<JetFit, std::string> fit_jet(const RobotKinematics& kinematics,
       clamp_to({std::log(configured.drag_per_m), configured.nozzle_velocity_coefficient}, bounds);
   const Problem problem(kinematics, configured, shots, prior, options);
   Unknowns current = prior;
+  if (options.start_drag_per_m && *options.start_drag_per_m > 0.0 &&
+      options.start_velocity_coefficient) {
+    current = clamp_to({std::log(*options.start_drag_per_m), *options.start_velocity_coefficient},
+                       bounds);
+  }
   Evaluation evaluation = problem.evaluate(current);
+  if (!std::isfinite(evaluation.cost) &&
+      (current.log_drag != prior.log_drag || current.coefficient != prior.coefficient)) {
+    current = prior;
+    evaluation = problem.evaluate(current);
+  }
   if (!std::isfinite(evaluation.cost)) {
     return unexpected(std::string("the configured jet does not land at every shot's command"));
   }
@@ -225,7 +237,7 @@ Expected<JetFit, std::string> fit_jet(const RobotKinematics& kinematics,
 
 JetRangeTable::JetRangeTable(const JetBallistics& jet, double joint2_min_deg, double joint2_max_deg,
                              double step_deg)
-    : min_deg_(joint2_min_deg), step_deg_(step_deg > 0.0 ? step_deg : 0.25) {
+    : min_deg_(joint2_min_deg), step_deg_(step_deg > 0.0 ? step_deg : 0.5) {
   const double span_deg = std::max(joint2_max_deg - joint2_min_deg, 0.0);
   const auto samples = static_cast<std::size_t>(std::floor(span_deg / step_deg_ + 1e-9)) + 1;
   ranges_m_.resize(samples, std::numeric_limits<double>::quiet_NaN());

@@ -124,8 +124,11 @@ TEST_F(JetLearningTest, RestoreFitsTheStoredPairsAndResetForgetsThem) {
   JetLearning second({}, model, limits());
   second.restore(first.shots());
   ASSERT_TRUE(second.fitted());
-  EXPECT_EQ(second.fit()->drag_per_m, first.fit()->drag_per_m);
-  EXPECT_EQ(second.fit()->nozzle_velocity_coefficient, first.fit()->nozzle_velocity_coefficient);
+  // The same minimum, whether reached pair by pair (each fit starting from
+  // the last) or at once.
+  EXPECT_NEAR(second.fit()->drag_per_m, first.fit()->drag_per_m, 1e-4 * first.fit()->drag_per_m);
+  EXPECT_NEAR(second.fit()->nozzle_velocity_coefficient, first.fit()->nozzle_velocity_coefficient,
+              1e-4);
   const std::uint64_t revision = second.revision();
   second.reset();
   EXPECT_FALSE(second.fitted());

@@ -132,7 +132,7 @@ struct JetLearningConfig {
   // median of a settled window of landing points (landing_samples).
   int min_shots = 1;
   // The newest this many pairs are kept and fitted.
-  int max_shots = 40;
+  int max_shots = 24;
   // The values the fit may take. The coefficient is the exit speed over
   // Bernoulli's at the configured pressure, so it also takes up a supply
   // that gives more or less than configured, and may exceed 1.

@@ -51,8 +51,13 @@ struct JetFitOptions {
   // The integration step the fit flies its candidate jets with: coarser
   // than the controller's, the landing interpolated to the integrator's
   // order all the same (JetBallistics).
-  double step_s = 0.01;
+  double step_s = 0.02;
   int max_iterations = 40;
+  // Where the search starts (a previous fit, when one more pair came):
+  // empty, from the configured jet. The pull is toward the configured jet
+  // either way.
+  std::optional<double> start_drag_per_m;
+  std::optional<double> start_velocity_coefficient;
 };
 
 struct JetFit {
@@ -85,11 +90,12 @@ JetParameters with_fit(const JetParameters& configured, double drag_per_m,
 // A jet's ground range against joint 2 (joint angles) from joint2_min_deg
 // to joint2_max_deg every step_deg: the model jet has no wind, so the range
 // does not depend on joint 1. Built once per jet (some hundred landings,
-// flown with a step of at least 10 ms), then asked without integrating.
+// flown with a step of at least 20 ms), then asked without integrating;
+// between samples linearly (at 0.5 degree a millimetre or two off).
 class JetRangeTable {
  public:
   JetRangeTable(const JetBallistics& jet, double joint2_min_deg, double joint2_max_deg,
-                double step_deg = 0.25);
+                double step_deg = 0.5);
 
   // The farthest the jet lands within joint 2's limits, and at what joint 2.
   double reach_m() const { return reach_m_; }
@@ -103,7 +109,7 @@ class JetRangeTable {
 
  private:
   double min_deg_ = 0.0;
-  double step_deg_ = 0.25;
+  double step_deg_ = 0.5;
   std::vector<double> ranges_m_;  // NaN where the jet did not land
   double reach_m_ = 0.0;
   double reach_theta2_deg_ = 0.0;

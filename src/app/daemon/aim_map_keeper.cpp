@@ -50,9 +50,10 @@ namespace {
 bool same_fit(const StoredJet& stored, const control::JetLearning& jet) {
   const auto& fit = jet.fit();
   if (!stored.drag_per_m || !fit) return !stored.drag_per_m && !fit;
-  const auto near = [](double a, double b) {
-    return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(b));
-  };
+  // The fit reached pair by pair and the one of all pairs at once meet at
+  // the same minimum to far better than this; another configuration moves
+  // it by more.
+  const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-3 * std::abs(b); };
   return near(*stored.drag_per_m, fit->drag_per_m) &&
          near(*stored.nozzle_velocity_coefficient, fit->nozzle_velocity_coefficient);
 }
