@@ -339,16 +339,16 @@ WaterAim MissionContext::aim_for(const Eigen::Vector2d& target_m, double current
   const double range_m = target_m.norm();
   if (const auto correction = jet_learning.elevation_correction_deg(range_m)) {
     aim.solution.command.theta2_deg += *correction;
-  } else if (jet_learning.fitted()) {
-    const auto learned = jet_learning.range_table().theta2_for_range_deg(range_m);
-    if (learned) {
-      // Beyond the configured jet's reach but not the learned one's.
-      aim.solution.command.theta2_deg = *learned;
-    } else {
-      aim.beyond_reach = true;
-      aim.solution.command.theta2_deg = jet_learning.range_table().reach_theta2_deg();
-    }
+  } else if (range_m > jet_learning.reach_m()) {
+    // Beyond what the jet in use reaches: its farthest, on the bearing.
+    aim.beyond_reach = true;
+    aim.solution.command.theta2_deg = jet_learning.range_table().reach_theta2_deg();
+  } else if (const auto learned = jet_learning.range_table().theta2_for_range_deg(range_m);
+             learned && jet_learning.fitted()) {
+    // Beyond the configured jet's reach but not the learned one's.
+    aim.solution.command.theta2_deg = *learned;
   }
+  // (Nearer than either table's lowest command lands: eq 9 alone.)
   if (with_map && !aim.beyond_reach) {
     const geometry::JointAngles learned = aim_map.lookup(target_m);
     aim.solution.command.theta1_deg += learned.theta1_deg;
