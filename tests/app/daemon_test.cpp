@@ -189,7 +189,10 @@ TEST(Daemon, KeepsTheLearnedAimMapAcrossRuns) {
   ASSERT_EQ(daemon.run(signals), 0);
   EXPECT_EQ(first_cycle.bins, saved.map.bins().size());
   EXPECT_EQ(first_cycle.pairs, saved.jet.shots.size());
-  EXPECT_EQ(first_cycle.drag_per_m, saved.jet.drag_per_m);
+  // Fitted again at once from the pairs the run fitted one by one: the same
+  // minimum.
+  ASSERT_TRUE(first_cycle.drag_per_m);
+  EXPECT_NEAR(*first_cycle.drag_per_m, *saved.jet.drag_per_m, 1e-4 * *saved.jet.drag_per_m);
 }
 
 // Bins stored beside a learned jet that the stored pairs no longer fit

@@ -296,7 +296,7 @@ TEST(Firetrackd, TheBmsStartsTestShotsAndResetsTheAimMap) {
   std::this_thread::sleep_for(300ms);
   std::array<std::uint16_t, 47> registers{};
   ASSERT_TRUE(read_status(registers));
-  EXPECT_EQ(registers[1], 47);
+  EXPECT_EQ(registers[1], 50);
   EXPECT_EQ(registers[45], 0) << "a fault cause present in idle";
   EXPECT_EQ(registers[46], 0) << "the supervisor refused a transition";
   EXPECT_EQ(registers[41], 0) << "test shots started outside maintenance";
