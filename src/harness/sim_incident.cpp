@@ -8,7 +8,8 @@
 #include <sstream>
 #include <thread>
 
-#include "firetrack/app/device_factory.hpp"
+#include "firetrack/app/wiring/device_factory.hpp"
+#include "firetrack/app/wiring/geometry_model.hpp"
 #include "firetrack/common/statistics.hpp"
 #include "firetrack/control/controller.hpp"
 #include "firetrack/harness/incident_pictures.hpp"
@@ -33,13 +34,14 @@ struct FireTally {
 std::optional<FrameMarks::Circle> image_circle(const sim::SimWorld& world,
                                                const Eigen::Vector2d& centre_m, double radius_m) {
   const geometry::JointAngles joints = world.true_joints();
-  const auto centre = world.truth().pixel_from_ground(centre_m, joints);
+  const auto centre = world.true_camera().pixel_from_ground(centre_m, joints);
   if (!centre) return std::nullopt;
   FrameMarks::Circle circle{{centre->x(), centre->y()}, 0.0};
   const Eigen::Vector2d along = centre_m.norm() > 1e-6
                                     ? Eigen::Vector2d(-centre_m.y(), centre_m.x()).normalized()
                                     : Eigen::Vector2d::UnitX();
-  if (const auto edge = world.truth().pixel_from_ground(centre_m + radius_m * along, joints)) {
+  if (const auto edge =
+          world.true_camera().pixel_from_ground(centre_m + radius_m * along, joints)) {
     circle.radius_px = (*edge - *centre).norm();
   }
   return circle;
@@ -160,9 +162,13 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     if (sprayed && water.valve_open && !report.fires[*sprayed].first_water_s) {
       report.fires[*sprayed].first_water_s = now_s - alarm_s;
     }
+    const bool any_fire_burning =
+        std::any_of(world.fires().begin(), world.fires().end(),
+                    [](const sim::FireTruth& fire) { return fire.burning; });
     if (water.valve_open) {
       report.water_released_s += dt_s;
       if (!reached_any && !any_covered) report.false_spray_s += dt_s;
+      if (!any_covered && any_fire_burning) report.off_target_water_s += dt_s;
     }
     reached_any |= any_covered;
     if (sprayed && water.landing) {
@@ -357,6 +363,7 @@ nlohmann::json to_json(const IncidentReport& report) {
   }
   out["water_released_s"] = report.water_released_s;
   out["false_spray_s"] = report.false_spray_s;
+  out["off_target_water_s"] = report.off_target_water_s;
   out["faults"] = nlohmann::json::array();
   for (const FaultReport& fault : report.faults) {
     out["faults"].push_back(

@@ -10,7 +10,8 @@
 #include <optional>
 
 #include "fake_devices.hpp"
-#include "firetrack/app/config.hpp"
+#include "firetrack/app/config/config.hpp"
+#include "firetrack/app/wiring/geometry_model.hpp"
 #include "firetrack/control/state_machine.hpp"
 
 namespace firetrack::control {
@@ -141,6 +142,20 @@ TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
   EXPECT_EQ(m.scan.ring, 1U);
   EXPECT_EQ(m.fires.size(), 1U);
   EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.rings[1].theta2_joint_deg);
+}
+
+TEST_F(States, AScanAfterAFireIsOutShowsNoFireAndNoLanding) {
+  MissionContext& m = mission();
+  m.target_fire = known_fire({20.0, 20.0});
+  m.status.target_m = Eigen::Vector2d(20.0, 20.0);
+  m.status.landing_m = Eigen::Vector2d(20.3, 19.8);
+  m.status.landing_error_m = 0.36;
+  ScanState scan(ScanState::Start::after_fire_out);
+  scan.enter(m, robot_.clock.now());
+  EXPECT_FALSE(m.status.target_m);
+  EXPECT_FALSE(m.status.landing_m);
+  EXPECT_FALSE(m.status.landing_error_m);
+  EXPECT_EQ(m.fires.size(), 1U);  // the fire is remembered, only not being dealt with
 }
 
 TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) {

@@ -15,7 +15,7 @@
 
 #include "firetrack/app/bms/register_map.hpp"
 #include "firetrack/app/bms/snapshot_fill.hpp"
-#include "firetrack/app/config.hpp"
+#include "firetrack/app/config/config.hpp"
 #include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_devices.hpp"
@@ -217,7 +217,7 @@ TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
 }
 
 // Water that has not reached the fire after not_reached_warning_s: the
-// warning in the status, BMS register 47 and the fault relay, while the
+// warning in the status, BMS register 48 and the fault relay, while the
 // water flows on and the controller stays out of fault. Jet learning off,
 // the loop on the wrong jet stalls short of the fire at its total bound
 // (as before issue 17): a fire in reach whose water does not get there.

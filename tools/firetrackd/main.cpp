@@ -6,7 +6,8 @@
 // Exit status: 0 stopped as asked (or --check-config found the file good,
 // or --test-shots fired every shot), 2 a bad command line or configuration,
 // 1 devices that cannot be opened or an unexpected error (systemd restarts
-// it), 3 --test-shots ended early (the journal says why).
+// it), 3 --test-shots ended early (the journal says why), 4 stopped as
+// asked but the aim map could not be saved at stop (the journal says why).
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -18,7 +19,8 @@
 #include <optional>
 #include <string>
 
-#include "firetrack/app/config.hpp"
+#include "firetrack/app/config/config.hpp"
+#include "firetrack/app/config/plausibility.hpp"
 #include "firetrack/app/daemon/aim_map_keeper.hpp"
 #include "firetrack/app/daemon/bms_link.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
@@ -26,8 +28,9 @@
 #include "firetrack/app/daemon/journal_log.hpp"
 #include "firetrack/app/daemon/local_test_shots.hpp"
 #include "firetrack/app/daemon/test_shot_writer.hpp"
-#include "firetrack/app/device_factory.hpp"
 #include "firetrack/app/liveview/live_view.hpp"
+#include "firetrack/app/wiring/deployment_check.hpp"
+#include "firetrack/app/wiring/device_factory.hpp"
 #include "firetrack/config/config_error.hpp"
 
 namespace {
@@ -35,6 +38,7 @@ namespace {
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 constexpr int kExitTestShotsAborted = 3;
+constexpr int kExitNotSaved = 4;
 
 firetrack::app::DaemonSignals g_signals;
 
@@ -116,7 +120,19 @@ int main(int argc, char** argv) {
                 << ": no [devices] section: firetrackd would have nothing to drive\n";
       return kExitUsage;
     }
-    std::cout << config_path << ": configuration OK\n";
+    // Warnings first, so that an OK below them is read with them.
+    const auto warnings = firetrack::app::plausibility_warnings(config);
+    for (const auto& warning : warnings) {
+      std::cerr << config_path << ": warning: " << warning.to_string() << '\n';
+    }
+    const auto problems = firetrack::app::deployment_problems(config);
+    for (const auto& problem : problems) {
+      std::cerr << config_path << ": " << problem.to_string() << '\n';
+    }
+    if (!problems.empty()) return kExitUsage;
+    std::cout << config_path << ": configuration OK";
+    if (!warnings.empty()) std::cout << " (" << warnings.size() << " warning(s) above)";
+    std::cout << '\n';
     return 0;
   }
 
@@ -125,6 +141,9 @@ int main(int argc, char** argv) {
   int status = kExitFailure;
   try {
     spdlog::info("firetrackd {} starting with {}", FIRETRACK_VERSION, config_path);
+    for (const auto& warning : firetrack::app::plausibility_warnings(config)) {
+      spdlog::warn("{}: {}", config_path, warning.to_string());
+    }
     // The records first: they are written while the devices are opened and
     // flushed after the loop has left the outputs safe.
     firetrack::app::records::IncidentLog incident_log(config.records);
@@ -135,7 +154,8 @@ int main(int argc, char** argv) {
     firetrack::app::BmsLink bms(config.bms);
     daemon.add_observer(bms);
     firetrack::app::AimMapKeeper aim_map(
-        firetrack::app::AimMapStore(config.daemon.aim_map_file, config.control.aim_map));
+        firetrack::app::AimMapStore(config.daemon.aim_map_file, config.control.aim_map),
+        &daemon.warnings());
     daemon.add_observer(aim_map);
     firetrack::app::liveview::LiveView live_view(config);
     daemon.add_observer(live_view);
@@ -144,10 +164,16 @@ int main(int argc, char** argv) {
     firetrack::app::LocalTestShots local_shots(g_signals.stop);
     if (test_shots) daemon.add_observer(local_shots);
     status = daemon.run(g_signals);
+    // Any end but a complete sequence is an early end, whatever came
+    // after it: an alarm that stopped the shots leaves the daemon on as the
+    // fire controller, and it exits 3 when it is stopped at last.
     if (test_shots && status == 0 &&
-        local_shots.outcome() == firetrack::app::LocalTestShotsOutcome::aborted) {
+        local_shots.outcome() != firetrack::app::LocalTestShotsOutcome::complete) {
       status = kExitTestShotsAborted;
     }
+    // Stopped as asked, but what the loop learned is not on disk: say so
+    // to whoever stopped it (systemd records the status).
+    if (status == 0 && aim_map.last_save_failed()) status = kExitNotSaved;
   } catch (const firetrack::app::DeviceError& error) {
     for (const std::string& problem : error.problems()) spdlog::error("{}", problem);
     spdlog::critical("cannot start: {} device problem(s)", error.problems().size());

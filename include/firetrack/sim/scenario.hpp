@@ -26,6 +26,16 @@ struct ScenarioRobot {
   double max_speed_dps = 30.0;
   double max_acceleration_dps2 = 60.0;
   double encoder_resolution_deg = 0.001;
+  // The drives as real servos: a position loop of finite bandwidth (0:
+  // exact), play in the gears, the gears' stiffness against the jet's
+  // reaction torque (proportional to the pressure while water flows,
+  // positive toward increasing angle), and noise on the encoders.
+  double position_bandwidth_hz = 5.0;
+  double backlash_deg = 0.03;
+  double drive_stiffness_nm_per_deg = 1000.0;
+  double joint1_reaction_torque_nm_per_mpa = 8.0;
+  double joint2_reaction_torque_nm_per_mpa = 40.0;
+  double encoder_noise_deg = 0.001;
 };
 
 struct ScenarioCamera {
@@ -39,6 +49,11 @@ struct ScenarioCamera {
   std::array<double, 3> mount_error_deg{0.0, 0.0, 0.0};
   double latency_ms = 30.0;                                   // capture to delivery
   std::array<double, 5> distortion{0.0, 0.0, 0.0, 0.0, 0.0};  // k1 k2 p1 p2 k3
+  // A frame's timestamp against the true middle of its exposure, on the
+  // clock the joints are read by: a fixed offset (positive: stamped later)
+  // and a jitter drawn evenly within +-timestamp_jitter_ms each frame.
+  double timestamp_offset_ms = 15.0;
+  double timestamp_jitter_ms = 5.0;
 };
 
 struct ScenarioWater {
@@ -60,13 +75,26 @@ struct ScenarioAlarm {
 struct ScenarioFire {
   double x_m = 0.0;
   double y_m = 0.0;
-  double diameter_m = 0.5;
-  double start_s = 0.0;  // from the scenario's start
+  double diameter_m = 0.5;  // burning at ignition
+  double start_s = 0.0;     // from the scenario's start
   double flame_height_m = 1.0;
-  // Water dose to put it out: seconds of the splash circle covering its
-  // centre at full flow.
-  double extinguish_dose_s = 6.0;
-  std::optional<double> reignite_after_s;  // after going out
+  // Suppression: water counts where it falls at the required application
+  // rate or more, and a part of the area goes out once it holds the dose.
+  double required_rate_lpm_per_m2 = 10.0;
+  double dose_l_per_m2 = 60.0;
+  // Deprecated: seconds of water at or above the required rate that put
+  // out each part of the area, in place of dose_l_per_m2 (which then does
+  // not apply). The old meaning, seconds of the splash on the centre,
+  // extended to the whole area.
+  std::optional<double> extinguish_dose_s;
+  // Growth: the burning area's radius grows this fast while any of it
+  // burns, up to max_diameter_m (absent: twice diameter_m).
+  double growth_mps = 0.002;
+  std::optional<double> max_diameter_m;
+  // A part the water has left dries with this time constant; dry to half
+  // the dose next to flames, it burns again.
+  double reheat_s = 20.0;
+  std::optional<double> reignite_after_s;  // the whole fire, after going out
 };
 
 enum class DistractorKind { sun_glare, white_shirt, car, puddle, hot_object };
@@ -126,6 +154,12 @@ struct Scenario {
 // key: unknown keys and tables, wrong types, values out of range.
 Scenario load_scenario(const std::filesystem::path& path);
 Scenario parse_scenario(std::string_view toml_text, std::string source_name);
+
+// The scenario as a file load_scenario reads back to the same scenario:
+// every key of every table written, defaults too, so that the file does
+// not depend on today's defaults. Numbers with 12 significant digits (a
+// value with more comes back rounded to them).
+std::string scenario_toml(const Scenario& scenario);
 
 // The plain tables of a scenario file ([robot], [camera], [water] and each
 // [[fire]]) with their keys, ranges and defaults, from the descriptors the

@@ -13,14 +13,18 @@
 #include <vector>
 
 #include "firetrack/geometry/ballistics.hpp"
-#include "firetrack/geometry/localisation.hpp"
 #include "firetrack/hal/devices.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/scene_renderer.hpp"
 #include "firetrack/sim/sim_devices.hpp"
+#include "firetrack/sim/true_camera.hpp"
 #include "firetrack/sim/virtual_clock.hpp"
 
 namespace firetrack::sim {
+
+namespace physics {
+class Fire;
+}
 
 // How the devices are wired, as the controller's configuration says: the
 // world must read the same lines the same way.
@@ -33,12 +37,16 @@ struct SimWiring {
 };
 
 struct FireTruth {
-  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();
-  double diameter_m = 0.5;
-  bool burning = false;
-  double dose_s = 0.0;  // water received, seconds of full coverage
+  Eigen::Vector2d ground_m = Eigen::Vector2d::Zero();  // its centre
+  double diameter_m = 0.5;  // the burning front's: the area it has reached
+  bool burning = false;     // some part of it burns
   std::optional<double> out_at_s;
-  double intensity = 0.0;
+  double intensity = 0.0;  // 1 fully burning, less as water knocks the flames down
+  double burning_area_m2 = 0.0;
+  // Shares of the area it has reached: getting water at the required rate
+  // or more now, and put out.
+  double wetted_fraction = 0.0;
+  double out_fraction = 0.0;
 };
 
 struct WaterTruth {
@@ -90,8 +98,20 @@ class SimWorld {
   // Since when the world has been in the safe state, to the device step
   // (2 ms): the outputs take effect at the step after they are written.
   std::optional<double> safe_since_s() const { return safe_since_s_; }
-  const geometry::GroundLocaliser& truth() const { return *truth_; }
+  // The true camera, through which the hil tests and the harness score
+  // pixels: the world's own pose and OpenCV's lens, not the controller's
+  // localiser.
+  const TrueCamera& true_camera() const { return true_camera_; }
+  // The joints' true angles (where the nozzle and camera point, behind the
+  // gears' play and give), and their true speeds.
   geometry::JointAngles true_joints() const;
+  struct JointSpeeds {
+    double theta1_dps = 0.0;
+    double theta2_dps = 0.0;
+  };
+  JointSpeeds true_joint_speeds() const {
+    return {azimuth_.true_velocity_dps(), elevation_.true_velocity_dps()};
+  }
   const Scenario& scenario() const { return scenario_; }
   // The last frame rendered, for recording.
   const cv::Mat& last_frame() const { return frame_; }
@@ -105,6 +125,8 @@ class SimWorld {
   };
   void step_devices(double t_s, double dt_s);
   void step_water(double t_s, double dt_s);
+  // The fires under the water of this step (physics/fire.hpp).
+  void step_fires(double t_s, double dt_s);
   void apply_faults(double t_s);
   bool fault_active(FaultKind kind, double t_s, int axis = 0) const;
   // The fault of `kind` in effect at `t_s`, if any.
@@ -120,7 +142,7 @@ class SimWorld {
   Scenario scenario_;
   SimWiring wiring_;
   geometry::RobotGeometry true_robot_;
-  std::unique_ptr<geometry::GroundLocaliser> truth_;
+  TrueCamera true_camera_;
   geometry::JetParameters jet_parameters_;
   VirtualClock clock_;
   SimAxis azimuth_;
@@ -150,7 +172,8 @@ class SimWorld {
   };
   std::vector<WaterParcel> parcels_;
   std::optional<WaterParcel> last_landed_;
-  std::vector<FireTruth> fires_;
+  std::vector<physics::Fire> fire_physics_;
+  std::vector<FireTruth> fires_;  // their truth, as of the last water step
   WaterTruth water_;
   RenderedJet rendered_jet_;
   std::vector<RenderedFire> rendered_fires_;

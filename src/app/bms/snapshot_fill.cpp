@@ -59,6 +59,7 @@ void fill_status_snapshot(const control::ControllerStatus& status, const LoopFig
   snapshot.fires_confirmed = clamped_count<std::uint16_t>(figures.fires_confirmed);
   snapshot.fires_out = clamped_count<std::uint16_t>(figures.fires_out);
   snapshot.illegal_transitions = clamped_count<std::uint16_t>(status.illegal_transitions);
+  snapshot.daemon_warnings = figures.daemon_warnings;
   snapshot.water_not_reaching = status.water_not_reaching;
   snapshot.fire_out_of_reach = status.fire_out_of_reach;
   snapshot.fires_out_of_reach = clamped_count<std::uint16_t>(figures.fires_out_of_reach);

@@ -205,7 +205,18 @@ TEST(SnapshotFill, RefusedTransitionsAreCountedInRegister46AndSaturate) {
   EXPECT_EQ(encode_status_registers(snapshot)[reg::illegal_transitions], 65535);
 }
 
-TEST(SnapshotFill, TheReachWarningsAreRegister47sBitsAndTheReachRegister49) {
+TEST(SnapshotFill, TheDaemonsWarningsAreRegister47) {
+  control::ControllerStatus status;
+  StatusSnapshot snapshot;
+  LoopFigures figures;
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::daemon_warnings], 0);
+  figures.daemon_warnings = 1;  // the aim map not saved
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::daemon_warnings], 1);
+}
+
+TEST(SnapshotFill, TheReachWarningsAreRegister48sBitsAndTheReachRegister50) {
   control::ControllerStatus status;
   StatusSnapshot snapshot;
   LoopFigures figures;
@@ -224,6 +235,8 @@ TEST(SnapshotFill, TheReachWarningsAreRegister47sBitsAndTheReachRegister49) {
   EXPECT_EQ(registers[reg::warnings], kWarningWaterNotReaching | kWarningFireOutOfReach);
   EXPECT_EQ(registers[reg::fires_out_of_reach], 2);
   EXPECT_EQ(registers[reg::jet_reach_dm], 573);
+  // The daemon's warnings are another register.
+  EXPECT_EQ(registers[reg::daemon_warnings], 0);
   status.water_not_reaching = false;
   fill_status_snapshot(status, figures, snapshot);
   EXPECT_EQ(encode_status_registers(snapshot)[reg::warnings], kWarningFireOutOfReach);

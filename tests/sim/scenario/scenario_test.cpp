@@ -150,7 +150,7 @@ TEST(ScenarioLoading, FullScenarioParsesIntoExactlyTheValuesWritten) {
   EXPECT_DOUBLE_EQ(s.fires[0].diameter_m, 1.5);
   EXPECT_DOUBLE_EQ(s.fires[0].start_s, 10.0);
   EXPECT_DOUBLE_EQ(s.fires[0].flame_height_m, 2.0);
-  EXPECT_DOUBLE_EQ(s.fires[0].extinguish_dose_s, 8.0);
+  EXPECT_EQ(s.fires[0].extinguish_dose_s, 8.0);
   EXPECT_EQ(s.fires[0].reignite_after_s, 20.0);
   // Integers are accepted for real numbers.
   EXPECT_DOUBLE_EQ(s.fires[1].x_m, -5.0);
@@ -169,6 +169,55 @@ TEST(ScenarioLoading, FullScenarioParsesIntoExactlyTheValuesWritten) {
   EXPECT_EQ(s.faults[0].axis, 2);
 }
 
+// The fire's suppression, growth and re-heating keys, none at its default
+// (kFull gives the deprecated extinguish_dose_s instead of the dose).
+TEST(ScenarioLoading, TheFiresSuppressionAndGrowthKeysParseIntoTheValuesWritten) {
+  const Scenario s = parse_scenario(
+      "[[fire]]\nx_m = 1\ny_m = 2\ndiameter_m = 2.0\nrequired_rate_lpm_per_m2 = 4.5\n"
+      "dose_l_per_m2 = 25.0\ngrowth_mps = 0.01\nmax_diameter_m = 6.0\nreheat_s = 45.0\n",
+      "s.toml");
+  ASSERT_EQ(s.fires.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.fires[0].required_rate_lpm_per_m2, 4.5);
+  EXPECT_DOUBLE_EQ(s.fires[0].dose_l_per_m2, 25.0);
+  EXPECT_FALSE(s.fires[0].extinguish_dose_s.has_value());
+  EXPECT_DOUBLE_EQ(s.fires[0].growth_mps, 0.01);
+  EXPECT_EQ(s.fires[0].max_diameter_m, 6.0);
+  EXPECT_DOUBLE_EQ(s.fires[0].reheat_s, 45.0);
+}
+
+// The drives' keys, none at its default.
+TEST(ScenarioLoading, TheDrivesKeysParseIntoTheValuesWritten) {
+  const Scenario s = parse_scenario(
+      "[robot]\nposition_bandwidth_hz = 12.0\nbacklash_deg = 0.05\n"
+      "drive_stiffness_nm_per_deg = 400.0\njoint1_reaction_torque_nm_per_mpa = -3.0\n"
+      "joint2_reaction_torque_nm_per_mpa = 75.0\nencoder_noise_deg = 0.004\n",
+      "s.toml");
+  EXPECT_DOUBLE_EQ(s.robot.position_bandwidth_hz, 12.0);
+  EXPECT_DOUBLE_EQ(s.robot.backlash_deg, 0.05);
+  EXPECT_DOUBLE_EQ(s.robot.drive_stiffness_nm_per_deg, 400.0);
+  EXPECT_DOUBLE_EQ(s.robot.joint1_reaction_torque_nm_per_mpa, -3.0);
+  EXPECT_DOUBLE_EQ(s.robot.joint2_reaction_torque_nm_per_mpa, 75.0);
+  EXPECT_DOUBLE_EQ(s.robot.encoder_noise_deg, 0.004);
+}
+
+TEST(ScenarioLoading, TheCamerasClockKeysParseIntoTheValuesWritten) {
+  const Scenario s = parse_scenario(
+      "[camera]\ntimestamp_offset_ms = -12.5\ntimestamp_jitter_ms = 30.0\n", "s.toml");
+  EXPECT_DOUBLE_EQ(s.camera.timestamp_offset_ms, -12.5);
+  EXPECT_DOUBLE_EQ(s.camera.timestamp_jitter_ms, 30.0);
+  EXPECT_THAT(message_of("[camera]\ntimestamp_jitter_ms = 41.0\n"),
+              HasSubstr("s.toml:2: camera.timestamp_jitter_ms: must be at least 0 and at most 40"));
+}
+
+TEST(ScenarioLoading, AFireTakesTheDoseOrTheDeprecatedSecondsNotBoth) {
+  EXPECT_THAT(message_of("[[fire]]\nx_m = 1\ny_m = 2\ndose_l_per_m2 = 25.0\n"
+                         "extinguish_dose_s = 6.0\n"),
+              HasSubstr("s.toml:5: fire[0].extinguish_dose_s: give dose_l_per_m2 or the "
+                        "deprecated extinguish_dose_s, not both"));
+  EXPECT_THAT(message_of("[[fire]]\nx_m = 1\ny_m = 2\ndiameter_m = 3.0\nmax_diameter_m = 2.0\n"),
+              HasSubstr("s.toml:5: fire[0].max_diameter_m: must be at least diameter_m"));
+}
+
 TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
   const Scenario defaults;
   const Scenario s = parse_scenario("", "empty.toml");
@@ -181,6 +230,14 @@ TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
   EXPECT_EQ(s.robot.max_speed_dps, defaults.robot.max_speed_dps);
   EXPECT_EQ(s.robot.max_acceleration_dps2, defaults.robot.max_acceleration_dps2);
   EXPECT_EQ(s.robot.encoder_resolution_deg, defaults.robot.encoder_resolution_deg);
+  EXPECT_EQ(s.robot.position_bandwidth_hz, defaults.robot.position_bandwidth_hz);
+  EXPECT_EQ(s.robot.backlash_deg, defaults.robot.backlash_deg);
+  EXPECT_EQ(s.robot.drive_stiffness_nm_per_deg, defaults.robot.drive_stiffness_nm_per_deg);
+  EXPECT_EQ(s.robot.joint1_reaction_torque_nm_per_mpa,
+            defaults.robot.joint1_reaction_torque_nm_per_mpa);
+  EXPECT_EQ(s.robot.joint2_reaction_torque_nm_per_mpa,
+            defaults.robot.joint2_reaction_torque_nm_per_mpa);
+  EXPECT_EQ(s.robot.encoder_noise_deg, defaults.robot.encoder_noise_deg);
   EXPECT_EQ(s.camera.width, defaults.camera.width);
   EXPECT_EQ(s.camera.height, defaults.camera.height);
   EXPECT_EQ(s.camera.fps, defaults.camera.fps);
@@ -189,6 +246,8 @@ TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
   EXPECT_EQ(s.camera.mount_error_deg, defaults.camera.mount_error_deg);
   EXPECT_EQ(s.camera.latency_ms, defaults.camera.latency_ms);
   EXPECT_EQ(s.camera.distortion, defaults.camera.distortion);
+  EXPECT_EQ(s.camera.timestamp_offset_ms, defaults.camera.timestamp_offset_ms);
+  EXPECT_EQ(s.camera.timestamp_jitter_ms, defaults.camera.timestamp_jitter_ms);
   EXPECT_EQ(s.water.pressure_mpa, defaults.water.pressure_mpa);
   EXPECT_EQ(s.water.pressure_drift, defaults.water.pressure_drift);
   EXPECT_EQ(s.water.pressure_drift_period_s, defaults.water.pressure_drift_period_s);
@@ -222,7 +281,12 @@ TEST(ScenarioLoading, EntriesGivenOnlyTheirRequiredKeysTakeDefaults) {
   EXPECT_EQ(s.fires[0].diameter_m, fire_defaults.diameter_m);
   EXPECT_EQ(s.fires[0].start_s, fire_defaults.start_s);
   EXPECT_EQ(s.fires[0].flame_height_m, fire_defaults.flame_height_m);
-  EXPECT_EQ(s.fires[0].extinguish_dose_s, fire_defaults.extinguish_dose_s);
+  EXPECT_EQ(s.fires[0].required_rate_lpm_per_m2, fire_defaults.required_rate_lpm_per_m2);
+  EXPECT_EQ(s.fires[0].dose_l_per_m2, fire_defaults.dose_l_per_m2);
+  EXPECT_FALSE(s.fires[0].extinguish_dose_s.has_value());
+  EXPECT_EQ(s.fires[0].growth_mps, fire_defaults.growth_mps);
+  EXPECT_FALSE(s.fires[0].max_diameter_m.has_value());
+  EXPECT_EQ(s.fires[0].reheat_s, fire_defaults.reheat_s);
   EXPECT_FALSE(s.fires[0].reignite_after_s.has_value());
   ASSERT_EQ(s.distractors.size(), 1u);
   EXPECT_EQ(s.distractors[0].kind, DistractorKind::puddle);

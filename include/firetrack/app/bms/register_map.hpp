@@ -51,10 +51,11 @@ inline constexpr int test_shots_planned = 43;
 inline constexpr int aim_map_bins = 44;
 inline constexpr int faults_present = 45;
 inline constexpr int illegal_transitions = 46;
-inline constexpr int warnings = 47;            // bits, see kWarning*
-inline constexpr int fires_out_of_reach = 48;  // count
-inline constexpr int jet_reach_dm = 49;        // 0.1 m
-inline constexpr int status_end = 50;          // one past the last status register
+inline constexpr int daemon_warnings = 47;
+inline constexpr int warnings = 48;            // bits, see kWarning*
+inline constexpr int fires_out_of_reach = 49;  // count
+inline constexpr int jet_reach_dm = 50;        // 0.1 m
+inline constexpr int status_end = 51;          // one past the last status register
 
 // The one writable register (functions 6 and 16); reads as 0.
 inline constexpr int command = 100;

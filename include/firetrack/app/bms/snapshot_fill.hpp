@@ -21,6 +21,7 @@ struct LoopFigures {
   std::uint64_t fires_confirmed = 0;     // Controller::fires().size()
   std::uint64_t fires_out = 0;           // of those, verified out
   std::uint64_t fires_out_of_reach = 0;  // of those, marked beyond the jet's reach
+  std::uint16_t daemon_warnings = 0;     // DaemonWarning bits
 };
 
 // Leaves the command fields alone: the server fills them.

@@ -53,6 +53,9 @@ enum class CommandResult : std::uint16_t {
   pending = 1,    // accepted, not yet taken by the control loop
   delivered = 2,  // taken by the control loop and handed to the controller
   bad_value = 3,  // refused: not a command code (answered "illegal data value")
+  // Taken by the control loop, which could not act on it (commands 5 and 6
+  // outside maintenance); the journal says why.
+  lapsed = 4,
 };
 
 struct StatusSnapshot {
@@ -105,6 +108,7 @@ struct StatusSnapshot {
   // Transitions the supervisor refused because its table lacks them: a
   // software fault to report to the supplier; 0 in a healthy controller.
   std::uint16_t illegal_transitions = 0;
+  std::uint16_t daemon_warnings = 0;  // app::DaemonWarning bits
 
   // Warnings ([control.reach]): the water on the fire has not reached it
   // for not_reached_warning_s (still flowing); a fire of the incident burns
