@@ -304,7 +304,7 @@ TEST(Firetrackd, TheBmsStartsTestShotsAndResetsTheAimMap) {
   std::this_thread::sleep_for(300ms);
   std::array<std::uint16_t, 48> registers{};
   ASSERT_TRUE(read_status(registers));
-  EXPECT_EQ(registers[1], 48);
+  EXPECT_EQ(registers[1], 51);
   EXPECT_EQ(registers[47], 0) << "a daemon warning at start";
   EXPECT_EQ(registers[45], 0) << "a fault cause present in idle";
   EXPECT_EQ(registers[46], 0) << "the supervisor refused a transition";

@@ -52,7 +52,10 @@ inline constexpr int aim_map_bins = 44;
 inline constexpr int faults_present = 45;
 inline constexpr int illegal_transitions = 46;
 inline constexpr int daemon_warnings = 47;
-inline constexpr int status_end = 48;  // one past the last status register
+inline constexpr int warnings = 48;            // bits, see kWarning*
+inline constexpr int fires_out_of_reach = 49;  // count
+inline constexpr int jet_reach_dm = 50;        // 0.1 m
+inline constexpr int status_end = 51;          // one past the last status register
 
 // The one writable register (functions 6 and 16); reads as 0.
 inline constexpr int command = 100;
@@ -65,6 +68,11 @@ inline constexpr std::uint16_t kFlagPublished = 1U << 0;  // the control loop ha
 inline constexpr std::uint16_t kFlagFireValid = 1U << 1;
 inline constexpr std::uint16_t kFlagLandingValid = 1U << 2;
 inline constexpr std::uint16_t kFlagLandingErrorValid = 1U << 3;
+
+// Bits of the warnings register: conditions that need someone, with the
+// water left as it is (docs/reach.md).
+inline constexpr std::uint16_t kWarningWaterNotReaching = 1U << 0;
+inline constexpr std::uint16_t kWarningFireOutOfReach = 1U << 1;
 
 using StatusRegisters = std::array<std::uint16_t, kStatusRegisterCount>;
 
