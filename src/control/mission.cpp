@@ -212,6 +212,8 @@ void MissionContext::predict_jet(const geometry::JointAngles& at_command, bool a
       }
     }
   }
+  predicted_with_ = jet_in_use.parameters();
+  predicted_with_revision_ = jet_learning.revision();
   if (const auto slope = jet_in_use.range_slope_m_per_deg(at_command); slope && *slope > 0.0) {
     jet.range_slope_m_per_deg = *slope;
   }
@@ -233,7 +235,21 @@ void MissionContext::aim_at(const geometry::JointAngles& at_command, double spee
   command = at_command;
   aim_learned = false;
   move_axes(command, speed_dps);
+  // The drift's offsets were taken against the jet that made the last
+  // prediction; where a refit has changed it since, they are moved by how
+  // far the new jet's prediction lies from the old one's at this command.
+  std::optional<Eigen::Vector2d> old_jet_landing_m;
+  if (predicted_with_ && predicted_with_revision_ != jet_learning.revision()) {
+    if (const auto landing =
+            geometry::JetBallistics(jet_learning.jet().kinematics(), *predicted_with_)
+                .landing(command)) {
+      old_jet_landing_m = landing->ground_m;
+    }
+  }
   predict_jet(command, true);
+  if (old_jet_landing_m && jet.landing_m) {
+    aim_tracker.shift_drift_offsets(*old_jet_landing_m - *jet.landing_m);
+  }
   aim_tracker.aim_changed(now, travel_deg / speed_dps + settle_after_flight_s());
 }
 
@@ -276,6 +292,7 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   if (settled) {
     const double error_m = (fire.ground_m - *settled).norm();
     status.landing_error_m = error_m;
+    last_settled_landing_m = *settled;
     if (error_m <= config.reach.reached_within_m) fire.unreached_water_since.reset();
     // Every settled aim teaches once, however far from the fire it landed:
     // the pair is exact where the water went. What reaches this far is the
@@ -287,18 +304,12 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
     }
   }
   const Eigen::Vector2d target = water_target_m();
-  if (jet_changed) {
-    // The drift's offsets were taken against the old jet's prediction:
-    // against the new one's they differ by the prediction's move.
-    const std::optional<Eigen::Vector2d> predicted_before = jet.landing_m;
-    predict_jet(command, true);
-    if (predicted_before && jet.landing_m) {
-      aim_tracker.shift_drift_offsets(*predicted_before - *jet.landing_m);
-    } else {
-      aim_tracker.forget_drift();
-    }
-    if (!status.open_loop && reaim_with_learned_jet(now, *settled)) return steady;
-  }
+  // A new jet applies from the next aim on (aim_at predicts with it): the
+  // loop's prediction, slope and drift offsets for this aim stay those it
+  // was set with, so that a refit's small change is not taken for a move of
+  // the water. Where the new jet asks for more than a step, the next aim is
+  // now.
+  if (jet_changed && !status.open_loop && reaim_with_learned_jet(now, *settled)) return steady;
   if (!status.open_loop) {
     // The next correction's water is measured after the move, the flight
     // and the settling margin: the lead over which a drift is extrapolated.
@@ -313,15 +324,30 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
 }
 
 bool MissionContext::reaim_with_learned_jet(hal::Timestamp now,
-                                            const Eigen::Vector2d& settled_landing_m) {
+                                            const Eigen::Vector2d& settled_landing_m,
+                                            bool even_within_a_step) {
+  // A Newton step on the learned jet's whole range curve rather than its
+  // slope here: from the command that put the water at the settled landing
+  // to the one that puts it at the target, by how much more joint 2 the
+  // learned jet needs for the one range than for the other. Eq 9 and the
+  // aim map do not enter: the evidence of this window is nearer the truth
+  // than either.
   const Eigen::Vector2d target = water_target_m();
-  const WaterAim aim = aim_for(target, command.theta1_deg);
-  if (aim.solution.failure) return false;
-  geometry::JointAngles next = aim.solution.command;
-  if (std::abs(next.theta2_deg - command.theta2_deg) <= config.track.max_step_deg) return false;
-  // The azimuth is not the jet's: keep what the loop found, and correct
-  // this window's error as a step of the loop would.
-  next.theta1_deg = command.theta1_deg;
+  const geometry::JetRangeTable& table = jet_learning.range_table();
+  const auto from_deg = table.theta2_for_range_deg(settled_landing_m.norm());
+  const auto to_deg = target.norm() > table.reach_m() ? std::optional(table.reach_theta2_deg())
+                                                      : table.theta2_for_range_deg(target.norm());
+  if (!from_deg || !to_deg) return false;
+  const geometry::AimLimits& limits = model.aim_solver.limits();
+  geometry::JointAngles next = command;
+  next.theta2_deg = std::clamp(command.theta2_deg + *to_deg - *from_deg, limits.joint2_min_deg,
+                               limits.joint2_max_deg);
+  if (!even_within_a_step &&
+      std::abs(next.theta2_deg - command.theta2_deg) <= config.track.max_step_deg) {
+    return false;
+  }
+  // The azimuth is not the jet's: correct this window's error as a step of
+  // the loop would.
   if (const auto step = geometry::correction_from_ground_error(target, settled_landing_m,
                                                                jet.range_slope_m_per_deg)) {
     next.theta1_deg += std::clamp(config.track.gain * step->delta_theta1_deg,
@@ -375,6 +401,7 @@ Eigen::Vector2d MissionContext::water_target_m() const {
 }
 
 void MissionContext::aim_water_target(hal::Timestamp now) {
+  if (last_settled_landing_m && reaim_with_learned_jet(now, *last_settled_landing_m, true)) return;
   const WaterAim aim = aim_for(water_target_m(), command.theta1_deg);
   if (aim.solution.failure) return;
   geometry::JointAngles next = aim.solution.command;

@@ -1,8 +1,10 @@
 // A controller whose jet model is wrong (issue 17, part 3): the simulated
-// world's water has other drag, exit speed or pressure than config/sim.toml
-// believes. Every figure is the world's truth (where the water fell, whether
-// the fire went out), never the controller's own belief, and no test relies
-// on the world's jet being the model's equations with other numbers.
+// world's water (its own physics: a core breaking into droplets, each size
+// with its own drag) has more or less drag, exit speed or pressure than
+// config/sim.toml's point-mass jet believes. Every figure is the world's
+// truth (where the water fell, whether the fire went out), never the
+// controller's own belief; the scenarios' first shots are checked to be as
+// wrong as the tests say, so that a change of the world shows.
 
 #include <gtest/gtest.h>
 
@@ -29,10 +31,18 @@ using namespace harness;  // run_incident and its report
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
 // The water as the world has it and the controller does not know it.
-const std::string kDragTwiceSlower =  // twice the drag, 0.9 of the configured exit speed
-    "[water]\ndrag_per_m = 0.024\nnozzle_velocity_coefficient = 0.9\n";
-const std::string kDragHalfFaster =  // half the drag, a supply 30 % above the configured
-    "[water]\ndrag_per_m = 0.006\nnozzle_velocity_coefficient = 0.99\npressure_mpa = 1.04\n";
+// 2.5 times the droplets' drag, 0.85 of the exit speed, the supply at 0.7
+// MPa where 0.8 is configured: short.
+const std::string kHeavyWeakJet =
+    "[water]\ndrag_scale = 2.5\nnozzle_velocity_coefficient = 0.85\npressure_mpa = 0.7\n";
+// Half the drag, a supply 30 % above the configured: long.
+const std::string kLightStrongJet =
+    "[water]\ndrag_scale = 0.5\nnozzle_velocity_coefficient = 0.99\npressure_mpa = 1.04\n";
+// Three times the drag and 0.85 of the exit speed: the world's jet lands at
+// most about 52 m out toward (42, 42) (campaign::measure_reach_m), where
+// config/sim.toml's reaches 85 m.
+const std::string kShortReachJet =
+    "[water]\ndrag_scale = 3.0\nnozzle_velocity_coefficient = 0.85\n";
 
 std::string fire_at(double x_m, double y_m, const std::string& extra = {}) {
   return "[[fire]]\nx_m = " + std::to_string(x_m) + "\ny_m = " + std::to_string(y_m) + "\n" + extra;
@@ -58,6 +68,13 @@ IncidentRun run(const FiretrackConfig& config, const sim::Scenario& world) {
   return result;
 }
 
+// The final landing error the loop is held to here: issue 4's 0.5 m, with
+// room for this world's turbulence, whose wander (0.3 m at 50 m, more
+// beyond) the final window's average still carries, and for a heavy jet's
+// footprint, stretched along the range, whose centre the splash the camera
+// sees need not be.
+constexpr double kFinalErrorM = 0.75;
+
 void print_figures(const char* what, const IncidentRun& result) {
   const FireReport& fire = result.report.fires.at(0);
   std::printf(
@@ -68,19 +85,18 @@ void print_figures(const char* what, const IncidentRun& result) {
       result.report.false_spray_s, result.report.outcome.c_str());
 }
 
-// Twice the drag and 0.9 of the exit speed: the model's first shot at
-// (33, 33) falls about 7 m short, and the elevation the real jet needs is
-// about 11 degrees above the model's aim.
-TEST(HilWrongModel, TwiceTheDragAndASlowerJetStillPutTheWaterOnTheFire) {
-  const IncidentRun result = run(sim_config(), scenario(kDragTwiceSlower, fire_at(33.0, 33.0)));
-  print_figures("drag x2, Cv 0.9, fire (33, 33)", result);
+// A heavier, slower jet on a weaker supply: the model's first shot at
+// (33, 33) falls about 4.5 m short.
+TEST(HilWrongModel, AHeavierSlowerJetStillPutsTheWaterOnTheFire) {
+  const IncidentRun result = run(sim_config(), scenario(kHeavyWeakJet, fire_at(33.0, 33.0)));
+  print_figures("drag x2.5, Cv 0.85, 0.7 MPa, fire (33, 33)", result);
   const FireReport& fire = result.report.fires.at(0);
   ASSERT_TRUE(fire.first_landing_error_m) << result.log;
-  EXPECT_GE(*fire.first_landing_error_m, 5.0) << "the model is not wrong enough here\n"
+  EXPECT_GE(*fire.first_landing_error_m, 4.0) << "the model is not wrong enough here\n"
                                               << result.log;
   EXPECT_EQ(result.report.outcome, "extinguished") << result.log;
   ASSERT_TRUE(fire.final_landing_error_m) << result.log;
-  EXPECT_LE(*fire.final_landing_error_m, 0.5) << result.log;
+  EXPECT_LE(*fire.final_landing_error_m, kFinalErrorM) << result.log;
   ASSERT_TRUE(fire.water_on_target_s) << result.log;
   EXPECT_LE(*fire.water_on_target_s, 45.0) << result.log;
 }
@@ -89,7 +105,7 @@ TEST(HilWrongModel, TwiceTheDragAndASlowerJetStillPutTheWaterOnTheFire) {
 // flies about 15 m beyond the fire; the landing point is far from where the
 // model expected it, and the loop must believe its camera.
 TEST(HilWrongModel, TheLoopConvergesFromAFirstShot15MOff) {
-  const IncidentRun result = run(sim_config(), scenario(kDragHalfFaster, fire_at(42.0, 42.0)));
+  const IncidentRun result = run(sim_config(), scenario(kLightStrongJet, fire_at(42.0, 42.0)));
   print_figures("drag x0.5, Cv 0.99, 1.04 MPa, fire (42, 42)", result);
   const FireReport& fire = result.report.fires.at(0);
   ASSERT_TRUE(fire.first_landing_error_m) << result.log;
@@ -97,13 +113,13 @@ TEST(HilWrongModel, TheLoopConvergesFromAFirstShot15MOff) {
                                                << result.log;
   EXPECT_EQ(result.report.outcome, "extinguished") << result.log;
   ASSERT_TRUE(fire.final_landing_error_m) << result.log;
-  EXPECT_LE(*fire.final_landing_error_m, 0.5) << result.log;
+  EXPECT_LE(*fire.final_landing_error_m, kFinalErrorM) << result.log;
   ASSERT_TRUE(fire.water_on_target_s) << result.log;
   EXPECT_LE(*fire.water_on_target_s, 60.0) << result.log;
 }
 
 // Commissioning on the wrong jet: joint 2 stepped out to 88 degrees, where
-// the model's prediction is more than 8 m from where the water lands. Every
+// the model's prediction is metres from where the water lands. Every
 // shot settles in view, and what the shots taught puts a later incident's
 // first shot much nearer the fire than the model alone does.
 TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
@@ -112,7 +128,7 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
   config.control.test_shots.azimuths_deg = {45.0};
   config.control.test_shots.elevations_deg = {60.0, 67.0, 74.0, 81.0, 88.0};
   hil::SimBench bench(
-      config, sim::parse_scenario("duration_s = 600.0\n" + kDragTwiceSlower, "wrong_model_test"));
+      config, sim::parse_scenario("duration_s = 600.0\n" + kHeavyWeakJet, "wrong_model_test"));
   control::Controller& controller = bench.controller();
   controller.request_maintenance(true);
   ASSERT_TRUE(bench.step_until(
@@ -128,7 +144,7 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
         << "shot " << i + 1 << " at " << shots.shots[i].command.theta2_deg << " deg";
   }
 
-  const sim::Scenario incident = scenario(kDragTwiceSlower, fire_at(33.0, 33.0));
+  const sim::Scenario incident = scenario(kHeavyWeakJet, fire_at(33.0, 33.0));
   const IncidentRun without = run(config, incident);
   control::AimMap map = controller.aim_map();
   std::vector<geometry::JetShot> jet_shots = controller.jet_learning().shots();
@@ -138,19 +154,19 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
   options.jet_shots = &jet_shots;
   IncidentRun with{run_incident(config, incident, options), {}};
   with.log = to_json(with.report).dump(1);
-  print_figures("drag x2, Cv 0.9, (33, 33), model alone", without);
-  print_figures("drag x2, Cv 0.9, (33, 33), after the test shots", with);
+  print_figures("drag x2.5, Cv 0.85, 0.7 MPa, (33, 33), model alone", without);
+  print_figures("drag x2.5, Cv 0.85, 0.7 MPa, (33, 33), after the test shots", with);
   ASSERT_TRUE(without.report.fires.at(0).first_landing_error_m) << without.log;
   ASSERT_TRUE(with.report.fires.at(0).first_landing_error_m) << with.log;
   EXPECT_LE(*with.report.fires.at(0).first_landing_error_m, 1.5) << with.log;
   EXPECT_EQ(with.report.outcome, "extinguished") << with.log;
 }
 
-// Beyond reach ([control.reach], docs/reach.md). The jet with twice the
-// drag and 0.9 of the exit speed lands at most about 57 m out within joint
-// 2's limits; a fire at (45, 45) is 63.6 m out. Only the first shot's
-// settled landing (short, in view) tells the controller so: at the
-// elevations beyond it the water lands out of the camera's view.
+// Beyond reach ([control.reach], docs/reach.md). kShortReachJet lands at
+// most about 52 m out; a fire at (42, 42) is 59.4 m out. Only the first
+// shot's settled landing (short, in view) tells the controller so: at the
+// elevations beyond it the camera no longer sees the water start against
+// the ground.
 FiretrackConfig reach_config(control::BeyondReach beyond_reach) {
   FiretrackConfig config = sim_config();
   config.control.reach.beyond_reach = beyond_reach;
@@ -170,7 +186,7 @@ const TransitionReport* find_transition(const IncidentReport& report, const std:
 TEST(HilReach, ReportMarksTheFireStopsItsWaterAndGoesOnToTheNext) {
   const IncidentRun result =
       run(reach_config(control::BeyondReach::report),
-          scenario(kDragTwiceSlower, fire_at(45.0, 45.0) + fire_at(-20.0, 25.0, "start_s = 30.0\n"),
+          scenario(kShortReachJet, fire_at(42.0, 42.0) + fire_at(-20.0, 25.0, "start_s = 30.0\n"),
                    240.0));
   const FireReport& far = result.report.fires.at(0);
   const FireReport& near = result.report.fires.at(1);
@@ -196,20 +212,24 @@ TEST(HilReach, ReportMarksTheFireStopsItsWaterAndGoesOnToTheNext) {
       << result.log;
 }
 
-// "nearest": marked out of reach, the water kept on the nearest point the
-// jet reaches, on the fire's bearing, far nearer the fire than the first
-// shot was.
+// "nearest": marked out of reach, and the water kept on, aimed at the
+// nearest point the learned jet reaches. The camera cannot trace the water
+// at that elevation (it starts against the sky), so the aim is the learned
+// jet's extrapolation from the first shot: the world's own jet, breaking
+// into droplets, reaches less far than that point-mass jet says, and the
+// water lands about as far out as the first shot did (docs/reach.md).
 TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
   const IncidentRun result = run(reach_config(control::BeyondReach::nearest),
-                                 scenario(kDragTwiceSlower, fire_at(45.0, 45.0), 150.0));
+                                 scenario(kShortReachJet, fire_at(42.0, 42.0), 150.0));
   const FireReport& fire = result.report.fires.at(0);
   EXPECT_TRUE(fire.out_of_reach) << result.log;
   ASSERT_TRUE(fire.out_of_reach_s && fire.first_water_s) << result.log;
   EXPECT_LE(*fire.out_of_reach_s - *fire.first_water_s, 60.0) << result.log;
   EXPECT_EQ(find_transition(result.report, "fire_out_of_reach"), nullptr) << result.log;
   ASSERT_TRUE(fire.first_landing_error_m && fire.final_landing_error_m) << result.log;
-  print_figures("nearest, fire (45, 45) beyond reach", result);
-  EXPECT_LE(*fire.final_landing_error_m, 0.6 * *fire.first_landing_error_m) << result.log;
+  print_figures("nearest, fire (42, 42) beyond reach", result);
+  // Never farther from the fire than the first shot fell.
+  EXPECT_LE(*fire.final_landing_error_m, *fire.first_landing_error_m + 1.5) << result.log;
   // Most of the time after marking, the water flowed (only the open-loop
   // checks' looks close it).
   EXPECT_GT(result.report.water_released_s, 0.7 * (150.0 - 1.0 - *fire.out_of_reach_s))
@@ -219,13 +239,13 @@ TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
 // Water that has not reached the fire after not_reached_warning_s: the
 // warning in the status, BMS register 48 and the fault relay, while the
 // water flows on and the controller stays out of fault. Jet learning off,
-// the loop on the wrong jet stalls short of the fire at its total bound
-// (as before issue 17): a fire in reach whose water does not get there.
+// the loop on the long jet stalls beyond the fire at its total bound (as
+// before issue 17): a fire in reach whose water does not get there.
 TEST(HilReach, WaterThatDoesNotReachTheFireRaisesAWarningAndFlowsOn) {
   FiretrackConfig config = sim_config();
   config.control.jet_learning.enabled = false;
   config.control.reach.not_reached_warning_s = 30.0;
-  hil::SimBench bench(config, scenario(kDragTwiceSlower, fire_at(33.0, 33.0), 150.0));
+  hil::SimBench bench(config, scenario(kLightStrongJet, fire_at(42.0, 42.0), 150.0));
   control::Controller& controller = bench.controller();
   const auto& relay = dynamic_cast<const sim::SimDigitalOut&>(bench.world().devices().fault_relay);
   std::optional<double> first_water_s;

@@ -231,6 +231,12 @@ class MissionContext {
 
   geometry::JointAngles command;  // being followed
   JetPrediction jet;
+  // The last settled landing point of the closed loop (spray-track, soak).
+  std::optional<Eigen::Vector2d> last_settled_landing_m;
+  // The jet the last prediction was made with, and the learning's revision
+  // then (aim_at moves the drift's offsets where a refit changed it).
+  std::optional<geometry::JetParameters> predicted_with_;
+  std::uint64_t predicted_with_revision_ = 0;
   AimTracker aim_tracker;
   AimMap aim_map;
   JetLearning jet_learning;
@@ -313,11 +319,14 @@ class MissionContext {
   // The visible-frame part of the closed loop on the target fire; false
   // while the axes move.
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
-  // After the jet in use changed: where the learned jet's aim for the water
-  // target lies more than one correction step from the current command,
-  // aim there (the azimuth the loop found kept, this window's azimuth error
-  // corrected), the loop's total bound counted from it. True where it did.
-  bool reaim_with_learned_jet(hal::Timestamp now, const Eigen::Vector2d& settled_landing_m);
+  // After the jet in use changed: where the learned jet says the water
+  // target needs more than one correction step of joint 2 from the command
+  // that put the water at `settled_landing_m` (or whatever it needs, with
+  // `even_within_a_step`), aim there (this window's azimuth error corrected
+  // as a step of the loop), the loop's total bound counted from there. True
+  // where it did.
+  bool reaim_with_learned_jet(hal::Timestamp now, const Eigen::Vector2d& settled_landing_m,
+                              bool even_within_a_step = false);
   // A settled landing at the current command: the jet learns the pair (and
   // the aim map is re-based on a new jet), then the map learns what the aim
   // for that landing point lacked. True where the jet in use changed.

@@ -18,6 +18,7 @@ void CompensateState::enter(MissionContext& mission, hal::Timestamp now) {
   const WaterAim aim = mission.aim_for(mission.water_target_m(), mission.status.joints.theta1_deg);
   mission.command = aim.solution.command;
   mission.aim_learned = false;
+  mission.last_settled_landing_m.reset();
   mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
   mission.predict_jet(mission.command, true);
   mission.request_filter(hal::FilterPosition::visible, now);
