@@ -85,6 +85,10 @@ Keys<CompensateConfig> compensate_keys() {
       config::number("flow_confirm_timeout_s", &CompensateConfig::flow_confirm_timeout_s,
                      kPositiveSeconds, "s",
                      "the flow switch must confirm water this long after the valve opens"),
+      config::number("stale_flow_s", &CompensateConfig::stale_flow_s, NumberRange::positive(60.0),
+                     "s",
+                     "a flow reading already there when the valve opens confirms the water only "
+                     "once it has dropped and come back, or after this long"),
   };
 }
 

@@ -108,6 +108,18 @@ void MissionContext::open_water(hal::Timestamp now) {
   status.valve_open = true;
   water.valve_opened_at = now;
   water.confirmed = false;
+  water.flow_at_opening = status.water_flow;
+  water.flow_dropped_since_opening = false;
+}
+
+bool MissionContext::flow_confirms_opening(hal::Timestamp now) {
+  if (!status.water_flow) {
+    water.flow_dropped_since_opening = true;
+    return false;
+  }
+  return !water.flow_at_opening || water.flow_dropped_since_opening ||
+         (water.valve_opened_at &&
+          now - *water.valve_opened_at >= hal::from_seconds(config.compensate.stale_flow_s));
 }
 
 void MissionContext::stop_water() {

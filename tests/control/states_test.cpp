@@ -206,6 +206,39 @@ TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed)
   EXPECT_TRUE(m.fires[fire].water_at.has_value());
 }
 
+// Back from verify a moment after the valve closed, the flow switch still
+// shows the last water (its release delay; the valve was still stroking
+// shut): that reading does not confirm the new opening, which would then
+// look like water lost when the switch releases. Its drop and return does,
+// or its lasting stale_flow_s.
+TEST_F(States, CompensateTakesNoFlowLeftFromTheLastOpeningForThisOnesWater) {
+  for (const bool drops : {true, false}) {
+    mission_.reset();
+    MissionContext& m = mission();
+    CompensateState compensate(known_fire({20.0, 20.0}));
+    compensate.enter(m, robot_.clock.now());
+    m.read.azimuth.position_deg = m.command.theta1_deg;
+    m.read.elevation.position_deg = m.command.theta2_deg;
+    m.status.water_flow = true;  // the last water, still shown
+    ASSERT_FALSE(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}).has_value());
+    ASSERT_TRUE(m.status.valve_open);
+    robot_.clock.advance(0.2);
+    EXPECT_FALSE(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}).has_value())
+        << "the stale reading confirmed the water";
+    EXPECT_FALSE(m.water.confirmed);
+    if (drops) {
+      m.status.water_flow = false;  // the switch releases ...
+      robot_.clock.advance(0.5);
+      EXPECT_FALSE(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}).has_value());
+      m.status.water_flow = true;  // ... and closes on the new water
+    } else {
+      robot_.clock.advance(config_.control.compensate.stale_flow_s);
+    }
+    expect_next<SprayTrackState>(compensate.step(m, Cycle{robot_.clock.now(), nullptr, {}}),
+                                 TransitionReason::water_confirmed);
+  }
+}
+
 TEST_F(States, CompensateFaultsWhenTheFlowSwitchNeverConfirms) {
   MissionContext& m = mission();
   CompensateState compensate(known_fire({20.0, 20.0}));

@@ -57,6 +57,11 @@ struct CompensateConfig {
   double on_target_tolerance_deg = 0.05;
   bool use_pump = true;
   double flow_confirm_timeout_s = 5.0;
+  // A flow reading already there when the valve opens (the water of a
+  // moment ago: a flow switch shows it for its release delay, and a valve
+  // that was still stroking shut dips the flow as it opens again) confirms
+  // the water only once it has dropped and come back, or after this long.
+  double stale_flow_s = 2.0;
 };
 
 struct TrackConfig {

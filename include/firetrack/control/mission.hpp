@@ -245,6 +245,9 @@ class MissionContext {
   struct Water {
     std::optional<hal::Timestamp> valve_opened_at;
     bool confirmed = false;  // the flow switch confirmed it since the valve opened
+    // The flow read when the valve opened, and whether it has dropped since.
+    bool flow_at_opening = false;
+    bool flow_dropped_since_opening = false;
   } water;
 
   // The filter move asked for, until it is done.
@@ -273,6 +276,9 @@ class MissionContext {
   void open_water(hal::Timestamp now);
   // Valve closed, pump off, the flow no longer expected.
   void stop_water();
+  // The flow switch confirms this opening's water: it reads flow, and the
+  // reading is this opening's ([control.compensate] stale_flow_s).
+  bool flow_confirms_opening(hal::Timestamp now);
   // Water off, no target, axes halted, outputs written now.
   void enter_safe_state();
   // No fire is being dealt with: the target, the landing point and its

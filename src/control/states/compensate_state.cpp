@@ -36,7 +36,7 @@ std::optional<Next> CompensateState::step(MissionContext& mission, const Cycle& 
     }
     return std::nullopt;
   }
-  if (mission.status.water_flow) {
+  if (mission.flow_confirms_opening(now)) {
     mission.water.confirmed = true;
     mission.fires[fire_].water_at = now;
     if (!mission.fires[fire_].unreached_water_since) {

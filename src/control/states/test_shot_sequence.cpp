@@ -76,7 +76,7 @@ std::optional<Next> TestShotSequence::step(MissionContext& mission, const Cycle&
     }
     case Step::watering: {
       if (!mission.water.confirmed) {
-        if (mission.status.water_flow) {
+        if (mission.flow_confirms_opening(now)) {
           mission.water.confirmed = true;
           mission.aim_tracker.start(mission.command,
                                     now + hal::from_seconds(mission.settle_after_flight_s()));

@@ -175,9 +175,9 @@ TEST_F(ShotsFit, FitsTheRealJetToTheSameShotsWithItsReachAndFragment) {
   std::stringstream text;
   text << file.rdbuf();
   std::string toml = text.str();
-  const std::size_t start = toml.find("[jet]");
+  const std::size_t start = toml.find("\n[jet]\n") + 1;
   const std::size_t end = toml.find("\n[", start + 1);
-  ASSERT_NE(start, std::string::npos);
+  ASSERT_NE(start, 0u);
   toml.replace(start, end + 1 - start, fit->jet->config_fragment + "\n");
   const FiretrackConfig read_back = parse_config(toml, "jet-fragment.toml");
   EXPECT_NEAR(read_back.jet.drag_per_m, fit->jet->drag_per_m, 1e-6);
