@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firetrack/geometry/aim_correction.hpp"
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/flame_base.hpp"
 #include "frame_view.hpp"
@@ -17,6 +18,12 @@ namespace {
 
 constexpr std::size_t kJointHistory = 32;
 constexpr double kTrajectorySampleS = 0.01;
+// Within this of the robot's axis a landing point's bearing means nothing.
+constexpr double kBearingMinRangeM = 2.0;
+
+double bearing_deg(const Eigen::Vector2d& ground_m) {
+  return geometry::degrees_from_radians(std::atan2(ground_m.y(), ground_m.x()));
+}
 
 }  // namespace
 
@@ -59,7 +66,8 @@ MissionContext::MissionContext(const ControlConfig& config_in, const ControlMode
              {},
              {}},
       aim_tracker(config_in.track),
-      aim_map(config_in.aim_map) {}
+      aim_map(config_in.aim_map),
+      jet_learning(config_in.jet_learning, model_in.jet, model_in.aim_solver.limits()) {}
 
 void MissionContext::request_filter(hal::FilterPosition position, hal::Timestamp now, bool retry) {
   if (read.filter.requested == position && !read.filter.fault && !retry) return;
@@ -100,6 +108,18 @@ void MissionContext::open_water(hal::Timestamp now) {
   status.valve_open = true;
   water.valve_opened_at = now;
   water.confirmed = false;
+  water.flow_at_opening = status.water_flow;
+  water.flow_dropped_since_opening = false;
+}
+
+bool MissionContext::flow_confirms_opening(hal::Timestamp now) {
+  if (!status.water_flow) {
+    water.flow_dropped_since_opening = true;
+    return false;
+  }
+  return !water.flow_at_opening || water.flow_dropped_since_opening ||
+         (water.valve_opened_at &&
+          now - *water.valve_opened_at >= hal::from_seconds(config.compensate.stale_flow_s));
 }
 
 void MissionContext::stop_water() {
@@ -140,8 +160,14 @@ void MissionContext::write_outputs() {
   write(devices.fire_confirmed_relay, fire_confirmed == config.relays_active_high,
         "fire-confirmed relay");
   write(devices.spraying_relay, spraying == config.relays_active_high, "spraying relay");
+  // The fault relay is the panel's trouble input: a fault, and where so
+  // configured a warning (the water not reaching the fire, a fire beyond
+  // reach), which leaves the water on.
+  const bool warning = config.reach.warnings_on_fault_relay &&
+                       (status.water_not_reaching || status.fire_out_of_reach);
   write(devices.fault_relay,
-        (status.state == SupervisorState::fault) == config.fault_relay_active_high, "fault relay");
+        (status.state == SupervisorState::fault || warning) == config.fault_relay_active_high,
+        "fault relay");
 }
 
 geometry::JointAngles MissionContext::view_command(const Eigen::Vector2d& ground_m) const {
@@ -185,7 +211,8 @@ void MissionContext::predict_jet(const geometry::JointAngles& at_command, bool a
   std::vector<Eigen::Vector3d> points;
   jet.nozzle_px.reset();
   jet.landing_m.reset();
-  const auto landing = model.jet.trajectory(at_command, kTrajectorySampleS, points);
+  const geometry::JetBallistics& jet_in_use = jet_learning.jet();
+  const auto landing = jet_in_use.trajectory(at_command, kTrajectorySampleS, points);
   if (landing) {
     jet.landing_m = landing->ground_m;
     jet.flight_time_s = landing->flight_time_s;
@@ -197,7 +224,9 @@ void MissionContext::predict_jet(const geometry::JointAngles& at_command, bool a
       }
     }
   }
-  if (const auto slope = model.jet.range_slope_m_per_deg(at_command); slope && *slope > 0.0) {
+  predicted_with_ = jet_in_use.parameters();
+  predicted_with_revision_ = jet_learning.revision();
+  if (const auto slope = jet_in_use.range_slope_m_per_deg(at_command); slope && *slope > 0.0) {
     jet.range_slope_m_per_deg = *slope;
   }
   // The closed loop needs the fire and the landing point in view at once;
@@ -218,7 +247,21 @@ void MissionContext::aim_at(const geometry::JointAngles& at_command, double spee
   command = at_command;
   aim_learned = false;
   move_axes(command, speed_dps);
+  // The drift's offsets were taken against the jet that made the last
+  // prediction; where a refit has changed it since, they are moved by how
+  // far the new jet's prediction lies from the old one's at this command.
+  std::optional<Eigen::Vector2d> old_jet_landing_m;
+  if (predicted_with_ && predicted_with_revision_ != jet_learning.revision()) {
+    if (const auto landing =
+            geometry::JetBallistics(jet_learning.jet().kinematics(), *predicted_with_)
+                .landing(command)) {
+      old_jet_landing_m = landing->ground_m;
+    }
+  }
   predict_jet(command, true);
+  if (old_jet_landing_m && jet.landing_m) {
+    aim_tracker.shift_drift_offsets(*old_jet_landing_m - *jet.landing_m);
+  }
   aim_tracker.aim_changed(now, travel_deg / speed_dps + settle_after_flight_s());
 }
 
@@ -226,12 +269,25 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
   if (!jet.nozzle_px) return;
   vision.landing_detector.detect(frame_view(frame), {jet.nozzle_px->x(), jet.nozzle_px->y()},
                                  vision.jet);
-  if (!vision.jet.found) return;
+  // The image's evidence, not the model's: water traced from where the jet
+  // enters the image to a splash that passed its checks ...
+  if (!vision.jet.found || vision.jet.status != vision::LandingStatus::landed) return;
+  const geometry::JointAngles at_capture = joints_at(frame.captured);
+  // ... on the ground in view ...
   const auto landing = model.localiser.ground_from_pixel(
-      {vision.jet.landing_px.x, vision.jet.landing_px.y}, joints_at(frame.captured));
-  if (!landing) return;
-  if (!jet.landing_m || (*landing - *jet.landing_m).norm() > config.track.landing_gate_m) {
-    return;
+      {vision.jet.landing_px.x, vision.jet.landing_px.y}, at_capture);
+  if (!landing || !landing->allFinite()) return;
+  // ... and in front of the nozzle, along its azimuth. How far from the
+  // model's prediction it lies says nothing: that is widest exactly when
+  // the model is most wrong. The settling rule (AimTracker) then wants a
+  // window of these to agree.
+  if (landing->norm() >= kBearingMinRangeM) {
+    const double azimuth_deg =
+        model.localiser.kinematics().geometric_from_joint(at_capture).theta1_deg;
+    if (std::abs(geometry::wrap_degrees(bearing_deg(*landing) - azimuth_deg)) >
+        config.track.landing_azimuth_tolerance_deg) {
+      return;
+    }
   }
   status.landing_m = *landing;
   aim_tracker.add_landing(*landing, frame.captured);
@@ -242,19 +298,30 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   const bool steady = axes_on(command, config.compensate.on_target_tolerance_deg);
   if (!frame || !steady || !trusted(*frame, hal::FilterPosition::visible)) return steady;
   observe_landing(*frame);
-  const Eigen::Vector2d target = fires[target_fire].ground_m;
-  if (const auto settled = aim_tracker.settled_landing()) {
-    status.landing_error_m = (target - *settled).norm();
+  KnownFire& fire = fires[target_fire];
+  const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
+  bool jet_changed = false;
+  if (settled) {
+    const double error_m = (fire.ground_m - *settled).norm();
+    status.landing_error_m = error_m;
+    last_settled_landing_m = *settled;
+    if (error_m <= config.reach.reached_within_m) fire.unreached_water_since.reset();
     // Every settled aim teaches once, however far from the fire it landed:
-    // the pair is exact where the water went. A landing point far from
-    // where the jet was predicted never got this far (observe_landing's
-    // gate), and the map's bound caps what a wrong sample can do to a
-    // first shot.
+    // the pair is exact where the water went. What reaches this far is the
+    // image's evidence (observe_landing) agreed over a window; the jet's
+    // bounds and the map's cap what a wrong one can do.
     if (!aim_learned) {
-      teach_aim_map(*settled);
+      jet_changed = learn_from_landing(*settled);
       aim_learned = true;
     }
   }
+  const Eigen::Vector2d target = water_target_m();
+  // A new jet applies from the next aim on (aim_at predicts with it): the
+  // loop's prediction, slope and drift offsets for this aim stay those it
+  // was set with, so that a refit's small change is not taken for a move of
+  // the water. Where the new jet asks for more than a step, the next aim is
+  // now.
+  if (jet_changed && !status.open_loop && reaim_with_learned_jet(now, *settled)) return steady;
   if (!status.open_loop) {
     // The next correction's water is measured after the move, the flight
     // and the settling margin: the lead over which a drift is extrapolated.
@@ -268,16 +335,167 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   return steady;
 }
 
+bool MissionContext::reaim_with_learned_jet(hal::Timestamp now,
+                                            const Eigen::Vector2d& settled_landing_m,
+                                            bool even_within_a_step) {
+  // A Newton step on the learned jet's whole range curve rather than its
+  // slope here: from the command that put the water at the settled landing
+  // to the one that puts it at the target, by how much more joint 2 the
+  // learned jet needs for the one range than for the other. Eq 9 and the
+  // aim map do not enter: the evidence of this window is nearer the truth
+  // than either.
+  const Eigen::Vector2d target = water_target_m();
+  const geometry::JetRangeTable& table = jet_learning.range_table();
+  const auto from_deg = table.theta2_for_range_deg(settled_landing_m.norm());
+  const auto to_deg = target.norm() > table.reach_m() ? std::optional(table.reach_theta2_deg())
+                                                      : table.theta2_for_range_deg(target.norm());
+  if (!from_deg || !to_deg) return false;
+  const geometry::AimLimits& limits = model.aim_solver.limits();
+  geometry::JointAngles next = command;
+  next.theta2_deg = std::clamp(command.theta2_deg + *to_deg - *from_deg, limits.joint2_min_deg,
+                               limits.joint2_max_deg);
+  if (!even_within_a_step &&
+      std::abs(next.theta2_deg - command.theta2_deg) <= config.track.max_step_deg) {
+    return false;
+  }
+  // The azimuth is not the jet's: correct this window's error as a step of
+  // the loop would.
+  if (const auto step = geometry::correction_from_ground_error(target, settled_landing_m,
+                                                               jet.range_slope_m_per_deg)) {
+    next.theta1_deg += std::clamp(config.track.gain * step->delta_theta1_deg,
+                                  -config.track.max_step_deg, config.track.max_step_deg);
+  }
+  aim_at(next, config.track.correction_speed_dps, now);
+  aim_tracker.rebase(next);
+  status.corrections = aim_tracker.corrections();
+  return true;
+}
+
+WaterAim MissionContext::aim_for(const Eigen::Vector2d& target_m, double current_theta1_deg,
+                                 bool with_map) const {
+  WaterAim aim;
+  aim.solution = model.aim_solver.aim(target_m, current_theta1_deg);
+  if (aim.solution.failure) return aim;
+  // Eq 9 was fitted to the configured jet: joint 2 needs what the jet in
+  // use needs at this range over what the configured one does.
+  const double range_m = target_m.norm();
+  if (const auto correction = jet_learning.elevation_correction_deg(range_m)) {
+    aim.solution.command.theta2_deg += *correction;
+  } else if (range_m > jet_learning.reach_m()) {
+    // Beyond what the jet in use reaches: its farthest, on the bearing.
+    aim.beyond_reach = true;
+    aim.solution.command.theta2_deg = jet_learning.range_table().reach_theta2_deg();
+  } else if (const auto learned = jet_learning.range_table().theta2_for_range_deg(range_m);
+             learned && jet_learning.fitted()) {
+    // Beyond the configured jet's reach but not the learned one's.
+    aim.solution.command.theta2_deg = *learned;
+  }
+  // (Nearer than either table's lowest command lands: eq 9 alone.)
+  if (with_map && !aim.beyond_reach) {
+    const geometry::JointAngles learned = aim_map.lookup(target_m);
+    aim.solution.command.theta1_deg += learned.theta1_deg;
+    aim.solution.command.theta2_deg += learned.theta2_deg;
+  }
+  return aim;
+}
+
+Eigen::Vector2d MissionContext::water_target_m() const {
+  const KnownFire& fire = fires[target_fire];
+  if (!fire.out_of_reach || config.reach.beyond_reach != BeyondReach::nearest ||
+      fire.ground_m.norm() <= 0.0) {
+    return fire.ground_m;
+  }
+  // The nearest point the jet reaches: on the fire's bearing, just inside
+  // the reach.
+  const double range_m =
+      std::clamp(jet_learning.reach_m() - config.reach.nearest_inside_m, 0.0, fire.ground_m.norm());
+  return fire.ground_m.normalized() * range_m;
+}
+
+void MissionContext::aim_water_target(hal::Timestamp now) {
+  if (last_settled_landing_m && reaim_with_learned_jet(now, *last_settled_landing_m, true)) return;
+  const WaterAim aim = aim_for(water_target_m(), command.theta1_deg);
+  if (aim.solution.failure) return;
+  geometry::JointAngles next = aim.solution.command;
+  next.theta1_deg = command.theta1_deg;
+  aim_at(next, config.track.correction_speed_dps, now);
+  aim_tracker.rebase(next);
+  status.corrections = aim_tracker.corrections();
+}
+
+bool MissionContext::beyond_reach(const Eigen::Vector2d& ground_m) const {
+  if (!jet_learning.fitted() ||
+      static_cast<int>(jet_learning.shots().size()) < config.reach.min_shots) {
+    return false;
+  }
+  return ground_m.norm() > jet_learning.reach_m() + config.reach.margin_m;
+}
+
+bool MissionContext::mark_out_of_reach(hal::Timestamp now) {
+  if (target_fire >= fires.size()) return false;
+  KnownFire& fire = fires[target_fire];
+  if (fire.out_of_reach || !beyond_reach(fire.ground_m)) return false;
+  fire.out_of_reach = true;
+  fire.out_of_reach_at = now;
+  fire.reachable = false;
+  return true;
+}
+
+bool MissionContext::learn_from_landing(const Eigen::Vector2d& settled_landing_m) {
+  const JetLearning before = jet_learning;
+  const bool changed = jet_learning.learn(command, settled_landing_m);
+  if (changed && !aim_map.empty()) {
+    // The map holds what the aim (with the jet then in use) lacked: re-based
+    // on the new jet, each bin keeps the command it learned, now as what
+    // the new jet's aim lacks; a bin the new jet cannot place is dropped.
+    aim_map.rebase([&](const Eigen::Vector2d& centre_m) -> std::optional<geometry::JointAngles> {
+      const auto was = before.elevation_correction_deg(centre_m.norm());
+      const auto now_deg = jet_learning.elevation_correction_deg(centre_m.norm());
+      if (!was || !now_deg) return std::nullopt;
+      return geometry::JointAngles{0.0, *now_deg - *was};
+    });
+  }
+  teach_aim_map(settled_landing_m);
+  return changed;
+}
+
 void MissionContext::teach_aim_map(const Eigen::Vector2d& settled_landing_m) {
-  // The pair (command, observed landing point): what the model's aim for
-  // that very point lacks is the correction the site needs there. Taken at
-  // the landing point rather than the fire, it holds however far the loop
-  // still is from the fire, and for test shots aimed at no fire at all.
-  const geometry::AimSolution model_aim =
-      model.aim_solver.aim(settled_landing_m, command.theta1_deg);
-  if (model_aim.failure) return;
-  aim_map.learn(settled_landing_m, {command.theta1_deg - model_aim.command.theta1_deg,
-                                    command.theta2_deg - model_aim.command.theta2_deg});
+  // The pair (command, observed landing point): what the aim for that very
+  // point (the model's, with the jet in use) lacks is the correction the
+  // site needs there. Taken at the landing point rather than the fire, it
+  // holds however far the loop still is from the fire, and for test shots
+  // aimed at no fire at all.
+  const WaterAim aim = aim_for(settled_landing_m, command.theta1_deg, false);
+  if (aim.solution.failure || aim.beyond_reach) return;
+  aim_map.learn(settled_landing_m, {command.theta1_deg - aim.solution.command.theta1_deg,
+                                    command.theta2_deg - aim.solution.command.theta2_deg});
+}
+
+void MissionContext::update_status(hal::Timestamp now, bool in_incident) {
+  status.fire_out_of_reach =
+      in_incident && std::any_of(fires.begin(), fires.end(), [](const KnownFire& fire) {
+        return fire.out_of_reach && !fire.out;
+      });
+  // While a fire is dealt with (an open-loop check's look included), not
+  // only while the valve is open at this instant.
+  bool not_reaching = false;
+  const double warning_s = config.reach.not_reached_warning_s;
+  const SupervisorState state = status.state;
+  if (warning_s > 0.0 && target_fire < fires.size() &&
+      (state == SupervisorState::compensate || state == SupervisorState::spray_track ||
+       state == SupervisorState::soak || state == SupervisorState::verify)) {
+    const KnownFire& fire = fires[target_fire];
+    not_reaching = !fire.out && fire.unreached_water_since &&
+                   now - *fire.unreached_water_since >= hal::from_seconds(warning_s);
+  }
+  status.water_not_reaching = not_reaching;
+  const geometry::JetParameters& jet_in_use = jet_learning.jet().parameters();
+  status.jet.fitted = jet_learning.fitted();
+  status.jet.drag_per_m = jet_in_use.drag_per_m;
+  status.jet.nozzle_velocity_coefficient = jet_in_use.nozzle_velocity_coefficient;
+  status.jet.reach_m = jet_learning.reach_m();
+  status.jet.shots = jet_learning.shots().size();
+  status.jet.rms_residual_m = jet_learning.fit() ? jet_learning.fit()->rms_residual_m : 0.0;
 }
 
 }  // namespace firetrack::control

@@ -100,6 +100,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   const app::GeometryModel model(config);
   control::Controller controller(control_config, {model.localiser, model.aim_solver, model.jet},
                                  world.devices());
+  // The jet first: the map's corrections are relative to it.
+  if (options.jet_shots) controller.jet_learning().restore(*options.jet_shots);
   if (options.aim_map) controller.aim_map() = *options.aim_map;
 
   IncidentReport report;
@@ -162,6 +164,9 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
                                  "fire " + std::to_string(i + 1) + ": the water on the fire"});
       }
       if (fire.out_at_s && !out.extinguished_s) out.extinguished_s = *fire.out_at_s - alarm_s;
+    }
+    if (sprayed && water.valve_open && !report.fires[*sprayed].first_water_s) {
+      report.fires[*sprayed].first_water_s = now_s - alarm_s;
     }
     const bool any_fire_burning =
         std::any_of(world.fires().begin(), world.fires().end(),
@@ -270,6 +275,10 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
         out.estimate_m = known.ground_m;
         out.localisation_error_m = (known.ground_m - out.truth_m).norm();
         out.detected_s = hal::seconds(known.confirmed_at.time_since_epoch()) - alarm_s;
+        out.out_of_reach = known.out_of_reach;
+        if (known.out_of_reach_at) {
+          out.out_of_reach_s = hal::seconds(known.out_of_reach_at->time_since_epoch()) - alarm_s;
+        }
         break;
       }
     }
@@ -331,6 +340,7 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     report.recorded = pictures->finish(fires, "outcome: " + report.outcome);
   }
   if (options.aim_map) *options.aim_map = controller.aim_map();
+  if (options.jet_shots) *options.jet_shots = controller.jet_learning().shots();
   report.frames = controller.status().frames;
   report.illegal_transitions = controller.status().illegal_transitions;
   report.cycle_ms_p50 = percentile(cycle_ms, 0.5).value_or(0.0);
@@ -366,6 +376,9 @@ nlohmann::json to_json(const IncidentReport& report) {
         {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
         {"on_target_fraction", optional_number(fire.on_target_fraction)},
         {"extinguished_s", optional_number(fire.extinguished_s)},
+        {"first_water_s", optional_number(fire.first_water_s)},
+        {"out_of_reach", fire.out_of_reach},
+        {"out_of_reach_s", optional_number(fire.out_of_reach_s)},
     });
   }
   out["water_released_s"] = report.water_released_s;

@@ -216,6 +216,32 @@ TEST(SnapshotFill, TheDaemonsWarningsAreRegister47) {
   EXPECT_EQ(encode_status_registers(snapshot)[reg::daemon_warnings], 1);
 }
 
+TEST(SnapshotFill, TheReachWarningsAreRegister48sBitsAndTheReachRegister50) {
+  control::ControllerStatus status;
+  StatusSnapshot snapshot;
+  LoopFigures figures;
+  fill_status_snapshot(status, figures, snapshot);
+  StatusRegisters registers = encode_status_registers(snapshot);
+  EXPECT_EQ(registers[reg::warnings], 0);
+  EXPECT_EQ(registers[reg::fires_out_of_reach], 0);
+  status.water_not_reaching = true;
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::warnings], kWarningWaterNotReaching);
+  status.fire_out_of_reach = true;
+  status.jet.reach_m = 57.34;
+  figures.fires_out_of_reach = 2;
+  fill_status_snapshot(status, figures, snapshot);
+  registers = encode_status_registers(snapshot);
+  EXPECT_EQ(registers[reg::warnings], kWarningWaterNotReaching | kWarningFireOutOfReach);
+  EXPECT_EQ(registers[reg::fires_out_of_reach], 2);
+  EXPECT_EQ(registers[reg::jet_reach_dm], 573);
+  // The daemon's warnings are another register.
+  EXPECT_EQ(registers[reg::daemon_warnings], 0);
+  status.water_not_reaching = false;
+  fill_status_snapshot(status, figures, snapshot);
+  EXPECT_EQ(encode_status_registers(snapshot)[reg::warnings], kWarningFireOutOfReach);
+}
+
 TEST(RegisterMap, PacksWordsHighFirstAndSignsAsTwosComplement) {
   StatusSnapshot snapshot;
   fill_status_snapshot(spraying_status(), {}, snapshot);
