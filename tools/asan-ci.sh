@@ -7,8 +7,9 @@
 #                            the tests labelled unit, fuzz (the seeds'
 #                            replays) or hil_subset (tests/hil/CMakeLists.txt)
 #   tools/asan-ci.sh --full  builds everything and runs every test
-# Further arguments go to ctest. FIRETRACK_ASAN_CI=0 switches it off (and
-# it says so).
+# Further arguments go to ctest. FIRETRACK_ASAN_CI=0 switches it off, on
+# purpose only with a reason in FIRETRACK_ASAN_CI_WHY (it fails without
+# one); either way it says so. A selection that finds no test fails.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 full=0
@@ -17,10 +18,11 @@ if [[ "${1:-}" == --full ]]; then
   shift
 fi
 
-if [[ "${FIRETRACK_ASAN_CI:-1}" == 0 ]]; then
-  echo "asan-ci: switched off by FIRETRACK_ASAN_CI=0: no test ran under the sanitizers"
-  exit 0
-fi
+# shellcheck source=tools/pass-switch.sh
+source "$here/tools/pass-switch.sh"
+switch=0
+pass_switch asan-ci FIRETRACK_ASAN_CI || switch=$?
+((switch == 0)) || exit $((switch == 1 ? 0 : 1))
 cd "$here"
 if [[ $full == 1 ]]; then
   echo "asan-ci: every test under ASan + UBSan (build/asan)"
@@ -32,5 +34,5 @@ else
   selection=(-L '^(unit|fuzz|hil_subset)$')
 fi
 started=$SECONDS
-ctest --preset asan -j "$(nproc)" "${selection[@]}" "$@"
+ctest --preset asan -j "$(nproc)" --no-tests=error "${selection[@]}" "$@"
 echo "asan-ci: ctest took $((SECONDS - started)) s"

@@ -3,16 +3,18 @@
 # only the `fuzz` preset's fuzzers and what they link (clang 14, libFuzzer,
 # ASan + UBSan), then runs the tests labelled `fuzz` there: each target's
 # seeds and regressions replayed, and FIRETRACK_FUZZ_SECONDS (15) of
-# fuzzing per target. FIRETRACK_FUZZ_CI=0 switches it off (and it says so);
+# fuzzing per target. FIRETRACK_FUZZ_CI=0 switches it off, on purpose
+# only with a reason in FIRETRACK_FUZZ_CI_WHY (it fails without one);
 # where clang 14 or its libFuzzer is missing it fails (tools/install-deps.sh
 # installs both).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-if [[ "${FIRETRACK_FUZZ_CI:-1}" == 0 ]]; then
-  echo "fuzz-ci: switched off by FIRETRACK_FUZZ_CI=0: nothing was fuzzed"
-  exit 0
-fi
+# shellcheck source=tools/pass-switch.sh
+source "$here/tools/pass-switch.sh"
+switch=0
+pass_switch fuzz-ci FIRETRACK_FUZZ_CI || switch=$?
+((switch == 0)) || exit $((switch == 1 ? 0 : 1))
 cd "$here"
 tools/install-deps.sh >&2
 if ! command -v clang++-14 >/dev/null ||
@@ -25,5 +27,5 @@ fi
 echo "fuzz-ci: the fuzz targets' seeds replayed and each fuzzed for a while under clang (build/fuzz)"
 tools/build.sh fuzz fuzzers >/dev/null
 started=$SECONDS
-ctest --preset fuzz -L fuzz -j "$(nproc)"
+ctest --preset fuzz -L fuzz -j "$(nproc)" --no-tests=error
 echo "fuzz-ci: ctest took $((SECONDS - started)) s"

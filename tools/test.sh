@@ -13,11 +13,16 @@
 #   tools/test.sh ARGS...   ARGS go to the release ctest (e.g. -L unit), and
 #                           only the release tests run
 #
-# Each pass says what it ran. A pass that cannot run fails the script; one
-# switched off on purpose (FIRETRACK_ASAN_CI=0, FIRETRACK_FUZZ_CI=0) says so.
+# Each pass says what it ran. A pass that cannot run, or whose selection
+# finds no test, fails the script. A pass is switched off on purpose with
+# FIRETRACK_ASAN_CI=0 or FIRETRACK_FUZZ_CI=0 and a reason in
+# FIRETRACK_ASAN_CI_WHY or FIRETRACK_FUZZ_CI_WHY, which the summary repeats;
+# switched off without a reason, the run fails (tools/pass-switch.sh).
 # Ends with ccache's statistics and the closing "N passed, N failed" line.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck source=tools/pass-switch.sh
+source "$here/tools/pass-switch.sh"
 full=0
 if [[ "${1:-}" == --full ]]; then
   full=1
@@ -104,15 +109,22 @@ build_started=$SECONDS
 build_dir="$("$here/tools/build.sh" release)"
 say "release: built everything in $((SECONDS - build_started)) s"
 if [[ $# -gt 0 ]]; then
-  run_pass release "ctest $*" ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" "$@"
+  run_pass release "ctest $*" ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
+    --no-tests=error "$@"
   say "asan: not run: ctest arguments are for the release tests only"
   say "fuzz: not run: ctest arguments are for the release tests only"
   exit 0
 fi
-run_pass release "every test" ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"
+run_pass release "every test" ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
+  --no-tests=error
 
-if [[ "${FIRETRACK_ASAN_CI:-1}" == 0 ]]; then
-  say "asan: switched off by FIRETRACK_ASAN_CI=0: nothing ran under the sanitizers"
+switch=0
+switched="$(pass_switch asan FIRETRACK_ASAN_CI)" || switch=$?
+if ((switch == 2)); then
+  say "$switched"
+  exit 1
+elif ((switch == 1)); then
+  say "$switched"
 elif ((full)); then
   run_pass asan "every test" "$here/tools/asan-ci.sh" --full
 else
@@ -120,9 +132,10 @@ else
 fi
 
 if ((!full)); then
-  say "fuzz: not in the default run (tools/test.sh --full fuzzes)"
-elif [[ "${FIRETRACK_FUZZ_CI:-1}" == 0 ]]; then
-  say "fuzz: switched off by FIRETRACK_FUZZ_CI=0: nothing was fuzzed"
+  say "fuzz: not in the default run, on purpose: its clang build and 15 s per target would take CI past its 35-minute budget (tools/test.sh --full fuzzes)"
+elif ! switched="$(pass_switch fuzz FIRETRACK_FUZZ_CI)"; then
+  say "$switched"
+  [[ "$switched" == *"on purpose"* ]] || exit 1
 else
   run_pass fuzz "label fuzz, 15 s of fuzzing per target" "$here/tools/fuzz-ci.sh"
 fi
