@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -87,10 +88,13 @@ class Durability : public ::testing::TestWithParam<int> {};
 TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing) {
   const int shard = GetParam();
   const long kills = environment_number("FIRETRACK_DURABILITY_KILLS", 25);
-  const auto seed = static_cast<unsigned>(environment_number(
-                        "FIRETRACK_DURABILITY_SEED",
-                        std::chrono::steady_clock::now().time_since_epoch().count() & 0x7fffffff)) +
-                    static_cast<unsigned>(shard);
+  // A fixed seed, printed, so that a failing run's kill moments can be
+  // drawn again (FIRETRACK_DURABILITY_SEED draws others). The moments are
+  // wall-clock delays, so the same seed kills at nearly, not exactly, the
+  // same points of the incident.
+  const auto seed =
+      static_cast<unsigned>(environment_number("FIRETRACK_DURABILITY_SEED", 20261224)) +
+      static_cast<unsigned>(shard);
   std::printf("durability shard %d: %ld kills, seed %u\n", shard, kills, seed);
   std::mt19937 random(seed);
   // As fast as the simulation runs: an incident takes about 4 s on an idle
@@ -98,7 +102,8 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
   // idle (some while the aim map is being saved).
   std::uniform_int_distribution<int> kill_after_ms(50, 5000);
 
-  const std::string name = text_of("firetrackd-durability-", shard);
+  // Named by the process too: another checkout's suite may run at once.
+  const std::string name = text_of("firetrackd-durability-", shard, "-", ::getpid());
   const std::filesystem::path config_path = sim_config(name + ".toml", "paper_25_25.toml", 0.0);
   const std::filesystem::path aim_map_path =
       std::filesystem::temp_directory_path() / (name + ".toml.aim_map.json");

@@ -3,12 +3,14 @@
 // capacity. Counted by replacing the global operator new in this test
 // binary only, with OpenCV on one thread as the control loop runs it.
 //
-// What remains is inside OpenCV and cannot be avoided while we call it:
-// connectedComponentsWithStats allocates 2 blocks per call, and 2 more when
-// the number of regions changes (it re-creates its stats and centroids
-// outputs), and resize 1 (traced with backtraces, OpenCV 4.6). The bound
-// below is those 5 per frame, so our own code adding one allocation per
-// frame fails the test.
+// What remains is inside OpenCV and cannot be avoided while we call it
+// (traced with backtraces, OpenCV 4.6): connectedComponentsWithStats
+// allocates 2 blocks per call, and 2 more when the number of regions
+// changes (it re-creates its stats and centroids outputs), and resize 1.
+// Each detector's bound is its own count as measured on these frames (they
+// are deterministic: the same count on every run), so one allocation more
+// per frame anywhere in its code fails the test (issue 20: a shared bound
+// of 5 per frame let the flame detector grow by two unseen).
 
 #include <gtest/gtest.h>
 
@@ -40,7 +42,12 @@ void operator delete(void* memory, std::size_t) noexcept { std::free(memory); }
 namespace firetrack::vision {
 namespace {
 
-constexpr long kOpenCvAllocationsPerFrame = 5;
+// Measured 2026-12-24 (commit 3dbec01, OpenCV 4.6, one thread): the flame
+// detector 12 in 4 warm frames, the landing detector 20 in 4 warm frames
+// and 6 in its first frame when sized at construction.
+constexpr long kFlameAllocationsPerFrame = 3;
+constexpr long kLandingAllocationsPerFrame = 5;
+constexpr long kLandingFirstFrameAllocations = 6;
 
 class SteadyStateAllocation : public ::testing::Test {
  protected:
@@ -73,7 +80,7 @@ TEST_F(SteadyStateAllocation, FlameDetectionAllocatesOnlyInsideOpenCvOnceWarm) {
     detector.detect(frames[static_cast<std::size_t>(index)], detection);
   const long allocations = g_allocations.load() - before;
   RecordProperty("allocations_in_4_frames", std::to_string(allocations));
-  EXPECT_LE(allocations, 4 * kOpenCvAllocationsPerFrame);
+  EXPECT_LE(allocations, 4 * kFlameAllocationsPerFrame);
   EXPECT_FALSE(detection.candidates.empty());
 }
 
@@ -98,13 +105,13 @@ TEST_F(SteadyStateAllocation, LandingDetectionAllocatesOnlyInsideOpenCvOnceWarm)
   // Recorded after counting: recording allocates.
   RecordProperty("allocations_in_2_warm_up_frames", std::to_string(before - warm_up_start));
   RecordProperty("allocations_in_4_frames", std::to_string(allocations));
-  EXPECT_LE(allocations, 4 * kOpenCvAllocationsPerFrame);
+  EXPECT_LE(allocations, 4 * kLandingAllocationsPerFrame);
   EXPECT_TRUE(detection.found);
 }
 
 // Given the frame size at construction, as the controller gives the
 // camera's, the detector sizes its buffers there: its first frame
-// allocates only inside OpenCV and for the caller's new point list.
+// allocates only inside OpenCV and once for the caller's new point list.
 TEST_F(SteadyStateAllocation, LandingDetectorSizedAtConstructionAllocatesNoBufferInItsFirstFrame) {
   synthetic::VisibleScene scene;
   scene.jet.nozzle_px = {600.0, 719.0};
@@ -117,7 +124,7 @@ TEST_F(SteadyStateAllocation, LandingDetectorSizedAtConstructionAllocatesNoBuffe
   detector.detect(frame, scene.jet.nozzle_px, detection);
   const long allocations = g_allocations.load() - before;
   RecordProperty("allocations_in_first_frame", std::to_string(allocations));
-  EXPECT_LE(allocations, kOpenCvAllocationsPerFrame + 1);
+  EXPECT_LE(allocations, kLandingFirstFrameAllocations);
   EXPECT_TRUE(detection.found);
 }
 

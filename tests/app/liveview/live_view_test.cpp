@@ -234,10 +234,13 @@ TEST(LiveView, AtMostMaxClientsStreamsTheNextGets503) {
     EXPECT_EQ(third->status, 503);
     EXPECT_THAT(third->body, HasSubstr("max_clients"));
     EXPECT_EQ(status_of(view).at("liveview").at("stream_clients"), 2);
-    // Stopping ends the open streams, within the daemon's deadline.
-    const auto before = std::chrono::steady_clock::now();
-    stop(view, robot);
-    EXPECT_LT(std::chrono::steady_clock::now() - before, 700ms);
+    // Stopping ends the open streams rather than waiting for their clients
+    // to leave: by its return no stream is open. Judged by the view's own
+    // count, not by a stopwatch (the deadline is generous so that a slow
+    // machine cannot fail it; a stopping that waited for the clients would
+    // still fail, as these readers never leave on their own).
+    view.stopping(robot.controller, std::chrono::steady_clock::now() + 5s);
+    EXPECT_EQ(view.counts().stream_clients, 0u);
     first.join();
     second.join();
     EXPECT_EQ(first.status(), 200);
@@ -339,14 +342,17 @@ TEST(LiveView, ABusyEncoderCostsTheControlThreadADroppedFrameNotAWait) {
   std::condition_variable changed;
   bool encoder_holding = false;
   bool released = false;
+  bool hold_ended = false;
   LiveViewSeams seams;
   seams.before_encode = [&] {
     std::unique_lock<std::mutex> lock(mutex);
+    if (hold_ended) return;
     encoder_holding = true;
     changed.notify_all();
     // Held until released; 3 s at most, so that a blocked control thread
     // fails the test instead of hanging it.
     changed.wait_for(lock, 3s, [&] { return released; });
+    hold_ended = true;
   };
   SimulatedRobot robot(simulated("paper_25_25.toml"));
   LiveView view(robot.config, seams);
@@ -361,9 +367,12 @@ TEST(LiveView, ABusyEncoderCostsTheControlThreadADroppedFrameNotAWait) {
   for (int i = 0; i < 3; ++i) {
     robot.controller.step();
     std::this_thread::sleep_for(40ms);  // past the copy period (30 fps)
-    const auto before = std::chrono::steady_clock::now();
     view.after_cycle(robot.controller, robot.status);
-    EXPECT_LT(std::chrono::steady_clock::now() - before, 20ms);
+    // Returned while the encoder still holds its frame: the cycle did not
+    // wait for it (no stopwatch: a wait would have lasted until the hold's
+    // end, which only the release below or its 3 s limit brings).
+    std::lock_guard<std::mutex> lock(mutex);
+    EXPECT_FALSE(hold_ended) << "after_cycle waited for the busy encoder";
   }
   EXPECT_EQ(view.counts().frames_dropped, dropped_before + 3);
   {

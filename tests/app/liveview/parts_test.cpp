@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <future>
 #include <thread>
 
@@ -59,18 +60,22 @@ TEST(CycleMailbox, PostsReplacesAndRefusesWhileTheEncoderHoldsTheSlot) {
   std::promise<void> release;
   std::shared_future<void> released = release.get_future().share();
   std::uint64_t taken = 0;
+  std::atomic<bool> take_ended{false};
   std::thread encoder([&] {
     mailbox.take([&](CycleCopy& copy) {
       taken = copy.frame_sequence;
       holding.set_value();
-      released.wait();
+      // 3 s at most, so that a post that waits fails instead of hanging.
+      released.wait_for(3s);
     });
+    take_ended = true;
   });
   holding.get_future().wait();
-  const auto before = std::chrono::steady_clock::now();
   EXPECT_EQ(mailbox.post([](CycleCopy& copy) { copy.frame_sequence = 3; }),
             CycleMailbox::Posted::busy);
-  EXPECT_LT(std::chrono::steady_clock::now() - before, 50ms) << "post must not wait";
+  // Returned while the encoder still holds the copy, which only the release
+  // below ends: the post did not wait (judged by order, not a stopwatch).
+  EXPECT_FALSE(take_ended) << "post waited for the encoder";
   release.set_value();
   encoder.join();
   EXPECT_EQ(taken, 2u);
@@ -105,9 +110,9 @@ TEST(LatestView, AReaderGetsOnlyNewerFramesAndIsWokenByStop) {
     std::this_thread::sleep_for(20ms);
     latest.stop();
   });
-  const auto before = std::chrono::steady_clock::now();
-  EXPECT_FALSE(latest.frame_after(frame->number, 5s));
-  EXPECT_LT(std::chrono::steady_clock::now() - before, 2s);
+  // A wait far beyond ctest's timeout: only the stop can end it in time,
+  // so a stop that does not wake the reader fails the test (no stopwatch).
+  EXPECT_FALSE(latest.frame_after(frame->number, 24h));
   stopper.join();
 }
 

@@ -78,22 +78,26 @@ TEST(IncidentLog, FsyncsAreAtLeastAGroupCommitApart) {
   IncidentLog log(config, files);
   const std::string folder = begin_now(log);
   // Events for 400 ms, one every 2 ms: without group commit, ~200 fsyncs.
-  const auto until = std::chrono::steady_clock::now() + 400ms;
+  const auto started = std::chrono::steady_clock::now();
+  const auto until = started + 400ms;
   int sent = 0;
   while (std::chrono::steady_clock::now() < until) {
     log.event("correction", {{"n", sent++}});
     std::this_thread::sleep_for(2ms);
   }
   ASSERT_TRUE(log.flush_for_shutdown(5s));
-  // Each commit starts with its write: a busy machine can only make the
-  // gaps longer. The first commit also creates the folder before its
-  // write; the last one is the flush's, which does not wait.
+  const auto elapsed = std::chrono::steady_clock::now() - started;
+  // A commit is due group_commit_ms after the last one began, so over the
+  // elapsed time there are at most elapsed / 50 ms of them, plus the first
+  // and the flush's. One-sided: a busy machine can only lengthen the
+  // elapsed time or thin the commits, never fail the bound (the gaps
+  // between single writes it can shorten, which is why they are not
+  // asserted).
   const auto writes = files.call_times(FileOp::write, "events.jsonl");
-  ASSERT_GE(writes.size(), 4u);
-  for (std::size_t index = 2; index + 1 < writes.size(); ++index) {
-    EXPECT_GE(writes[index] - writes[index - 1], 45ms) << "commit " << index;
-  }
-  EXPECT_LT(writes.size(), static_cast<std::size_t>(sent) / 4);
+  ASSERT_GE(writes.size(), 2u);
+  const auto intervals = static_cast<std::size_t>(elapsed / 50ms);
+  EXPECT_LE(writes.size(), intervals + 2) << "over " << elapsed / 1ms << " ms";
+  EXPECT_LT(writes.size(), static_cast<std::size_t>(sent)) << "no two events shared a commit";
   EXPECT_LE(files.calls(FileOp::sync), static_cast<int>(writes.size()) + 2);
   EXPECT_EQ(of_kind(events_in(dir.path() / folder / "events.jsonl"), "correction").size(),
             static_cast<std::size_t>(sent));
@@ -181,9 +185,10 @@ TEST(IncidentLog, FlushForShutdownGivesUpAtItsDeadlineOnAStuckDisk) {
   begin_now(log);
   log.event("aim", json::object());
   ASSERT_TRUE(files.wait_until_blocked());
-  const auto start = std::chrono::steady_clock::now();
+  // The sync stays blocked until released below: returning at all is
+  // giving up at the deadline (a flush that waited for the disk would hang
+  // until ctest's timeout). No stopwatch.
   EXPECT_FALSE(log.flush_for_shutdown(200ms));
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 5s);
   files.release();
   EXPECT_TRUE(log.flush_for_shutdown(5s));
 }

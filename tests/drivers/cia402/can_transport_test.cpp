@@ -60,10 +60,22 @@ TEST(Cia402CanTransport, TimesOutWhenNothingArrives) {
   EXPECT_EQ(pair.near.receive(frame, firetrack::hal::Duration::zero()), ReceiveResult::timeout);
 }
 
+TEST(Cia402CanTransport, AWakeBeforeTheWaitIsKeptForIt) {
+  Pair pair;
+  pair.near.wake();
+  can_frame frame{};
+  EXPECT_EQ(pair.near.receive(frame, 60s), ReceiveResult::woken);
+  EXPECT_EQ(pair.near.receive(frame, 1ms), ReceiveResult::timeout);
+}
+
 TEST(Cia402CanTransport, WakeInterruptsAWaitFromAnotherThread) {
   Pair pair;
+  // No timing is asserted: the wake is kept until a receive consumes it
+  // (the test above), so whether it comes before the receive waits or
+  // while it waits, the receive returns woken. The pause only makes the
+  // second case, a wait interrupted, the usual one.
   std::thread waker([&] {
-    std::this_thread::sleep_for(20ms);  // the receive below is (almost certainly) waiting
+    std::this_thread::sleep_for(20ms);
     pair.near.wake();
   });
   can_frame frame{};
