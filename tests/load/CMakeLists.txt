@@ -8,6 +8,6 @@ target_link_libraries(firetrack-load PRIVATE firetrack_test_support firetrack_st
 set_target_properties(firetrack-load PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_dependencies(firetrack-load firetrackd)
 add_test(NAME load.short_run_under_eight_pollers
-         COMMAND firetrack-load --duration 12 --pollers 8 --rate-hz 50 --malformed 1
-                 --half-open 1 --p99-tolerance 1.0)
-set_tests_properties(load.short_run_under_eight_pollers PROPERTIES LABELS load TIMEOUT 120)
+         COMMAND firetrack-load --duration 20 --pollers 8 --rate-hz 50 --malformed 1
+                 --half-open 1 --p99-tolerance 0.10)
+set_tests_properties(load.short_run_under_eight_pollers PROPERTIES LABELS load TIMEOUT 180)

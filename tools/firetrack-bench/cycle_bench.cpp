@@ -96,6 +96,7 @@ class IncidentCycles {
   }
   double cycle_cpu_ms() const { return cycle_cpu_ms_; }
   const control::Controller& controller() const { return *controller_; }
+  double frame_period_ms() const { return 1000.0 / config_.control.frame_rate_hz; }
 
  private:
   void restart() {
@@ -164,6 +165,14 @@ void BM_ControlCycle1280x720(benchmark::State& state) {
   state.counters["wall_p99_ms"] = percentile_or_zero(wall_ms, 0.99);
   state.counters["baseline_pass_p50_ms"] = baseline_p50;
   state.counters["cycle_over_baseline"] = baseline_p50 > 0.0 ? p50 / baseline_p50 : 0.0;
+  // Cycles whose own work took longer than a frame: each would drop the
+  // next frame on the robot's dedicated core (CI's budget check,
+  // tests/bench, reads these with the p99 against the frame period).
+  const double frame_period_ms = cycles.frame_period_ms();
+  state.counters["frame_period_ms"] = frame_period_ms;
+  state.counters["overruns"] = static_cast<double>(
+      std::count_if(cycle_ms.begin(), cycle_ms.end(),
+                    [&](double ms) { return ms > frame_period_ms; }));
 }
 
 }  // namespace

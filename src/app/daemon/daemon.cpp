@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -31,6 +32,12 @@ constexpr std::size_t kCycleWindow = 1500;
 constexpr double kSimulatedHourS = 3600.0;
 constexpr std::size_t kSimulatedHourWindow = 4 * 90000;
 
+double thread_cpu_us() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) * 1e6 + static_cast<double>(now.tv_nsec) * 1e-3;
+}
+
 double budget_us(const FiretrackConfig& config) {
   const double budget_ms = config.daemon.cycle_budget_ms > 0.0
                                ? config.daemon.cycle_budget_ms
@@ -47,7 +54,8 @@ Daemon::Daemon(const FiretrackConfig& config, DeviceSet& devices, DaemonOptions 
       model_(config),
       controller_(config.control, {model_.localiser, model_.aim_solver, model_.jet},
                   devices.devices()),
-      cycle_stats_(budget_us(config), kCycleWindow) {}
+      cycle_stats_(budget_us(config), kCycleWindow),
+      cycle_cpu_stats_(budget_us(config), kCycleWindow) {}
 
 void Daemon::apply_scheduling() {
   // After every other thread has started, so that none inherits the
@@ -130,7 +138,9 @@ int Daemon::run(DaemonSignals& signals) {
           "SIGHUP: reloading the configuration while running is not supported; restart "
           "the service to apply a new one");
     }
+    const double step_started_cpu_us = thread_cpu_us();
     controller_.step();
+    cycle_cpu_stats_.record(thread_cpu_us() - step_started_cpu_us);
     const double work_us = controller_.status().last_cycle_ms * 1000.0;
     cycle_stats_.record(work_us);
     log_simulated_hour(work_us);
@@ -180,6 +190,9 @@ int Daemon::run(DaemonSignals& signals) {
     pace_simulation();
   }
 
+  const CycleSummary cpu = cycle_cpu_stats_.summary();
+  spdlog::info("control thread CPU time per cycle: p50 {:.0f} us, p99 {:.0f} us, max {:.0f} us",
+               cpu.p50_us, cpu.p99_us, cpu.max_us);
   controller_.shut_down();
   notifier.stopping();
   const CycleSummary summary = cycle_stats_.summary();

@@ -80,6 +80,10 @@ class Daemon {
   GeometryModel model_;
   control::Controller controller_;
   CycleStats cycle_stats_;
+  // The control thread's CPU time per cycle: what a loaded machine's other
+  // processes cannot lengthen, as they lengthen the wall-clock figures above
+  // (the load test compares these; docs/reliability.md#load).
+  CycleStats cycle_cpu_stats_;
   DaemonStatus status_;
   DaemonWarnings warnings_;
   std::vector<CycleObserver*> observers_;
