@@ -14,3 +14,12 @@ firetrack_add_test(drivers_gpio_hardware_test
   SOURCES gpio_sim_test.cpp gpio_sim_chip.cpp
   LIBRARIES firetrack_driver_gpio firetrack_test_clocks spdlog::spdlog
   LABELS hardware)
+
+# The real libgpiod provider and libgpiodcxx on chips of an in-memory GPIO
+# kernel: fake_libgpiod.cpp defines libgpiod's C functions in the test
+# program itself, where they take precedence over libgpiod.so.2's
+# (fake_libgpiod.cpp says why). Its sources go straight into the program, not
+# into a static library, so that no definition is left out of the link.
+firetrack_add_test(drivers_gpio_libgpiod_fake_test
+  SOURCES libgpiod_fake_chip_test.cpp fake_gpio_kernel.cpp fake_libgpiod.cpp
+  LIBRARIES firetrack_driver_gpio PkgConfig::GPIODCXX firetrack_test_clocks spdlog::spdlog)
