@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstdint>
+#include <deque>
 #include <stdexcept>
 
 namespace firetrack::drivers::testing {

@@ -24,7 +24,6 @@
 // held elsewhere is just a consumer name: hold_line).
 
 #include <cstdint>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>

@@ -13,8 +13,11 @@
 // it, and gpiod.h declares every one with default visibility. So the
 // executable's definition is found before libgpiod's. It holds with the
 // sanitizers too (GCC's libasan is just one more library after the
-// executable). The test InterpositionTest proves it: it fails when the real
-// library answers.
+// executable). The same search serves libgpiod's calls to its own exported
+// functions, so a function left out here would be libgpiod's, handed one of
+// these handles: every one libgpiodcxx names is defined, the unused ones
+// failing. TheTestProgramsDefinitionsAnswerLibgpiodcxxsCalls fails when the
+// real library answers.
 //
 // The handles follow libgpiod 1.6: a chip handle makes one line handle per
 // offset on first use and keeps it; a line handle caches the line's info
@@ -179,8 +182,8 @@ gpiod_chip* gpiod_chip_open_by_number(unsigned int number) {
   return open_path("/dev/gpiochip" + std::to_string(number));
 }
 
-// As 1.6 does it: every chip is opened to read its label, so one chip that
-// cannot be opened fails the whole search with its errno.
+// As libgpiod 1.6's helpers do it: every chip is opened to read its label,
+// so one chip that cannot be opened fails the whole search with its errno.
 gpiod_chip* gpiod_chip_open_by_label(const char* label) {
   for (const std::string& path : kernel().chip_paths()) {
     gpiod_chip* chip = open_path(path);
@@ -191,10 +194,12 @@ gpiod_chip* gpiod_chip_open_by_label(const char* label) {
   return fail(ENOENT, nullptr);
 }
 
-// As 1.6 does it: a number, else a label, else a name or a /dev path.
+// As libgpiod 1.6's helpers do it: a number, else a label, else a name or a
+// /dev path.
 gpiod_chip* gpiod_chip_open_lookup(const char* description) {
   kernel();
-  if (is_number(description)) return gpiod_chip_open_by_number(std::stoul(description));
+  if (is_number(description))
+    return gpiod_chip_open_by_number(static_cast<unsigned int>(std::stoul(description)));
   if (gpiod_chip* chip = gpiod_chip_open_by_label(description)) return chip;
   if (std::string(description).rfind("/dev/", 0) == 0) return gpiod_chip_open(description);
   return gpiod_chip_open_by_name(description);

@@ -1,6 +1,8 @@
-// The libgpiod provider where there is no such chip (always true of the
-// names used here): a clear message naming chip and line, never an
-// exception. The real lines are exercised by the gpio-sim hardware test.
+// The libgpiod provider, on the real libgpiod, where there is no such chip
+// (always true of the names used here): a clear message naming chip and
+// line, never an exception. Its success path runs on chips of an in-memory
+// GPIO kernel behind libgpiod's C API (libgpiod_fake_chip_test.cpp) and on
+// real lines of a gpio-sim chip (the hardware test).
 
 #include "firetrack/drivers/gpio/libgpiod_line_provider.hpp"
 
