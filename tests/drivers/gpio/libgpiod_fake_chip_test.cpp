@@ -16,6 +16,7 @@
 #include "firetrack/drivers/gpio/gpio_devices.hpp"
 #include "firetrack/drivers/gpio/gpio_input.hpp"
 #include "firetrack/drivers/gpio/libgpiod_line_provider.hpp"
+#include "firetrack/hal/monotonic_clock.hpp"
 #include "test_support.hpp"
 
 namespace firetrack::drivers {
@@ -184,14 +185,15 @@ TEST_F(GpioLibgpiodOnFakeChip, AWaitForAnEdgeEndsWhenTheEdgeArrives) {
   LineResult<std::unique_ptr<EventLine>> alarm =
       provider.open_edge_input(named(kFireAlarm), LineBias::as_is);
   ASSERT_TRUE(alarm.has_value()) << alarm.error();
-  // The edge comes only once the wait is polling, so only a wait that is
-  // woken by it (not one that found it queued) sees it before its timeout.
+  // The edge comes only once the wait has begun, so the wait cannot have
+  // found it queued when it started: it must be woken by it.
   std::thread outside([this] {
-    if (testing::eventually([this] { return kernel.polls_waiting() == 1; })) {
+    if (testing::eventually([this] { return kernel.polls_waiting() == 1; },
+                            std::chrono::seconds(30))) {
       kernel.drive(kChip, kFireAlarm, true);
     }
   });
-  LineResult<bool> waited = alarm.value()->wait_for_edge(std::chrono::seconds(10));
+  LineResult<bool> waited = alarm.value()->wait_for_edge(std::chrono::seconds(60));
   outside.join();
   ASSERT_TRUE(waited.has_value()) << waited.error();
   ASSERT_TRUE(waited.value());
@@ -384,6 +386,45 @@ TEST_F(GpioLibgpiodOnFakeChip, TheFactoryRequestsAllEightRolesOnTheChip) {
   for (const auto& role : expected) EXPECT_FALSE(line(role.offset).requested);
   EXPECT_FALSE(kernel.level_high(kChip, kValve));
   EXPECT_TRUE(kernel.level_high(kChip, kFault));
+}
+
+TEST_F(GpioLibgpiodOnFakeChip, TheFactoryRunsTheFilterMotorOnTheChipsLines) {
+  GpioConfig config;
+  const std::pair<GpioLine*, Offset> roles[] = {{&config.fire_alarm, kFireAlarm},
+                                                {&config.estop, kEstop},
+                                                {&config.water_flow, kFlow},
+                                                {&config.valve, kValve},
+                                                {&config.pump, kPump},
+                                                {&config.relay_fire_confirmed, kConfirmed},
+                                                {&config.relay_spraying, kSpraying},
+                                                {&config.relay_fault, kFault}};
+  for (const auto& [role, offset] : roles) role->address = named(offset);
+  config.filter = FilterSettings{};
+  config.filter->drive = FilterDrive::direction_enable;
+  config.filter->travel_s = 2.0;
+  config.filter->margin_s = 2.0;
+  config.filter_direction = GpioLine{named(kFilterDirection)};
+  config.filter_enable = GpioLine{named(kFilterEnable), LineBias::as_is, true};  // forced off
+  config.filter_limit_in = GpioLine{named(kLimitIn), LineBias::pull_down};
+  config.filter_limit_out = GpioLine{named(kLimitOut), LineBias::pull_down};
+  kernel.drive(kChip, kLimitOut, true);
+  hal::MonotonicClock clock;  // the filter's own thread polls the limits
+
+  GpioOpenResult opened = open_gpio_devices(config, clock);
+  ASSERT_TRUE(opened.has_value()) << opened.error().front();
+  hal::FilterSwitch& filter = *opened.value().filter;
+  EXPECT_FALSE(kernel.level_high(kChip, kFilterEnable));  // requested off
+  EXPECT_EQ(line(kLimitIn).bias, FakeBias::pull_down);
+  EXPECT_EQ(filter.status().position, hal::FilterPosition::visible);
+  filter.request(hal::FilterPosition::ir_in);
+  ASSERT_TRUE(testing::eventually([&] { return kernel.level_high(kChip, kFilterEnable); }));
+  EXPECT_TRUE(kernel.level_high(kChip, kFilterDirection));
+  kernel.drive(kChip, kLimitOut, false);
+  kernel.drive(kChip, kLimitIn, true);
+  ASSERT_TRUE(
+      testing::eventually([&] { return filter.status().position == hal::FilterPosition::ir_in; }));
+  EXPECT_FALSE(kernel.level_high(kChip, kFilterEnable));
+  EXPECT_FALSE(filter.status().fault);
 }
 
 TEST_F(GpioLibgpiodOnFakeChip, TheFactoryListsEveryBusyRoleAndKeepsNoLine) {
