@@ -1,0 +1,11 @@
+# Tests that read the docs (docs/doc-examples.md): every TOML example
+# checked as its mark says, every register of docs/modbus.md read from a
+# running BMS server, every command-line example run.
+add_library(firetrack_markdown_examples STATIC markdown_examples.cpp)
+target_link_libraries(firetrack_markdown_examples PRIVATE firetrack_warnings)
+
+firetrack_add_test(docs_toml_examples_test SOURCES toml_examples_test.cpp
+                   LIBRARIES firetrack_markdown_examples firetrack_test_support firetrack_scenario
+                             firetrack_calibration_shots tomlplusplus::tomlplusplus
+                   LABELS docs unit TIMEOUT 60)
+add_dependencies(docs_toml_examples_test firetrackd)
