@@ -9,3 +9,9 @@ firetrack_add_test(docs_toml_examples_test SOURCES toml_examples_test.cpp
                              firetrack_calibration_shots tomlplusplus::tomlplusplus
                    LABELS docs unit TIMEOUT 60)
 add_dependencies(docs_toml_examples_test firetrackd)
+
+firetrack_add_test(docs_modbus_map_test
+                   SOURCES modbus_map_test.cpp ${PROJECT_SOURCE_DIR}/tests/app/bms/test_clients.cpp
+                   LIBRARIES firetrack_markdown_examples firetrack_bms PkgConfig::MODBUS
+                   LABELS docs unit TIMEOUT 60)
+target_include_directories(docs_modbus_map_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app/bms)

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "firetrack/app/bms/status_snapshot.hpp"
 
@@ -62,6 +63,74 @@ inline constexpr int command = 100;
 }  // namespace reg
 
 inline constexpr int kStatusRegisterCount = reg::status_end;
+
+// Each status value by the name and type docs/modbus.md gives it, in
+// address order: the table a test compares the doc's with.
+enum class RegisterType { uint16, int16, uint32, int32 };
+struct StatusRegisterInfo {
+  std::string_view name;
+  int address;
+  RegisterType type;
+};
+inline constexpr int register_words(RegisterType type) {
+  return type == RegisterType::uint32 || type == RegisterType::int32 ? 2 : 1;
+}
+inline constexpr std::array<StatusRegisterInfo, 42> kStatusRegisterTable{{
+    {"map_version", reg::map_version, RegisterType::uint16},
+    {"status_count", reg::status_count, RegisterType::uint16},
+    {"heartbeat", reg::heartbeat, RegisterType::uint32},
+    {"state", reg::state, RegisterType::uint16},
+    {"fault_bits", reg::fault_bits, RegisterType::uint16},
+    {"flags", reg::flags, RegisterType::uint16},
+    {"alarm", reg::alarm, RegisterType::uint16},
+    {"estop", reg::estop, RegisterType::uint16},
+    {"maintenance", reg::maintenance, RegisterType::uint16},
+    {"valve_open", reg::valve_open, RegisterType::uint16},
+    {"pump_on", reg::pump_on, RegisterType::uint16},
+    {"water_flow", reg::water_flow, RegisterType::uint16},
+    {"water_kept_in_fault", reg::water_kept_in_fault, RegisterType::uint16},
+    {"fires_confirmed", reg::fires_confirmed, RegisterType::uint16},
+    {"fires_out", reg::fires_out, RegisterType::uint16},
+    {"fire_x", reg::fire_x_cm, RegisterType::int16},
+    {"fire_y", reg::fire_y_cm, RegisterType::int16},
+    {"landing_x", reg::landing_x_cm, RegisterType::int16},
+    {"landing_y", reg::landing_y_cm, RegisterType::int16},
+    {"landing_error", reg::landing_error_cm, RegisterType::uint16},
+    {"theta1", reg::theta1_cdeg, RegisterType::int32},
+    {"theta2", reg::theta2_cdeg, RegisterType::int32},
+    {"cycle_p50", reg::cycle_p50_us, RegisterType::uint32},
+    {"cycle_p99", reg::cycle_p99_us, RegisterType::uint32},
+    {"cycle_max", reg::cycle_max_us, RegisterType::uint32},
+    {"overruns", reg::overruns, RegisterType::uint32},
+    {"uptime", reg::uptime_s, RegisterType::uint32},
+    {"incidents", reg::incidents, RegisterType::uint32},
+    {"commands_enabled", reg::commands_enabled, RegisterType::uint16},
+    {"last_command", reg::last_command, RegisterType::uint16},
+    {"last_command_result", reg::last_command_result, RegisterType::uint16},
+    {"command_sequence", reg::command_sequence, RegisterType::uint16},
+    {"test_shot_phase", reg::test_shot_phase, RegisterType::uint16},
+    {"test_shots_fired", reg::test_shots_fired, RegisterType::uint16},
+    {"test_shots_planned", reg::test_shots_planned, RegisterType::uint16},
+    {"aim_map_bins", reg::aim_map_bins, RegisterType::uint16},
+    {"faults_present", reg::faults_present, RegisterType::uint16},
+    {"illegal_transitions", reg::illegal_transitions, RegisterType::uint16},
+    {"daemon_warnings", reg::daemon_warnings, RegisterType::uint16},
+    {"warnings", reg::warnings, RegisterType::uint16},
+    {"fires_out_of_reach", reg::fires_out_of_reach, RegisterType::uint16},
+    {"jet_reach", reg::jet_reach_dm, RegisterType::uint16},
+}};
+
+// The table covers the block, each value right after the one before.
+inline constexpr bool status_table_covers_the_block() {
+  int next = 0;
+  for (const StatusRegisterInfo& info : kStatusRegisterTable) {
+    if (info.address != next) return false;
+    next += register_words(info.type);
+  }
+  return next == kStatusRegisterCount;
+}
+static_assert(status_table_covers_the_block(),
+              "kStatusRegisterTable must list every status register once, in address order");
 
 // Bits of the flags register.
 inline constexpr std::uint16_t kFlagPublished = 1U << 0;  // the control loop has published
