@@ -15,3 +15,10 @@ firetrack_add_test(docs_modbus_map_test
                    LIBRARIES firetrack_markdown_examples firetrack_bms PkgConfig::MODBUS
                    LABELS docs unit TIMEOUT 60)
 target_include_directories(docs_modbus_map_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app/bms)
+
+# Runs the programs (a campaign trial among them): label docs only, not unit.
+firetrack_add_test(docs_cli_examples_test SOURCES cli_examples_test.cpp
+                   LIBRARIES firetrack_markdown_examples firetrack_test_support
+                   LABELS docs TIMEOUT 240)
+add_dependencies(docs_cli_examples_test firetrackd firetrack-sim firetrack-detect firetrack-calibrate
+                 firetrack-bench firetrack-campaign)

@@ -1,0 +1,320 @@
+// The command lines the docs show for the project's programs
+// (docs/doc-examples.md): every one in a ```sh or ```console block is run
+// with the build's bin/ from a folder of the test's own, as from a checkout
+// (its config/, scenarios/ and build/release/bin/ are links), with a time
+// limit; every option any mention shows (synopses, inline code, examples
+// marked "arguments only") is one the program's --help lists.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "markdown_examples.hpp"
+#include "run_process.hpp"
+
+namespace firetrack::docs_testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource(FIRETRACK_SOURCE_DIR);
+const std::set<std::string> kPrograms{"firetrackd",       "firetrack-sim",
+                                      "firetrack-detect", "firetrack-calibrate",
+                                      "firetrack-bench",  "firetrack-campaign"};
+// Programs whose first word after the name may be a subcommand.
+const std::set<std::string> kWithSubcommands{"firetrack-calibrate", "firetrack-detect"};
+// The longest a documented example may run, seconds.
+constexpr int kTimeLimitS = 90;
+
+// Where a documented path of an installed robot is, in the source tree:
+// the file `cmake --install` puts there (CMakeLists.txt).
+const std::vector<std::pair<std::string, std::string>> kInstalledPaths{
+    {"/etc/firetrack/firetrack.toml", "config/firetrack.toml"}};
+
+std::vector<std::string> words_of(const std::string& text) {
+  std::vector<std::string> words;
+  std::stringstream stream(text);
+  for (std::string word; stream >> word;) words.push_back(word);
+  return words;
+}
+
+// One of the programs, named bare or by a path ending in bin/NAME.
+std::string program_named(const std::string& word) {
+  const std::string name = fs::path(word).filename().string();
+  if (!kPrograms.count(name)) return {};
+  if (word != name && word.find("bin/" + name) == std::string::npos) return {};
+  return name;
+}
+
+// A command line shown in the docs.
+struct Mention {
+  std::string where;
+  std::string text;     // the whole command, continuation lines joined
+  std::string program;  // "firetrack-calibrate"
+  std::string subcommand;
+  bool runnable = false;  // from a ```sh or ```console block
+  std::string mark;       // the block's mark
+};
+
+// The program the command line starts with (after sudo and VAR=value),
+// with its subcommand; empty where it is none of the programs.
+bool read_program(Mention& mention) {
+  const std::vector<std::string> words = words_of(mention.text);
+  std::size_t at = 0;
+  while (at < words.size() && (words[at] == "sudo" ||
+                               (words[at].find('=') != std::string::npos && words[at][0] != '-'))) {
+    ++at;
+  }
+  if (at >= words.size()) return false;
+  mention.program = program_named(words[at]);
+  if (mention.program.empty()) return false;
+  if (kWithSubcommands.count(mention.program) && at + 1 < words.size() &&
+      std::regex_match(words[at + 1], std::regex("[a-z][a-z0-9-]*"))) {
+    mention.subcommand = words[at + 1];
+  }
+  return true;
+}
+
+std::vector<Mention> mentions_in(const std::vector<MarkdownPage>& pages) {
+  std::vector<Mention> mentions;
+  const std::set<std::string> not_commands{"toml", "json", "cpp", "python"};
+  for (const MarkdownPage& page : pages) {
+    for (const CodeBlock& block : page.blocks) {
+      if (not_commands.count(block.language)) continue;
+      const bool shell = block.language == "sh" || block.language == "console";
+      std::stringstream text(block.text);
+      int line = block.line;
+      Mention* open = nullptr;  // a command whose lines go on
+      bool continues = false;   // the last line ended in a backslash
+      for (std::string row; std::getline(text, row);) {
+        ++line;
+        if (block.language == "console") {
+          if (row.rfind("$ ", 0) != 0 && !continues) {
+            open = nullptr;
+            continue;
+          }
+          if (!continues) row = row.substr(2);
+        }
+        const bool indented = !row.empty() && (row[0] == ' ' || row[0] == '\t');
+        if (open && (continues || (!shell && indented))) {
+          // Appended in two steps: GCC 12 at -O3 warns falsely (-Wrestrict) on " " + text.
+          open->text += ' ';
+          open->text += trimmed(row);
+        } else {
+          open = nullptr;
+          Mention mention;
+          mention.where = block.file.string() + ":" + std::to_string(line);
+          mention.text = trimmed(row);
+          mention.runnable = shell;
+          mention.mark = block.mark;
+          if (!mention.text.empty() && mention.text[0] != '#' && read_program(mention)) {
+            mentions.push_back(mention);
+            open = &mentions.back();
+          }
+        }
+        continues = open && !open->text.empty() && open->text.back() == '\\';
+        if (continues) open->text.pop_back();
+      }
+    }
+    for (const InlineCode& code : page.inline_code) {
+      Mention mention;
+      mention.where = code.file.string() + ":" + std::to_string(code.line);
+      mention.text = code.text;
+      if (read_program(mention)) mentions.push_back(mention);
+    }
+  }
+  return mentions;
+}
+
+// The options a command line gives: "--name" of "--name value",
+// "--name=value" and "[--name]".
+std::vector<std::string> options_of(const std::string& text) {
+  std::vector<std::string> options;
+  const std::regex option(R"((^|[\s\[|])(--[A-Za-z][A-Za-z0-9_-]*))");
+  for (std::sregex_iterator match(text.begin(), text.end(), option), end; match != end; ++match) {
+    options.push_back((*match)[2].str());
+  }
+  return options;
+}
+
+bool lists_option(const std::string& help, const std::string& name) {
+  const std::regex listed("(^|[^A-Za-z0-9_-])" + name + "([^A-Za-z0-9_-]|$)");
+  return std::regex_search(help, listed);
+}
+
+// The command without its trailing "# comment" (a '#' that starts a word,
+// outside quotes), so that options can be added after it.
+std::string without_comment(const std::string& command) {
+  char quote = 0;
+  for (std::size_t i = 0; i < command.size(); ++i) {
+    const char c = command[i];
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == '#' && (i == 0 || command[i - 1] == ' ' || command[i - 1] == '\t')) {
+      return trimmed(command.substr(0, i));
+    }
+  }
+  return command;
+}
+
+// A documented command with a cheaper mark's options in place of its own:
+// "cheaper --trials 2" gives --trials 2 wherever --trials was, or adds it.
+std::string made_cheaper(std::string command, const std::string& mark) {
+  command = without_comment(command);
+  const std::vector<std::string> words = words_of(mark.substr(std::string("cheaper").size()));
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    std::string name = words[i];
+    std::string value;
+    const auto equals = name.find('=');
+    if (equals != std::string::npos) {
+      value = name.substr(equals);
+      name = name.substr(0, equals);
+    } else if (i + 1 < words.size() && words[i + 1].rfind("--", 0) != 0) {
+      value = " " + words[++i];
+    }
+    const std::regex given("(\\s)" + name + "(=[^\\s]*|\\s+[^-\\s][^\\s]*)?");
+    if (std::regex_search(command, given)) {
+      command = std::regex_replace(command, given, "$1" + name + value,
+                                   std::regex_constants::format_first_only);
+    } else {
+      command += " " + name + value;
+    }
+  }
+  return command;
+}
+
+class CliExamples : public ::testing::Test {
+ protected:
+  void SetUp() override { mentions_ = mentions_in(read_every_page(kSource)); }
+
+  // `program [subcommand] --help`, once each.
+  const testing_support::ProcessResult& help(const Mention& mention) {
+    const std::string key = mention.program + " " + mention.subcommand;
+    auto known = help_.find(key);
+    if (known == help_.end()) {
+      std::vector<std::string> argv{testing_support::built_executable(mention.program)};
+      if (!mention.subcommand.empty()) argv.push_back(mention.subcommand);
+      argv.push_back("--help");
+      known = help_.emplace(key, testing_support::run_process(argv)).first;
+    }
+    return known->second;
+  }
+
+  std::vector<Mention> mentions_;
+  std::map<std::string, testing_support::ProcessResult> help_;
+};
+
+TEST_F(CliExamples, EveryOptionShownIsOneTheProgramTakes) {
+  int checked = 0;
+  for (const Mention& mention : mentions_) {
+    if (mention.runnable && mention.mark != "arguments only") continue;  // run below
+    const testing_support::ProcessResult& listed = help(mention);
+    const std::string text = listed.standard_output + listed.standard_error;
+    ASSERT_EQ(listed.exit_status, 0)
+        << mention.where << ": " << mention.program << " " << mention.subcommand
+        << " --help failed (is \"" << mention.subcommand << "\" a subcommand?):\n"
+        << text;
+    // An unknown subcommand's --help is the program's own: its usage line
+    // names the subcommand only where there is one.
+    EXPECT_TRUE(mention.subcommand.empty() || text.find(mention.program + " " + mention.subcommand +
+                                                        " [OPTIONS]") != std::string::npos)
+        << mention.where << ": `" << mention.text << "`: " << mention.program
+        << " has no subcommand " << mention.subcommand;
+    for (const std::string& option : options_of(mention.text)) {
+      ++checked;
+      EXPECT_TRUE(lists_option(text, option))
+          << mention.where << ": `" << mention.text << "`: " << mention.program << " "
+          << mention.subcommand << " has no option " << option;
+    }
+  }
+  EXPECT_GT(checked, 0);
+}
+
+TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
+  const fs::path folder =
+      fs::temp_directory_path() / ("firetrack-doc-cli-" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  fs::create_directories(folder / "build" / "release");
+  fs::create_directory_symlink(kSource / "config", folder / "config");
+  fs::create_directory_symlink(kSource / "scenarios", folder / "scenarios");
+  const fs::path bin = fs::path(FIRETRACK_BINARY_DIR) / "bin";
+  fs::create_directory_symlink(bin, folder / "build" / "release" / "bin");
+  const char* path = std::getenv("PATH");
+  const std::string search_path = "PATH=" + bin.string() + ":" + (path ? path : "/usr/bin:/bin");
+  int run = 0;
+  for (const Mention& mention : mentions_) {
+    if (!mention.runnable || mention.mark == "arguments only") continue;
+    if (!mention.mark.empty() && mention.mark.rfind("cheaper ", 0) != 0) {
+      ADD_FAILURE() << mention.where << ": unknown mark \"" << mention.mark
+                    << "\" (docs/doc-examples.md lists the marks)";
+      continue;
+    }
+    std::string command =
+        mention.mark.empty() ? mention.text : made_cheaper(mention.text, mention.mark);
+    for (const auto& [installed, source] : kInstalledPaths) {
+      for (auto at = command.find(installed); at != std::string::npos;
+           at = command.find(installed)) {
+        command.replace(at, installed.size(), source);
+      }
+    }
+    ++run;
+    const testing_support::ProcessResult result = testing_support::run_process(
+        {"/usr/bin/env", "-C", folder.string(), search_path, "timeout", "-k", "5",
+         std::to_string(kTimeLimitS), "/bin/sh", "-c", command});
+    EXPECT_EQ(result.exit_status, 0)
+        << mention.where << ": `" << command << "` exited " << result.exit_status
+        << (result.exit_status == 124 ? " (the time limit)" : "") << ":\n"
+        << result.standard_error << result.standard_output;
+  }
+  fs::remove_all(folder);
+  EXPECT_GT(run, 0);
+}
+
+TEST(CliExampleParts, ACheaperMarkReplacesOrAddsOptions) {
+  EXPECT_EQ(made_cheaper("firetrack-campaign --trials 200 --seed 1", "cheaper --trials 2"),
+            "firetrack-campaign --trials 2 --seed 1");
+  EXPECT_EQ(made_cheaper("firetrack-bench", "cheaper --benchmark_filter=BM_AimSolve"),
+            "firetrack-bench --benchmark_filter=BM_AimSolve");
+  EXPECT_EQ(made_cheaper("firetrack-bench --benchmark_filter=Jet", "cheaper --benchmark_filter=X"),
+            "firetrack-bench --benchmark_filter=X");
+}
+
+TEST(CliExampleParts, OptionsGoBeforeTheComment) {
+  EXPECT_EQ(made_cheaper("firetrack-bench   # medians over 9", "cheaper --benchmark_min_time=0.01"),
+            "firetrack-bench --benchmark_min_time=0.01");
+  EXPECT_EQ(without_comment("firetrack-bench --benchmark_filter='a#b' # x"),
+            "firetrack-bench --benchmark_filter='a#b'");
+}
+
+TEST(CliExampleParts, OptionsAreReadFromSynopsesAndExamples) {
+  EXPECT_THAT(options_of("firetrackd [--config FILE] [--test-shots [--test-shots-directory DIR]]"),
+              ::testing::ElementsAre("--config", "--test-shots", "--test-shots-directory"));
+  EXPECT_THAT(options_of("firetrack-bench --benchmark_filter='Flame|Jet'"),
+              ::testing::ElementsAre("--benchmark_filter"));
+  EXPECT_TRUE(lists_option("  --trials UINT", "--trials"));
+  EXPECT_FALSE(lists_option("  --trials-max UINT", "--trials"));
+}
+
+TEST(CliExampleParts, AProgramIsNamedBareOrByItsBuildPath) {
+  Mention mention;
+  mention.text = "sudo FOO=1 build/release/bin/firetrack-calibrate fit-compensation --shots F";
+  ASSERT_TRUE(read_program(mention));
+  EXPECT_EQ(mention.program, "firetrack-calibrate");
+  EXPECT_EQ(mention.subcommand, "fit-compensation");
+  mention.text = "tools/demo.sh";
+  EXPECT_FALSE(read_program(mention));
+}
+
+}  // namespace
+}  // namespace firetrack::docs_testing
