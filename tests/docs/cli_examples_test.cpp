@@ -1,7 +1,8 @@
 // The command lines the docs show for the project's programs
 // (docs/doc-examples.md): every one in a ```sh or ```console block is run
 // with the build's bin/ from a folder of the test's own, as from a checkout
-// (its config/, scenarios/ and build/release/bin/ are links), with a time
+// (its scenarios/ and build/release/bin/ are links, config/ holds links to
+// the shipped files), with a time
 // limit; every option any mention shows (synopses, inline code, examples
 // marked "arguments only") is one the program's --help lists.
 
@@ -246,7 +247,12 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
       fs::temp_directory_path() / ("firetrack-doc-cli-" + std::to_string(::getpid()));
   fs::remove_all(folder);
   fs::create_directories(folder / "build" / "release");
-  fs::create_directory_symlink(kSource / "config", folder / "config");
+  // config/ a folder of links, not a link: a path relative to a
+  // configuration ("../records") then lands in this folder, not the sources.
+  fs::create_directories(folder / "config");
+  for (const auto& entry : fs::directory_iterator(kSource / "config")) {
+    fs::create_symlink(entry.path(), folder / "config" / entry.path().filename());
+  }
   fs::create_directory_symlink(kSource / "scenarios", folder / "scenarios");
   const fs::path bin = fs::path(FIRETRACK_BINARY_DIR) / "bin";
   fs::create_directory_symlink(bin, folder / "build" / "release" / "bin");
