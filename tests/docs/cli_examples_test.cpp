@@ -85,6 +85,70 @@ bool read_program(Mention& mention) {
   return true;
 }
 
+// The command without its trailing "# comment" (a '#' that starts a word,
+// outside quotes), so that options can be added after it.
+std::string without_comment(const std::string& command) {
+  char quote = 0;
+  for (std::size_t i = 0; i < command.size(); ++i) {
+    const char c = command[i];
+    if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+    } else if (c == '#' && (i == 0 || command[i - 1] == ' ' || command[i - 1] == '\t')) {
+      return trimmed(command.substr(0, i));
+    }
+  }
+  return command;
+}
+
+struct LogicalLine {
+  int line = 0;
+  std::string text;
+};
+
+// A block's commands, continuation lines joined: after a backslash in a
+// shell block, or indented under a synopsis elsewhere; in a console block
+// only the lines after "$ ".
+std::vector<LogicalLine> logical_lines(const CodeBlock& block, bool shell) {
+  std::vector<LogicalLine> lines;
+  std::stringstream text(block.text);
+  int line = block.line;
+  bool continues = false;  // the last line ended in a backslash
+  for (std::string row; std::getline(text, row);) {
+    ++line;
+    if (block.language == "console" && !continues) {
+      if (row.rfind("$ ", 0) != 0) continue;
+      row = row.substr(2);
+    }
+    const bool indented = !row.empty() && (row[0] == ' ' || row[0] == '\t');
+    if (!lines.empty() && (continues || (!shell && indented))) {
+      // Appended in two steps: GCC 12 at -O3 warns falsely (-Wrestrict) on " " + text.
+      lines.back().text += ' ';
+      lines.back().text += trimmed(row);
+    } else {
+      lines.push_back({line, trimmed(row)});
+    }
+    continues = !lines.back().text.empty() && lines.back().text.back() == '\\';
+    if (continues) lines.back().text.pop_back();
+  }
+  return lines;
+}
+
+// The parts of a shell line that a ctest example lists: each command of
+// "a && b; c" whose program is ctest.
+std::vector<std::string> ctest_parts(const std::string& text) {
+  std::vector<std::string> parts;
+  const std::regex separator(R"(\s*(&&|\|\||;)\s*)");
+  for (std::sregex_token_iterator part(text.begin(), text.end(), separator, -1), end; part != end;
+       ++part) {
+    const std::vector<std::string> words = words_of(part->str());
+    const std::size_t at = !words.empty() && words[0] == "sudo" ? 1 : 0;
+    if (at < words.size() && words[at] == "ctest") parts.push_back(trimmed(part->str()));
+  }
+  return parts;
+}
+
 std::vector<Mention> mentions_in(const std::vector<MarkdownPage>& pages) {
   std::vector<Mention> mentions;
   const std::set<std::string> not_commands{"toml", "json", "cpp", "python"};
@@ -92,38 +156,21 @@ std::vector<Mention> mentions_in(const std::vector<MarkdownPage>& pages) {
     for (const CodeBlock& block : page.blocks) {
       if (not_commands.count(block.language)) continue;
       const bool shell = block.language == "sh" || block.language == "console";
-      std::stringstream text(block.text);
-      int line = block.line;
-      Mention* open = nullptr;  // a command whose lines go on
-      bool continues = false;   // the last line ended in a backslash
-      for (std::string row; std::getline(text, row);) {
-        ++line;
-        if (block.language == "console") {
-          if (row.rfind("$ ", 0) != 0 && !continues) {
-            open = nullptr;
-            continue;
-          }
-          if (!continues) row = row.substr(2);
+      for (const LogicalLine& line : logical_lines(block, shell)) {
+        if (line.text.empty() || line.text[0] == '#') continue;
+        Mention mention;
+        mention.where = block.file.string() + ":" + std::to_string(line.line);
+        mention.text = line.text;
+        mention.runnable = shell;
+        mention.mark = block.mark;
+        if (read_program(mention)) mentions.push_back(mention);
+        if (!shell) continue;
+        for (const std::string& part : ctest_parts(without_comment(line.text))) {
+          Mention listing = mention;
+          listing.text = part;
+          listing.program = "ctest";
+          mentions.push_back(listing);
         }
-        const bool indented = !row.empty() && (row[0] == ' ' || row[0] == '\t');
-        if (open && (continues || (!shell && indented))) {
-          // Appended in two steps: GCC 12 at -O3 warns falsely (-Wrestrict) on " " + text.
-          open->text += ' ';
-          open->text += trimmed(row);
-        } else {
-          open = nullptr;
-          Mention mention;
-          mention.where = block.file.string() + ":" + std::to_string(line);
-          mention.text = trimmed(row);
-          mention.runnable = shell;
-          mention.mark = block.mark;
-          if (!mention.text.empty() && mention.text[0] != '#' && read_program(mention)) {
-            mentions.push_back(mention);
-            open = &mentions.back();
-          }
-        }
-        continues = open && !open->text.empty() && open->text.back() == '\\';
-        if (continues) open->text.pop_back();
       }
     }
     for (const InlineCode& code : page.inline_code) {
@@ -131,6 +178,18 @@ std::vector<Mention> mentions_in(const std::vector<MarkdownPage>& pages) {
       mention.where = code.file.string() + ":" + std::to_string(code.line);
       mention.text = code.text;
       if (read_program(mention)) mentions.push_back(mention);
+      // A ctest command on this build (the release preset's folder) is
+      // listed like one in a block; other presets' builds are not this one.
+      const bool this_build = code.text.find("--preset release") != std::string::npos ||
+                              code.text.find("--test-dir build/release") != std::string::npos;
+      if (!this_build) continue;
+      for (const std::string& part : ctest_parts(code.text)) {
+        Mention listing = mention;
+        listing.text = part;
+        listing.program = "ctest";
+        listing.runnable = true;
+        mentions.push_back(listing);
+      }
     }
   }
   return mentions;
@@ -150,23 +209,6 @@ std::vector<std::string> options_of(const std::string& text) {
 bool lists_option(const std::string& help, const std::string& name) {
   const std::regex listed("(^|[^A-Za-z0-9_-])" + name + "([^A-Za-z0-9_-]|$)");
   return std::regex_search(help, listed);
-}
-
-// The command without its trailing "# comment" (a '#' that starts a word,
-// outside quotes), so that options can be added after it.
-std::string without_comment(const std::string& command) {
-  char quote = 0;
-  for (std::size_t i = 0; i < command.size(); ++i) {
-    const char c = command[i];
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '\'' || c == '"') {
-      quote = c;
-    } else if (c == '#' && (i == 0 || command[i - 1] == ' ' || command[i - 1] == '\t')) {
-      return trimmed(command.substr(0, i));
-    }
-  }
-  return command;
 }
 
 // A documented command with a cheaper mark's options in place of its own:
@@ -219,6 +261,7 @@ class CliExamples : public ::testing::Test {
 TEST_F(CliExamples, EveryOptionShownIsOneTheProgramTakes) {
   int checked = 0;
   for (const Mention& mention : mentions_) {
+    if (mention.program == "ctest") continue;                            // listed below
     if (mention.runnable && mention.mark != "arguments only") continue;  // run below
     const testing_support::ProcessResult& listed = help(mention);
     const std::string text = listed.standard_output + listed.standard_error;
@@ -246,7 +289,7 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
   const fs::path folder =
       fs::temp_directory_path() / ("firetrack-doc-cli-" + std::to_string(::getpid()));
   fs::remove_all(folder);
-  fs::create_directories(folder / "build" / "release");
+  fs::create_directories(folder / "build");
   // config/ a folder of links, not a link: a path relative to a
   // configuration ("../records") then lands in this folder, not the sources.
   fs::create_directories(folder / "config");
@@ -254,8 +297,10 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
     fs::create_symlink(entry.path(), folder / "config" / entry.path().filename());
   }
   fs::create_directory_symlink(kSource / "scenarios", folder / "scenarios");
+  fs::create_symlink(kSource / "CMakePresets.json", folder / "CMakePresets.json");
+  // build/release is this build (ctest --preset release lists its tests).
+  fs::create_directory_symlink(FIRETRACK_BINARY_DIR, folder / "build" / "release");
   const fs::path bin = fs::path(FIRETRACK_BINARY_DIR) / "bin";
-  fs::create_directory_symlink(bin, folder / "build" / "release" / "bin");
   const char* path = std::getenv("PATH");
   const std::string search_path = "PATH=" + bin.string() + ":" + (path ? path : "/usr/bin:/bin");
   int run = 0;
@@ -268,6 +313,11 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
     }
     std::string command =
         mention.mark.empty() ? mention.text : made_cheaper(mention.text, mention.mark);
+    // The test runs as whoever runs it.
+    if (command.rfind("sudo ", 0) == 0) command = trimmed(command.substr(5));
+    // A ctest example lists the tests it would run, which must be some.
+    const bool listing = mention.program == "ctest";
+    if (listing) command = without_comment(command) + " -N";
     for (const auto& [installed, source] : kInstalledPaths) {
       for (auto at = command.find(installed); at != std::string::npos;
            at = command.find(installed)) {
@@ -282,6 +332,13 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
         << mention.where << ": `" << command << "` exited " << result.exit_status
         << (result.exit_status == 124 ? " (the time limit)" : "") << ":\n"
         << result.standard_error << result.standard_output;
+    if (!listing) continue;
+    std::smatch total;
+    const bool counted =
+        std::regex_search(result.standard_output, total, std::regex(R"(Total Tests: (\d+))"));
+    EXPECT_TRUE(counted && std::stoi(total[1].str()) > 0)
+        << mention.where << ": `" << command << "` selects no test:\n"
+        << result.standard_output;
   }
   fs::remove_all(folder);
   EXPECT_GT(run, 0);
@@ -310,6 +367,15 @@ TEST(CliExampleParts, OptionsAreReadFromSynopsesAndExamples) {
               ::testing::ElementsAre("--benchmark_filter"));
   EXPECT_TRUE(lists_option("  --trials UINT", "--trials"));
   EXPECT_FALSE(lists_option("  --trials-max UINT", "--trials"));
+}
+
+TEST(CliExampleParts, CtestCommandsAreFoundInsideAShellLine) {
+  EXPECT_THAT(
+      ctest_parts("sudo modprobe gpio-sim && sudo ctest --test-dir build/release -L hardware"),
+      ::testing::ElementsAre("sudo ctest --test-dir build/release -L hardware"));
+  EXPECT_THAT(ctest_parts("cmake --build --preset release; ctest --preset release"),
+              ::testing::ElementsAre("ctest --preset release"));
+  EXPECT_TRUE(ctest_parts("ctestify --x").empty());
 }
 
 TEST(CliExampleParts, AProgramIsNamedBareOrByItsBuildPath) {
