@@ -85,6 +85,29 @@ bool read_program(Mention& mention) {
   return true;
 }
 
+// A test program of this build run by its path ("build/release/bin/NAME
+// --gtest_filter=..."), from the program on and up to a pipe; empty where
+// the line runs none.
+std::string test_program_command(const std::string& text) {
+  const std::vector<std::string> words = words_of(text);
+  std::size_t at = 0;
+  while (at < words.size() && (words[at] == "sudo" ||
+                               (words[at].find('=') != std::string::npos && words[at][0] != '-'))) {
+    ++at;
+  }
+  const std::string prefix = "build/release/bin/";
+  if (at >= words.size() || words[at].rfind(prefix, 0) != 0 ||
+      kPrograms.count(words[at].substr(prefix.size()))) {
+    return {};
+  }
+  std::string command;
+  for (; at < words.size() && words[at] != "|" && words[at][0] != '#'; ++at) {
+    if (!command.empty()) command += ' ';
+    command += words[at];
+  }
+  return command;
+}
+
 // The command without its trailing "# comment" (a '#' that starts a word,
 // outside quotes), so that options can be added after it.
 std::string without_comment(const std::string& command) {
@@ -165,6 +188,12 @@ std::vector<Mention> mentions_in(const std::vector<MarkdownPage>& pages) {
         mention.mark = block.mark;
         if (read_program(mention)) mentions.push_back(mention);
         if (!shell) continue;
+        if (const std::string test = test_program_command(line.text); !test.empty()) {
+          Mention listing = mention;
+          listing.text = test;
+          listing.program = "test program";
+          mentions.push_back(listing);
+        }
         for (const std::string& part : ctest_parts(without_comment(line.text))) {
           Mention listing = mention;
           listing.text = part;
@@ -261,8 +290,8 @@ class CliExamples : public ::testing::Test {
 TEST_F(CliExamples, EveryOptionShownIsOneTheProgramTakes) {
   int checked = 0;
   for (const Mention& mention : mentions_) {
-    if (mention.program == "ctest") continue;                            // listed below
-    if (mention.runnable && mention.mark != "arguments only") continue;  // run below
+    if (mention.program == "ctest" || mention.program == "test program") continue;  // below
+    if (mention.runnable && mention.mark != "arguments only") continue;             // run below
     const testing_support::ProcessResult& listed = help(mention);
     const std::string text = listed.standard_output + listed.standard_error;
     ASSERT_EQ(listed.exit_status, 0)
@@ -318,6 +347,9 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
     // A ctest example lists the tests it would run, which must be some.
     const bool listing = mention.program == "ctest";
     if (listing) command = without_comment(command) + " -N";
+    // A test program's example lists the cases it would run, some.
+    const bool test_program = mention.program == "test program";
+    if (test_program) command += " --gtest_list_tests";
     for (const auto& [installed, source] : kInstalledPaths) {
       for (auto at = command.find(installed); at != std::string::npos;
            at = command.find(installed)) {
@@ -332,6 +364,12 @@ TEST_F(CliExamples, EveryRunnableExampleRunsFromACheckout) {
         << mention.where << ": `" << command << "` exited " << result.exit_status
         << (result.exit_status == 124 ? " (the time limit)" : "") << ":\n"
         << result.standard_error << result.standard_output;
+    if (test_program) {
+      EXPECT_TRUE(std::regex_search(result.standard_output, std::regex("\n  [A-Za-z0-9_/]")))
+          << mention.where << ": `" << command << "` lists no test case:\n"
+          << result.standard_output;
+      continue;
+    }
     if (!listing) continue;
     std::smatch total;
     const bool counted =
@@ -376,6 +414,16 @@ TEST(CliExampleParts, CtestCommandsAreFoundInsideAShellLine) {
   EXPECT_THAT(ctest_parts("cmake --build --preset release; ctest --preset release"),
               ::testing::ElementsAre("ctest --preset release"));
   EXPECT_TRUE(ctest_parts("ctestify --x").empty());
+}
+
+TEST(CliExampleParts, ATestProgramIsRunUpToItsPipe) {
+  EXPECT_EQ(test_program_command("build/release/bin/hil_fault_matrix_test --gtest_filter='F.*' | "
+                                 "grep '^fault-matrix:'"),
+            "build/release/bin/hil_fault_matrix_test --gtest_filter='F.*'");
+  EXPECT_EQ(test_program_command("DEVICE=/dev/x build/release/bin/drivers_v4l2_hardware_tests"),
+            "build/release/bin/drivers_v4l2_hardware_tests");
+  EXPECT_EQ(test_program_command("build/release/bin/firetrack-bench"), "");
+  EXPECT_EQ(test_program_command("tools/fuzz.sh all 600"), "");
 }
 
 TEST(CliExampleParts, AProgramIsNamedBareOrByItsBuildPath) {
