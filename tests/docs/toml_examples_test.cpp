@@ -221,10 +221,14 @@ TEST_F(TomlExamples, EachPassesTheCheckItsMarkNames) {
             paste_table(scenario, example);
           }
           ++scenarios;
+          // The reader's lines are the checked text's, printed with it.
+          const std::string checked = toml_text(scenario);
           try {
-            sim::parse_scenario(toml_text(scenario), block.where());
+            sim::parse_scenario(checked, "the scenario checked");
           } catch (const config::ConfigError& error) {
-            ADD_FAILURE() << block.where() << ": the scenario does not load:\n" << error.what();
+            ADD_FAILURE() << block.where() << ": the scenario does not load:\n"
+                          << error.what() << "the scenario checked:\n"
+                          << checked;
           }
           break;
         }
