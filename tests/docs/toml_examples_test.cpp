@@ -227,7 +227,7 @@ TEST_F(TomlExamples, EachPassesTheCheckItsMarkNames) {
             sim::parse_scenario(checked, "the scenario checked");
           } catch (const config::ConfigError& error) {
             ADD_FAILURE() << block.where() << ": the scenario does not load:\n"
-                          << error.what() << "the scenario checked:\n"
+                          << error.what() << "\nthe scenario checked:\n"
                           << checked;
           }
           break;
