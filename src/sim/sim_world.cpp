@@ -348,6 +348,12 @@ void SimWorld::step_devices(double t_s, double dt_s) {
   } else if (!safe_since_s_) {
     safe_since_s_ = t_s;
   }
+  const JointSpeeds speeds = true_joint_speeds();
+  if (std::abs(speeds.theta1_dps) >= kStillDps || std::abs(speeds.theta2_dps) >= kStillDps) {
+    axes_still_since_s_.reset();
+  } else if (!axes_still_since_s_) {
+    axes_still_since_s_ = t_s;
+  }
 
   jet_history_.push_back({t_s, true_joints(), water_.flowing});
   while (jet_history_.size() > 2 && jet_history_.front().t_s < t_s - kJetHistoryS) {

@@ -126,6 +126,14 @@ class SimWorld {
   // Since when the world has been in the safe state, to the device step
   // (2 ms): the outputs take effect at the step after they are written.
   std::optional<double> safe_since_s() const { return safe_since_s_; }
+  // A joint slower than this, deg/s, stands still. A halt commanded is not
+  // a nozzle at rest: a drive brakes at its acceleration limit (half a
+  // second from 30 deg/s at 60 deg/s^2) and its position loop settles after.
+  static constexpr double kStillDps = 0.05;
+  // Both joints' true speeds below kStillDps now, and since when they have
+  // been, to the device step (with safe_since_s(): safe and still).
+  bool axes_still() const { return axes_still_since_s_.has_value(); }
+  std::optional<double> axes_still_since_s() const { return axes_still_since_s_; }
   // The true camera, through which the hil tests and the harness score
   // pixels: the world's own pose and OpenCV's lens, not the controller's
   // localiser.
@@ -218,6 +226,7 @@ class SimWorld {
   std::vector<bool> fault_started_;
   bool filter_was_requested_ = false;
   std::optional<double> safe_since_s_;
+  std::optional<double> axes_still_since_s_;
   cv::Mat frame_;
 };
 
