@@ -116,6 +116,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   }
   std::vector<double> cycle_ms;
   std::vector<std::optional<double>> safe_at(0);
+  std::vector<bool> flowing_at(0);
+  bool water_flowing_before = world.water().flowing;
   bool reached_any = false;
   double previous_s = world.now_s();
   std::size_t reported_transitions = 0;
@@ -198,7 +200,11 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     }
 
     // Faults: seconds from taking effect to the safe state.
-    while (safe_at.size() < world.faults().size()) safe_at.emplace_back();
+    while (safe_at.size() < world.faults().size()) {
+      safe_at.emplace_back();
+      flowing_at.push_back(water_flowing_before);
+    }
+    water_flowing_before = water.flowing;
     for (std::size_t i = 0; i < world.faults().size(); ++i) {
       const auto safe_since = world.safe_since_s();
       if (!safe_at[i] && now_s >= world.faults()[i].at_s && safe_since) {
@@ -308,8 +314,19 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     }
   }
   for (std::size_t i = 0; i < world.faults().size(); ++i) {
-    report.faults.push_back({std::string(sim::name(world.faults()[i].kind)),
-                             world.faults()[i].at_s - alarm_s, safe_at[i]});
+    FaultReport fault;
+    fault.kind = std::string(sim::name(world.faults()[i].kind));
+    fault.at_s = world.faults()[i].at_s - alarm_s;
+    fault.safe_s = safe_at[i];
+    const double at_s = world.faults()[i].at_s;
+    if (const auto safe_since = world.safe_since_s()) {
+      fault.safe_to_end_s = std::max(*safe_since - at_s, 0.0);
+      if (const auto still_since = world.axes_still_since_s()) {
+        fault.still_to_end_s = std::max(std::max(*safe_since, *still_since) - at_s, 0.0);
+      }
+    }
+    fault.water_flowing = i < flowing_at.size() && flowing_at[i];
+    report.faults.push_back(std::move(fault));
   }
 
   const bool any_inside = std::any_of(report.fires.begin(), report.fires.end(),
@@ -386,8 +403,12 @@ nlohmann::json to_json(const IncidentReport& report) {
   out["off_target_water_s"] = report.off_target_water_s;
   out["faults"] = nlohmann::json::array();
   for (const FaultReport& fault : report.faults) {
-    out["faults"].push_back(
-        {{"kind", fault.kind}, {"at_s", fault.at_s}, {"safe_s", optional_number(fault.safe_s)}});
+    out["faults"].push_back({{"kind", fault.kind},
+                             {"at_s", fault.at_s},
+                             {"safe_s", optional_number(fault.safe_s)},
+                             {"safe_to_end_s", optional_number(fault.safe_to_end_s)},
+                             {"still_to_end_s", optional_number(fault.still_to_end_s)},
+                             {"water_flowing", fault.water_flowing}});
   }
   out["transitions"] = nlohmann::json::array();
   for (const TransitionReport& transition : report.transitions) {

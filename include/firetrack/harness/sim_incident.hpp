@@ -40,7 +40,15 @@ struct FireReport {
 struct FaultReport {
   std::string kind;
   double at_s = 0.0;
-  std::optional<double> safe_s;  // from the injection to the safe state
+  std::optional<double> safe_s;  // from the injection to the safe state, first reached
+  // From the injection to the start of the safe state that lasted to the
+  // end of the run (none where the run ended outside it): equal to safe_s
+  // where the world never left it; and to that safe state with both joints
+  // standing still (true speed below sim::SimWorld::kStillDps).
+  std::optional<double> safe_to_end_s;
+  std::optional<double> still_to_end_s;
+  // The world's water left the nozzle in the cycle before it took effect.
+  bool water_flowing = false;
 };
 
 struct TransitionReport {
