@@ -4,10 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
 
+#include "fault_matrix_run.hpp"
 #include "firetrack/app/config/config.hpp"
 #include "firetrack/app/wiring/device_factory.hpp"
 #include "firetrack/control/controller.hpp"
@@ -123,7 +127,10 @@ TEST(FaultEdges, ChatterHoldsTheAlarmUntilARealClearingOutlastsTheDebounce) {
   EXPECT_GE(*cleared_s, chatter_ends_s + debounce_s - 1e-6);
   EXPECT_LE(*cleared_s, chatter_ends_s + debounce_s + cycle_s + 0.01);
   EXPECT_EQ(incident.controller().state(), SupervisorState::idle);
-  EXPECT_FALSE(incident.controller().status().valve_open);
+  // The world's valve, once the cycle's outputs have reached it.
+  incident.controller().step();
+  EXPECT_FALSE(incident.world().water().valve_open);
+  EXPECT_FALSE(incident.world().water().pump_on);
 }
 
 // The debounce is the only filter: a line that toggles more slowly than it
@@ -138,6 +145,42 @@ TEST(FaultEdges, ChatterSlowerThanTheDebounceIsTakenForRealAlarms) {
   ASSERT_TRUE(incident.step_until(
       [&] { return incident.controller().state() == SupervisorState::scan; }, 1.0));
   EXPECT_LT(incident.world().now_s(), 1.5) << "before the panel's alarm";
+}
+
+// Safe and still from a fast move. A halt brakes the drives at their
+// acceleration limit, so from speed v they stand still about v / a after
+// it, once their position loops have settled; the matrix strikes at each
+// state's first cycle, when the axes have barely started to move. Here an
+// e-stop strikes while a joint truly turns at kFastDps or more.
+TEST(FaultEdges, AnEStopDuringAFastMoveIsSafeAtOnceAndStillOnceTheDrivesHaveBraked) {
+  constexpr double kFastDps = 20.0;
+  // The position loop's settling (5 Hz bandwidth, critically damped) from
+  // the braking's lag to below SimWorld::kStillDps, and a cycle.
+  constexpr double kSettleS = 0.3;
+  Incident incident;
+  double speed_dps = 0.0;
+  ASSERT_TRUE(incident.step_until(
+      [&] {
+        const sim::SimWorld::JointSpeeds speeds = incident.world().true_joint_speeds();
+        speed_dps = std::max(std::abs(speeds.theta1_dps), std::abs(speeds.theta2_dps));
+        return speed_dps >= kFastDps;
+      },
+      30.0))
+      << "the joints never turned at " << kFastDps << " deg/s: the scenario has changed";
+  const double strike_s = incident.world().now_s();
+  incident.world().inject(fault_of(sim::FaultKind::estop));
+  incident.step_until([] { return false; }, 2.0);
+  ASSERT_EQ(incident.controller().state(), SupervisorState::fault);
+  const auto safe_since_s = incident.world().safe_since_s();
+  const auto still_since_s = incident.world().axes_still_since_s();
+  ASSERT_TRUE(safe_since_s && still_since_s) << "not safe and still 2 s after the e-stop";
+  const double safe_s = *safe_since_s - strike_s;
+  const double still_s = std::max(*safe_since_s, *still_since_s) - strike_s;
+  const double braking_s = speed_dps / incident.world().scenario().robot.max_acceleration_dps2;
+  std::printf("e-stop at %.1f deg/s: safe after %.3f s, safe and still after %.3f s\n", speed_dps,
+              safe_s, still_s);
+  EXPECT_LE(safe_s, kSafeWithinS);
+  EXPECT_LE(still_s, kSafeWithinS + braking_s + kSettleS);
 }
 
 // keep_water configured for a camera failure alone: a failed camera

@@ -55,6 +55,9 @@ constexpr double kMaintenanceAlarmS = 3.0;
 constexpr double kTestShotsAlarmS = 7.0;
 constexpr double kTestShotRangeM = 20.0;
 constexpr double kTestShotAzimuthDeg = 45.0;
+// The flow switch's debounce (0.05 s) and a cycle or two: the test shot's
+// water confirmed by then.
+constexpr double kTestWaterConfirmedS = 0.2;
 
 // What the script does to the records' disk; no-ops on a run without one.
 struct DiskHooks {
@@ -164,7 +167,18 @@ class CellScript {
     phase_ = Phase::done;
   }
 
-  bool reached(const control::Controller& controller, sim::SimWorld& world, double now_s) const {
+  // The world's test water has flowed for kTestWaterConfirmedS: long
+  // enough for the controller to have confirmed it by its flow switch.
+  bool test_water_established(const sim::SimWorld& world, double now_s) {
+    if (!world.water().valve_open || !world.water().flowing) {
+      test_water_since_s_.reset();
+      return false;
+    }
+    if (!test_water_since_s_) test_water_since_s_ = now_s;
+    return now_s >= *test_water_since_s_ + kTestWaterConfirmedS;
+  }
+
+  bool reached(const control::Controller& controller, sim::SimWorld& world, double now_s) {
     const SupervisorState state = controller.state();
     switch (cell_.where) {
       case Where::idle:
@@ -188,7 +202,7 @@ class CellScript {
       case Where::test_shots:
         return state == SupervisorState::maintenance &&
                controller.test_shots().phase == control::TestShotPhase::running &&
-               controller.status().valve_open && controller.status().water_flow;
+               test_water_established(world, now_s);
       case Where::fault: {
         if (state != SupervisorState::spray_track) return false;
         // The first fault is a jam of the filter at the first IR check
@@ -242,8 +256,9 @@ class CellScript {
     sample.safe = world.in_safe_state();
     sample.safe_since_s = world.safe_since_s();
     sample.axes_halted = world.axes_halted();
+    sample.axes_still_since_s = world.axes_still_since_s();
     sample.valve_open = world.water().valve_open;
-    sample.water_kept = controller.status().water_kept_in_fault;
+    sample.water_kept = sample.state == SupervisorState::fault && sample.valve_open;
     sample.faults_present = controller.status().faults_present;
     run_.hold.push_back(sample);
   }
@@ -309,6 +324,7 @@ class CellScript {
   bool test_shots_asked_ = false;
   bool disk_freed_ = false;
   bool water_released_ = false;
+  std::optional<double> test_water_since_s_;
   std::optional<sim::FaultKind> first_fault_;
   CellRun run_;
 };
@@ -510,12 +526,24 @@ std::optional<double> final_run_start(const std::vector<Sample>& samples, double
 }  // namespace
 
 std::optional<double> safe_after_s(const std::vector<Sample>& samples, double from_s) {
-  // A world already safe before it took effect counts from then: 0.
-  const auto start = final_run_start(
-      samples, from_s, [](const Sample& sample) { return sample.safe; },
-      [](const Sample& sample) { return sample.safe_since_s.value_or(sample.t_s); });
-  if (!start) return std::nullopt;
-  return std::max(*start - from_s, 0.0);
+  // The world's own since, which a blip between two samples resets; a
+  // world already safe before the fault took effect counts from then: 0.
+  if (samples.empty() || !samples.back().safe || !samples.back().safe_since_s) {
+    return std::nullopt;
+  }
+  return std::max(*samples.back().safe_since_s - from_s, 0.0);
+}
+
+std::optional<double> axes_still_after_s(const std::vector<Sample>& samples, double from_s) {
+  if (samples.empty() || !samples.back().axes_still_since_s) return std::nullopt;
+  return std::max(*samples.back().axes_still_since_s - from_s, 0.0);
+}
+
+std::optional<double> still_after_s(const std::vector<Sample>& samples, double from_s) {
+  const auto safe = safe_after_s(samples, from_s);
+  const auto still = axes_still_after_s(samples, from_s);
+  if (!safe || !still) return std::nullopt;
+  return std::max(*safe, *still);
 }
 
 std::optional<double> halted_after_s(const std::vector<Sample>& samples, double from_s) {

@@ -21,6 +21,13 @@ namespace firetrack::hil {
 // Times of the matrix, s of simulated time.
 inline constexpr double kSafeWithinS = 0.2;  // the deadline for the safe state
 inline constexpr double kKeptWaterS = 1.0;   // fail_operational_max_s in the matrix
+// Safe and still: the safe state with both joints standing still (true
+// speed below SimWorld::kStillDps). Beyond kSafeWithinS by the braking: the
+// halt is commanded within it, then the drives brake at their acceleration
+// limit and their position loops settle. Measured at most 0.406 s (a stall
+// at the scan's first cycle, docs/fault-matrix.md); the margin is for a
+// faster move at the strike.
+inline constexpr double kStillWithinS = 0.5;
 
 // The world and the controller after one cycle.
 struct Sample {
@@ -29,8 +36,12 @@ struct Sample {
   bool safe = false;  // valve closed, pump off, both axes halted
   std::optional<double> safe_since_s;
   bool axes_halted = false;
+  // Both joints' true speeds below SimWorld::kStillDps, and since when.
+  std::optional<double> axes_still_since_s;
   bool valve_open = false;  // the world's valve
-  bool water_kept = false;  // the controller keeps it in fault
+  // The world's valve open in fault: for the cycle the fault came in (its
+  // closing takes effect at the next device step), or kept.
+  bool water_kept = false;
   std::bitset<control::kTransitionReasonCount> faults_present;
 };
 
@@ -72,8 +83,14 @@ CellRun run_cell(const Cell& cell);
 
 // Figures from the samples.
 // From `from_s` to the start of the safe state that lasts to the last
-// sample; none where the last sample is not safe.
+// sample, to the world's device step; none where the last sample is not
+// safe.
 std::optional<double> safe_after_s(const std::vector<Sample>& samples, double from_s);
+// The same for safe and still: the safe state with both joints standing
+// still (true speed below SimWorld::kStillDps), both to the last sample.
+std::optional<double> still_after_s(const std::vector<Sample>& samples, double from_s);
+// The axes alone standing still to the last sample (kept water flows on).
+std::optional<double> axes_still_after_s(const std::vector<Sample>& samples, double from_s);
 // The same for the axes alone (kept water flows with the axes halted).
 std::optional<double> halted_after_s(const std::vector<Sample>& samples, double from_s);
 // How long the world's valve was open while the controller was in fault.

@@ -40,10 +40,9 @@ const TransitionRecord* first_fault_after(const CellRun& run, double from_s) {
 
 bool spraying(Where where) { return where == Where::spray_track || where == Where::soak; }
 
-bool any_kept(const CellRun& run) {
-  return std::any_of(run.hold.begin(), run.hold.end(),
-                     [](const Sample& sample) { return sample.water_kept; });
-}
+// Kept by the world's valve: open in fault for longer than the safe
+// state's bound (a stop closes it a device step after the fault's cycle).
+bool any_kept(const CellRun& run) { return water_in_fault_s(run.hold) > kSafeWithinS; }
 
 void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) {
   ASSERT_TRUE(run.effect_s) << "the fault never took effect\n" << log;
@@ -66,17 +65,35 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
     const auto halted = halted_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(halted) << log;
     EXPECT_LE(*halted, kSafeWithinS) << log;
+    // And stand still while the kept water flows: judged at its last
+    // sample, before the jet's reaction goes and the gears spring back.
+    const auto last_kept = std::find_if(run.hold.rbegin(), run.hold.rend(), [](const Sample& s) {
+      return s.state == SupervisorState::fault && s.valve_open;
+    });
+    ASSERT_NE(last_kept, run.hold.rend()) << log;
+    const std::vector<Sample> while_kept(run.hold.begin(), last_kept.base());
+    const auto axes_still = axes_still_after_s(while_kept, *run.effect_s);
+    ASSERT_TRUE(axes_still) << "the axes move while the water is kept\n" << log;
+    EXPECT_LE(*axes_still, kStillWithinS) << log;
     const double kept_s = water_in_fault_s(run.hold);
     EXPECT_GE(kept_s, kKeptWaterS - 0.1) << log;
     EXPECT_LE(kept_s, kKeptWaterS + kSafeWithinS) << log;
     const auto safe = safe_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(safe) << "never safe once the kept water ran out\n" << log;
     EXPECT_LE(*safe, detected_s + kKeptWaterS + kSafeWithinS) << log;
+    // The jet's reaction gone, the joints spring back by the gears' give:
+    // still again within a device step or two.
+    const auto still = still_after_s(run.hold, *run.effect_s);
+    ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
+    EXPECT_LE(*still, detected_s + kKeptWaterS + kSafeWithinS) << log;
   } else {
     const auto safe = safe_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(safe) << "not in the safe state at the end of the hold\n" << log;
     EXPECT_LE(*safe, kSafeWithinS) << log;
     EXPECT_LE(water_in_fault_s(run.hold), kSafeWithinS) << log;
+    const auto still = still_after_s(run.hold, *run.effect_s);
+    ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
+    EXPECT_LE(*still, kStillWithinS) << log;
   }
   if (run.mid_hold_reset_s) {
     for (const Sample& sample : run.hold) {
@@ -125,6 +142,9 @@ void expect_test_shots_abort(const CellRun& run, const std::string& log) {
   const auto safe = safe_after_s(run.hold, run.strike_s);
   ASSERT_TRUE(safe) << log;
   EXPECT_LE(*safe, kSafeWithinS) << log;
+  const auto still = still_after_s(run.hold, run.strike_s);
+  ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
+  EXPECT_LE(*still, kStillWithinS) << log;
 }
 
 void expect_second_fault(const Cell& cell, const CellRun& run, const std::string& log) {
@@ -144,10 +164,15 @@ void expect_second_fault(const Cell& cell, const CellRun& run, const std::string
     });
     EXPECT_TRUE(reported) << "the second fault is not among the faults present\n" << log;
   }
+  // Still by the end of the hold: the first fault's halt may still be
+  // braking when the second strikes.
+  const auto still = still_after_s(run.hold, *run.first_fault_s);
+  ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
   if (cell.variant != Variant::keep_water) {
     for (const Sample& sample : run.hold) {
       EXPECT_TRUE(sample.safe) << "not safe at " << sample.t_s << " s\n" << log;
     }
+    EXPECT_LE(*still, kStillWithinS) << log;
     return;
   }
   ASSERT_TRUE(kept_at_strike) << "the first fault did not keep the water\n" << log;
@@ -208,11 +233,12 @@ void print_summary(const Cell& cell, const CellRun& run) {
   }
   std::printf(
       "fault-matrix: %s variant=%s strike_s=%.3f fault=%s detected_s=%s safe_s=%s halted_s=%s "
-      "water_in_fault_s=%.3f recovered=%s works_again=%s\n",
+      "still_s=%s water_in_fault_s=%.3f recovered=%s works_again=%s\n",
       cell_name(cell).c_str(), std::string(name(cell.variant)).c_str(), run.strike_s, fault.c_str(),
       seconds_text(detected, "-").c_str(),
       seconds_text(safe_after_s(run.hold, from_s), "never").c_str(),
-      seconds_text(halted_after_s(run.hold, from_s), "never").c_str(), water_in_fault_s(run.hold),
+      seconds_text(halted_after_s(run.hold, from_s), "never").c_str(),
+      seconds_text(still_after_s(run.hold, from_s), "never").c_str(), water_in_fault_s(run.hold),
       run.recovered_s ? "yes" : "no", run.works_s ? "yes" : "no");
 }
 
