@@ -147,9 +147,10 @@ void Controller::step() {
           .count();
 }
 
-void Controller::shut_down() {
+std::string Controller::shut_down() {
   shut_down_ = true;
   mission_.enter_safe_state();
+  return mission_.failed_outputs;
 }
 
 void Controller::read_inputs(hal::Timestamp now) {

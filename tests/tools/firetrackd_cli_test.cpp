@@ -115,7 +115,18 @@ TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
   ASSERT_TRUE(status) << "still running 5 s after SIGTERM";
   EXPECT_EQ(*status, 0) << daemon.standard_error();
   EXPECT_LE(took, 1s);
-  EXPECT_THAT(daemon.standard_error(), HasSubstr("stopping: valve closed, axes halted"));
+  // What the hardware layer took: both writes and both drives answering.
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("stopping: valve closed and pump off (written)"));
+  EXPECT_THAT(daemon.standard_error(), HasSubstr("halt sent: azimuth at "));
+  EXPECT_THAT(daemon.standard_error(), HasSubstr(", elevation at "));
+  // And what the simulated world did: its water flowed when the signal
+  // came, and after the stop its valve is closed, its pump off, its joints
+  // still.
+  EXPECT_THAT(
+      daemon.standard_error(),
+      ::testing::ContainsRegex("simulated world: water flowing at the stop; [0-9.]+ s after "
+                               "it: valve closed \\(its stroke [0-9]+% open\\), pump off, "
+                               "joints still"));
   // The incident was closed as interrupted, its summary written.
   std::ifstream summary(std::filesystem::directory_iterator(records)->path() / "summary.json");
   EXPECT_EQ(nlohmann::json::parse(summary).at("outcome"), "interrupted");

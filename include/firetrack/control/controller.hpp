@@ -40,8 +40,9 @@ class Controller {
   // In maintenance only (elsewhere ignored): forget the learned aim map.
   void request_aim_map_reset() { mission_.requests.aim_map_reset = true; }
   // The daemon is stopping: valve closed, pump off, axes halted, now; the
-  // cycles after this keep them so.
-  void shut_down();
+  // cycles after this keep them so. Returns the outputs whose write failed
+  // ("valve (why)"; empty where every write was taken).
+  std::string shut_down();
 
   SupervisorState state() const { return mission_.status.state; }
   const ControllerStatus& status() const { return mission_.status; }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <string>
 #include <thread>
 
 #include "firetrack/app/daemon/systemd_notifier.hpp"
@@ -30,6 +31,45 @@ constexpr std::size_t kCycleWindow = 1500;
 // 25 fps, and room for a faster camera.
 constexpr double kSimulatedHourS = 3600.0;
 constexpr std::size_t kSimulatedHourWindow = 4 * 90000;
+
+// After the stop, the simulated world is run on (on its own clock; nothing
+// more is commanded) until safe and still, for at most this long, s: the
+// outputs take effect at its next device step and the drives brake.
+constexpr double kWorldAfterStopS = 2.0;
+constexpr double kWorldAfterStopStepS = 0.002;
+
+// What a drive answered to the halt, as its status reports it.
+std::string drive_after_halt(const char* joint, const hal::AxisStatus& status) {
+  switch (status.fault) {
+    case hal::AxisFault::communication_lost:
+      return fmt::format("{} not answering (it quick-stops on its own)", joint);
+    case hal::AxisFault::none:
+      return fmt::format("{} at {:.1f} deg/s", joint, status.velocity_dps);
+    default:
+      return fmt::format("{} in fault ({})", joint, status.fault_detail);
+  }
+}
+
+// The simulated world's own truth after the stop, for the journal and the
+// process tests: what the valve, pump and joints really did.
+void report_world_after_stop(sim::SimWorld& world) {
+  const double stopped_s = world.now_s();
+  const bool flowing_at_stop = world.water().flowing;
+  while (world.now_s() < stopped_s + kWorldAfterStopS &&
+         !(world.safe_since_s() && world.axes_still())) {
+    world.advance_to(world.now_s() + kWorldAfterStopStepS);
+  }
+  const sim::WaterTruth& water = world.water();
+  const sim::SimWorld::JointSpeeds speeds = world.true_joint_speeds();
+  const bool safe = !water.valve_open && !water.pump_on && world.axes_still();
+  spdlog::log(safe ? spdlog::level::info : spdlog::level::err,
+              "simulated world: water {} at the stop; {:.3f} s after it: valve {} (its stroke "
+              "{:.0f}% open), pump {}, joints {} ({:.3f} and {:.3f} deg/s)",
+              flowing_at_stop ? "flowing" : "not flowing", world.now_s() - stopped_s,
+              water.valve_open ? "OPEN" : "closed", 100.0 * water.valve_opening,
+              water.pump_on ? "ON" : "off", world.axes_still() ? "still" : "MOVING",
+              speeds.theta1_dps, speeds.theta2_dps);
+}
 
 double budget_us(const FiretrackConfig& config) {
   const double budget_ms = config.daemon.cycle_budget_ms > 0.0
@@ -180,13 +220,21 @@ int Daemon::run(DaemonSignals& signals) {
     pace_simulation();
   }
 
-  controller_.shut_down();
+  // The stop line says what the hardware layer took: the outputs' writes
+  // and the drives' answers, not what the controller meant to do.
+  const std::string unwritten = controller_.shut_down();
   notifier.stopping();
   const CycleSummary summary = cycle_stats_.summary();
-  spdlog::info(
-      "stopping: valve closed, axes halted; {} cycles, p50 {:.0f} us, p99 {:.0f} us, max "
+  const hal::Devices& hardware = devices_.devices();
+  spdlog::log(
+      unwritten.empty() ? spdlog::level::info : spdlog::level::err,
+      "stopping: {}; halt sent: {}, {}; {} cycles, p50 {:.0f} us, p99 {:.0f} us, max "
       "{:.0f} us, {} overruns",
-      summary.cycles, summary.p50_us, summary.p99_us, summary.max_us, summary.overruns);
+      unwritten.empty() ? "valve closed and pump off (written)" : "could not write: " + unwritten,
+      drive_after_halt("azimuth", hardware.azimuth.status()),
+      drive_after_halt("elevation", hardware.elevation.status()), summary.cycles, summary.p50_us,
+      summary.p99_us, summary.max_us, summary.overruns);
+  if (sim::SimWorld* world = devices_.world()) report_world_after_stop(*world);
   const auto deadline = std::chrono::steady_clock::now() + kStopDeadline;
   for (CycleObserver* observer : observers_) observer->stopping(controller_, deadline);
   return 0;
