@@ -69,3 +69,16 @@ firetrack_add_test(hil_subset_test SOURCES hil_subset_test.cpp fault_matrix_cell
                    LIBRARIES firetrack_harness firetrack_test_support
                              nlohmann_json::nlohmann_json)
 target_compile_definitions(hil_subset_test PRIVATE FIRETRACK_CTEST_COMMAND="${CMAKE_CTEST_COMMAND}")
+
+# The hil tests judge the actuators by the world, never by ControllerStatus
+# (judged_by_the_world.cmake): a scan of this folder's sources, and the
+# scan's own test on a file of known reads, which it must find all of and
+# nothing else.
+add_test(NAME hil.judged_by_the_world
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/judged_by_the_world.cmake)
+add_test(NAME hil.judged_by_the_world_finds_beliefs
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/judged_by_the_world_fixture
+                 -DEXPECT_HITS=6 -P ${CMAKE_CURRENT_SOURCE_DIR}/judged_by_the_world.cmake)
+set_tests_properties(hil.judged_by_the_world hil.judged_by_the_world_finds_beliefs
+                     PROPERTIES LABELS unit)

@@ -75,6 +75,14 @@ bool running(const control::Controller& controller) {
   return controller.test_shots().phase == control::TestShotPhase::running;
 }
 
+// The world's valve: its line as the controller last wrote it, taken at the
+// world's next device step, so a cycle after the write.
+bool valve_open(hil::SimBench& bench) { return bench.world().water().valve_open; }
+
+// One more cycle, so that the outputs the last one wrote have reached the
+// world.
+void let_outputs_act(hil::SimBench& bench) { bench.controller().step(); }
+
 // Every shot's settled landing point is where the simulated water truly
 // landed, and the aim map has learned from each.
 TEST(HilTestShots, RecordEveryShotsSettledLandingPoint) {
@@ -116,12 +124,14 @@ TEST(HilTestShots, RecordEveryShotsSettledLandingPoint) {
   // out with (for 40 m at 0.8 MPa): the shot measures where it really lands.
   EXPECT_GT(std::abs(run.shots.back().landing_m->norm() - 40.0), 0.5);
   EXPECT_FALSE(controller.aim_map().empty());
-  EXPECT_FALSE(controller.status().valve_open);
-  EXPECT_FALSE(bench.world().water().valve_open);
+  let_outputs_act(bench);
+  EXPECT_FALSE(valve_open(bench));
+  EXPECT_FALSE(bench.world().water().pump_on);
 }
 
 // Each shot keeps the valve open for the configured time, whether its
-// landing settled early or not: a known amount of water per shot.
+// landing settled early or not: a known amount of water per shot, timed by
+// the world's valve.
 TEST(HilTestShots, TheValveStaysOpenForTheConfiguredTimePerShot) {
   for (const double spray_s : {7.5, 14.0}) {
     FiretrackConfig config = test_shot_config({25.0, 35.0});
@@ -132,16 +142,16 @@ TEST(HilTestShots, TheValveStaysOpenForTheConfiguredTimePerShot) {
     std::vector<double> open_s;
     std::optional<double> opened_at_s;
     const double cycle_s = 1.0 / bench.config().control.frame_rate_hz;
-    const bool ended = bench.step_until([&] { return !running(controller); }, 300.0,
-                                        [&] {
-                                          const bool open = controller.status().valve_open;
-                                          if (open && !opened_at_s)
-                                            opened_at_s = bench.world().now_s();
-                                          if (!open && opened_at_s) {
-                                            open_s.push_back(bench.world().now_s() - *opened_at_s);
-                                            opened_at_s.reset();
-                                          }
-                                        });
+    const bool ended =
+        bench.step_until([&] { return !running(controller) && !valve_open(bench); }, 300.0,
+                         [&] {
+                           const bool open = valve_open(bench);
+                           if (open && !opened_at_s) opened_at_s = bench.world().now_s();
+                           if (!open && opened_at_s) {
+                             open_s.push_back(bench.world().now_s() - *opened_at_s);
+                             opened_at_s.reset();
+                           }
+                         });
     ASSERT_TRUE(ended);
     EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::complete);
     ASSERT_EQ(open_s.size(), 2u) << spray_s;
@@ -189,7 +199,7 @@ TEST(HilTestShots, TheFireAlarmAbortsTheSequenceAtOnce) {
   controller.request_test_shots();
   bool water_seen = false;
   ASSERT_TRUE(bench.step_until([&] { return !running(controller); }, 60.0,
-                               [&] { water_seen |= controller.status().valve_open; }));
+                               [&] { water_seen |= valve_open(bench); }));
   ASSERT_TRUE(water_seen) << "the alarm came before the first shot: move it later";
   const control::TestShotRun& run = controller.test_shots();
   EXPECT_EQ(run.phase, control::TestShotPhase::aborted);
@@ -197,14 +207,14 @@ TEST(HilTestShots, TheFireAlarmAbortsTheSequenceAtOnce) {
   const double frame_period_s = 1.0 / bench.config().control.frame_rate_hz;
   EXPECT_GE(bench.world().now_s(), 12.0);
   EXPECT_LE(bench.world().now_s(), 12.0 + 2.0 * frame_period_s);
-  EXPECT_FALSE(controller.status().valve_open);
-  EXPECT_FALSE(controller.status().pump_on);
+  let_outputs_act(bench);
+  EXPECT_FALSE(valve_open(bench));
+  EXPECT_FALSE(bench.world().water().pump_on);
   EXPECT_EQ(controller.state(), control::SupervisorState::maintenance);
 
   // Asked again while the alarm lasts: refused, no water.
   controller.request_test_shots();
-  bench.step_until([] { return false; }, 2.0,
-                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  bench.step_until([] { return false; }, 2.0, [&] { EXPECT_FALSE(valve_open(bench)); });
   EXPECT_EQ(controller.test_shots().run, 2u);
   EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
   EXPECT_EQ(controller.test_shots().abort_reason, "refused: the fire alarm is active");
@@ -215,8 +225,7 @@ TEST(HilTestShots, RefusedWhenNotEnabled) {
   config.control.test_shots.enabled = false;
   Bench bench(config, scenario_text());
   bench.controller().request_test_shots();
-  bench.step_until([] { return false; }, 3.0,
-                   [&] { EXPECT_FALSE(bench.controller().status().valve_open); });
+  bench.step_until([] { return false; }, 3.0, [&] { EXPECT_FALSE(valve_open(bench)); });
   EXPECT_EQ(bench.controller().test_shots().phase, control::TestShotPhase::aborted);
   EXPECT_NE(bench.controller().test_shots().abort_reason.find("not enabled"), std::string::npos);
 }
@@ -229,13 +238,11 @@ TEST(HilTestShots, IgnoredOutsideMaintenance) {
   ASSERT_TRUE(
       bench.step_until([&] { return controller.state() == control::SupervisorState::idle; }, 1.0));
   controller.request_test_shots();
-  bench.step_until([] { return false; }, 3.0,
-                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  bench.step_until([] { return false; }, 3.0, [&] { EXPECT_FALSE(valve_open(bench)); });
   EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::none);
   // And it is not kept for later: maintenance again starts nothing.
   controller.request_maintenance(true);
-  bench.step_until([] { return false; }, 3.0,
-                   [&] { EXPECT_FALSE(controller.status().valve_open); });
+  bench.step_until([] { return false; }, 3.0, [&] { EXPECT_FALSE(valve_open(bench)); });
   EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::none);
 }
 
@@ -243,11 +250,13 @@ TEST(HilTestShots, LeavingMaintenanceAbortsWithTheWaterOff) {
   Bench bench(test_shot_config(), scenario_text());
   control::Controller& controller = bench.controller();
   controller.request_test_shots();
-  ASSERT_TRUE(bench.step_until([&] { return controller.status().valve_open; }, 30.0));
+  ASSERT_TRUE(bench.step_until([&] { return valve_open(bench); }, 30.0));
   controller.request_maintenance(false);
   controller.step();
   EXPECT_EQ(controller.state(), control::SupervisorState::idle);
-  EXPECT_FALSE(controller.status().valve_open);
+  let_outputs_act(bench);
+  EXPECT_FALSE(valve_open(bench));
+  EXPECT_FALSE(bench.world().water().pump_on);
   EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
   EXPECT_EQ(controller.test_shots().abort_reason, "maintenance_ended");
 }
@@ -264,18 +273,24 @@ TEST(HilTestShots, AFaultAbortsAndTestWaterIsNeverKept) {
   bool water_on_before_fault = false;
   ASSERT_TRUE(bench.step_until([&] { return !running(controller); }, 60.0,
                                [&] {
-                                 if (controller.state() != control::SupervisorState::fault) {
-                                   water_on_before_fault = controller.status().valve_open;
+                                 if (bench.world().faults().empty()) {
+                                   water_on_before_fault = bench.world().water().flowing;
                                  }
                                }));
-  // The stall must strike with the test water flowing (else move it).
+  // The stall must strike with the world's test water flowing (else move it).
   ASSERT_TRUE(water_on_before_fault);
   EXPECT_EQ(controller.state(), control::SupervisorState::fault);
   EXPECT_EQ(controller.test_shots().phase, control::TestShotPhase::aborted);
   EXPECT_EQ(controller.test_shots().abort_reason.rfind("camera_stall", 0), 0u)
       << controller.test_shots().abort_reason;
-  EXPECT_FALSE(controller.status().valve_open);
-  EXPECT_FALSE(controller.status().water_kept_in_fault);
+  // Not kept: the world's valve closed at once and for good (kept water
+  // would flow for [control.faults] fail_operational_max_s).
+  let_outputs_act(bench);
+  bench.step_until([] { return false; }, 3.0,
+                   [&] {
+                     EXPECT_FALSE(valve_open(bench));
+                     EXPECT_FALSE(bench.world().water().pump_on);
+                   });
 }
 
 // No water at the nozzle: the same fault as in an incident, for the panel.
@@ -288,7 +303,9 @@ TEST(HilTestShots, NoWaterIsAFault) {
   EXPECT_EQ(controller.status().fault, control::TransitionReason::no_water_flow);
   EXPECT_EQ(controller.test_shots().abort_reason.rfind("no_water_flow", 0), 0u)
       << controller.test_shots().abort_reason;
-  EXPECT_FALSE(controller.status().valve_open);
+  let_outputs_act(bench);
+  EXPECT_FALSE(valve_open(bench));
+  EXPECT_FALSE(bench.world().water().pump_on);
 }
 
 // A reset of the aim map is taken in maintenance only.

@@ -79,10 +79,23 @@ void print_figures(const char* what, const IncidentRun& result) {
   const FireReport& fire = result.report.fires.at(0);
   std::printf(
       "%s: first landing error %.2f m, final %.2f m, water on target at %s s, off target %.1f s, "
-      "%s\n",
+      "localisation %.3f m, on target %.3f, %s\n",
       what, fire.first_landing_error_m.value_or(-1.0), fire.final_landing_error_m.value_or(-1.0),
       fire.water_on_target_s ? std::to_string(*fire.water_on_target_s).c_str() : "never",
-      result.report.false_spray_s, result.report.outcome.c_str());
+      result.report.false_spray_s, fire.localisation_error_m.value_or(-1.0),
+      fire.on_target_fraction.value_or(-1.0), result.report.outcome.c_str());
+}
+
+// Water off target before it first reaches the fire, the estimate's error
+// and the on-target share after reaching it, against the bounds given.
+void expect_figures(const IncidentRun& result, double max_false_spray_s,
+                    double max_localisation_error_m, double min_on_target_fraction) {
+  const FireReport& fire = result.report.fires.at(0);
+  EXPECT_LE(result.report.false_spray_s, max_false_spray_s) << result.log;
+  ASSERT_TRUE(fire.localisation_error_m) << result.log;
+  EXPECT_LE(*fire.localisation_error_m, max_localisation_error_m) << result.log;
+  ASSERT_TRUE(fire.on_target_fraction) << result.log;
+  EXPECT_GE(*fire.on_target_fraction, min_on_target_fraction) << result.log;
 }
 
 // A heavier, slower jet on a weaker supply: the model's first shot at
@@ -99,6 +112,9 @@ TEST(HilWrongModel, AHeavierSlowerJetStillPutsTheWaterOnTheFire) {
   EXPECT_LE(*fire.final_landing_error_m, kFinalErrorM) << result.log;
   ASSERT_TRUE(fire.water_on_target_s) << result.log;
   EXPECT_LE(*fire.water_on_target_s, 45.0) << result.log;
+  // Measured: 8.0 s of water before it first reached the fire, the fire
+  // localised 0.045 m off, 0.797 of the spraying after that on it.
+  expect_figures(result, 12.0, 0.2, 0.65);
 }
 
 // Half the drag on a supply 30 % strong: the model's first shot at (42, 42)
@@ -116,6 +132,9 @@ TEST(HilWrongModel, TheLoopConvergesFromAFirstShot15MOff) {
   EXPECT_LE(*fire.final_landing_error_m, kFinalErrorM) << result.log;
   ASSERT_TRUE(fire.water_on_target_s) << result.log;
   EXPECT_LE(*fire.water_on_target_s, 60.0) << result.log;
+  // Measured: 3.8 s of water before it first reached the fire, the fire
+  // localised 0.161 m off, 0.639 of the spraying after that on it.
+  expect_figures(result, 6.0, 0.3, 0.5);
 }
 
 // Commissioning on the wrong jet: joint 2 stepped out to 88 degrees, where
@@ -256,7 +275,9 @@ TEST(HilReach, WaterThatDoesNotReachTheFireRaisesAWarningAndFlowsOn) {
   ASSERT_TRUE(bench.step_until([&] { return warned_s.has_value(); }, 120.0,
                                [&] {
                                  const control::ControllerStatus& status = controller.status();
-                                 if (!first_water_s && status.water_flow)
+                                 // The world's flow switch, as the controller's
+                                 // confirmation of the water reads it.
+                                 if (!first_water_s && bench.world().water().flow_switch)
                                    first_water_s = bench.world().now_s();
                                  EXPECT_FALSE(status.fire_out_of_reach);
                                  if (!status.water_not_reaching) {
