@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -62,12 +63,88 @@ void expect_first_water_within_30_s(const IncidentRun& run) {
   EXPECT_LE(*run.report.fires.front().water_on_target_s, 30.0) << run.log;
 }
 
+// What the report computes beyond the landing error and the time to
+// target, bounded per scenario (issue 20): the water released before it
+// first reached a fire (false_spray_s), how far the controller's estimate
+// of each fire is from the truth, and the share of the spraying after the
+// water first reached a fire that the splash covered it.
+struct FigureBounds {
+  double false_spray_s;
+  double localisation_error_m;
+  double on_target_fraction;  // at least
+};
+
+FigureBounds figure_bounds(const std::string& scenario) {
+  // Measured on this tree (the scenarios are seeded: a run gives the same
+  // figures on any machine), each line's comment (false_spray_s, the
+  // localisation error, the on-target fraction), and set with a margin for
+  // changes to the controller that move them a little: false_spray_s about
+  // x1.5, localisation + 0.15 m or more, on-target fraction about - 0.1.
+  // The installation errors (joint2_zero_error, mount_error) localise the
+  // fire metres off by design; the closed loop still lands on it.
+  static const std::map<std::string, FigureBounds> bounds = {
+      // measured 2.64 s, 0.010 m, 1.000
+      {"paper_15_15.toml", {4.0, 0.15, 0.9}},
+      // measured 3.04 s, 0.036 m, 0.765
+      {"paper_25_25.toml", {4.5, 0.2, 0.65}},
+      // measured 3.68 s, 0.009 m, 0.799
+      {"paper_35_35.toml", {5.5, 0.15, 0.7}},
+      // measured 4.84 s, 0.137 m, 0.832
+      {"paper_45_45.toml", {7.5, 0.3, 0.7}},
+      // measured 6.96 s, 0.012 m, 0.987
+      {"crosswind.toml", {10.5, 0.15, 0.85}},
+      // measured 3.64 s, 0.014 m, 0.784
+      {"pressure_drift.toml", {5.5, 0.15, 0.65}},
+      // measured 3.64 s, 2.126 m, 0.803
+      {"joint2_zero_error.toml", {5.5, 2.3, 0.7}},
+      // measured 3.64 s, 1.191 m, 0.801
+      {"mount_error.toml", {5.5, 1.35, 0.7}},
+      // measured 3.76 s, 0.016 m, 0.813
+      {"wrong_pressure.toml", {6.0, 0.15, 0.7}},
+      // measured 4.48 s, 0.072 m, 0.788
+      {"edge_radius_60.toml", {7.0, 0.25, 0.65}},
+      // measured 2.36 s, 0.090 m, 1.000
+      {"below_robot.toml", {4.0, 0.25, 0.9}},
+      // measured 3.12 s, 0.031 m, 0.834
+      {"centre_column.toml", {5.0, 0.2, 0.7}},
+      // measured 2.96 s; 0.031 m and 0.039 m; 0.732 and 1.000
+      {"two_fires.toml", {4.5, 0.2, 0.6}},
+  };
+  const auto found = bounds.find(scenario);
+  if (found == bounds.end()) {
+    ADD_FAILURE() << "no figure bounds for " << scenario;
+    return {0.0, 0.0, 1.0};
+  }
+  return found->second;
+}
+
+void expect_figures(const std::string& scenario, const IncidentRun& run) {
+  const IncidentReport& report = run.report;
+  const FigureBounds bounds = figure_bounds(scenario);
+  std::printf("figures %s: false_spray_s %.2f", scenario.c_str(), report.false_spray_s);
+  for (const FireReport& fire : report.fires) {
+    std::printf(", localisation %.3f m, on target %.3f, landing error %.3f m, on target at %.2f s",
+                fire.localisation_error_m.value_or(-1.0), fire.on_target_fraction.value_or(-1.0),
+                fire.final_landing_error_m.value_or(-1.0), fire.water_on_target_s.value_or(-1.0));
+  }
+  std::printf("\n");
+  EXPECT_LE(report.false_spray_s, bounds.false_spray_s) << run.log;
+  for (const FireReport& fire : report.fires) {
+    if (!fire.inside_radius) continue;
+    ASSERT_TRUE(fire.localisation_error_m) << run.log;
+    EXPECT_LE(*fire.localisation_error_m, bounds.localisation_error_m) << run.log;
+    ASSERT_TRUE(fire.on_target_fraction) << run.log;
+    EXPECT_GE(*fire.on_target_fraction, bounds.on_target_fraction) << run.log;
+  }
+}
+
 class PaperLayout : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(PaperLayout, FoundAimedAndExtinguished) {
   const IncidentRun result = run_scenario(GetParam());
   expect_extinguished(result);
   expect_first_water_within_30_s(result);
+  expect_figures(GetParam(), result);
 }
 
 INSTANTIATE_TEST_SUITE_P(Hil, PaperLayout,
@@ -80,6 +157,7 @@ TEST_P(Disturbance, TheClosedLoopStillPutsTheWaterOnTheFire) {
   const IncidentRun result = run_scenario(GetParam());
   expect_extinguished(result);
   expect_first_water_within_30_s(result);
+  expect_figures(GetParam(), result);
 }
 
 INSTANTIATE_TEST_SUITE_P(Hil, Disturbance,
@@ -89,7 +167,11 @@ INSTANTIATE_TEST_SUITE_P(Hil, Disturbance,
 
 class Edge : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(Edge, Extinguished) { expect_extinguished(run_scenario(GetParam())); }
+TEST_P(Edge, Extinguished) {
+  const IncidentRun result = run_scenario(GetParam());
+  expect_extinguished(result);
+  expect_figures(GetParam(), result);
+}
 
 INSTANTIATE_TEST_SUITE_P(Hil, Edge,
                          ::testing::Values("edge_radius_60.toml", "below_robot.toml",
@@ -117,13 +199,29 @@ struct FaultCase {
 
 class Fault : public ::testing::TestWithParam<FaultCase> {};
 
+// Safe and still within this of the injection: the halt within 200 ms,
+// then the drives' braking and their position loops' settling (as in the
+// fault matrix). Measured: equal to the time to the safe state, 0.032 to
+// 0.152 s, in every case here: each strikes while the fire is sprayed and
+// the axes already stand still.
+constexpr double kStillWithinS = 0.5;
+
 TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
   const IncidentRun result = run_scenario(GetParam().scenario);
   ASSERT_EQ(result.report.faults.size(), 1u) << result.log;
-  ASSERT_TRUE(result.report.faults[0].safe_s) << result.log;
-  EXPECT_LE(*result.report.faults[0].safe_s, 0.2) << result.log;
-  // It struck while spraying: water had been released.
-  EXPECT_GT(result.report.water_released_s, 0.0) << result.log;
+  const FaultReport& fault = result.report.faults[0];
+  // It struck while spraying: the world's water left the nozzle.
+  EXPECT_TRUE(fault.water_flowing) << result.log;
+  ASSERT_TRUE(fault.safe_s) << result.log;
+  EXPECT_LE(*fault.safe_s, 0.2) << result.log;
+  // And the world stayed safe from then to the end of the run.
+  ASSERT_TRUE(fault.safe_to_end_s) << "not safe at the end of the run\n" << result.log;
+  EXPECT_EQ(*fault.safe_to_end_s, *fault.safe_s) << "the world left the safe state\n" << result.log;
+  // Safe and still: the joints at rest once the drives have braked.
+  ASSERT_TRUE(fault.still_to_end_s) << "the joints still move at the end\n" << result.log;
+  std::printf("fault %s: safe after %.3f s, safe and still after %.3f s\n", fault.kind.c_str(),
+              *fault.safe_s, *fault.still_to_end_s);
+  EXPECT_LE(*fault.still_to_end_s, kStillWithinS) << result.log;
   std::string fault_reason;
   for (const TransitionReport& transition : result.report.transitions) {
     if (transition.to == "fault") fault_reason = transition.reason;
@@ -173,8 +271,12 @@ TEST(HilFailOperational, ACameraStallKeepsTheWaterOnForTheConfiguredTimeOnly) {
   const std::string log = to_json(kept).dump(1);
   ASSERT_EQ(kept.faults.size(), 1u) << log;
   ASSERT_TRUE(kept.faults[0].safe_s) << log;
-  // The water closes, and the axes are halted, once the kept time is over.
+  EXPECT_TRUE(kept.faults[0].water_flowing) << log;
+  // The water closes, and the axes are halted, once the kept time is over,
+  // and the world stays so.
   EXPECT_NEAR(*kept.faults[0].safe_s, 15.0, 0.3) << log;
+  ASSERT_TRUE(kept.faults[0].safe_to_end_s) << log;
+  EXPECT_EQ(*kept.faults[0].safe_to_end_s, *kept.faults[0].safe_s) << log;
   EXPECT_NEAR(kept.water_released_s - stopped.water_released_s, 15.0, 0.5) << log;
 
   sim::Scenario then_estop = scenario;
@@ -185,6 +287,10 @@ TEST(HilFailOperational, ACameraStallKeepsTheWaterOnForTheConfiguredTimeOnly) {
   ASSERT_EQ(estopped.faults[1].kind, "estop") << estop_log;
   ASSERT_TRUE(estopped.faults[1].safe_s) << estop_log;
   EXPECT_LE(*estopped.faults[1].safe_s, 0.2) << estop_log;
+  // The e-stop struck on the kept water, and the world stayed safe after it.
+  EXPECT_TRUE(estopped.faults[1].water_flowing) << estop_log;
+  ASSERT_TRUE(estopped.faults[1].safe_to_end_s) << estop_log;
+  EXPECT_EQ(*estopped.faults[1].safe_to_end_s, *estopped.faults[1].safe_s) << estop_log;
 }
 
 // The alarm cleared while spraying a fire that is hard to put out: by
