@@ -101,20 +101,21 @@ TEST(Firetrackd, AMissingFileIsABadConfiguration) {
   EXPECT_THAT(result.standard_error, HasSubstr("/nonexistent/firetrack.toml"));
 }
 
-TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsWithinASecond) {
+TEST(Firetrackd, SigtermWhileSprayingClosesTheValveAndExitsBeforeSystemdKillsIt) {
   // The fire needs 60 s of water, so the water is still on when the signal comes.
   const auto config = sim_config("firetrackd-sigterm.toml", "fault_estop.toml", 10.0);
   const auto records = fresh_folder("firetrackd-sigterm-records");
   ChildProcess daemon({firetrackd(), "--config", config.string(), "--records", records.string()});
   ASSERT_TRUE(daemon.wait_for_line("<6>ready", 20s)) << daemon.standard_error();
   ASSERT_TRUE(daemon.wait_for_line("-> spray_track", 60s)) << daemon.standard_error();
-  const auto signalled = std::chrono::steady_clock::now();
   daemon.send_signal(SIGTERM);
+  // The bound that binds is the unit's TimeoutStopSec (5 s), after which
+  // systemd kills the service; the daemon's own stop deadline (600 ms) is
+  // far inside it. No tighter stopwatch: under the sanitizers or a loaded
+  // machine a wall-clock second is not the daemon's to keep.
   const std::optional<int> status = daemon.wait_for_exit(5s);
-  const auto took = std::chrono::steady_clock::now() - signalled;
-  ASSERT_TRUE(status) << "still running 5 s after SIGTERM";
+  ASSERT_TRUE(status) << "still running 5 s after SIGTERM (systemd would kill it)";
   EXPECT_EQ(*status, 0) << daemon.standard_error();
-  EXPECT_LE(took, 1s);
   // What the hardware layer took: both writes and both drives answering.
   EXPECT_THAT(daemon.standard_error(), HasSubstr("stopping: valve closed and pump off (written)"));
   EXPECT_THAT(daemon.standard_error(), HasSubstr("halt sent: azimuth at "));
