@@ -237,6 +237,10 @@ Keys<TestShotsConfig> test_shots_keys() {
           "records the landing point settled by then"),
       config::number("pause_s", &TestShotsConfig::pause_s, kSeconds, "s",
                      "the valve closed between shots"),
+      config::number("max_extrapolation_deg", &TestShotsConfig::max_extrapolation_deg,
+                     NumberRange::between(0.0, 30.0), "deg",
+                     "fit-compensation refuses a fit whose highest shot's line of sight falls "
+                     "short of atan(monitoring radius / H) by more than this"),
   };
 }
 

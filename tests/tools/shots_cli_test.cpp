@@ -216,4 +216,102 @@ TEST(ShotsCli, RefusesBadOptions) {
   std::filesystem::remove(shots);
 }
 
+TEST(ShotsCli, ReportsTheCoveragePerSegmentAndTheShotsFile) {
+  // Half degrees, so that no shot sits on a breakpoint.
+  const auto shots = write_shots("coverage.toml", 5.5, 70.5);
+  const ProcessResult result = fit({"--shots", shots.string(), "--config", kSimConfig});
+  ASSERT_EQ(result.exit_status, 0) << result.standard_error;
+  const auto output = nlohmann::json::parse(result.standard_output);
+  EXPECT_EQ(output.at("shots_file").get<std::string>(), shots.string());
+  const auto& coverage = output.at("coverage");
+  const auto& segments = coverage.at("segments");
+  ASSERT_EQ(segments.size(), 5u);
+  // Lines of sight 5.5..34.5, 35.5..49.5, 50.5..54.5, 55.5..59.5 and 60.5..70.5.
+  const std::vector<int> counts{30, 15, 5, 5, 11};
+  const std::vector<double> spreads{29.0, 14.0, 4.0, 4.0, 10.0};
+  int first_shot = 1;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    EXPECT_EQ(segments[i].at("segment").get<int>(), static_cast<int>(i) + 1);
+    EXPECT_EQ(segments[i].at("shot_count").get<int>(), counts[i]) << i;
+    EXPECT_NEAR(segments[i].at("spread_deg").get<double>(), spreads[i], 1e-6) << i;
+    // Numbered from 1, as in the file.
+    EXPECT_EQ(segments[i].at("shots")[0].get<int>(), first_shot) << i;
+    first_shot += counts[i];
+    EXPECT_LT(segments[i].at("rms_residual_m").get<double>(), 1e-6);
+  }
+  EXPECT_EQ(segments[0].at("to_deg").get<double>(), 35.0);
+  EXPECT_TRUE(segments[4].at("to_deg").is_null());
+  EXPECT_NEAR(coverage.at("highest_line_of_sight_deg").get<double>(), 70.5, 1e-6);
+  EXPECT_EQ(coverage.at("highest_shot").get<int>(), 66);
+  EXPECT_NEAR(coverage.at("radius_line_of_sight_deg").get<double>(),
+              std::atan(65.0 / kHeightM) * 180.0 / std::numbers::pi, 1e-9);
+  EXPECT_EQ(coverage.at("extrapolation_deg").get<double>(), 0.0);
+  EXPECT_EQ(coverage.at("max_extrapolation_deg").get<double>(), 2.0);
+  EXPECT_EQ(output.at("shots")[0].at("shot").get<int>(), 1);
+  EXPECT_TRUE(output.at("warnings").empty());
+  std::filesystem::remove(shots);
+}
+
+TEST(ShotsCli, RefusesExtrapolationUnlessAllowedAndThenWarns) {
+  const auto shots = write_shots("short.toml", 5.0, 62.0);
+  const ProcessResult refused = fit({"--shots", shots.string(), "--config", kSimConfig});
+  EXPECT_EQ(refused.exit_status, 2);
+  EXPECT_TRUE(refused.standard_output.empty());
+  EXPECT_THAT(refused.standard_error, HasSubstr("short of the monitoring radius's 68.96"));
+  EXPECT_THAT(refused.standard_error, HasSubstr("--allow-extrapolation"));
+  const auto plot = temp_path("short.png");
+  const ProcessResult allowed = fit({"--shots", shots.string(), "--config", kSimConfig,
+                                     "--allow-extrapolation", "--plot", plot.string()});
+  ASSERT_EQ(allowed.exit_status, 0) << allowed.standard_error;
+  EXPECT_THAT(allowed.standard_error, HasSubstr("warning: the highest shot (shot 58)"));
+  const auto output = nlohmann::json::parse(allowed.standard_output);
+  EXPECT_EQ(output.at("warnings").size(), 1u);
+  EXPECT_NEAR(output.at("coverage").at("extrapolation_deg").get<double>(),
+              std::atan(65.0 / kHeightM) * 180.0 / std::numbers::pi - 62.0, 1e-6);
+  EXPECT_TRUE(std::filesystem::exists(plot));
+  std::filesystem::remove(plot);
+  std::filesystem::remove(shots);
+}
+
+TEST(ShotsCli, RefusesASegmentWithOneShot) {
+  // Lines of sight 5.5..50.5 with breakpoints 0, 35, 50, 55: the last slope
+  // runs from 50 deg, and one shot lies there.
+  const auto shots = write_shots("thin.toml", 5.5, 50.5);
+  const ProcessResult result =
+      fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "0,35,50,55"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_TRUE(result.standard_output.empty());
+  EXPECT_THAT(result.standard_error,
+              HasSubstr("segment 3 (slope k3, line of sight 50 deg and beyond) has only 1 shot "
+                        "(shot 46, line of sight 50.5 deg)"));
+  // Not let through by --allow-extrapolation, which is about the radius only.
+  EXPECT_EQ(fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "0,35,50,55",
+                 "--allow-extrapolation"})
+                .exit_status,
+            2);
+  std::filesystem::remove(shots);
+}
+
+TEST(ShotsCli, RefusesANegativeSlope) {
+  // Compensation 0.2 per degree up to 30 deg of line of sight, then falling
+  // by 0.05 per degree: a slope no real jet has.
+  const auto shots = temp_path("falling.toml");
+  {
+    std::ofstream file(shots);
+    for (double sight_deg = 5.0; sight_deg <= 70.0; sight_deg += 1.0) {
+      const double compensation_deg =
+          sight_deg <= 30.0 ? 0.2 * sight_deg : 6.0 - 0.05 * (sight_deg - 30.0);
+      file << "[[shot]]\ntheta1_deg = 30.0\ntheta2_deg = " << sight_deg + compensation_deg
+           << "\nrange_m = " << kHeightM * std::tan(sight_deg * std::numbers::pi / 180.0) << "\n\n";
+    }
+  }
+  const ProcessResult result =
+      fit({"--shots", shots.string(), "--config", kSimConfig, "--breakpoints", "0,30,90"});
+  EXPECT_EQ(result.exit_status, 2);
+  EXPECT_TRUE(result.standard_output.empty());
+  EXPECT_THAT(result.standard_error, HasSubstr("fitted slope k2 = -0.05"));
+  EXPECT_THAT(result.standard_error, HasSubstr("is negative"));
+  std::filesystem::remove(shots);
+}
+
 }  // namespace

@@ -64,6 +64,35 @@ std::optional<std::vector<std::size_t>> parse_free_breakpoints(std::string_view 
   return indices;
 }
 
+// The coverage report: per segment the shots (numbered from 1), their
+// spread and residuals; the highest line of sight against the radius's.
+nlohmann::json coverage_json(const app::calibration::ShotsCoverage& coverage) {
+  nlohmann::json segments = nlohmann::json::array();
+  for (std::size_t i = 0; i < coverage.segments.size(); ++i) {
+    const app::calibration::SegmentCoverage& segment = coverage.segments[i];
+    std::vector<std::size_t> numbers;
+    for (const std::size_t shot : segment.shots) numbers.push_back(shot + 1);
+    segments.push_back({{"segment", i + 1},
+                        {"from_deg", segment.from_deg},
+                        {"to_deg", segment.to_deg ? nlohmann::json(*segment.to_deg) : nullptr},
+                        {"shot_count", segment.shots.size()},
+                        {"shots", numbers},
+                        {"lowest_deg", segment.lowest_deg},
+                        {"highest_deg", segment.highest_deg},
+                        {"spread_deg", segment.spread_deg},
+                        {"rms_residual_deg", segment.rms_residual_deg},
+                        {"rms_residual_m", segment.rms_residual_m},
+                        {"max_abs_residual_m", segment.max_abs_residual_m}});
+  }
+  return {{"segments", std::move(segments)},
+          {"highest_shot", coverage.highest_shot + 1},
+          {"highest_line_of_sight_deg", coverage.highest_line_of_sight_deg},
+          {"monitoring_radius_m", coverage.monitoring_radius_m},
+          {"radius_line_of_sight_deg", coverage.radius_line_of_sight_deg},
+          {"extrapolation_deg", coverage.extrapolation_deg},
+          {"max_extrapolation_deg", coverage.max_extrapolation_deg}};
+}
+
 int fail(const std::string& message) {
   std::cerr << "firetrack-calibrate fit-compensation: " << message << '\n';
   return kExitBadInput;
@@ -90,11 +119,14 @@ class FitCompensationCommand : public Subcommand {
     command->add_option("--plot", plot_path_, "draw shots and fitted curve to this PNG");
     command->add_option("--plot-size", plot_size_text_,
                         "plot size WxH in pixels (default 900x600)");
+    command->add_flag("--allow-extrapolation", options_.allow_extrapolation,
+                      "take a fit whose highest shot falls short of the monitoring radius by "
+                      "more than [control.test_shots] max_extrapolation_deg (still warned)");
     return command;
   }
 
   int run() override {
-    app::calibration::ShotsFitOptions options;
+    app::calibration::ShotsFitOptions options = options_;
     if (!breakpoints_text_.empty()) {
       const auto breakpoints = parse_list(breakpoints_text_);
       if (!breakpoints) {
@@ -136,6 +168,7 @@ class FitCompensationCommand : public Subcommand {
     }
     const auto fit = app::calibration::fit_shots(*shots, *config, options);
     if (!fit) return fail(shots_path_ + ": " + fit.error());
+    for (const std::string& warning : fit->warnings) std::cerr << "warning: " << warning << '\n';
 
     nlohmann::json output = {
         {"shots_file", shots_path_},
@@ -146,9 +179,13 @@ class FitCompensationCommand : public Subcommand {
         {"max_abs_residual_m", fit->max_abs_residual_m},
         {"config_fragment", fit->config_fragment},
     };
+    output["coverage"] = coverage_json(fit->coverage);
+    output["warnings"] = fit->warnings;
     nlohmann::json per_shot = nlohmann::json::array();
-    for (const auto& shot : fit->shots) {
-      per_shot.push_back({{"line", shot.line},
+    for (std::size_t i = 0; i < fit->shots.size(); ++i) {
+      const auto& shot = fit->shots[i];
+      per_shot.push_back({{"shot", i + 1},
+                          {"line", shot.line},
                           {"command_theta2_deg", shot.command_theta2_deg},
                           {"line_of_sight_deg", shot.line_of_sight_deg},
                           {"observed_compensation_deg", shot.observed_compensation_deg},
@@ -210,6 +247,7 @@ class FitCompensationCommand : public Subcommand {
   std::string jet_fragment_path_;
   std::string plot_path_;
   std::string plot_size_text_ = "900x600";
+  app::calibration::ShotsFitOptions options_;
 };
 
 static RegisterSubcommand<FitCompensationCommand> registered;

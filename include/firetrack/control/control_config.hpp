@@ -191,6 +191,10 @@ struct TestShotsConfig {
   // Valve closed between shots, so that the jet's tail has landed before
   // the next aim, s.
   double pause_s = 2.0;
+  // firetrack-calibrate fit-compensation refuses a fit whose highest shot's
+  // line of sight falls short of the monitoring radius's, atan(radius / H),
+  // by more than this, deg: beyond the shots the slopes are a guess.
+  double max_extrapolation_deg = 2.0;
 };
 
 struct SoakConfig {

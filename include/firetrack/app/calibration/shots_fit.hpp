@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "firetrack/app/calibration/shots_coverage.hpp"
 #include "firetrack/app/config/config.hpp"
 #include "firetrack/common/expected.hpp"
 
@@ -46,6 +47,10 @@ struct ShotsFitOptions {
   double max_bearing_error_deg = 30.0;
   // Closer than this to the robot the bearing means nothing and is not checked.
   double min_range_for_bearing_m = 1.0;
+  // A fit whose highest shot falls short of the monitoring radius's line of
+  // sight by more than [control.test_shots] max_extrapolation_deg is refused
+  // unless this is set (it then stands, with a warning).
+  bool allow_extrapolation = false;
 };
 
 struct ShotResidual {
@@ -95,12 +100,19 @@ struct ShotsFitResult {
   // stands either way).
   std::optional<JetFitResult> jet;
   std::string jet_refusal;
+  // Per segment (at the fitted breakpoints) and against the monitoring radius.
+  ShotsCoverage coverage;
+  // What a person should know although the fit stands (the extrapolation
+  // let through by allow_extrapolation).
+  std::vector<std::string> warnings;
 };
 
-// Refuses, naming the shot (file line) or the segment: fewer shots than
-// slopes, a segment no shot's line of sight falls in, a command outside
-// joint 2's limits, a landing behind or beside the commanded azimuth, a
-// slope outside what the configuration accepts.
+// Refuses, naming the shot (numbered from 1, and its file line) or the
+// segment: fewer shots than slopes, a segment with fewer than two shots'
+// lines of sight in it, a command outside joint 2's limits, a landing
+// behind or beside the commanded azimuth, a highest shot short of the
+// monitoring radius by more than the configured margin (unless allowed),
+// a negative slope or one outside what the configuration accepts.
 Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& shots,
                                                 const FiretrackConfig& config,
                                                 const ShotsFitOptions& options = {});
@@ -114,7 +126,9 @@ std::string compensation_fragment(const std::vector<double>& breakpoints_deg,
                                   const std::vector<double>& slopes);
 
 // A PNG of the observed compensation per shot (dots) and the fitted curve
-// (line) against the line-of-sight theta2, with axes, ticks and labels.
+// (line, dashed where no shot covers it: below the lowest shot's line of
+// sight and above the highest) against the line-of-sight theta2, out to the
+// monitoring radius's, with axes, ticks and labels.
 Expected<bool, std::string> write_fit_plot(const ShotsFitResult& fit,
                                            const std::filesystem::path& png_path, int width_px,
                                            int height_px);

@@ -45,17 +45,6 @@ std::string list_text(const std::vector<double>& values) {
   return text + "]";
 }
 
-// Which slope governs a line of sight: segment i spans breakpoints i to
-// i + 1, the last one continues without end; below the first, none (-1).
-int segment_of(const std::vector<double>& breakpoints_deg, double line_of_sight_deg) {
-  const int segment_count = static_cast<int>(breakpoints_deg.size()) - 1;
-  if (line_of_sight_deg < breakpoints_deg.front()) return -1;
-  for (int segment = 0; segment + 1 < segment_count; ++segment) {
-    if (line_of_sight_deg < breakpoints_deg[static_cast<std::size_t>(segment) + 1]) return segment;
-  }
-  return segment_count - 1;
-}
-
 std::string check_shot(const TestShot& shot, std::size_t index, const FiretrackConfig& config,
                        const ShotsFitOptions& options) {
   const std::string name = shot_name(shot, index);
@@ -187,7 +176,6 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
   const geometry::RobotKinematics kinematics(config.robot);
   std::vector<geometry::CompensationShot> samples;
   std::vector<double> line_of_sight_deg;
-  std::vector<int> shots_in_segment(slope_count, 0);
   for (std::size_t i = 0; i < shots.size(); ++i) {
     if (std::string problem = check_shot(shots[i], i, config, options); !problem.empty()) {
       return unexpected(problem);
@@ -198,26 +186,25 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
     // Eq 8 from the pivot height, as the aim solver sees the fire.
     line_of_sight_deg.push_back(
         geometry::degrees_from_radians(std::atan(shots[i].range_m / height_m)));
-    const int segment = segment_of(breakpoints_deg, line_of_sight_deg.back());
-    if (segment >= 0) ++shots_in_segment[static_cast<std::size_t>(segment)];
   }
-  // A slope is a slope only where shots fall inside its segment; shots
-  // beyond it alone would fix it through an offset, which is not a fit.
-  for (std::size_t segment = 0; segment < slope_count; ++segment) {
-    if (shots_in_segment[segment] > 0) continue;
+  // A slope is a slope only where shots fall inside its segment (shots
+  // beyond it alone would fix it through an offset, which is not a fit),
+  // and two at least, so that one bad shot shows instead of setting it.
+  const double max_extrapolation_deg = config.control.test_shots.max_extrapolation_deg;
+  const ShotsCoverage start_coverage =
+      shots_coverage(breakpoints_deg, line_of_sight_deg, height_m,
+                     config.limits.monitoring_radius_m, max_extrapolation_deg);
+  if (std::string problem = thin_segment_problem(start_coverage); !problem.empty()) {
     const auto [low, high] =
         std::minmax_element(line_of_sight_deg.begin(), line_of_sight_deg.end());
-    std::ostringstream message;
-    message << "segment " << (segment + 1) << " (slope k" << (segment + 1) << ", line of sight "
-            << breakpoints_deg[segment];
-    if (segment + 1 == slope_count) {
-      message << " deg and beyond";
-    } else {
-      message << " to " << breakpoints_deg[segment + 1] << " deg";
-    }
-    message << ") has no shot; the shots' lines of sight span " << *low << " to " << *high
-            << " deg: add shots there or drop the breakpoint (--breakpoints)";
-    return unexpected(message.str());
+    std::ostringstream span;
+    span << problem << " (the shots' lines of sight span " << *low << " to " << *high << " deg)";
+    return unexpected(span.str());
+  }
+  std::vector<std::string> warnings;
+  if (std::string problem = extrapolation_problem(start_coverage); !problem.empty()) {
+    if (!options.allow_extrapolation) return unexpected(problem);
+    warnings.push_back(problem + " (let through by --allow-extrapolation)");
   }
 
   const auto moved = geometry::fit_compensation_breakpoints(
@@ -226,6 +213,14 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
   const std::vector<double>& fitted_breakpoints_deg = moved->breakpoints_deg;
   const geometry::CompensationFit& fit = moved->fit;
   for (std::size_t i = 0; i < fit.slopes.size(); ++i) {
+    if (fit.slopes[i] < 0.0) {
+      return unexpected("fitted slope k" + std::to_string(i + 1) + " = " +
+                        number_text(fit.slopes[i]) +
+                        " is negative: the compensation would shrink as the fire gets farther, "
+                        "which a real jet's does not; usually too few or a bad shot in segment " +
+                        std::to_string(i + 1) +
+                        ": check its shots' residuals, add shots there or drop a breakpoint");
+    }
     if (std::abs(fit.slopes[i]) > kMaxAbsSlope) {
       return unexpected("fitted slope k" + std::to_string(i + 1) + " = " +
                         number_text(fit.slopes[i]) +
@@ -268,6 +263,10 @@ Expected<ShotsFitResult, std::string> fit_shots(const std::vector<TestShot>& sho
   result.rms_residual_deg = fit.rms_residual_deg;
   result.rms_residual_m = std::sqrt(sum_squares_m / static_cast<double>(shots.size()));
   result.config_fragment = compensation_fragment(result.breakpoints_deg, result.slopes);
+  result.coverage = shots_coverage(fitted_breakpoints_deg, line_of_sight_deg, height_m,
+                                   config.limits.monitoring_radius_m, max_extrapolation_deg);
+  add_residuals(result.coverage, result.shots);
+  result.warnings = std::move(warnings);
   if (auto jet = fit_shot_jet(shots, config)) {
     result.jet = std::move(*jet);
   } else {

@@ -38,6 +38,34 @@ Axis nice_axis(double low, double high) {
   return {std::floor(low / step) * step, std::ceil(high / step) * step, step};
 }
 
+// A polyline drawn in dashes: on for dash_px, off for gap_px, along its length.
+void dashed_polyline(cv::Mat& canvas, const std::vector<cv::Point>& points,
+                     const cv::Scalar& colour, int thickness, double dash_px = 12.0,
+                     double gap_px = 8.0) {
+  double along_px = 0.0;  // into the current dash-and-gap period
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const cv::Point2d from = points[i - 1];
+    const cv::Point2d to = points[i];
+    const double length_px = std::hypot(to.x - from.x, to.y - from.y);
+    double done_px = 0.0;
+    while (done_px < length_px) {
+      const bool on = along_px < dash_px;
+      const double left_px = (on ? dash_px : dash_px + gap_px) - along_px;
+      const double step_px = std::min(left_px, length_px - done_px);
+      if (on) {
+        const cv::Point2d a = from + (to - from) * (done_px / length_px);
+        const cv::Point2d b = from + (to - from) * ((done_px + step_px) / length_px);
+        cv::line(canvas,
+                 cv::Point(static_cast<int>(std::lround(a.x)), static_cast<int>(std::lround(a.y))),
+                 cv::Point(static_cast<int>(std::lround(b.x)), static_cast<int>(std::lround(b.y))),
+                 colour, thickness, cv::LINE_AA);
+      }
+      done_px += step_px;
+      along_px = std::fmod(along_px + step_px, dash_px + gap_px);
+    }
+  }
+}
+
 std::string tick_text(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%g", std::abs(value) < 1e-9 ? 0.0 : value);
@@ -58,11 +86,15 @@ Expected<bool, std::string> write_fit_plot(const ShotsFitResult& fit,
   if (!compensation) return unexpected(describe(compensation.error()));
 
   double x_low = fit.breakpoints_deg.front();
-  double x_high = fit.breakpoints_deg.back();
+  double x_high = std::max(fit.breakpoints_deg.back(), fit.coverage.radius_line_of_sight_deg);
+  double lowest_shot_deg = fit.shots.front().line_of_sight_deg;
+  double highest_shot_deg = lowest_shot_deg;
   for (const ShotResidual& shot : fit.shots) {
-    x_low = std::min(x_low, shot.line_of_sight_deg);
-    x_high = std::max(x_high, shot.line_of_sight_deg);
+    lowest_shot_deg = std::min(lowest_shot_deg, shot.line_of_sight_deg);
+    highest_shot_deg = std::max(highest_shot_deg, shot.line_of_sight_deg);
   }
+  x_low = std::min(x_low, lowest_shot_deg);
+  x_high = std::max(x_high, highest_shot_deg);
   const Axis x_axis = nice_axis(x_low, x_high);
   double y_low = 0.0;
   double y_high = 0.0;
@@ -115,18 +147,38 @@ Expected<bool, std::string> write_fit_plot(const ShotsFitResult& fit,
   cv::putText(canvas, "delta theta2 (deg)", cv::Point(8, top - 10), font, 0.55, black, 1,
               cv::LINE_AA);
 
-  std::vector<cv::Point> curve;
-  for (int i = 0; i <= curve_samples; ++i) {
-    const double x = x_axis.low + (x_axis.high - x_axis.low) * i / curve_samples;
-    curve.push_back(to_pixel(x, compensation->compensation_deg(x)));
+  // The monitoring radius's line of sight, the farthest a fire is aimed at.
+  if (fit.coverage.radius_line_of_sight_deg > 0.0) {
+    const double radius_deg = fit.coverage.radius_line_of_sight_deg;
+    const cv::Scalar orange(0, 140, 255);
+    cv::line(canvas, to_pixel(radius_deg, y_axis.low), to_pixel(radius_deg, y_axis.high), orange,
+             1);
+    cv::putText(canvas, "radius", to_pixel(radius_deg, y_axis.low) + cv::Point(-54, -8), font, 0.45,
+                orange, 1, cv::LINE_AA);
   }
-  cv::polylines(canvas, curve, false, cv::Scalar(200, 80, 0), 2, cv::LINE_AA);
+  // The curve solid where shots cover it, dashed where it is extrapolated:
+  // below the lowest shot and above the highest.
+  const cv::Scalar curve_colour(200, 80, 0);
+  auto curve_between = [&](double from_deg, double to_deg) {
+    std::vector<cv::Point> curve;
+    if (!(to_deg > from_deg)) return curve;
+    for (int i = 0; i <= curve_samples; ++i) {
+      const double x = from_deg + (to_deg - from_deg) * i / curve_samples;
+      curve.push_back(to_pixel(x, compensation->compensation_deg(x)));
+    }
+    return curve;
+  };
+  dashed_polyline(canvas, curve_between(x_axis.low, lowest_shot_deg), curve_colour, 2);
+  cv::polylines(canvas, curve_between(lowest_shot_deg, highest_shot_deg), false, curve_colour, 2,
+                cv::LINE_AA);
+  dashed_polyline(canvas, curve_between(highest_shot_deg, x_axis.high), curve_colour, 2);
   for (const ShotResidual& shot : fit.shots) {
     cv::circle(canvas, to_pixel(shot.line_of_sight_deg, shot.observed_compensation_deg), 4,
                cv::Scalar(0, 0, 220), cv::FILLED, cv::LINE_AA);
   }
   char legend[128];
-  std::snprintf(legend, sizeof legend, "%zu shots (dots), fit (line), rms %.3f deg / %.3f m",
+  std::snprintf(legend, sizeof legend,
+                "%zu shots (dots), fit (line; dashed: extrapolated), rms %.3f deg / %.3f m",
                 fit.shots.size(), fit.rms_residual_deg, fit.rms_residual_m);
   cv::putText(canvas, legend, cv::Point(left + 10, top + 20), font, 0.5, black, 1, cv::LINE_AA);
 

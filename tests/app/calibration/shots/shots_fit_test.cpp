@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "firetrack/geometry/jet_fit.hpp"
@@ -159,8 +160,13 @@ TEST_F(ShotsFit, FitsTheRealJetToTheSameShotsWithItsReachAndFragment) {
     shots.push_back({static_cast<int>(shots.size()) + 1, 45.0, theta2_deg, landing->ground_m,
                      landing->range_m()});
   }
-  const auto fit = fit_shots(shots, config);
+  // This jet's reach (about 57 m) falls short of the 65 m radius: refused as
+  // extrapolated unless let through, which this test is not about.
+  ShotsFitOptions options;
+  options.allow_extrapolation = true;
+  const auto fit = fit_shots(shots, config, options);
   ASSERT_TRUE(fit.has_value()) << fit.error();
+  EXPECT_EQ(fit->warnings.size(), 1u);
   ASSERT_TRUE(fit->jet) << fit->jet_refusal;
   EXPECT_NEAR(fit->jet->drag_per_m, 0.02, 0.02 * 0.03);
   EXPECT_NEAR(fit->jet->nozzle_velocity_coefficient, 0.93, 0.01);
@@ -263,6 +269,163 @@ TEST_F(ShotsFit, RefusesBadBreakpoints) {
   const auto fit = fit_shots(shots, config, {{0.0, 50.0, 40.0}});
   ASSERT_FALSE(fit.has_value());
   EXPECT_THAT(fit.error(), HasSubstr("breakpoint 3"));
+}
+
+// The coverage report: per segment the shots whose line of sight falls in
+// it, their spread and their residuals; the highest line of sight against
+// the monitoring radius's.
+TEST_F(ShotsFit, ReportsTheCoveragePerSegmentAndAgainstTheRadius) {
+  const auto shots = simulated_shots(config, truth, 5.0, 70.0, 1.0, 0.3);
+  const auto fit = fit_shots(shots, config, {truth.breakpoints_deg});
+  ASSERT_TRUE(fit.has_value()) << fit.error();
+  const ShotsCoverage& coverage = fit->coverage;
+  ASSERT_EQ(coverage.segments.size(), 5u);
+  // Lines of sight 5..34, 35..49, 50..54, 55..59, 60..70 before the noise,
+  // which moves a shot near a breakpoint across it; so from the fit's own.
+  const std::vector<std::size_t> expected_counts{30, 15, 5, 5, 11};
+  std::size_t counted = 0;
+  double sum_squares_m = 0.0;
+  for (std::size_t i = 0; i < coverage.segments.size(); ++i) {
+    const SegmentCoverage& segment = coverage.segments[i];
+    EXPECT_EQ(segment.from_deg, truth.breakpoints_deg[i]);
+    EXPECT_EQ(segment.to_deg.has_value(), i + 1 < coverage.segments.size());
+    EXPECT_NEAR(static_cast<double>(segment.shots.size()), static_cast<double>(expected_counts[i]),
+                1.0)
+        << "segment " << i + 1;
+    double lowest = 90.0;
+    double highest = 0.0;
+    double segment_squares_m = 0.0;
+    for (const std::size_t shot : segment.shots) {
+      const double sight_deg = fit->shots[shot].line_of_sight_deg;
+      EXPECT_GE(sight_deg, segment.from_deg);
+      if (segment.to_deg) {
+        EXPECT_LT(sight_deg, *segment.to_deg);
+      }
+      lowest = std::min(lowest, sight_deg);
+      highest = std::max(highest, sight_deg);
+      segment_squares_m += fit->shots[shot].residual_m * fit->shots[shot].residual_m;
+    }
+    EXPECT_DOUBLE_EQ(segment.spread_deg, highest - lowest);
+    EXPECT_NEAR(segment.rms_residual_m,
+                std::sqrt(segment_squares_m / static_cast<double>(segment.shots.size())), 1e-12);
+    EXPECT_GT(segment.rms_residual_deg, 0.0);
+    counted += segment.shots.size();
+    sum_squares_m += segment_squares_m;
+  }
+  EXPECT_EQ(counted, shots.size());
+  EXPECT_NEAR(std::sqrt(sum_squares_m / static_cast<double>(shots.size())), fit->rms_residual_m,
+              1e-12);
+  EXPECT_NEAR(coverage.segments[0].spread_deg, 29.0, 1.5);
+  EXPECT_NEAR(coverage.radius_line_of_sight_deg, std::atan(65.0 / 25.0) * 180.0 / std::numbers::pi,
+              1e-9);
+  EXPECT_NEAR(coverage.highest_line_of_sight_deg, 70.0, 0.2);
+  EXPECT_EQ(coverage.extrapolation_deg, 0.0);
+  EXPECT_TRUE(fit->warnings.empty());
+}
+
+TEST_F(ShotsFit, RefusesASegmentWithASingleShotNumberingItFromOne) {
+  // Lines of sight 5..54, one at 57, then 61..70: segment 4 rests on one shot.
+  auto shots = simulated_shots(config, truth, 5.0, 54.0, 1.0);
+  const auto single = simulated_shots(config, truth, 57.0, 57.0, 1.0);
+  const auto high = simulated_shots(config, truth, 61.0, 70.0, 1.0);
+  shots.insert(shots.end(), single.begin(), single.end());
+  shots.insert(shots.end(), high.begin(), high.end());
+  const auto fit = fit_shots(shots, config, {truth.breakpoints_deg});
+  ASSERT_FALSE(fit.has_value()) << fit->coverage.segments[3].shots.size();
+  // The 51st shot, as the file counts them (from 1).
+  EXPECT_THAT(fit.error(), HasSubstr("segment 4 (slope k4, line of sight 55 to 60 deg) has only 1 "
+                                     "shot (shot 51, line of sight 57 deg)"));
+  EXPECT_THAT(fit.error(), HasSubstr("at least 2 shots"));
+}
+
+TEST_F(ShotsFit, RefusesAFitExtrapolatedPastTheMarginUnlessAllowed) {
+  // The radius's line of sight is 68.96 deg; the margin 2 deg by default.
+  const auto short_shots = simulated_shots(config, truth, 5.0, 66.0, 1.0);
+  const auto refused = fit_shots(short_shots, config, {truth.breakpoints_deg});
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_THAT(refused.error(),
+              HasSubstr("the highest shot (shot 62) has a line of sight of 66 deg"));
+  EXPECT_THAT(refused.error(), HasSubstr("control.test_shots.max_extrapolation_deg = 2 deg"));
+  EXPECT_THAT(refused.error(), HasSubstr("--allow-extrapolation"));
+
+  ShotsFitOptions allowed{truth.breakpoints_deg};
+  allowed.allow_extrapolation = true;
+  const auto let_through = fit_shots(short_shots, config, allowed);
+  ASSERT_TRUE(let_through.has_value()) << let_through.error();
+  ASSERT_EQ(let_through->warnings.size(), 1u);
+  EXPECT_THAT(let_through->warnings[0], HasSubstr("let through by --allow-extrapolation"));
+  EXPECT_NEAR(let_through->coverage.extrapolation_deg,
+              std::atan(65.0 / 25.0) * 180.0 / std::numbers::pi - 66.0, 1e-9);
+
+  // Within the margin, or a wider margin configured: no refusal, no warning.
+  const auto near_shots = simulated_shots(config, truth, 5.0, 67.0, 1.0);
+  const auto near = fit_shots(near_shots, config, {truth.breakpoints_deg});
+  ASSERT_TRUE(near.has_value()) << near.error();
+  EXPECT_TRUE(near->warnings.empty());
+  config.control.test_shots.max_extrapolation_deg = 3.0;
+  const auto wider = fit_shots(short_shots, config, {truth.breakpoints_deg});
+  ASSERT_TRUE(wider.has_value()) << wider.error();
+  EXPECT_TRUE(wider->warnings.empty());
+}
+
+TEST_F(ShotsFit, RefusesANegativeSlope) {
+  truth.slopes = {0.1, 0.2, -0.3, 0.25, 1.1};
+  const auto shots = simulated_shots(config, truth, 5.0, 70.0, 1.0);
+  const auto fit = fit_shots(shots, config, {truth.breakpoints_deg});
+  ASSERT_FALSE(fit.has_value());
+  EXPECT_THAT(fit.error(), HasSubstr("fitted slope k3 = -0.3 is negative"));
+}
+
+// Of the plot's columns from_px to to_px, the fraction holding the fitted
+// curve's blue: all where the curve is solid, only the dashes where it is
+// extrapolated. Columns a shot's dot may cover (drawn over the curve) are
+// left out; the axis runs 0 to 80 deg over 80 to 880 px.
+double curve_columns_fraction(const std::filesystem::path& png, const ShotsFitResult& fit,
+                              int from_px, int to_px) {
+  const cv::Mat image = cv::imread(png.string());
+  int columns = 0;
+  int with_curve = 0;
+  for (int x = from_px; x < to_px; ++x) {
+    bool under_dot = false;
+    for (const ShotResidual& shot : fit.shots) {
+      under_dot |= std::abs(80.0 + 10.0 * shot.line_of_sight_deg - x) < 7.0;
+    }
+    if (under_dot) continue;
+    ++columns;
+    for (int y = 0; y < image.rows; ++y) {
+      const cv::Vec3b pixel = image.at<cv::Vec3b>(y, x);  // BGR
+      if (pixel[0] > 150 && pixel[1] > 30 && pixel[1] < 130 && pixel[2] < 80) {
+        ++with_curve;
+        break;
+      }
+    }
+  }
+  return columns == 0 ? 0.0 : static_cast<double>(with_curve) / columns;
+}
+
+TEST_F(ShotsFit, ThePlotDashesTheCurveWhereItIsExtrapolated) {
+  const auto plot = std::filesystem::temp_directory_path() / "firetrack_shots_plot_dashes.png";
+  // Both plots run their axis from 0 to 80 deg: 900 px wide, the frame from
+  // 80 to 880 px, so 62 to 78 deg is 700 to 860 px (64 to 78 deg: 720 to 860 px).
+  ShotsFitOptions allowed{truth.breakpoints_deg};
+  allowed.allow_extrapolation = true;
+  // Shots every 2 deg leave columns between the dots to look at.
+  const auto covered = fit_shots(simulated_shots(config, truth, 5.0, 79.0, 2.0), config, allowed);
+  ASSERT_TRUE(covered.has_value()) << covered.error();
+  ASSERT_TRUE(write_fit_plot(*covered, plot, 900, 600).has_value());
+  EXPECT_EQ(curve_columns_fraction(plot, *covered, 700, 860), 1.0);
+  const auto extrapolated =
+      fit_shots(simulated_shots(config, truth, 5.0, 63.0, 2.0), config, allowed);
+  ASSERT_TRUE(extrapolated.has_value()) << extrapolated.error();
+  ASSERT_TRUE(write_fit_plot(*extrapolated, plot, 900, 600).has_value());
+  const double dashed = curve_columns_fraction(plot, *extrapolated, 720, 860);
+  // Steep there: a gap of 8 px along the curve leaves a column or two empty
+  // in each 20 px dash-and-gap period.
+  EXPECT_LT(dashed, 0.95);
+  EXPECT_GT(dashed, 0.5);
+  // Between the shots it is solid.
+  EXPECT_EQ(curve_columns_fraction(plot, *extrapolated, 200, 600), 1.0);
+  std::filesystem::remove(plot);
 }
 
 }  // namespace
