@@ -217,6 +217,49 @@ TEST_F(AimMapFile, AVersion1FileLoadsWithNoLearnedJet) {
   EXPECT_FALSE(loaded.jet.drag_per_m);
 }
 
+// The bins are what the aim lacked under the compensation they were learned
+// with: after a new fit-compensation fragment they are left out (the fit
+// holds what they corrected), and the jet's pairs, which do not depend on
+// the compensation, are kept.
+TEST_F(AimMapFile, BinsLearnedWithAnotherCompensationAreLeftOutAndThePairsKept) {
+  AimMap map;
+  map.learn(polar(45.0, 47.5), {0.25, 1.5});
+  app::StoredJet jet;
+  jet.shots = {{{45.0, 74.0}, {27.7, 27.8}}};
+  const app::StoredCompensation shipped{{0.0, 35.0, 50.0}, {0.1, 0.2}};
+  app::AimMapStore(path(), {}, shipped).save(map, jet);
+
+  const app::LoadedAimMap same = app::AimMapStore(path(), {}, shipped).load();
+  ASSERT_FALSE(same.warning) << *same.warning;
+  EXPECT_EQ(same.map.bins().size(), 1u);
+
+  for (const app::StoredCompensation& refitted :
+       {app::StoredCompensation{{0.0, 35.0, 50.0}, {0.1, 0.25}},
+        app::StoredCompensation{{0.0, 30.0, 50.0}, {0.1, 0.2}},
+        app::StoredCompensation{{0.0, 35.0, 50.0, 60.0}, {0.1, 0.2, 0.3}}}) {
+    const app::LoadedAimMap other = app::AimMapStore(path(), {}, refitted).load();
+    ASSERT_TRUE(other.warning);
+    EXPECT_NE(other.warning->find("1 bins of " + path().string()), std::string::npos)
+        << *other.warning;
+    EXPECT_NE(other.warning->find("another [compensation]"), std::string::npos) << *other.warning;
+    EXPECT_TRUE(other.map.empty());
+    EXPECT_EQ(other.jet.shots.size(), 1u);
+  }
+  // A store that names no compensation (the aim-map tool) reads the bins as they are.
+  EXPECT_EQ(app::AimMapStore(path(), {}).load().map.bins().size(), 1u);
+}
+
+TEST_F(AimMapFile, AVersion2FileKeepsItsBinsUnderAnyCompensation) {
+  write(R"({"format": "firetrack-aim-map", "version": 2, "azimuth_bin_deg": 10, "range_bin_m": 5,
+            "bins": [{"azimuth_index": 22, "range_index": 9, "delta_theta1_deg": 0.01,
+                      "delta_theta2_deg": 1.2, "samples": 3}],
+            "jet": {"shots": [], "fitted": null}})");
+  const app::LoadedAimMap loaded =
+      app::AimMapStore(path(), {}, app::StoredCompensation{{0.0, 90.0}, {0.3}}).load();
+  ASSERT_FALSE(loaded.warning) << *loaded.warning;
+  EXPECT_EQ(loaded.map.bins().size(), 1u);
+}
+
 TEST_F(AimMapFile, SavingReplacesTheWholeFileAndLeavesNoTemporary) {
   const app::AimMapStore store(path(), {});
   AimMap map;
@@ -252,6 +295,9 @@ TEST_F(AimMapFile, ACorruptFileIsAnEmptyMapAndAClearWarning) {
   const char* const corrupt[] = {
       "{\"format\": \"firetr",  // cut short
       "[1, 2, 3]",
+      R"({"format": "firetrack-aim-map", "version": 4, "azimuth_bin_deg": 10, "range_bin_m": 5,
+          "bins": [], "jet": {"shots": [], "fitted": null}, "compensation": null})",
+      // Version 3 names the compensation its bins were learned with (null: none).
       R"({"format": "firetrack-aim-map", "version": 3, "azimuth_bin_deg": 10, "range_bin_m": 5,
           "bins": [], "jet": {"shots": [], "fitted": null}})",
       // Version 2 keeps the learned jet beside the bins: without it, or with a

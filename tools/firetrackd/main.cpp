@@ -154,7 +154,10 @@ int main(int argc, char** argv) {
     firetrack::app::BmsLink bms(config.bms);
     daemon.add_observer(bms);
     firetrack::app::AimMapKeeper aim_map(
-        firetrack::app::AimMapStore(config.daemon.aim_map_file, config.control.aim_map),
+        firetrack::app::AimMapStore(
+            config.daemon.aim_map_file, config.control.aim_map,
+            firetrack::app::StoredCompensation{config.compensation_breakpoints_deg,
+                                               config.compensation_slopes}),
         &daemon.warnings());
     daemon.add_observer(aim_map);
     firetrack::app::liveview::LiveView live_view(config);

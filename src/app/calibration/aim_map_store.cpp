@@ -15,8 +15,10 @@ namespace firetrack::app {
 namespace {
 
 constexpr const char* kFormat = "firetrack-aim-map";
-constexpr int kVersion = 2;
+constexpr int kVersion = 3;
 // Version 1 held the bins only: it still loads, with no learned jet.
+// Version 2 did not name the compensation its bins were learned with: its
+// bins are used under any.
 constexpr int kOldestVersion = 1;
 
 nlohmann::json to_json(const StoredJet& jet) {
@@ -59,7 +61,29 @@ StoredJet jet_from_json(const nlohmann::json& json) {
   return jet;
 }
 
-nlohmann::json to_json(const control::AimMap& map, const StoredJet& jet) {
+std::vector<double> finite_numbers(const nlohmann::json& json, const char* key) {
+  std::vector<double> values = json.at(key).get<std::vector<double>>();
+  for (const double value : values) {
+    if (!std::isfinite(value)) {
+      throw std::invalid_argument(std::string("compensation: ") + key + " is not finite");
+    }
+  }
+  return values;
+}
+
+bool same_values(const std::vector<double>& stored, const std::vector<double>& configured) {
+  if (stored.size() != configured.size()) return false;
+  for (std::size_t i = 0; i < stored.size(); ++i) {
+    // The file holds what the configuration held, to JSON's round trip.
+    if (std::abs(stored[i] - configured[i]) > 1e-9 * std::max(1.0, std::abs(configured[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+nlohmann::json to_json(const control::AimMap& map, const StoredJet& jet,
+                       const std::optional<StoredCompensation>& compensation) {
   nlohmann::json bins = nlohmann::json::array();
   for (const control::AimMapBin& bin : map.bins()) {
     bins.push_back({{"azimuth_index", bin.azimuth_index},
@@ -68,12 +92,18 @@ nlohmann::json to_json(const control::AimMap& map, const StoredJet& jet) {
                     {"delta_theta2_deg", bin.delta_theta2_deg},
                     {"samples", bin.samples}});
   }
-  return {{"format", kFormat},
-          {"version", kVersion},
-          {"azimuth_bin_deg", map.config().azimuth_bin_deg},
-          {"range_bin_m", map.config().range_bin_m},
-          {"bins", std::move(bins)},
-          {"jet", to_json(jet)}};
+  nlohmann::json json = {{"format", kFormat},
+                         {"version", kVersion},
+                         {"azimuth_bin_deg", map.config().azimuth_bin_deg},
+                         {"range_bin_m", map.config().range_bin_m},
+                         {"bins", std::move(bins)},
+                         {"jet", to_json(jet)}};
+  json["compensation"] = nullptr;
+  if (compensation) {
+    json["compensation"] = {{"breakpoints_deg", compensation->breakpoints_deg},
+                            {"slopes", compensation->slopes}};
+  }
+  return json;
 }
 
 bool same_size(double stored, double configured) {
@@ -81,7 +111,9 @@ bool same_size(double stored, double configured) {
 }
 
 // The map and jet a parsed file holds; throws std::exception with the reason.
-LoadedAimMap from_json(const nlohmann::json& json, const control::AimMapConfig& config) {
+LoadedAimMap from_json(const nlohmann::json& json, const control::AimMapConfig& config,
+                       const std::optional<StoredCompensation>& compensation,
+                       const std::filesystem::path& path) {
   if (!json.is_object() || json.value("format", std::string()) != kFormat) {
     throw std::invalid_argument("not an aim map (\"format\" is not \"firetrack-aim-map\")");
   }
@@ -109,6 +141,20 @@ LoadedAimMap from_json(const nlohmann::json& json, const control::AimMapConfig& 
   LoadedAimMap loaded{control::AimMap(config), {}, std::nullopt};
   loaded.map.restore(std::move(bins));
   if (version >= 2) loaded.jet = jet_from_json(json.at("jet"));
+  const nlohmann::json stored = version >= 3 ? json.at("compensation") : nlohmann::json();
+  if (!stored.is_null() && compensation) {
+    const std::vector<double> breakpoints_deg = finite_numbers(stored, "breakpoints_deg");
+    const std::vector<double> slopes = finite_numbers(stored, "slopes");
+    if (!loaded.map.empty() && (!same_values(breakpoints_deg, compensation->breakpoints_deg) ||
+                                !same_values(slopes, compensation->slopes))) {
+      loaded.warning = "the " + std::to_string(loaded.map.bins().size()) + " bins of " +
+                       path.string() +
+                       " are not used: they were learned with another [compensation] than "
+                       "this configuration's (a new fit), which already holds what they "
+                       "corrected; the jet's pairs are kept";
+      loaded.map = control::AimMap(config);
+    }
+  }
   return loaded;
 }
 
@@ -123,8 +169,9 @@ StoredJet stored_jet(const control::JetLearning& jet) {
   return stored;
 }
 
-AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig& config)
-    : path_(std::move(path)), config_(config) {}
+AimMapStore::AimMapStore(std::filesystem::path path, const control::AimMapConfig& config,
+                         std::optional<StoredCompensation> compensation)
+    : path_(std::move(path)), config_(config), compensation_(std::move(compensation)) {}
 
 LoadedAimMap AimMapStore::load() const {
   std::error_code error;
@@ -135,7 +182,7 @@ LoadedAimMap AimMapStore::load() const {
     std::ifstream in(path_, std::ios::binary);
     if (!in) throw std::runtime_error("cannot be opened");
     const nlohmann::json json = nlohmann::json::parse(in);
-    return from_json(json, config_);
+    return from_json(json, config_, compensation_, path_);
   } catch (const std::exception& failure) {
     return {control::AimMap(config_),
             {},
@@ -157,7 +204,7 @@ void AimMapStore::save(const control::AimMap& map, const StoredJet& jet) const {
                                  error.message());
       }
     }
-    write_file_durably(path_, to_json(map, jet).dump(1) + "\n");
+    write_file_durably(path_, to_json(map, jet, compensation_).dump(1) + "\n");
   } catch (const std::runtime_error& error) {
     throw std::runtime_error(std::string("aim map: ") + error.what());
   }

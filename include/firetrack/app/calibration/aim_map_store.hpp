@@ -26,6 +26,14 @@ struct StoredJet {
 
 StoredJet stored_jet(const control::JetLearning& jet);
 
+// The eq 9 compensation the bins were learned with: each bin is what the aim
+// lacked beside it, so under another compensation (a new fit-compensation
+// fragment) the same bin would count the old error again.
+struct StoredCompensation {
+  std::vector<double> breakpoints_deg;
+  std::vector<double> slopes;
+};
+
 struct LoadedAimMap {
   control::AimMap map;
   StoredJet jet;  // no pairs in a version 1 file
@@ -36,10 +44,15 @@ struct LoadedAimMap {
 
 class AimMapStore {
  public:
-  AimMapStore(std::filesystem::path path, const control::AimMapConfig& config);
+  // compensation: the configuration's, written with the bins and checked
+  // against a file's at load; none: neither written nor checked.
+  AimMapStore(std::filesystem::path path, const control::AimMapConfig& config,
+              std::optional<StoredCompensation> compensation = std::nullopt);
 
   // A missing file is an empty map; a file that cannot be read or used is
-  // an empty map and a warning. Never throws.
+  // an empty map and a warning. Bins learned with another compensation than
+  // this store's are not used either (a warning says so), while the jet's
+  // pairs, which do not depend on it, are kept. Never throws.
   LoadedAimMap load() const;
   // Makes the file's folder where missing. Throws std::runtime_error
   // naming the path and the failing step.
@@ -53,6 +66,7 @@ class AimMapStore {
  private:
   std::filesystem::path path_;
   control::AimMapConfig config_;
+  std::optional<StoredCompensation> compensation_;
 };
 
 }  // namespace firetrack::app
