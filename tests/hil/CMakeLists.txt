@@ -4,6 +4,11 @@ firetrack_add_test(hil_test SOURCES hil_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
 firetrack_add_test(hil_test_shots_test SOURCES test_shots_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
+# The documented commissioning procedure on worlds unlike the model: test
+# shots, fit-compensation's fit, then the first shots of incidents.
+firetrack_add_test(hil_commissioning_test SOURCES commissioning_test.cpp
+                   LIBRARIES firetrack_harness firetrack_calibration_shots firetrack_daemon
+                             firetrack_no_illegal_transitions LABELS hil)
 # A controller whose jet model is wrong: the world's water is not the model's.
 firetrack_add_test(hil_wrong_model_test SOURCES wrong_model_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)

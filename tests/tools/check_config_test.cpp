@@ -67,6 +67,17 @@ TEST_F(CheckConfig, TheShippedSimulatorConfigurationPassesWithoutWarnings) {
   EXPECT_THAT(result.standard_error, Not(HasSubstr("warning")));
 }
 
+// The ready configuration docs/commissioning-shots.md links, checked where
+// it lies (its scenario and folders relative to config/).
+TEST(CheckCommissioningConfig, PassesAsShippedWithoutWarnings) {
+  const ProcessResult result =
+      run_process({built_executable("firetrackd"), "--config",
+                   (kSource / "config" / "commissioning-sim.toml").string(), "--check-config"});
+  EXPECT_EQ(result.exit_status, 0) << result.standard_error;
+  EXPECT_THAT(result.standard_output, HasSubstr("configuration OK\n"));
+  EXPECT_THAT(result.standard_error, Not(HasSubstr("warning")));
+}
+
 TEST_F(CheckConfig, AScenarioThatDoesNotExistIsNamedByKeyAndResolvedPath) {
   replace(text_of('"', (kSource / "scenarios" / "paper_45_45.toml").string(), '"'),
           "\"../scenarios/missing.toml\"");
