@@ -264,10 +264,14 @@ TEST(Firetrackd, TestShotsWriteAShotsFileThatFitCompensationReads) {
   const nlohmann::json map = nlohmann::json::parse(map_in);
   EXPECT_FALSE(map.at("bins").empty());
 
+  // These shots stop at 50 m, short of sim.toml's 65 m radius: taken only
+  // as extrapolated, with a warning.
   const ProcessResult fit =
       run_process({built_executable("firetrack-calibrate"), "fit-compensation", "--config",
-                   (kSource / "config" / "sim.toml").string(), "--shots", files[0].string()});
+                   (kSource / "config" / "sim.toml").string(), "--shots", files[0].string(),
+                   "--allow-extrapolation"});
   ASSERT_EQ(fit.exit_status, 0) << fit.standard_error;
+  EXPECT_THAT(fit.standard_error, HasSubstr("short of the monitoring radius"));
   const nlohmann::json fitted = nlohmann::json::parse(fit.standard_output);
   EXPECT_FALSE(fitted.at("slopes").empty());
 }
