@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,6 +67,9 @@ struct World {
   // Empty: the commissioning scenario the configuration names, as it is.
   std::string water;
 };
+
+// gtest names the world by its name, not its bytes.
+void PrintTo(const World& world, std::ostream* out) { *out << world.name; }
 
 // The scenario file's text without its duration, which the test sets.
 std::string scenario_body(const std::filesystem::path& path) {
