@@ -170,9 +170,8 @@ void BM_ControlCycle1280x720(benchmark::State& state) {
   // tests/bench, reads these with the p99 against the frame period).
   const double frame_period_ms = cycles.frame_period_ms();
   state.counters["frame_period_ms"] = frame_period_ms;
-  state.counters["overruns"] = static_cast<double>(
-      std::count_if(cycle_ms.begin(), cycle_ms.end(),
-                    [&](double ms) { return ms > frame_period_ms; }));
+  state.counters["overruns"] = static_cast<double>(std::count_if(
+      cycle_ms.begin(), cycle_ms.end(), [&](double ms) { return ms > frame_period_ms; }));
 }
 
 }  // namespace
