@@ -8,6 +8,7 @@
 #include "landing_line.hpp"
 #include "landing_path.hpp"
 #include "landing_region.hpp"
+#include "landing_ridge.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 #include "landing_workspace.hpp"
@@ -27,6 +28,35 @@ void clear_detection(JetDetection& detection) {
   detection.confidence = 0.0;
   detection.splash_radius_px = 0.0;
   detection.status = LandingStatus::no_jet;
+  detection.jet_found = false;
+  detection.landing_out_of_view = false;
+}
+
+// The trace along the jet's own direction, for a frame whose jet the region
+// search did not find. Its lengths are those of a 720-row frame, scaled.
+void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
+                           const detail::FrameScales& scales, const LandingDetectorParams& params,
+                           JetDetection& detection) {
+  const double scale = scales.rows_scale;
+  detail::RidgeSettings settings;
+  settings.side_offset_px = std::max(4.0, 16.0 * scale);
+  settings.max_cross_shift_px = std::max(1.5, 3.0 * scale);
+  settings.min_ridge_grey = params.direction_trace_min_ridge_grey;
+  settings.max_gap_px = std::max(8.0, 32.0 * scale);
+  settings.start_radius_px = std::max(3.0, 10.0 * scale);
+  settings.probe_length_px = std::max(24.0, 100.0 * scale);
+  settings.min_length_px = params.min_length_fraction * scales.diagonal_px;
+  detail::RidgeTrace trace;
+  detail::trace_ridge(grey, nozzle_px, settings, trace);
+  if (!trace.found) return;
+  detection.jet_found = true;
+  detection.points = trace.points;
+  detection.landing_px = trace.end_px;
+  detection.splash_centre_px = trace.end_px;
+  detection.landing_out_of_view = trace.left_frame;
+  if (trace.left_frame) detection.exit_px = trace.end_px;
+  detection.status =
+      trace.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
 }
 
 // The walk through the droplets, from the coherent jet's measures.
@@ -83,6 +113,18 @@ LandingStatus status_without_landing(const detail::SplashChoice& choice,
                                                          : LandingStatus::no_splash;
 }
 
+// Where the predicted path leaves the frame, from along_a on.
+cv::Point2d path_exit(const detail::JetPath& path, double along_a, cv::Size frame_size) {
+  const double limit_a = along_a + std::hypot(frame_size.width, frame_size.height);
+  cv::Point2d last = path.at(along_a);
+  for (double a = along_a + 1.0; a < limit_a; a += 1.0) {
+    const cv::Point2d next = path.at(a);
+    if (detail::distance_inside(next, frame_size) < 0.0) break;
+    last = next;
+  }
+  return last;
+}
+
 }  // namespace
 
 LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params, cv::Size frame_size)
@@ -131,10 +173,24 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.verdict = judge_frame(workspace.statistics, params_.quality);
   if (detection.verdict != FrameVerdict::usable) return;
 
+  detect_by_region(frame, grey, nozzle_px, frames.scale, detection);
+  if (detection.status != LandingStatus::no_jet) {
+    detection.jet_found = true;
+  } else if (params_.direction_trace_min_ridge_grey > 0.0) {
+    trace_along_direction(grey, nozzle_px, scales, params_, detection);
+  }
+}
+
+void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat& grey,
+                                            const cv::Point2d& nozzle_px, double reduced_scale,
+                                            JetDetection& detection) {
+  detail::LandingWorkspace& workspace = *workspace_;
+  const detail::FrameScales& scales = workspace.scales;
+
   // The jet's region among the bright ones (Fig 8).
   detail::label_bright_regions(workspace.reduced, workspace.statistics, params_, workspace.regions);
   cv::Point2d centroid_px;
-  if (!detail::find_jet_region(workspace.regions, nozzle_px, frames.scale, scales.diagonal_px,
+  if (!detail::find_jet_region(workspace.regions, nozzle_px, reduced_scale, scales.diagonal_px,
                                params_, centroid_px)) {
     return;
   }
@@ -189,6 +245,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     detection.splash_centre_px = detection.landing_px;
     detection.status =
         walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+    detection.landing_out_of_view = walk.left_frame;
+    if (walk.left_frame) detection.exit_px = path_exit(path, walk.last_water_a, frame.size());
     return;
   }
   const detail::SplashFinding& best = choice.best;
@@ -200,6 +258,10 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.found = detection.confidence >= params_.min_confidence;
   detection.status =
       detection.found ? LandingStatus::landed : status_without_landing(choice, walk, frame.size());
+  if (detection.status == LandingStatus::splash_left_frame) {
+    detection.landing_out_of_view = true;
+    detection.exit_px = path_exit(path, best.along_a, frame.size());
+  }
 }
 
 }  // namespace firetrack::vision

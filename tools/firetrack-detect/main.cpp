@@ -4,6 +4,9 @@
 //   firetrack-detect flame IMAGE...            flame candidates per image
 //   firetrack-detect flame --video FILE        with the temporal confirmation
 //   firetrack-detect jet --nozzle U,V IMAGE... the jet and its landing point
+//   firetrack-detect jet --video FILE --nozzle U,V [--reference-frames N]
+//                    [--truth CSV]             against a water-off reference,
+//                                              scored against the truth
 //
 // --annotate DIR writes each image with its detections drawn. A missing,
 // unreadable or corrupt file gives an error object for that file, the
@@ -12,10 +15,13 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +30,8 @@
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/flame_tracker.hpp"
 #include "firetrack/vision/landing_detector.hpp"
+#include "firetrack/vision/landing_video.hpp"
+#include "truth_csv.hpp"
 
 namespace {
 
@@ -34,6 +42,43 @@ using namespace firetrack;
 constexpr int kExitBadInput = 2;
 
 json pair(const cv::Point2d& point) { return json::array({point.x, point.y}); }
+
+bool inside_frame(const cv::Point2d& point, cv::Size size) {
+  return point.x >= 0.0 && point.y >= 0.0 && point.x <= size.width - 1.0 &&
+         point.y <= size.height - 1.0;
+}
+
+std::string nozzle_outside(const cv::Point2d& nozzle_px, cv::Size size) {
+  std::ostringstream text;
+  text << "the nozzle (" << nozzle_px.x << ", " << nozzle_px.y << ") lies outside the frame ("
+       << size.width << "x" << size.height << " px)";
+  return text.str();
+}
+
+// Where the landing is: in view, out of view (the jet leaves the frame's
+// edge) or not known (no jet, or its water lost).
+std::string landing_place(bool in_view, bool out_of_view) {
+  if (in_view) return "in_view";
+  return out_of_view ? "out_of_view" : "unknown";
+}
+
+const char* status_name(vision::LandingStatus status) {
+  switch (status) {
+    case vision::LandingStatus::no_jet:
+      return "no_jet";
+    case vision::LandingStatus::trace_lost:
+      return "trace_lost";
+    case vision::LandingStatus::no_splash:
+      return "no_splash";
+    case vision::LandingStatus::splash_left_frame:
+      return "splash_left_frame";
+    case vision::LandingStatus::ambiguous:
+      return "ambiguous";
+    case vision::LandingStatus::landed:
+      return "landed";
+  }
+  return "unknown";
+}
 
 json flame_json(const vision::FlameCandidate& candidate, bool confirmed) {
   return {{"bottom_px", pair(candidate.bottom_px)},
@@ -179,12 +224,29 @@ int run_jet(const std::vector<std::string>& images, const cv::Point2d& nozzle_px
             const Annotator& annotator) {
   vision::LandingPointDetector detector;
   vision::JetDetection detection;
-  return for_each_image(images, [&](const std::string& path, const cv::Mat& frame) {
+  int status = 0;
+  const int read_status = for_each_image(images, [&](const std::string& path,
+                                                     const cv::Mat& frame) {
+    if (!inside_frame(nozzle_px, frame.size())) {
+      std::cout << json{{"image", path}, {"error", nozzle_outside(nozzle_px, frame.size())}}.dump()
+                << '\n';
+      status = kExitBadInput;
+      return;
+    }
     detector.detect(frame, nozzle_px, detection);
     json points = json::array();
     for (const auto& point : detection.points) points.push_back(pair(point));
-    json jet = {
-        {"found", detection.found}, {"confidence", detection.confidence}, {"points", points}};
+    json jet = {{"found", detection.found},
+                {"confidence", detection.confidence},
+                {"points", points},
+                {"status", status_name(detection.status)},
+                {"jet_found", detection.jet_found},
+                {"landing", landing_place(detection.found, detection.landing_out_of_view)}};
+    if (detection.landing_out_of_view) jet["exit_px"] = pair(detection.exit_px);
+    // Where the water ends when no landing was found (display only: no
+    // splash check passed).
+    if (!detection.found && detection.jet_found && !detection.landing_out_of_view)
+      jet["water_end_px"] = pair(detection.landing_px);
     if (detection.found) {
       jet["landing_px"] = pair(detection.landing_px);
       jet["line"] = json::array({detection.a0, detection.a1});
@@ -200,6 +262,116 @@ int run_jet(const std::vector<std::string>& images, const cv::Point2d& nozzle_px
     if (annotator.enabled())
       annotator.write(path, "", tools::annotate_jet(frame, nozzle_px, detection));
   });
+  return std::max(status, read_status);
+}
+
+json score_json(const tools::LandingScore& score) {
+  const auto number_or_null = [](const std::optional<double>& value) {
+    return value ? json(*value) : json(nullptr);
+  };
+  json in_view = {{"frames", score.in_view_frames},
+                  {"found", score.found},
+                  {"found_rate", score.in_view_frames > 0
+                                     ? json(static_cast<double>(score.found) / score.in_view_frames)
+                                     : json(nullptr)},
+                  {"median_error_px", number_or_null(tools::error_quantile(score.errors_px, 0.5))},
+                  {"p90_error_px", number_or_null(tools::error_quantile(score.errors_px, 0.9))}};
+  json out_of_view = {{"frames", score.out_of_view_frames},
+                      {"reported_out_of_view", score.reported_out_of_view},
+                      {"landings_reported", score.landings_reported_out_of_view}};
+  return {{"in_view", in_view},
+          {"out_of_view", out_of_view},
+          {"reference_frames_skipped", score.reference_frames}};
+}
+
+// The jet over a video: the first frames are the water-off reference, the
+// rest are judged against it; with truth, the score at the end.
+int run_jet_video(const std::string& path, const cv::Point2d& nozzle_px, int reference_frames,
+                  const std::string& truth_path) {
+  std::map<int, tools::TruthLanding> truth;
+  if (!truth_path.empty()) {
+    try {
+      truth = tools::read_truth_csv(truth_path);
+    } catch (const tools::TruthCsvError& error) {
+      std::cout << json{{"truth", truth_path}, {"error", error.what()}}.dump() << '\n';
+      return kExitBadInput;
+    }
+  }
+  std::error_code ignored;
+  if (!fs::is_regular_file(path, ignored)) {
+    std::cout << json{{"video", path}, {"error", "the video file does not exist"}}.dump() << '\n';
+    return kExitBadInput;
+  }
+  cv::VideoCapture video(path, cv::CAP_FFMPEG);
+  if (!video.isOpened()) {
+    std::cout << json{{"video", path}, {"error", "cannot be opened as a video"}}.dump() << '\n';
+    return kExitBadInput;
+  }
+  vision::VideoLandingParams params;
+  params.reference_frames = reference_frames;
+  vision::VideoLandingDetector detector(params, nozzle_px);
+  vision::VideoLanding landing;
+  tools::LandingScore frame_score;
+  tools::LandingScore window_score;
+  cv::Mat frame;
+  int index = 0;
+  for (; video.read(frame); ++index) {
+    if (index == 0 && !inside_frame(nozzle_px, frame.size())) {
+      std::cout << json{{"video", path}, {"error", nozzle_outside(nozzle_px, frame.size())}}.dump()
+                << '\n';
+      return kExitBadInput;
+    }
+    detector.process(frame, landing);
+    json line = {{"video", path}, {"frame_index", index}};
+    if (landing.reference) {
+      line["reference"] = true;
+    } else {
+      json points = json::array();
+      for (std::size_t k = 0; k < landing.points.size(); k += 4)
+        points.push_back(pair(landing.points[k]));
+      json jet = {{"jet_found", landing.jet_found},
+                  {"landing", landing_place(landing.landing_in_view, landing.landing_out_of_view)},
+                  {"points", points}};
+      if (landing.landing_in_view) {
+        jet["landing_px"] = pair(landing.landing_px);
+        jet["splash_radius_px"] = landing.splash_radius_px;
+      }
+      if (landing.landing_out_of_view) jet["exit_px"] = pair(landing.exit_px);
+      json window = {{"landings", landing.window_landings}};
+      if (landing.window_found) {
+        window["landing_px"] = pair(landing.window_landing_px);
+        window["spread_px"] = landing.window_spread_px;
+      }
+      jet["window"] = window;
+      line["jet"] = jet;
+    }
+    std::cout << line.dump() << '\n';
+    const auto truth_here = truth.find(index);
+    if (truth_here == truth.end()) continue;
+    tools::ReportedLanding reported;
+    reported.judged = !landing.reference;
+    reported.in_view = landing.landing_in_view;
+    reported.out_of_view = landing.landing_out_of_view;
+    reported.landing_px = landing.landing_px;
+    tools::add_to_score(truth_here->second, reported, frame_score);
+    reported.in_view = landing.landing_in_view && landing.window_found;
+    reported.landing_px = landing.window_landing_px;
+    tools::add_to_score(truth_here->second, reported, window_score);
+  }
+  if (index == 0) {
+    std::cout << json{{"video", path}, {"error", "the video has no readable frame"}}.dump() << '\n';
+    return kExitBadInput;
+  }
+  if (!truth.empty()) {
+    std::cout << json{{"video", path},
+                      {"truth", truth_path},
+                      {"frames_read", index},
+                      {"score",
+                       {{"frame", score_json(frame_score)}, {"window", score_json(window_score)}}}}
+                     .dump()
+              << '\n';
+  }
+  return 0;
 }
 
 }  // namespace
@@ -221,7 +393,16 @@ int main(int argc, char** argv) {
   flame->add_option("--annotate", annotate_folder, "write annotated images into this folder");
 
   CLI::App* jet = app.add_subcommand("jet", "the water jet's landing point in visible frames");
-  jet->add_option("images", images, "PNG or JPEG files")->required();
+  int reference_frames = 10;
+  std::string truth_path;
+  jet->add_option("images", images, "PNG or JPEG files");
+  jet->add_option("--video", video_path,
+                  "a video whose first frames show the view with the water off");
+  jet->add_option("--reference-frames", reference_frames,
+                  "with --video: this many frames from the start make the water-off reference")
+      ->check(CLI::Range(1, 1000));
+  jet->add_option("--truth", truth_path,
+                  "with --video: a CSV of frame,u,v (or frame,out,out) to score the landings");
   jet->add_option("--nozzle", nozzle_text, "where the jet enters the image, U,V in pixels")
       ->required();
   jet->add_option("--annotate", annotate_folder, "write annotated images into this folder");
@@ -233,6 +414,12 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("flame", "give either image files or --video FILE");
     }
     if (jet->parsed()) {
+      if (images.empty() == video_path.empty())
+        throw CLI::ValidationError("jet", "give either image files or --video FILE");
+      if (video_path.empty() && (!truth_path.empty() || jet->count("--reference-frames") > 0))
+        throw CLI::ValidationError("jet", "--truth and --reference-frames need --video FILE");
+      if (!video_path.empty() && !annotate_folder.empty())
+        throw CLI::ValidationError("jet", "--annotate is for image files, not --video");
       const auto nozzle = tools::parse_pair(nozzle_text);
       if (!nozzle)
         throw CLI::ValidationError("--nozzle", "expected U,V in pixels, got '" + nozzle_text + "'");
@@ -249,6 +436,8 @@ int main(int argc, char** argv) {
 
   try {
     const Annotator annotator(annotate_folder);
+    if (jet->parsed() && !video_path.empty())
+      return run_jet_video(video_path, nozzle_px, reference_frames, truth_path);
     if (jet->parsed()) return run_jet(images, nozzle_px, annotator);
     if (!video_path.empty()) return run_flame_video(video_path, annotator);
     return run_flame_images(images, annotator);

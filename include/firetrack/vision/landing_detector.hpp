@@ -95,6 +95,13 @@ struct LandingDetectorParams {
   // 0.5 is every check passed at its limit, above it with a margin. Values
   // below 0.5 are raised to it.
   double min_confidence = 0.5;
+  // Where no jet region starts at the nozzle (a white jet against white
+  // smoke joins it into one region): the trace along the jet's own
+  // direction (landing_ridge.hpp), its crest at least this many grey levels
+  // above both sides. It reports the jet and where its water ends, never a
+  // found landing point: one image has no splash check it passed. 0 turns
+  // it off.
+  double direction_trace_min_ridge_grey = 20.0;
   FrameQualityLimits quality{250, 0.30, 25, 0.20};
 };
 
@@ -132,6 +139,15 @@ struct JetDetection {
   // params.min_confidence.
   double confidence = 0.0;
   LandingStatus status = LandingStatus::no_jet;
+  // The jet itself, apart from its landing (issue 18.1): traced from the
+  // nozzle (by the region and trace above, or, where no jet region is
+  // found, by the trace along the jet's own direction, landing_ridge.hpp).
+  // A jet that runs off the frame's edge is a jet with its landing out of
+  // view: landing_out_of_view, with exit_px where it leaves. found stays
+  // the only landing point the controller may use.
+  bool jet_found = false;
+  bool landing_out_of_view = false;
+  cv::Point2d exit_px;
 };
 
 // Grey and colour of a small patch around a trace point.
@@ -160,6 +176,10 @@ class LandingPointDetector {
   const LandingDetectorParams& params() const { return params_; }
 
  private:
+  // The region, trace, walk and splash search on a usable frame.
+  void detect_by_region(const cv::Mat& frame, const cv::Mat& grey, const cv::Point2d& nozzle_px,
+                        double reduced_scale, JetDetection& detection);
+
   LandingDetectorParams params_;
   std::unique_ptr<detail::LandingWorkspace> workspace_;
 };

@@ -1,0 +1,163 @@
+#include "landing_ridge.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace firetrack::vision::detail {
+
+namespace {
+
+constexpr double kDirectionStepDeg = 2.0;
+constexpr double kCrossStepPx = 0.5;
+// The direction follows the chord over this many crest points (a bowed
+// jet's direction changes slowly; single crests wander by a pixel).
+constexpr std::size_t kDirectionChordPoints = 10;
+// The running median of the crest's height over this many points.
+constexpr std::size_t kRunningPoints = 25;
+
+bool inside(const cv::Mat& image, const cv::Point2d& p, double margin) {
+  return p.x >= margin && p.y >= margin && p.x <= image.cols - 1 - margin &&
+         p.y <= image.rows - 1 - margin;
+}
+
+// Bilinear grey at p, clamped to the image.
+double sample(const cv::Mat& grey, const cv::Point2d& p) {
+  const double x = std::clamp(p.x, 0.0, grey.cols - 1.0);
+  const double y = std::clamp(p.y, 0.0, grey.rows - 1.0);
+  const int x0 = std::min(static_cast<int>(x), grey.cols - 2 < 0 ? 0 : grey.cols - 2);
+  const int y0 = std::min(static_cast<int>(y), grey.rows - 2 < 0 ? 0 : grey.rows - 2);
+  const int x1 = std::min(x0 + 1, grey.cols - 1);
+  const int y1 = std::min(y0 + 1, grey.rows - 1);
+  const double fx = x - x0;
+  const double fy = y - y0;
+  const auto at = [&](int row, int col) { return static_cast<double>(grey.at<uchar>(row, col)); };
+  return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x1)) +
+         fy * ((1 - fx) * at(y1, x0) + fx * at(y1, x1));
+}
+
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+cv::Point2d unit(const cv::Point2d& v) {
+  const double length = std::hypot(v.x, v.y);
+  return length > 0.0 ? v / length : cv::Point2d(0, 0);
+}
+
+// The direction from the entry whose ray holds the highest median crest.
+cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
+                           const RidgeSettings& settings, double& best_median) {
+  cv::Point2d best{0, 0};
+  best_median = 0.0;
+  std::vector<double> heights;
+  for (double angle_deg = 0.0; angle_deg < 360.0; angle_deg += kDirectionStepDeg) {
+    const double angle = angle_deg * std::numbers::pi / 180.0;
+    const cv::Point2d d{std::cos(angle), std::sin(angle)};
+    heights.clear();
+    int outside = 0;
+    for (double r = settings.start_radius_px;
+         r <= settings.start_radius_px + settings.probe_length_px; r += 1.0) {
+      const cv::Point2d p = entry + r * d;
+      if (!inside(grey, p, 1.0)) {
+        ++outside;
+        continue;
+      }
+      heights.push_back(ridge_height(grey, p, d, settings.side_offset_px));
+    }
+    // A ray that leaves the frame at once says nothing.
+    if (static_cast<double>(heights.size()) < 0.5 * settings.probe_length_px) continue;
+    const double median = median_of(heights);
+    if (median > best_median) {
+      best_median = median;
+      best = d;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d& d,
+                    double side_offset_px) {
+  const cv::Point2d n{-d.y, d.x};
+  double centre = 0.0;
+  double left = 0.0;
+  double right = 0.0;
+  for (int k = -1; k <= 1; ++k) {
+    const cv::Point2d q = p + static_cast<double>(k) * d;
+    centre += sample(grey, q);
+    left += sample(grey, q + side_offset_px * n);
+    right += sample(grey, q - side_offset_px * n);
+  }
+  return (centre - std::max(left, right)) / 3.0;
+}
+
+void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSettings& settings,
+                 RidgeTrace& trace) {
+  trace = RidgeTrace{};
+  if (grey.empty() || grey.type() != CV_8UC1 || grey.cols < 4 || grey.rows < 4) return;
+  double start_median = 0.0;
+  cv::Point2d d = best_direction(grey, entry_px, settings, start_median);
+  if (start_median < settings.min_ridge_grey) return;
+
+  std::vector<double> heights;
+  cv::Point2d p = entry_px;
+  trace.points.push_back(entry_px);
+  double gap_px = 0.0;
+  const double max_steps = 2.0 * (grey.cols + grey.rows);
+  for (int step = 0; step < max_steps; ++step) {
+    const cv::Point2d ahead = p + d;
+    if (!inside(grey, ahead, 0.0)) {
+      // The crest was still there on the last step: the jet goes on out of view.
+      trace.left_frame = gap_px == 0.0;
+      break;
+    }
+    const cv::Point2d n{-d.y, d.x};
+    double best_height = -1e9;
+    cv::Point2d best_point = ahead;
+    for (double c = -settings.max_cross_shift_px; c <= settings.max_cross_shift_px;
+         c += kCrossStepPx) {
+      const cv::Point2d q = ahead + c * n;
+      const double height = ridge_height(grey, q, d, settings.side_offset_px);
+      // Ties keep the point nearest the predicted one.
+      if (height > best_height + 1e-9 ||
+          (std::abs(height - best_height) <= 1e-9 && std::abs(c) < cv::norm(best_point - ahead))) {
+        best_height = height;
+        best_point = q;
+      }
+    }
+    const double running =
+        heights.empty()
+            ? start_median
+            : median_of(std::vector<double>(heights.end() - static_cast<std::ptrdiff_t>(std::min(
+                                                                heights.size(), kRunningPoints)),
+                                            heights.end()));
+    const double threshold = std::max(settings.min_ridge_grey, settings.ridge_share * running);
+    if (best_height >= threshold) {
+      p = best_point;
+      heights.push_back(best_height);
+      trace.points.push_back(p);
+      gap_px = 0.0;
+      if (trace.points.size() > kDirectionChordPoints) {
+        const cv::Point2d chord =
+            unit(p - trace.points[trace.points.size() - 1 - kDirectionChordPoints]);
+        if (chord != cv::Point2d(0, 0)) d = chord;
+      }
+    } else {
+      p = ahead;
+      gap_px += 1.0;
+      if (gap_px > settings.max_gap_px) break;
+    }
+  }
+  trace.end_px = trace.points.back();
+  trace.end_direction = d;
+  trace.median_ridge_grey = median_of(heights);
+  trace.length_px = cv::norm(trace.end_px - entry_px);
+  trace.found = trace.length_px >= settings.min_length_px;
+}
+
+}  // namespace firetrack::vision::detail
