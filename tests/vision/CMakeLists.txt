@@ -15,3 +15,17 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     LIBRARIES firetrack_vision firetrack_synthetic
   )
 endif()
+
+# The real images (../shared/real-images: outside the repository, README.md
+# there names sources and licences). Labelled real; each case is skipped,
+# saying why, where the folder is absent.
+set(FIRETRACK_REAL_IMAGES_DIR "${PROJECT_SOURCE_DIR}/../shared/real-images"
+    CACHE PATH "the real-image set (labels.json, README.md) the real-labelled tests read")
+firetrack_add_test(firetrack_vision_real_images_tests
+  SOURCES real_images_test.cpp
+  LIBRARIES firetrack_vision opencv_imgcodecs nlohmann_json::nlohmann_json
+  LABELS real
+)
+# Named on this one file's command line only (source_paths.hpp says why).
+set_source_files_properties(real_images_test.cpp PROPERTIES
+  COMPILE_DEFINITIONS "FIRETRACK_REAL_IMAGES_DIR=\"${FIRETRACK_REAL_IMAGES_DIR}\"")
