@@ -16,7 +16,6 @@ namespace {
 // The change image's histogram is taken over every kSampleStep-th pixel of
 // every kSampleStep-th row: its median and MAD do not need every pixel.
 constexpr int kSampleStep = 4;
-constexpr int kSplashIterations = 4;
 
 cv::Mat to_grey(const cv::Mat& frame, cv::Mat& buffer) {
   if (frame.type() == CV_8UC1) return frame;
@@ -63,48 +62,96 @@ struct Splash {
   double radius_px = 0.0;
 };
 
-// The splash in the change image, found apart from the trace: the
-// change-weighted centroid of the change pixels within radius_px of a seed
-// beyond the trace's end (the trace stops where the water widens, or at a
-// gap), recentred a few times. The arriving stream (behind the trace's end,
-// within stream_half_width_px of its direction) is left out.
-Splash find_splash(const cv::Mat& change, double threshold, const cv::Point2d& end_px,
-                   const cv::Point2d& direction, double radius_px, double stream_half_width_px,
-                   int min_pixels) {
-  Splash splash;
-  cv::Point2d centre = end_px + 0.5 * radius_px * direction;
-  int pixels = 0;
-  for (int iteration = 0; iteration < kSplashIterations; ++iteration) {
-    const int col0 = std::max(0, static_cast<int>(std::floor(centre.x - radius_px)));
-    const int col1 = std::min(change.cols - 1, static_cast<int>(std::ceil(centre.x + radius_px)));
-    const int row0 = std::max(0, static_cast<int>(std::floor(centre.y - radius_px)));
-    const int row1 = std::min(change.rows - 1, static_cast<int>(std::ceil(centre.y + radius_px)));
-    double sum_weight = 0.0;
-    cv::Point2d sum{0, 0};
-    pixels = 0;
-    for (int row = row0; row <= row1; ++row) {
-      const uchar* line = change.ptr<uchar>(row);
-      for (int col = col0; col <= col1; ++col) {
-        const double value = line[col];
-        if (value < threshold) continue;
-        const cv::Point2d p{static_cast<double>(col), static_cast<double>(row)};
-        const cv::Point2d from_centre = p - centre;
-        if (from_centre.dot(from_centre) > radius_px * radius_px) continue;
-        const cv::Point2d from_end = p - end_px;
-        const double along = from_end.dot(direction);
-        const double across = std::abs(from_end.x * direction.y - from_end.y * direction.x);
-        if (along < 0.0 && across < stream_half_width_px) continue;
-        const double weight = value - threshold + 1.0;
-        sum += weight * p;
-        sum_weight += weight;
-        ++pixels;
-      }
+// Beyond the trace's end, the water goes on through gaps the trace could
+// not bridge (a jet breaks into droplets before it lands): along the end's
+// direction, in a corridor that widens as it goes, while change pixels are
+// there. Returns the last point with water; left_frame when the corridor
+// reaches the frame's edge with water still in it.
+cv::Point2d walk_beyond(const cv::Mat& change, double threshold, const cv::Point2d& end_px,
+                        const cv::Point2d& direction, double half_width_px, double max_gap_px,
+                        bool& left_frame) {
+  left_frame = false;
+  const cv::Point2d across{-direction.y, direction.x};
+  cv::Point2d last_water = end_px;
+  double gap_px = 0.0;
+  const double limit_px = std::hypot(change.cols, change.rows);
+  for (double s = 1.0; s < limit_px; s += 1.0) {
+    const cv::Point2d centre = end_px + s * direction;
+    if (centre.x < 0 || centre.y < 0 || centre.x > change.cols - 1 || centre.y > change.rows - 1) {
+      left_frame = gap_px <= max_gap_px * 0.5;
+      break;
     }
-    if (pixels < min_pixels) return splash;
-    centre = sum / sum_weight;
+    const double half = half_width_px + 0.3 * s;
+    bool water = false;
+    for (double c = -half; c <= half && !water; c += 1.0) {
+      const cv::Point p = centre + c * across;
+      if (p.x < 0 || p.y < 0 || p.x >= change.cols || p.y >= change.rows) continue;
+      water = change.at<uchar>(p) >= threshold;
+    }
+    if (water) {
+      last_water = centre;
+      gap_px = 0.0;
+    } else if ((gap_px += 1.0) > max_gap_px) {
+      break;
+    }
   }
+  return last_water;
+}
+
+// The splash in the change image, found apart from the trace: about the
+// water's far end, the change pixels, droplets joined (a closing) and the
+// stream and loose droplets removed (an opening wider than the stream: a
+// splash is wide where the stream is narrow); the blob nearest the far end,
+// its change-weighted centroid.
+Splash find_splash(const cv::Mat& change, double threshold, const cv::Point2d& far_px,
+                   double radius_px, int opening_px, int min_pixels, cv::Mat& mask) {
+  Splash splash;
+  const int reach = static_cast<int>(std::ceil(2.0 * radius_px));
+  const cv::Rect around =
+      cv::Rect(static_cast<int>(far_px.x) - reach, static_cast<int>(far_px.y) - reach,
+               2 * reach + 1, 2 * reach + 1) &
+      cv::Rect(0, 0, change.cols, change.rows);
+  if (around.empty()) return splash;
+  const cv::Mat region = change(around);
+  cv::threshold(region, mask, threshold - 1.0, 255, cv::THRESH_BINARY);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {opening_px, opening_px}));
+  cv::Mat labels;
+  const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
+  if (count < 2) return splash;
+  const cv::Point2d far_in_region = far_px - cv::Point2d(around.x, around.y);
+  std::vector<double> nearest(static_cast<std::size_t>(count), 1e18);
+  for (int row = 0; row < labels.rows; ++row) {
+    const int* line = labels.ptr<int>(row);
+    for (int col = 0; col < labels.cols; ++col) {
+      if (line[col] == 0) continue;
+      const cv::Point2d offset = cv::Point2d(col, row) - far_in_region;
+      double& best = nearest[static_cast<std::size_t>(line[col])];
+      best = std::min(best, offset.dot(offset));
+    }
+  }
+  const auto chosen =
+      static_cast<int>(std::min_element(nearest.begin() + 1, nearest.end()) - nearest.begin());
+  if (nearest[static_cast<std::size_t>(chosen)] > radius_px * radius_px) return splash;
+  double sum_weight = 0.0;
+  cv::Point2d sum{0, 0};
+  int pixels = 0;
+  for (int row = 0; row < labels.rows; ++row) {
+    const int* line = labels.ptr<int>(row);
+    const uchar* values = region.ptr<uchar>(row);
+    for (int col = 0; col < labels.cols; ++col) {
+      if (line[col] != chosen) continue;
+      const double weight = std::max(1.0, values[col] - threshold + 1.0);
+      sum += weight * cv::Point2d(col, row);
+      sum_weight += weight;
+      ++pixels;
+    }
+  }
+  if (pixels < min_pixels) return splash;
   splash.found = true;
-  splash.centre_px = centre;
+  splash.centre_px = sum / sum_weight + cv::Point2d(around.x, around.y);
   splash.radius_px = std::sqrt(pixels / std::numbers::pi);
   return splash;
 }
@@ -189,10 +236,20 @@ void VideoLandingDetector::judge(const cv::Mat& grey, VideoLanding& landing) {
   const double threshold =
       change_threshold(change_, params_.change_sigmas, params_.min_splash_change_grey);
   const double radius_px = std::max(6.0, params_.splash_radius_px_at_720p * scale);
-  const Splash splash = find_splash(change_, threshold, trace.end_px, trace.end_direction,
-                                    radius_px, settings.side_offset_px, params_.min_splash_pixels);
+  bool left_frame = false;
+  const cv::Point2d far_px = walk_beyond(change_, threshold, trace.end_px, trace.end_direction,
+                                         settings.side_offset_px, settings.max_gap_px, left_frame);
+  if (left_frame) {
+    landing.landing_out_of_view = true;
+    landing.exit_px = far_px;
+    return;
+  }
+  // Wider than any stream at this scale (jets are 4 to 14 px wide at 720 rows).
+  const int opening_px = std::max(5, static_cast<int>(std::lround(20.0 * scale))) | 1;
+  const Splash splash = find_splash(change_, threshold, far_px, radius_px, opening_px,
+                                    params_.min_splash_pixels, splash_mask_);
   landing.landing_in_view = true;
-  landing.landing_px = splash.found ? splash.centre_px : trace.end_px;
+  landing.landing_px = splash.found ? splash.centre_px : far_px;
   landing.splash_radius_px = splash.radius_px;
 }
 

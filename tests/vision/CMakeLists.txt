@@ -4,7 +4,8 @@ firetrack_add_test(firetrack_vision_tests
     landing_detection_test.cpp
     flame_tracker_test.cpp
     frame_quality_test.cpp
-  LIBRARIES firetrack_vision firetrack_synthetic
+    landing_video_test.cpp
+  LIBRARIES firetrack_vision firetrack_synthetic opencv_videoio
 )
 
 # Its own binary: it replaces the global operator new to count allocations.

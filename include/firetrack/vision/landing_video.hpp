@@ -75,6 +75,7 @@ class VideoLandingDetector {
   cv::Mat reference_;
   cv::Mat grey_;
   cv::Mat change_;
+  cv::Mat splash_mask_;
   std::deque<bool> window_found_;
   std::deque<cv::Point2d> window_points_;
 };

@@ -1,0 +1,137 @@
+// The landing point over a video against a water-off reference (issue
+// 18.1), on small videos drawn by the test itself (jet_video_scene.hpp)
+// and passed through MJPEG as a camera would send them.
+
+#include "firetrack/vision/landing_video.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/videoio.hpp>
+#include <vector>
+
+#include "jet_video_scene.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using firetrack::test_scenes::JetVideoDrawer;
+using firetrack::test_scenes::JetVideoFrame;
+using namespace firetrack::vision;
+
+const cv::Size kSize{640, 360};
+const cv::Point2d kNozzle{300.0, 359.0};
+constexpr int kWaterOff = 10;
+
+// The frames through an MJPEG .avi and back.
+std::vector<cv::Mat> through_mjpeg(const std::vector<cv::Mat>& frames, const std::string& name) {
+  const fs::path file = fs::path(testing::TempDir()) / (name + std::to_string(::getpid()) + ".avi");
+  {
+    cv::VideoWriter writer(file.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0, kSize,
+                           true);
+    EXPECT_TRUE(writer.isOpened());
+    for (const cv::Mat& frame : frames) writer.write(frame);
+  }
+  std::vector<cv::Mat> decoded;
+  cv::VideoCapture video(file.string(), cv::CAP_FFMPEG);
+  for (cv::Mat frame; video.read(frame);) decoded.push_back(frame.clone());
+  fs::remove(file);
+  return decoded;
+}
+
+// Water off for kWaterOff frames, then the water on landing at `landings`.
+std::vector<cv::Mat> jet_video(const std::vector<cv::Point2d>& ends, std::uint64_t seed,
+                               const std::string& name) {
+  JetVideoDrawer drawer(kSize, kNozzle, seed);
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < kWaterOff; ++k) frames.push_back(drawer.draw({false, {}, 0.0}));
+  for (const cv::Point2d& end : ends) frames.push_back(drawer.draw({true, end, 25.0}));
+  return through_mjpeg(frames, name);
+}
+
+TEST(VideoLanding, LandingsFoundWithinOnePercentOfTheHeightAndTheWindowSettles) {
+  std::vector<cv::Point2d> ends;
+  for (int k = 0; k < 30; ++k) ends.push_back({360.0 + 0.5 * k, 140.0 + 0.3 * k});
+  const std::vector<cv::Mat> frames = jet_video(ends, 7, "landing");
+  ASSERT_EQ(frames.size(), ends.size() + kWaterOff);
+  VideoLandingDetector detector({}, kNozzle);
+  VideoLanding landing;
+  std::vector<double> errors_px;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    detector.process(frames[k], landing);
+    if (k < kWaterOff) {
+      EXPECT_TRUE(landing.reference);
+      continue;
+    }
+    const cv::Point2d truth = ends[k - kWaterOff];
+    ASSERT_TRUE(landing.jet_found) << "frame " << k;
+    ASSERT_TRUE(landing.landing_in_view) << "frame " << k;
+    EXPECT_FALSE(landing.landing_out_of_view);
+    errors_px.push_back(cv::norm(landing.landing_px - truth));
+    EXPECT_LE(errors_px.back(), 0.02 * kSize.height)
+        << "frame " << k << ": (" << landing.landing_px.x << ", " << landing.landing_px.y << ")";
+    ASSERT_TRUE(landing.window_found);
+    // The window lags a drifting landing by about half its length.
+    EXPECT_LE(cv::norm(landing.window_landing_px - truth), 0.03 * kSize.height) << "frame " << k;
+    EXPECT_LE(landing.window_spread_px, 0.02 * kSize.height) << "frame " << k;
+  }
+  std::sort(errors_px.begin(), errors_px.end());
+  EXPECT_LE(errors_px[errors_px.size() / 2], 0.01 * kSize.height);
+  std::cout << "landing error over " << errors_px.size() << " frames: median "
+            << errors_px[errors_px.size() / 2] << " px, worst " << errors_px.back() << " px\n";
+}
+
+TEST(VideoLanding, JetLeavingTheTopEdgeIsAJetWithItsLandingOutOfView) {
+  // The jet runs to a point 80 px above the frame: it leaves the top edge.
+  const std::vector<cv::Point2d> ends(8, cv::Point2d{420.0, -80.0});
+  const std::vector<cv::Mat> frames = jet_video(ends, 11, "leaving");
+  VideoLandingDetector detector({}, kNozzle);
+  VideoLanding landing;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    detector.process(frames[k], landing);
+    if (k < kWaterOff) continue;
+    EXPECT_TRUE(landing.jet_found) << "frame " << k;
+    EXPECT_TRUE(landing.landing_out_of_view) << "frame " << k;
+    EXPECT_FALSE(landing.landing_in_view) << "frame " << k;
+    EXPECT_FALSE(landing.window_found) << "frame " << k;
+    EXPECT_LE(landing.exit_px.y, 3.0) << "frame " << k;
+  }
+}
+
+TEST(VideoLanding, NoJetOnFramesWithTheWaterOff) {
+  JetVideoDrawer drawer(kSize, kNozzle, 5);
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < 30; ++k) frames.push_back(drawer.draw({false, {}, 0.0}));
+  frames = through_mjpeg(frames, "dry");
+  VideoLandingDetector detector({}, kNozzle);
+  VideoLanding landing;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    detector.process(frames[k], landing);
+    EXPECT_FALSE(landing.jet_found) << "frame " << k;
+    EXPECT_FALSE(landing.landing_in_view) << "frame " << k;
+  }
+}
+
+TEST(VideoLanding, ReferenceIsThePerPixelMedian) {
+  // A bright blob crossing one of the three reference frames stays out.
+  VideoLandingParams params;
+  params.reference_frames = 3;
+  VideoLandingDetector detector(params, {5.0, 5.0});
+  VideoLanding landing;
+  cv::Mat plain(20, 20, CV_8UC1, cv::Scalar(80));
+  cv::Mat crossed = plain.clone();
+  crossed(cv::Rect(8, 8, 4, 4)).setTo(250);
+  detector.process(plain, landing);
+  detector.process(crossed, landing);
+  EXPECT_TRUE(detector.reference().empty());
+  detector.process(plain, landing);
+  ASSERT_FALSE(detector.reference().empty());
+  EXPECT_EQ(detector.reference().at<uchar>(9, 9), 80);
+  EXPECT_THROW(detector.process(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0)), landing),
+               std::invalid_argument);
+}
+
+}  // namespace
