@@ -36,7 +36,7 @@ void clear_detection(JetDetection& detection) {
 // search did not find. Its lengths are those of a 720-row frame, scaled.
 void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
                            const detail::FrameScales& scales, const LandingDetectorParams& params,
-                           JetDetection& detection) {
+                           detail::RidgeTrace& trace, JetDetection& detection) {
   const double scale = scales.rows_scale;
   detail::RidgeSettings settings;
   settings.side_offset_px = std::max(4.0, 16.0 * scale);
@@ -46,11 +46,10 @@ void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
   settings.start_radius_px = std::max(3.0, 10.0 * scale);
   settings.probe_length_px = std::max(24.0, 100.0 * scale);
   settings.min_length_px = params.min_length_fraction * scales.diagonal_px;
-  detail::RidgeTrace trace;
   detail::trace_ridge(grey, nozzle_px, settings, trace);
   if (!trace.found) return;
   detection.jet_found = true;
-  detection.points = trace.points;
+  detection.points.assign(trace.points.begin(), trace.points.end());
   detection.landing_px = trace.end_px;
   detection.splash_centre_px = trace.end_px;
   detection.landing_out_of_view = trace.left_frame;
@@ -177,7 +176,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   if (detection.status != LandingStatus::no_jet) {
     detection.jet_found = true;
   } else if (params_.direction_trace_min_ridge_grey > 0.0) {
-    trace_along_direction(grey, nozzle_px, scales, params_, detection);
+    trace_along_direction(grey, nozzle_px, scales, params_, workspace.ridge, detection);
   }
 }
 

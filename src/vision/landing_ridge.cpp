@@ -36,10 +36,13 @@ double sample(const cv::Mat& grey, const cv::Point2d& p) {
          fy * ((1 - fx) * at(y1, x0) + fx * at(y1, x1));
 }
 
-double median_of(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
+// The median of values[first, end), through scratch.
+double median_of(const std::vector<double>& values, std::size_t first,
+                 std::vector<double>& scratch) {
+  if (first >= values.size()) return 0.0;
+  scratch.assign(values.begin() + static_cast<std::ptrdiff_t>(first), values.end());
+  const auto middle = scratch.begin() + static_cast<std::ptrdiff_t>(scratch.size() / 2);
+  std::nth_element(scratch.begin(), middle, scratch.end());
   return *middle;
 }
 
@@ -50,10 +53,10 @@ cv::Point2d unit(const cv::Point2d& v) {
 
 // The direction from the entry whose ray holds the highest median crest.
 cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
-                           const RidgeSettings& settings, double& best_median) {
+                           const RidgeSettings& settings, std::vector<double>& heights,
+                           std::vector<double>& scratch, double& best_median) {
   cv::Point2d best{0, 0};
   best_median = 0.0;
-  std::vector<double> heights;
   for (double angle_deg = 0.0; angle_deg < 360.0; angle_deg += kDirectionStepDeg) {
     const double angle = angle_deg * std::numbers::pi / 180.0;
     const cv::Point2d d{std::cos(angle), std::sin(angle)};
@@ -70,7 +73,7 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
     }
     // A ray that leaves the frame at once says nothing.
     if (static_cast<double>(heights.size()) < 0.5 * settings.probe_length_px) continue;
-    const double median = median_of(heights);
+    const double median = median_of(heights, 0, scratch);
     if (median > best_median) {
       best_median = median;
       best = d;
@@ -98,13 +101,21 @@ double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d
 
 void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSettings& settings,
                  RidgeTrace& trace) {
-  trace = RidgeTrace{};
+  trace.found = false;
+  trace.points.clear();
+  trace.end_px = entry_px;
+  trace.end_direction = {0, 0};
+  trace.left_frame = false;
+  trace.median_ridge_grey = 0.0;
+  trace.length_px = 0.0;
+  std::vector<double>& heights = trace.heights;
+  heights.clear();
   if (grey.empty() || grey.type() != CV_8UC1 || grey.cols < 4 || grey.rows < 4) return;
   double start_median = 0.0;
-  cv::Point2d d = best_direction(grey, entry_px, settings, start_median);
+  cv::Point2d d = best_direction(grey, entry_px, settings, heights, trace.scratch, start_median);
+  heights.clear();
   if (start_median < settings.min_ridge_grey) return;
 
-  std::vector<double> heights;
   cv::Point2d p = entry_px;
   trace.points.push_back(entry_px);
   double gap_px = 0.0;
@@ -133,9 +144,8 @@ void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSe
     const double running =
         heights.empty()
             ? start_median
-            : median_of(std::vector<double>(heights.end() - static_cast<std::ptrdiff_t>(std::min(
-                                                                heights.size(), kRunningPoints)),
-                                            heights.end()));
+            : median_of(heights, heights.size() - std::min(heights.size(), kRunningPoints),
+                        trace.scratch);
     const double threshold = std::max(settings.min_ridge_grey, settings.ridge_share * running);
     if (best_height >= threshold) {
       p = best_point;
@@ -155,7 +165,7 @@ void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSe
   }
   trace.end_px = trace.points.back();
   trace.end_direction = d;
-  trace.median_ridge_grey = median_of(heights);
+  trace.median_ridge_grey = median_of(heights, 0, trace.scratch);
   trace.length_px = cv::norm(trace.end_px - entry_px);
   trace.found = trace.length_px >= settings.min_length_px;
 }

@@ -33,6 +33,10 @@ struct RidgeTrace {
   bool left_frame = false;          // the trace reached the frame's edge with the crest still on
   double median_ridge_grey = 0.0;   // the crest's median height over the trace
   double length_px = 0.0;
+  // Scratch, kept between calls so that a steady stream of frames does not
+  // allocate: the crest's heights, and a copy for medians.
+  std::vector<double> heights;
+  std::vector<double> scratch;
 };
 
 // The crest's height at p for unit direction d: the mean grey over three
@@ -41,6 +45,7 @@ double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d
                     double side_offset_px);
 
 // grey: CV_8UC1. entry_px: where the jet enters the image (the nozzle).
+// trace's buffers are reused.
 void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSettings& settings,
                  RidgeTrace& trace);
 

@@ -223,7 +223,7 @@ void VideoLandingDetector::judge(const cv::Mat& grey, VideoLanding& landing) {
   settings.start_radius_px = std::max(3.0, 10.0 * scale);
   settings.probe_length_px = std::max(24.0, 100.0 * scale);
   settings.min_length_px = 0.05 * std::hypot(grey.cols, grey.rows);
-  detail::RidgeTrace trace;
+  detail::RidgeTrace trace;  // offline: allocation is no concern here
   detail::trace_ridge(change_, nozzle_px_, settings, trace);
   if (!trace.found) return;
   landing.jet_found = true;

@@ -11,6 +11,7 @@
 #include "firetrack/vision/frame_quality.hpp"
 #include "firetrack/vision/landing_detector.hpp"
 #include "landing_region.hpp"
+#include "landing_ridge.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 
@@ -35,6 +36,7 @@ struct LandingWorkspace {
   TraceBuffers trace;
   WalkBuffers walk;
   SplashBuffers splash;
+  RidgeTrace ridge;  // the trace along the jet's own direction, where no region was found
   FrameScales scales;
 
   // Works out the scales for frame_size and sizes every buffer for them;

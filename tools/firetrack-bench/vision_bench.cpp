@@ -8,6 +8,7 @@
 #include "firetrack/synthetic/synthetic_frames.hpp"
 #include "firetrack/vision/flame_detector.hpp"
 #include "firetrack/vision/landing_detector.hpp"
+#include "firetrack/vision/landing_video.hpp"
 
 namespace {
 
@@ -38,8 +39,9 @@ cv::Mat ir_frame(cv::Size size) {
   return synthetic::render_ir_frame(scene, 0, 1);
 }
 
-cv::Mat visible_frame(synthetic::Jet* jet_out) {
+cv::Mat visible_frame(synthetic::Jet* jet_out, bool has_jet = true) {
   synthetic::VisibleScene scene;
+  scene.has_jet = has_jet;
   scene.jet.nozzle_px = {600.0, 719.0};
   scene.jet.landing_px = {700.0, 300.0};
   scene.jet.bend_px = 20.0;
@@ -95,6 +97,41 @@ void BM_JetDetect(benchmark::State& state) {
   state.counters["found"] = detection.found ? 1.0 : 0.0;
 }
 
+// A frame with the water off: no jet region, so the trace along the jet's
+// own direction runs too (and finds nothing).
+void BM_JetDetectNoWater(benchmark::State& state) {
+  cv::setNumThreads(1);
+  synthetic::Jet jet;
+  const cv::Mat frame = visible_frame(&jet, false);
+  vision::LandingPointDetector detector;
+  vision::JetDetection detection;
+  for (auto _ : state) {
+    detector.detect(frame, jet.nozzle_px, detection);
+    benchmark::DoNotOptimize(detection.landing_px);
+  }
+  state.counters["jet_found"] = detection.jet_found ? 1.0 : 0.0;
+}
+
+// Over a video: the change against the water-off reference (built once,
+// before the loop), the trace over it and the splash.
+void BM_VideoJetDetect(benchmark::State& state) {
+  cv::setNumThreads(1);
+  synthetic::Jet jet;
+  const cv::Mat water_off = visible_frame(&jet, false);
+  const cv::Mat frame = visible_frame(&jet);
+  vision::VideoLandingParams params;
+  params.reference_frames = 1;
+  vision::VideoLandingDetector detector(params, jet.nozzle_px);
+  vision::VideoLanding landing;
+  detector.process(water_off, landing);
+  for (auto _ : state) {
+    detector.process(frame, landing);
+    benchmark::DoNotOptimize(landing.landing_px);
+  }
+  state.counters["landing_in_view"] = landing.landing_in_view ? 1.0 : 0.0;
+  state.counters["error_px"] = cv::norm(landing.landing_px - jet.landing_px);
+}
+
 void BM_BaselineCopyVisible(benchmark::State& state) {
   synthetic::Jet jet;
   BM_BaselineCopy(state, visible_frame(&jet));
@@ -135,3 +172,5 @@ BENCHMARK_CAPTURE(BM_FlameDetect, ir_1080p, ir_frame({1920, 1080}));
 BENCHMARK(BM_BaselineCopyVisible);
 BENCHMARK(BM_BaselineSumVisible);
 BENCHMARK(BM_JetDetect);
+BENCHMARK(BM_JetDetectNoWater);
+BENCHMARK(BM_VideoJetDetect);
