@@ -131,6 +131,10 @@ Keys<vision::LandingDetectorParams> jet_keys() {
       config::number("max_stream_share", &Jet::max_stream_share, kShare, "", "and at most this"),
       config::number("min_confidence", &Jet::min_confidence, kShare, "",
                      "a landing point is reported at or above this confidence"),
+      config::number("direction_trace_min_ridge_grey", &Jet::direction_trace_min_ridge_grey,
+                     NumberRange::between(0.0, 255.0), "grey",
+                     "where no jet region starts at the nozzle, the trace along the jet's own "
+                     "direction: its crest at least this above both sides (0 turns it off)"),
   };
 }
 
