@@ -1,0 +1,283 @@
+#include "firetrack/vision/landing_video.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "landing_ridge.hpp"
+
+namespace firetrack::vision {
+
+namespace {
+
+// The change image's histogram is taken over every kSampleStep-th pixel of
+// every kSampleStep-th row: its median and MAD do not need every pixel.
+constexpr int kSampleStep = 4;
+
+cv::Mat to_grey(const cv::Mat& frame, cv::Mat& buffer) {
+  if (frame.type() == CV_8UC1) return frame;
+  if (frame.type() != CV_8UC3) {
+    throw std::invalid_argument("a video frame must be 8-bit grey or BGR");
+  }
+  cv::cvtColor(frame, buffer, cv::COLOR_BGR2GRAY);
+  return buffer;
+}
+
+// The level a pixel of the change image must reach to be change: its
+// median + sigmas robust sigmas, at least floor_grey.
+double change_threshold(const cv::Mat& change, double sigmas, double floor_grey) {
+  std::array<int, 256> histogram{};
+  int count = 0;
+  for (int row = 0; row < change.rows; row += kSampleStep) {
+    const uchar* line = change.ptr<uchar>(row);
+    for (int col = 0; col < change.cols; col += kSampleStep) {
+      ++histogram[line[col]];
+      ++count;
+    }
+  }
+  const auto quantile = [&](const std::array<int, 256>& counts, double share) {
+    int seen = 0;
+    for (int level = 0; level < 256; ++level) {
+      seen += counts[static_cast<std::size_t>(level)];
+      if (seen >= share * count) return level;
+    }
+    return 255;
+  };
+  const int median = quantile(histogram, 0.5);
+  std::array<int, 256> deviations{};
+  for (int level = 0; level < 256; ++level) {
+    deviations[static_cast<std::size_t>(std::abs(level - median))] +=
+        histogram[static_cast<std::size_t>(level)];
+  }
+  const double sigma = 1.4826 * quantile(deviations, 0.5);
+  return std::max(floor_grey, median + sigmas * sigma);
+}
+
+struct Splash {
+  bool found = false;
+  cv::Point2d centre_px;
+  double radius_px = 0.0;
+};
+
+// Beyond the trace's end, the water goes on through gaps the trace could
+// not bridge (a jet breaks into droplets before it lands): along the end's
+// direction, in a corridor that widens as it goes, while change pixels are
+// there. Returns the last point with water; left_frame when the corridor
+// reaches the frame's edge with water still in it.
+cv::Point2d walk_beyond(const cv::Mat& change, double threshold, const cv::Point2d& end_px,
+                        const cv::Point2d& direction, double half_width_px, double max_gap_px,
+                        bool& left_frame) {
+  left_frame = false;
+  const cv::Point2d across{-direction.y, direction.x};
+  cv::Point2d last_water = end_px;
+  double gap_px = 0.0;
+  const double limit_px = std::hypot(change.cols, change.rows);
+  for (double s = 1.0; s < limit_px; s += 1.0) {
+    const cv::Point2d centre = end_px + s * direction;
+    if (centre.x < 0 || centre.y < 0 || centre.x > change.cols - 1 || centre.y > change.rows - 1) {
+      left_frame = gap_px <= max_gap_px * 0.5;
+      break;
+    }
+    const double half = half_width_px + 0.3 * s;
+    bool water = false;
+    for (double c = -half; c <= half && !water; c += 1.0) {
+      const cv::Point p = centre + c * across;
+      if (p.x < 0 || p.y < 0 || p.x >= change.cols || p.y >= change.rows) continue;
+      water = change.at<uchar>(p) >= threshold;
+    }
+    if (water) {
+      last_water = centre;
+      gap_px = 0.0;
+    } else if ((gap_px += 1.0) > max_gap_px) {
+      break;
+    }
+  }
+  return last_water;
+}
+
+// The splash in the change image, found apart from the trace: about the
+// water's far end, the change pixels, droplets joined (a closing) and the
+// stream and loose droplets removed (an opening wider than the stream: a
+// splash is wide where the stream is narrow); the blob nearest the far end,
+// its change-weighted centroid.
+Splash find_splash(const cv::Mat& change, double threshold, const cv::Point2d& far_px,
+                   double radius_px, int opening_px, int min_pixels, cv::Mat& mask) {
+  Splash splash;
+  const int reach = static_cast<int>(std::ceil(2.0 * radius_px));
+  const cv::Rect around =
+      cv::Rect(static_cast<int>(far_px.x) - reach, static_cast<int>(far_px.y) - reach,
+               2 * reach + 1, 2 * reach + 1) &
+      cv::Rect(0, 0, change.cols, change.rows);
+  if (around.empty()) return splash;
+  const cv::Mat region = change(around);
+  cv::threshold(region, mask, threshold - 1.0, 255, cv::THRESH_BINARY);
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {opening_px, opening_px}));
+  cv::Mat labels;
+  const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
+  if (count < 2) return splash;
+  const cv::Point2d far_in_region = far_px - cv::Point2d(around.x, around.y);
+  std::vector<double> nearest(static_cast<std::size_t>(count), 1e18);
+  for (int row = 0; row < labels.rows; ++row) {
+    const int* line = labels.ptr<int>(row);
+    for (int col = 0; col < labels.cols; ++col) {
+      if (line[col] == 0) continue;
+      const cv::Point2d offset = cv::Point2d(col, row) - far_in_region;
+      double& best = nearest[static_cast<std::size_t>(line[col])];
+      best = std::min(best, offset.dot(offset));
+    }
+  }
+  const auto chosen =
+      static_cast<int>(std::min_element(nearest.begin() + 1, nearest.end()) - nearest.begin());
+  if (nearest[static_cast<std::size_t>(chosen)] > radius_px * radius_px) return splash;
+  double sum_weight = 0.0;
+  cv::Point2d sum{0, 0};
+  int pixels = 0;
+  for (int row = 0; row < labels.rows; ++row) {
+    const int* line = labels.ptr<int>(row);
+    const uchar* values = region.ptr<uchar>(row);
+    for (int col = 0; col < labels.cols; ++col) {
+      if (line[col] != chosen) continue;
+      const double weight = std::max(1.0, values[col] - threshold + 1.0);
+      sum += weight * cv::Point2d(col, row);
+      sum_weight += weight;
+      ++pixels;
+    }
+  }
+  if (pixels < min_pixels) return splash;
+  splash.found = true;
+  splash.centre_px = sum / sum_weight + cv::Point2d(around.x, around.y);
+  splash.radius_px = std::sqrt(pixels / std::numbers::pi);
+  return splash;
+}
+
+double median_of(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+}  // namespace
+
+VideoLandingDetector::VideoLandingDetector(const VideoLandingParams& params,
+                                           const cv::Point2d& nozzle_px)
+    : params_(params), nozzle_px_(nozzle_px) {
+  params_.reference_frames = std::max(1, params_.reference_frames);
+  params_.window_frames = std::max(1, params_.window_frames);
+  params_.min_splash_pixels = std::max(1, params_.min_splash_pixels);
+}
+
+void VideoLandingDetector::process(const cv::Mat& frame, VideoLanding& landing) {
+  landing = VideoLanding{};
+  const cv::Mat grey = to_grey(frame, grey_);
+  const cv::Size size =
+      reference_.empty()
+          ? (reference_frames_.empty() ? grey.size() : reference_frames_.front().size())
+          : reference_.size();
+  if (grey.size() != size) throw std::invalid_argument("the video's frames change size");
+  if (reference_.empty()) {
+    reference_frames_.push_back(grey.clone());
+    landing.reference = true;
+    if (static_cast<int>(reference_frames_.size()) == params_.reference_frames) build_reference();
+    return;
+  }
+  VideoLanding judged;
+  judge(grey, judged);
+  update_window(judged, landing);
+}
+
+void VideoLandingDetector::build_reference() {
+  // The per-pixel median: a bird or a leaf crossing one frame stays out.
+  const cv::Size size = reference_frames_.front().size();
+  reference_.create(size, CV_8UC1);
+  std::vector<uchar> values(reference_frames_.size());
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  for (int row = 0; row < size.height; ++row) {
+    uchar* out = reference_.ptr<uchar>(row);
+    for (int col = 0; col < size.width; ++col) {
+      for (std::size_t k = 0; k < reference_frames_.size(); ++k) {
+        values[k] = reference_frames_[k].ptr<uchar>(row)[col];
+      }
+      std::nth_element(values.begin(), middle, values.end());
+      out[col] = *middle;
+    }
+  }
+  reference_frames_.clear();
+}
+
+void VideoLandingDetector::judge(const cv::Mat& grey, VideoLanding& landing) {
+  cv::absdiff(grey, reference_, change_);
+  // A 3x3 mean: the trace and the splash see water, not single noisy pixels.
+  cv::blur(change_, change_, {3, 3});
+  const double scale = grey.rows / 720.0;
+  detail::RidgeSettings settings;
+  settings.side_offset_px = std::max(4.0, 16.0 * scale);
+  settings.max_cross_shift_px = std::max(1.5, 3.0 * scale);
+  settings.min_ridge_grey = params_.min_change_grey;
+  settings.max_gap_px = std::max(8.0, 32.0 * scale);
+  settings.start_radius_px = std::max(3.0, 10.0 * scale);
+  settings.probe_length_px = std::max(24.0, 100.0 * scale);
+  settings.min_length_px = 0.05 * std::hypot(grey.cols, grey.rows);
+  detail::RidgeTrace trace;  // offline: allocation is no concern here
+  detail::trace_ridge(change_, nozzle_px_, settings, trace);
+  if (!trace.found) return;
+  landing.jet_found = true;
+  landing.points = trace.points;
+  if (trace.left_frame) {
+    landing.landing_out_of_view = true;
+    landing.exit_px = trace.end_px;
+    return;
+  }
+  const double threshold =
+      change_threshold(change_, params_.change_sigmas, params_.min_splash_change_grey);
+  const double radius_px = std::max(6.0, params_.splash_radius_px_at_720p * scale);
+  bool left_frame = false;
+  const cv::Point2d far_px = walk_beyond(change_, threshold, trace.end_px, trace.end_direction,
+                                         settings.side_offset_px, settings.max_gap_px, left_frame);
+  if (left_frame) {
+    landing.landing_out_of_view = true;
+    landing.exit_px = far_px;
+    return;
+  }
+  // Wider than any stream at this scale (jets are 4 to 14 px wide at 720 rows).
+  const int opening_px = std::max(5, static_cast<int>(std::lround(20.0 * scale))) | 1;
+  const Splash splash = find_splash(change_, threshold, far_px, radius_px, opening_px,
+                                    params_.min_splash_pixels, splash_mask_);
+  landing.landing_in_view = true;
+  landing.landing_px = splash.found ? splash.centre_px : far_px;
+  landing.splash_radius_px = splash.radius_px;
+}
+
+void VideoLandingDetector::update_window(const VideoLanding& judged, VideoLanding& out) {
+  out = judged;
+  window_found_.push_back(judged.landing_in_view);
+  window_points_.push_back(judged.landing_px);
+  while (static_cast<int>(window_found_.size()) > params_.window_frames) {
+    window_found_.pop_front();
+    window_points_.pop_front();
+  }
+  std::vector<double> us;
+  std::vector<double> vs;
+  for (std::size_t k = 0; k < window_found_.size(); ++k) {
+    if (!window_found_[k]) continue;
+    us.push_back(window_points_[k].x);
+    vs.push_back(window_points_[k].y);
+  }
+  out.window_landings = static_cast<int>(us.size());
+  if (us.empty()) return;
+  out.window_found = true;
+  out.window_landing_px = {median_of(us), median_of(vs)};
+  std::vector<double> distances;
+  for (std::size_t k = 0; k < us.size(); ++k) {
+    distances.push_back(
+        std::hypot(us[k] - out.window_landing_px.x, vs[k] - out.window_landing_px.y));
+  }
+  out.window_spread_px = median_of(distances);
+}
+
+}  // namespace firetrack::vision
