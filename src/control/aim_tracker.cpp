@@ -100,6 +100,13 @@ void AimTracker::forget_drift() {
   drift_mps_.setZero();
 }
 
+void AimTracker::move_by(const geometry::JointAngles& delta) {
+  command_.theta1_deg += delta.theta1_deg;
+  command_.theta2_deg += delta.theta2_deg;
+  open_loop_.theta1_deg += delta.theta1_deg;
+  open_loop_.theta2_deg += delta.theta2_deg;
+}
+
 void AimTracker::shift_drift_offsets(const Eigen::Vector2d& by) {
   for (TimedOffset& sample : offsets_) sample.offset_m += by;
 }

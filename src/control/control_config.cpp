@@ -220,6 +220,30 @@ Keys<ReachConfig> reach_keys() {
   };
 }
 
+Keys<SweepConfig> sweep_keys() {
+  return {
+      config::boolean("enabled", &SweepConfig::enabled,
+                      "a fire wider than the splash is wetted whole by stepping the aim over it"),
+      config::number("wetted_radius_m", &SweepConfig::wetted_radius_m, NumberRange::positive(10.0),
+                     "m", "the radius about the aim point the water is taken to wet, at the robot"),
+      config::number("wetted_radius_per_m", &SweepConfig::wetted_radius_per_m,
+                     NumberRange::between(0.0, 0.5), "m/m", "and its growth per metre of range"),
+      config::number("extent_margin_m", &SweepConfig::extent_margin_m,
+                     NumberRange::between(0.0, 5.0), "m",
+                     "added to half the widest flame base seen: the radius the pattern covers"),
+      config::number("max_fire_diameter_m", &SweepConfig::max_fire_diameter_m,
+                     NumberRange::positive(50.0), "m",
+                     "a wider flame base seen is taken as this wide"),
+      config::number("dwell_s", &SweepConfig::dwell_s, kPositiveSeconds, "s",
+                     "at a station the aim alternates between its points this often"),
+      config::number("station_s", &SweepConfig::station_s, kPositiveSeconds, "s",
+                     "the water stays at each station of the front about this long"),
+      config::number("station_step_share", &SweepConfig::station_step_share,
+                     NumberRange::between(0.1, 1.0), "",
+                     "the stations lie this share of the wetted radius apart"),
+  };
+}
+
 Keys<TestShotsConfig> test_shots_keys() {
   const NumberRange any_angle = NumberRange::between(-360.0, 360.0);
   return {
@@ -378,6 +402,7 @@ const config::Tables<ControlConfig>& control_tables() {
         config::table<ControlConfig>("jet_learning", "docs/aim-map.md", jet_learning_keys(),
                                      &ControlConfig::jet_learning),
         config::table<ControlConfig>("reach", doc, reach_keys(), &ControlConfig::reach),
+        config::table<ControlConfig>("sweep", doc, sweep_keys(), &ControlConfig::sweep),
         config::table<ControlConfig>("test_shots", "docs/commissioning-shots.md", test_shots_keys(),
                                      &ControlConfig::test_shots),
         config::table<ControlConfig>("faults", doc, fault_keys(), faults),

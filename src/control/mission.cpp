@@ -66,6 +66,7 @@ MissionContext::MissionContext(const ControlConfig& config_in, const ControlMode
              {},
              {}},
       aim_tracker(config_in.track),
+      spray_pattern(config_in.sweep),
       aim_map(config_in.aim_map),
       jet_learning(config_in.jet_learning, model_in.jet, model_in.aim_solver.limits()) {}
 
@@ -191,10 +192,34 @@ geometry::JointAngles MissionContext::view_command(const Eigen::Vector2d& ground
 
 std::optional<Eigen::Vector2d> MissionContext::fire_ground(
     const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
+  const auto base = fire_base(flame, at_capture);
+  if (!base) return std::nullopt;
+  return base->centre_m;
+}
+
+std::optional<geometry::FlameBaseEstimate> MissionContext::fire_base(
+    const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
   const auto base = geometry::locate_flame_base(
       model.localiser, {flame.bottom_px.x, flame.bottom_px.y}, flame.bbox_px.width, at_capture);
   if (!base) return std::nullopt;
-  return base->centre_m;
+  return *base;
+}
+
+void MissionContext::saw_fire_width(KnownFire& fire, double base_width_m) {
+  if (!std::isfinite(base_width_m) || !(base_width_m > fire.base_width_m)) return;
+  // The widest seen: as parts go out the flames narrow, but what was
+  // burning is still to be kept wet until the whole is out.
+  fire.base_width_m = std::min(base_width_m, config.sweep.max_fire_diameter_m);
+  if (target_fire < fires.size() && &fires[target_fire] == &fire) {
+    spray_pattern.widen(0.5 * fire.base_width_m + config.sweep.extent_margin_m);
+  }
+}
+
+Eigen::Vector2d MissionContext::within_radius(const Eigen::Vector2d& ground_m) const {
+  const double radius_m = model.aim_solver.limits().monitoring_radius_m;
+  const double range_m = ground_m.norm();
+  if (range_m <= radius_m || !(range_m > 0.0)) return ground_m;
+  return ground_m * (radius_m / range_m);
 }
 
 bool MissionContext::ignored_at(const Eigen::Vector2d& ground_m, hal::Timestamp now) const {
@@ -302,7 +327,9 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
   const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
   bool jet_changed = false;
   if (settled) {
-    const double error_m = (fire.ground_m - *settled).norm();
+    // Against where the water is meant to be now: the fire, or the spray
+    // pattern's point on it.
+    const double error_m = (water_target_m() - *settled).norm();
     status.landing_error_m = error_m;
     last_settled_landing_m = *settled;
     if (error_m <= config.reach.reached_within_m) fire.unreached_water_since.reset();
@@ -315,6 +342,7 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
       aim_learned = true;
     }
   }
+  if (!jet_changed && !status.open_loop && step_spray_pattern(now, settled)) return steady;
   const Eigen::Vector2d target = water_target_m();
   // A new jet applies from the next aim on (aim_at predicts with it): the
   // loop's prediction, slope and drift offsets for this aim stay those it
@@ -403,7 +431,7 @@ Eigen::Vector2d MissionContext::water_target_m() const {
   const KnownFire& fire = fires[target_fire];
   if (!fire.out_of_reach || config.reach.beyond_reach != BeyondReach::nearest ||
       fire.ground_m.norm() <= 0.0) {
-    return fire.ground_m;
+    return within_radius(fire.ground_m + spray_pattern.offset_m());
   }
   // The nearest point the jet reaches: on the fire's bearing, just inside
   // the reach.
@@ -421,6 +449,51 @@ void MissionContext::aim_water_target(hal::Timestamp now) {
   aim_at(next, config.track.correction_speed_dps, now);
   aim_tracker.rebase(next);
   status.corrections = aim_tracker.corrections();
+}
+
+bool MissionContext::step_spray_pattern(hal::Timestamp now,
+                                        const std::optional<Eigen::Vector2d>& settled) {
+  if (target_fire >= fires.size()) return false;
+  const KnownFire& fire = fires[target_fire];
+  if (fire.out_of_reach) {
+    spray_pattern.reset();
+    return false;
+  }
+  const Eigen::Vector2d from_m = water_target_m();
+  if (!spray_pattern.active()) {
+    // Only once the loop has the water on the fire: a pattern about a
+    // splash still metres off would only slow the loop down.
+    if (!settled || (fire.ground_m - *settled).norm() >
+                        wetted_radius_at_m(config.sweep, fire.ground_m.norm())) {
+      return false;
+    }
+    if (!spray_pattern.start(0.5 * fire.base_width_m + config.sweep.extent_margin_m, fire.ground_m,
+                             now)) {
+      return false;
+    }
+  } else {
+    // The path's first point lets the loop measure once a round: the
+    // flight, its settling and a window of landing points.
+    const double measure_dwell_s =
+        settle_after_flight_s() + config.track.landing_samples / config.frame_rate_hz + 0.5;
+    if (!spray_pattern.due(now, measure_dwell_s)) return false;
+    spray_pattern.next(now);
+  }
+  const Eigen::Vector2d to_m = water_target_m();
+  // From one point to the next as a step of the loop would move a landing
+  // from the one to the other, all of it: the loop's own error is what it
+  // measures at each point.
+  const auto step = geometry::correction_from_ground_error(to_m, from_m, jet.range_slope_m_per_deg);
+  if (!step) return false;
+  geometry::JointAngles next = command;
+  next.theta1_deg += step->delta_theta1_deg;
+  next.theta2_deg += step->delta_theta2_deg;
+  const geometry::AimLimits& limits = model.aim_solver.limits();
+  next.theta2_deg = std::clamp(next.theta2_deg, limits.joint2_min_deg, limits.joint2_max_deg);
+  aim_at(next, config.track.correction_speed_dps, now);
+  aim_tracker.move_by({next.theta1_deg - aim_tracker.command().theta1_deg,
+                       next.theta2_deg - aim_tracker.command().theta2_deg});
+  return true;
 }
 
 bool MissionContext::beyond_reach(const Eigen::Vector2d& ground_m) const {

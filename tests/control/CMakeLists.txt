@@ -11,3 +11,5 @@ firetrack_add_test(control_transition_log_test SOURCES transition_log_test.cpp
                    LIBRARIES firetrack_control)
 firetrack_add_test(control_states_test SOURCES states_test.cpp
                    LIBRARIES firetrack_control firetrack_app)
+firetrack_add_test(control_spray_pattern_test SOURCES spray_pattern_test.cpp
+                   LIBRARIES firetrack_control)

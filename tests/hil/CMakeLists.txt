@@ -7,6 +7,9 @@ firetrack_add_test(hil_test_shots_test SOURCES test_shots_test.cpp
 # A controller whose jet model is wrong: the world's water is not the model's.
 firetrack_add_test(hil_wrong_model_test SOURCES wrong_model_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
+# An area fire wider than the splash: the sweep wets it whole ([control.sweep]).
+firetrack_add_test(hil_area_fire_test SOURCES area_fire_test.cpp
+                   LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
 # The fault matrix: every fault kind in every state, one test per cell
 # (docs/fault-matrix.md); a full disk under the daemon.
 firetrack_add_test(hil_fault_matrix_test

@@ -46,6 +46,10 @@ class AimTracker {
   // forgotten, or moved by `by` where the prediction at the same aim moved
   // by -by.
   void forget_drift();
+  // The aim moved by `delta` on purpose (the spray pattern's next point):
+  // the command and the total correction's bound move with it; not a
+  // correction.
+  void move_by(const geometry::JointAngles& delta);
   void shift_drift_offsets(const Eigen::Vector2d& by);
 
   // One landing point, localised on the ground, from a frame captured at

@@ -174,6 +174,34 @@ struct ReachConfig {
   bool warnings_on_fault_relay = true;
 };
 
+// Wetting an area fire whole (control::SprayPattern, docs/algorithms.md):
+// every part of what burns needs its dose, and a splash held on the centre
+// leaves the rim of a fire wider than it burning. Once the loop has the
+// water on the fire, the water moves over the fire's seen extent as a front
+// of stations, each covered across by alternating between points.
+struct SweepConfig {
+  bool enabled = true;
+  // The radius about the aim point the water is taken to wet: this plus
+  // wetted_radius_per_m for each metre of range (a splash grows with range:
+  // about 0.8 m at 20 m and 1.7 m at 65 m in the paper's §6; taken smaller,
+  // so that neighbouring points' water overlaps), m.
+  double wetted_radius_m = 0.35;
+  double wetted_radius_per_m = 0.018;
+  // The fire's radius is the widest base the flame detector has seen of it
+  // (at locate and at each IR check) over two, plus this (it grows, and the
+  // width is seen through the flames), m.
+  double extent_margin_m = 0.1;
+  // A wider base than this is taken as this: a misread width must not send
+  // the water over a whole yard, m.
+  double max_fire_diameter_m = 8.0;
+  // At a station, the aim alternates between its points every dwell_s,
+  // for about station_s in all; stations lie station_step_share of the
+  // wetted radius apart along the line of sight.
+  double dwell_s = 1.5;
+  double station_s = 12.0;
+  double station_step_share = 0.5;
+};
+
 // A commissioning sequence in maintenance mode (docs/commissioning-shots.md):
 // each aim of azimuths x elevations in turn, the water on until the landing
 // point settles, recorded for fit-compensation and taught to the aim map.
@@ -268,6 +296,7 @@ struct ControlConfig {
   AimMapConfig aim_map;
   JetLearningConfig jet_learning;
   ReachConfig reach;
+  SweepConfig sweep;
   TestShotsConfig test_shots;
   FaultConfig faults;
   IncidentConfig incident;

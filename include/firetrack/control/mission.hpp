@@ -19,10 +19,12 @@
 #include "firetrack/control/debounced_input.hpp"
 #include "firetrack/control/jet_learning.hpp"
 #include "firetrack/control/scan_planner.hpp"
+#include "firetrack/control/spray_pattern.hpp"
 #include "firetrack/control/supervisor_state.hpp"
 #include "firetrack/control/test_shots.hpp"
 #include "firetrack/geometry/aim_solver.hpp"
 #include "firetrack/geometry/ballistics.hpp"
+#include "firetrack/geometry/flame_base.hpp"
 #include "firetrack/geometry/localisation.hpp"
 #include "firetrack/hal/devices.hpp"
 #include "firetrack/vision/flame_detector.hpp"
@@ -53,6 +55,9 @@ struct KnownFire {
   // reached_within_m of it yet: kept across the looks of an open-loop
   // check, cleared once the water reaches it.
   std::optional<hal::Timestamp> unreached_water_since;
+  // The widest flame base seen of it (locate, the IR checks), m: what the
+  // spray pattern covers ([control.sweep]).
+  double base_width_m = 0.0;
 };
 
 // What the controller has learned of its jet, for the status and the records.
@@ -238,6 +243,8 @@ class MissionContext {
   std::optional<geometry::JetParameters> predicted_with_;
   std::uint64_t predicted_with_revision_ = 0;
   AimTracker aim_tracker;
+  // The points an area fire's water steps over (spray-track, soak).
+  SprayPattern spray_pattern;
   AimMap aim_map;
   JetLearning jet_learning;
   bool aim_learned = false;  // the current aim has taught the map already
@@ -292,7 +299,17 @@ class MissionContext {
   // The centre of what burns under a flame candidate, not its near rim.
   std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
                                              const geometry::JointAngles& at_capture) const;
+  // The same with the base's width across the view.
+  std::optional<geometry::FlameBaseEstimate> fire_base(
+      const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const;
+  // The target fire was seen with a base this wide: kept where the widest
+  // (within [control.sweep] max_fire_diameter_m), the pattern widened.
+  void saw_fire_width(KnownFire& fire, double base_width_m);
   bool ignored_at(const Eigen::Vector2d& ground_m, hal::Timestamp now) const;
+  // The point, or where its bearing crosses the monitoring radius if it
+  // lies beyond: no water goes farther (a fire on the radius is wetted up
+  // to it).
+  Eigen::Vector2d within_radius(const Eigen::Vector2d& ground_m) const;
 
   // The water's aim.
   // How long after an aim is reached its water can be measured: the
@@ -303,9 +320,14 @@ class MissionContext {
   // where `with_map`.
   WaterAim aim_for(const Eigen::Vector2d& target_m, double current_theta1_deg,
                    bool with_map = true) const;
-  // Where the water goes for the target fire: the fire, or for a fire
-  // beyond reach with beyond_reach = "nearest" the nearest point reached.
+  // Where the water goes for the target fire: the fire (its spray
+  // pattern's current point on it), or for a fire beyond reach with
+  // beyond_reach = "nearest" the nearest point reached.
   Eigen::Vector2d water_target_m() const;
+  // The spray pattern over the target fire: started once a settled landing
+  // has the water on it, stepped to its next point when due. True where the
+  // aim moved.
+  bool step_spray_pattern(hal::Timestamp now, const std::optional<Eigen::Vector2d>& settled);
   // The jet has been fitted to enough pairs ([control.reach] min_shots)
   // and `ground_m` lies farther than its reach by more than the margin.
   bool beyond_reach(const Eigen::Vector2d& ground_m) const;

@@ -99,6 +99,7 @@ class SprayTrackState {
   int ir_frames_ = 0;
   int ir_hits_ = 0;
   std::vector<Eigen::Vector2d> ir_fire_m_;
+  std::vector<double> ir_width_m_;  // the base widths seen with them, m
   int absent_checks_ = 0;
 };
 
@@ -124,6 +125,10 @@ class VerifyState {
   // Verify looks from where the camera sees the fire; it starts counting
   // once the axes are there.
   std::optional<hal::Timestamp> looking_since_;
+  // The last frame with a flame near the fire, confirmed or not: a far
+  // fire's flames knocked down by the water show in some frames only, and
+  // are not a fire out.
+  std::optional<hal::Timestamp> flame_seen_at_;
 };
 
 class FaultState {

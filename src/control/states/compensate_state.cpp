@@ -19,6 +19,8 @@ void CompensateState::enter(MissionContext& mission, hal::Timestamp now) {
   mission.command = aim.solution.command;
   mission.aim_learned = false;
   mission.last_settled_landing_m.reset();
+  // An area fire's pattern starts afresh once the water is on it again.
+  mission.spray_pattern.reset();
   mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
   mission.predict_jet(mission.command, true);
   mission.request_filter(hal::FilterPosition::visible, now);

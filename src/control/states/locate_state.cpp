@@ -1,6 +1,8 @@
 // Locate: stopped on a candidate, look at it straight, confirm it over
 // frames, localise its base (eq 1 to 7) and choose what to spray.
 
+#include <algorithm>
+
 #include "describe_point.hpp"
 #include "firetrack/control/states.hpp"
 #include "frame_view.hpp"
@@ -37,16 +39,20 @@ std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycl
   const LocateConfig& locate = mission.config.locate;
   const vision::TrackedFlame* chosen = nullptr;
   std::optional<Eigen::Vector2d> chosen_m;
+  double chosen_width_m = 0.0;
   for (const vision::TrackedFlame& flame : mission.vision.flame_tracker.flames()) {
     if (!flame.confirmed) continue;
-    const auto ground = mission.fire_ground(flame.latest, mission.status.joints);
-    if (!ground || mission.ignored_at(*ground, now)) continue;
+    const auto base = mission.fire_base(flame.latest, mission.status.joints);
+    if (!base) continue;
+    const std::optional<Eigen::Vector2d> ground = base->centre_m;
+    if (mission.ignored_at(*ground, now)) continue;
     const bool better = !chosen || (locate.choice == FireChoice::largest_first
                                         ? flame.latest.area_px > chosen->latest.area_px
                                         : ground->norm() < chosen_m->norm());
     if (better) {
       chosen = &flame;
       chosen_m = *ground;
+      chosen_width_m = base->width_m;
     }
   }
   if (!chosen) {
@@ -58,9 +64,13 @@ std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycl
   KnownFire fire;
   fire.ground_m = *chosen_m;
   fire.confirmed_at = now;
-  fire.inside_radius = chosen_m->norm() <= mission.model.aim_solver.limits().monitoring_radius_m;
-  const geometry::AimSolution aim =
-      mission.model.aim_solver.aim(*chosen_m, mission.status.joints.theta1_deg);
+  fire.base_width_m = std::min(chosen_width_m, mission.config.sweep.max_fire_diameter_m);
+  // Inside where any of what burns is: a fire on the radius is localised
+  // to a metre or so at that range, and its near part is the area's.
+  fire.inside_radius = chosen_m->norm() - 0.5 * fire.base_width_m <=
+                       mission.model.aim_solver.limits().monitoring_radius_m;
+  const geometry::AimSolution aim = mission.model.aim_solver.aim(mission.within_radius(*chosen_m),
+                                                                 mission.status.joints.theta1_deg);
   fire.reachable = aim.reachable();
   // Beyond what the learned jet reaches (test shots or an earlier incident
   // taught it): known before any water.

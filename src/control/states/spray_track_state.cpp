@@ -78,6 +78,7 @@ std::optional<Next> SprayTrackState::step(MissionContext& mission, const Cycle& 
     ir_frames_ = 0;
     ir_hits_ = 0;
     ir_fire_m_.clear();
+    ir_width_m_.clear();
     mission.request_filter(hal::FilterPosition::ir_in, now);
   }
   return std::nullopt;
@@ -95,10 +96,11 @@ std::optional<Next> SprayTrackState::ir_check(MissionContext& mission, const Cyc
   KnownFire& fire = mission.fires[mission.target_fire];
   const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
   for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
-    const auto ground = mission.fire_ground(candidate, at_capture);
-    if (ground && (*ground - fire.ground_m).norm() <= track.fire_match_radius_m) {
+    const auto base = mission.fire_base(candidate, at_capture);
+    if (base && (base->centre_m - fire.ground_m).norm() <= track.fire_match_radius_m) {
       ++ir_hits_;
-      ir_fire_m_.push_back(*ground);
+      ir_fire_m_.push_back(base->centre_m);
+      ir_width_m_.push_back(base->width_m);
       break;
     }
   }
@@ -110,9 +112,17 @@ std::optional<Next> SprayTrackState::ir_check(MissionContext& mission, const Cyc
   }
   if (!ir_fire_m_.empty() && ir_hits_ * 2 >= ir_frames_) {
     // The flame's base as seen now: follow it slowly, since the water
-    // hides part of the flame and shifts its base from frame to frame.
-    fire.ground_m += 0.3 * (median_point(ir_fire_m_) - fire.ground_m);
-    mission.status.target_m = fire.ground_m;
+    // hides part of the flame and shifts its base from frame to frame. Not
+    // while the water moves over the fire as a front: what still burns lies
+    // ahead of the front, and the front's path is laid about the fire.
+    if (!mission.spray_pattern.active()) {
+      fire.ground_m += 0.3 * (median_point(ir_fire_m_) - fire.ground_m);
+      mission.status.target_m = fire.ground_m;
+    }
+    // A fire grown wider than its pattern covers: the pattern widens.
+    std::nth_element(ir_width_m_.begin(), ir_width_m_.begin() + ir_width_m_.size() / 2,
+                     ir_width_m_.end());
+    mission.saw_fire_width(fire, ir_width_m_[ir_width_m_.size() / 2]);
   }
   phase_ = Phase::watching;
   mission.request_filter(hal::FilterPosition::visible, now);

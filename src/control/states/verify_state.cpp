@@ -1,5 +1,10 @@
 // Verify: the water off, watch through the IR filter that the fire stays
-// out; a flame that comes back is sprayed again.
+// out; a flame that comes back is sprayed again. Out means no flame near
+// the fire for verify_s on end: a far fire's flames, knocked down by the
+// water, show in some frames only and may take long to confirm; seen on
+// and off for four times verify_s, they are taken as the fire still there.
+
+#include <algorithm>
 
 #include "firetrack/control/states.hpp"
 #include "frame_view.hpp"
@@ -10,13 +15,12 @@ void VerifyState::enter(MissionContext& mission, hal::Timestamp now) {
   mission.stop_water();
   mission.request_filter(hal::FilterPosition::ir_in, now);
   mission.vision.flame_tracker.reset();
-  // Look from where the camera sees the fire: at the spraying aim it may
-  // lie outside the view, and a flame out of view is not a flame gone.
+  // Look from where the camera sees the fire straight: at the spraying aim
+  // it may lie outside the view or at its edge, where a far fire's flames
+  // are cut off, and a flame out of view is not a flame gone.
   const Eigen::Vector2d target = mission.fires[mission.target_fire].ground_m;
-  if (!mission.model.localiser.pixel_from_ground(target, mission.status.joints)) {
-    mission.command = mission.view_command(target);
-    mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
-  }
+  mission.command = mission.view_command(target);
+  mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
 }
 
 std::optional<Next> VerifyState::step(MissionContext& mission, const Cycle& cycle) {
@@ -33,6 +37,14 @@ std::optional<Next> VerifyState::step(MissionContext& mission, const Cycle& cycl
     const cv::Mat image = frame_view(*frame);
     mission.vision.flame_detector.detect(image, mission.vision.flames);
     if (mission.vision.flames.verdict == vision::FrameVerdict::usable) {
+      for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
+        const auto ground = mission.fire_ground(candidate, mission.status.joints);
+        if (ground &&
+            (*ground - fire.ground_m).norm() <= mission.config.track.fire_match_radius_m) {
+          flame_seen_at_ = frame->captured;
+          break;
+        }
+      }
       mission.vision.flame_tracker.update(mission.vision.flames, image.size());
       for (const vision::TrackedFlame& flame : mission.vision.flame_tracker.flames()) {
         if (!flame.confirmed) continue;
@@ -44,7 +56,14 @@ std::optional<Next> VerifyState::step(MissionContext& mission, const Cycle& cycl
       }
     }
   }
-  if (now - *looking_since_ >= hal::from_seconds(mission.config.soak.verify_s)) {
+  const hal::Duration verify = hal::from_seconds(mission.config.soak.verify_s);
+  const hal::Timestamp clear_since =
+      flame_seen_at_ ? std::max(*looking_since_, *flame_seen_at_) : *looking_since_;
+  if (flame_seen_at_ && now - *looking_since_ >= 4 * verify) {
+    return Next{CompensateState(mission.target_fire), TransitionReason::flame_reappeared,
+                "a flame near the fire on and off while verifying"};
+  }
+  if (now - clear_since >= verify) {
     fire.out = true;
     return Next{ScanState(ScanState::Start::after_fire_out), TransitionReason::fire_out, {}};
   }
