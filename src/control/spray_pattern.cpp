@@ -64,7 +64,9 @@ std::vector<SweepPoint> sweep_path(double fire_radius_m, double wetted_radius_m,
       !(config.station_step_share > 0.0)) {
     return {};
   }
-  if (fire_radius_m <= wetted_radius_m) return {{0.0, 0.0, config.station_s, 0}};
+  if (fire_radius_m <= config.min_radius_share * wetted_radius_m) {
+    return {{0.0, 0.0, config.station_s, 0}};
+  }
   // Stations evenly from the near edge to the far edge, at most a step apart.
   const double end_m = std::max(0.0, fire_radius_m - kEdgeInsetShare * wetted_radius_m);
   const double most_step_m = config.station_step_share * wetted_radius_m;

@@ -46,16 +46,20 @@ SweepConfig sweep_config() {
 
 hal::Timestamp at(double seconds) { return hal::Timestamp{} + hal::from_seconds(seconds); }
 
-TEST(SweepPath, OneSplashThatCoversTheFireIsTheCentreAlone) {
-  const auto path = sweep_path(0.8, 1.0, sweep_config());
-  ASSERT_EQ(path.size(), 1u);
-  EXPECT_EQ(path[0].along_m, 0.0);
-  EXPECT_EQ(path[0].across_m, 0.0);
+TEST(SweepPath, AFireTheSplashNearlyCoversIsHeldAtItsCentre) {
+  // Up to min_radius_share (1.3) wetted radii: the centre alone.
+  for (const double fire_m : {0.8, 1.0, 1.3}) {
+    const auto path = sweep_path(fire_m, 1.0, sweep_config());
+    ASSERT_EQ(path.size(), 1u) << fire_m;
+    EXPECT_EQ(path[0].along_m, 0.0);
+    EXPECT_EQ(path[0].across_m, 0.0);
+  }
+  EXPECT_GT(sweep_path(1.31, 1.0, sweep_config()).size(), 1u);
 }
 
 TEST(SweepPath, TheSplashesCoverEveryPartOfAWiderFireAndNoneFallsOutside) {
   for (const double wetted_m : {0.7, 1.0, 1.6}) {
-    for (const double ratio : {1.05, 1.3, 1.8, 2.5, 3.5, 5.0}) {
+    for (const double ratio : {1.35, 1.6, 1.8, 2.5, 3.5, 5.0}) {
       const double fire_m = ratio * wetted_m;
       const auto path = sweep_path(fire_m, wetted_m, sweep_config());
       ASSERT_GT(path.size(), 1u) << fire_m << " m fire, " << wetted_m << " m splash";
@@ -163,7 +167,7 @@ TEST(SprayPattern, LaidAlongTheLineOfSightStartingOnTheNearSide) {
 
 TEST(SprayPattern, NoneWhereOneSplashCoversTheFireOrTheSweepIsOff) {
   SprayPattern pattern(sweep_config());
-  EXPECT_FALSE(pattern.start(0.9, {30.0, 0.0}, at(0.0)));
+  EXPECT_FALSE(pattern.start(1.2, {30.0, 0.0}, at(0.0)));
   EXPECT_FALSE(pattern.active());
   EXPECT_EQ(pattern.offset_m(), Eigen::Vector2d::Zero());
   EXPECT_FALSE(pattern.due(at(100.0), 0.0));
@@ -178,7 +182,7 @@ TEST(SprayPattern, AFireSeenWiderWidensThePathFromWhereTheFrontIs) {
   SprayPattern pattern(sweep_config());
   ASSERT_TRUE(pattern.start(1.5, {30.0, 0.0}, at(0.0)));
   const std::size_t before = pattern.path().size();
-  pattern.widen(1.2);
+  pattern.widen(1.4);
   EXPECT_EQ(pattern.path().size(), before) << "never narrower";
   EXPECT_DOUBLE_EQ(pattern.fire_radius_m(), 1.5);
   // Out along the front to its middle station.

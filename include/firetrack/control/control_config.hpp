@@ -194,6 +194,10 @@ struct SweepConfig {
   // A wider base than this is taken as this: a misread width must not send
   // the water over a whole yard, m.
   double max_fire_diameter_m = 8.0;
+  // A fire of at most this many wetted radii is held at its centre: the
+  // splash (larger than the wetted radius, and wandering) covers it nearly
+  // whole, and a front would spread the same water thinner.
+  double min_radius_share = 1.3;
   // At a station, the aim alternates between its points every dwell_s,
   // for about station_s in all; stations lie station_step_share of the
   // wetted radius apart along the line of sight.

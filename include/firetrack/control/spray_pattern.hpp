@@ -36,7 +36,8 @@ struct SweepPoint {
 // that cover its chord (1.6 wetted radii apart at most, the outer ones half
 // a wetted radius inside the edge), alternated every dwell_s for about
 // station_s; then the stations back toward the near edge (without
-// repeating the end ones). A fire one splash covers: its centre alone.
+// repeating the end ones). A fire of at most min_radius_share wetted radii:
+// its centre alone.
 // Empty for a radius or dwell that is not positive and finite.
 std::vector<SweepPoint> sweep_path(double fire_radius_m, double wetted_radius_m,
                                    const SweepConfig& config);
