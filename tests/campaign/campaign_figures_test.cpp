@@ -24,8 +24,13 @@ const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 // Today's 20 trials (2026-12-24): 0.70, 22.7 s, 30.7 s, 0.13 m, 6.4 m, 9.9 s
 // on the world before its own water and fire; with them, 0.55 extinguished
 // (the fires not put out are large, 1.9 to 3 m: the splash never covers
-// the whole burning area, which the area-fire model asks for). The bound is
-// today's level less one trial, not the target.
+// the whole burning area, which the area-fire model asks for). With the
+// front over area fires ([control.sweep]), the verify and radius changes
+// (branch sweep, 2026-12-24): 0.55, 23.8 s, 27.1 s, 0.45 m, 2.86 m, 14.4 s
+// (11 of 20 out; 8 not extinguished, 1 localised outside the radius). The
+// bounds stay: the share did not rise, the off-target median (14.4 s) is
+// within 20 s, and the final median (0.45 m) is near its 0.5 m bound. The
+// bound is today's level less one trial, not the target.
 constexpr double kMinExtinguishedFraction = 0.5;
 constexpr double kMaxOnTargetMedianS = 30.0;
 constexpr double kMaxOnTargetP90S = 45.0;
