@@ -6,10 +6,21 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
 namespace firetrack::control {
+namespace {
+
+double thread_cpu_ms() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
+}
+
+}  // namespace
+
 namespace {
 
 std::string join(const std::vector<std::string>& lines) {
@@ -81,6 +92,7 @@ void Controller::step() {
   // The cycle's own work, on the real clock: what the cycle-time budget
   // and the daemon's overrun count are about.
   const auto work_started = std::chrono::steady_clock::now();
+  const double work_started_cpu_ms = thread_cpu_ms();
   const hal::Timestamp now = devices.clock.now();
   ++status.cycles;
   status.cycle_at = now;
@@ -145,6 +157,7 @@ void Controller::step() {
   status.last_cycle_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - work_started)
           .count();
+  status.last_cycle_cpu_ms = thread_cpu_ms() - work_started_cpu_ms;
 }
 
 std::string Controller::shut_down() {

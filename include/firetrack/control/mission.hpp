@@ -106,6 +106,10 @@ struct ControllerStatus {
   // Delivered but not used: a header that does not fit, or torn (FrameCheck).
   std::uint64_t unusable_frames = 0;
   double last_cycle_ms = 0.0;  // the last cycle's work, wall clock, without the camera wait
+  // The same work in the control thread's CPU time: what other processes on
+  // the machine cannot lengthen (and, on the simulator, without the world's
+  // rendering of the frame, which happens in the camera wait).
+  double last_cycle_cpu_ms = 0.0;
 };
 
 // A fault present this cycle, the most severe first in a list.

@@ -4,7 +4,6 @@
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -32,12 +31,6 @@ constexpr std::size_t kCycleWindow = 1500;
 // 25 fps, and room for a faster camera.
 constexpr double kSimulatedHourS = 3600.0;
 constexpr std::size_t kSimulatedHourWindow = 4 * 90000;
-
-double thread_cpu_us() {
-  timespec now{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
-  return static_cast<double>(now.tv_sec) * 1e6 + static_cast<double>(now.tv_nsec) * 1e-3;
-}
 
 // After the stop, the simulated world is run on (on its own clock; nothing
 // more is commanded) until safe and still, for at most this long, s: the
@@ -178,9 +171,8 @@ int Daemon::run(DaemonSignals& signals) {
           "SIGHUP: reloading the configuration while running is not supported; restart "
           "the service to apply a new one");
     }
-    const double step_started_cpu_us = thread_cpu_us();
     controller_.step();
-    cycle_cpu_stats_.record(thread_cpu_us() - step_started_cpu_us);
+    cycle_cpu_stats_.record(controller_.status().last_cycle_cpu_ms * 1000.0);
     const double work_us = controller_.status().last_cycle_ms * 1000.0;
     cycle_stats_.record(work_us);
     log_simulated_hour(work_us);
