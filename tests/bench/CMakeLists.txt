@@ -5,7 +5,7 @@
 # (overruns 0) and the p99 within the frame period; the median of the
 # repetitions' p50 within the documented 5 ms (docs/reliability.md,
 # "Cycle-time budget"). Label bench; about 25 s.
-if(CMAKE_BUILD_TYPE STREQUAL "Release")
+if(CMAKE_BUILD_TYPE STREQUAL "Release" AND TARGET firetrack-bench)
   add_test(NAME bench.control_cycle_within_the_frame_period
            COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:firetrack-bench>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/control_cycle.json -DP50_BUDGET_MS=5.0

@@ -21,4 +21,8 @@ firetrack_add_test(docs_cli_examples_test SOURCES cli_examples_test.cpp
                    LIBRARIES firetrack_markdown_examples firetrack_test_support
                    LABELS docs TIMEOUT 240)
 add_dependencies(docs_cli_examples_test firetrackd firetrack-sim firetrack-detect firetrack-calibrate
-                 firetrack-bench firetrack-campaign)
+                 firetrack-campaign)
+# Not in the sanitizer and fuzz presets (FIRETRACK_BUILD_BENCHMARKS off).
+if(TARGET firetrack-bench)
+  add_dependencies(docs_cli_examples_test firetrack-bench)
+endif()
