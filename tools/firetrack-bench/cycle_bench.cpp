@@ -41,25 +41,6 @@ double thread_cpu_ms() {
   return static_cast<double>(now.tv_sec) * 1e3 + static_cast<double>(now.tv_nsec) * 1e-6;
 }
 
-// The world's camera, noting the thread's CPU time as each frame is handed
-// over: where the cycle's own work starts.
-class CpuStampingCamera final : public hal::Camera {
- public:
-  explicit CpuStampingCamera(hal::Camera& camera) : camera_(camera) {}
-  hal::CameraResult wait_for_frame(hal::Duration timeout, hal::Frame& frame) override {
-    const hal::CameraResult result = camera_.wait_for_frame(timeout, frame);
-    handed_over_cpu_ms_ = thread_cpu_ms();
-    return result;
-  }
-  std::string error() const override { return camera_.error(); }
-  bool reopen() override { return camera_.reopen(); }
-  double handed_over_cpu_ms() const { return handed_over_cpu_ms_; }
-
- private:
-  hal::Camera& camera_;
-  double handed_over_cpu_ms_ = 0.0;
-};
-
 // config/sim.toml's camera at twice the resolution: the same field of view.
 app::FiretrackConfig config_720p() {
   app::FiretrackConfig config = app::load_config(kSource / "config" / "sim.toml");
@@ -91,10 +72,11 @@ class IncidentCycles {
   bool step() {
     if (world_->now_s() >= scenario_.duration_s) restart();
     controller_->step();
-    cycle_cpu_ms_ = thread_cpu_ms() - camera_->handed_over_cpu_ms();
     return controller_->last_frame() != nullptr;
   }
-  double cycle_cpu_ms() const { return cycle_cpu_ms_; }
+  // The controller's own figure: the thread's CPU time from the frame's
+  // hand-over to the outputs written, so the world's rendering is not in it.
+  double cycle_cpu_ms() const { return controller_->status().last_cycle_cpu_ms; }
   const control::Controller& controller() const { return *controller_; }
   double frame_period_ms() const { return 1000.0 / config_.control.frame_rate_hz; }
 
@@ -103,25 +85,16 @@ class IncidentCycles {
     controller_.reset();
     world_ =
         std::make_unique<sim::SimWorld>(scenario_, config_.robot, app::sim_wiring(config_.control));
-    hal::Devices& world = world_->devices();
-    camera_ = std::make_unique<CpuStampingCamera>(world.camera);
-    devices_ = std::make_unique<hal::Devices>(
-        hal::Devices{world.clock, *camera_, world.filter, world.azimuth, world.elevation,
-                     world.fire_alarm, world.estop, world.water_flow, world.valve, world.pump,
-                     world.fire_confirmed_relay, world.spraying_relay, world.fault_relay});
     controller_ = std::make_unique<control::Controller>(
         config_.control, control::ControlModel{model_.localiser, model_.aim_solver, model_.jet},
-        *devices_);
+        world_->devices());
   }
 
   app::FiretrackConfig config_;
   sim::Scenario scenario_;
   app::GeometryModel model_;
   std::unique_ptr<sim::SimWorld> world_;
-  std::unique_ptr<CpuStampingCamera> camera_;
-  std::unique_ptr<hal::Devices> devices_;
   std::unique_ptr<control::Controller> controller_;
-  double cycle_cpu_ms_ = 0.0;
 };
 
 // 0 for no cycles, as the counters have no "none".
