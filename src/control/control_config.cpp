@@ -257,6 +257,10 @@ Keys<FaultConfig> fault_keys() {
                      "frames are trusted this long after the filter arrived"),
       config::number("flow_loss_s", &FaultConfig::flow_loss_s, kShortTime, "s",
                      "while the valve is open the flow switch may drop for at most this long"),
+      config::number("water_stop_s", &FaultConfig::water_stop_s, kShortTime, "s",
+                     "the flow switch may report water for at most this long after the valve was "
+                     "commanded closed: the valve's stroke, the switch's release delay and a "
+                     "margin"),
       config::number("fail_operational_max_s", &FaultConfig::fail_operational_max_s,
                      kPositiveSeconds, "s", "kept water (keep_water) stays on at most this long"),
   };
@@ -344,7 +348,8 @@ bool fail_operational_allowed(TransitionReason fault) {
     default:
       // The e-stop always stops; a drive fault or a lost drive may leave the
       // nozzle moving; without flow there is no water to keep; a failed
-      // output may already have closed the valve or be stuck open.
+      // output may already have closed the valve or be stuck open; water
+      // that does not stop cannot be kept, it is not the robot's.
       return false;
   }
 }

@@ -200,6 +200,20 @@ std::vector<ActiveFault> Controller::active_faults(hal::Timestamp now, hal::Came
           {TransitionReason::flow_lost, "the flow switch dropped while the valve was open"});
     }
   }
+  if (status.valve_open) {
+    valve_closed_since_.reset();
+  } else if (!valve_closed_since_) {
+    valve_closed_since_ = status.cycles == 1 ? mission_.started_at : now;
+  }
+  if (!status.valve_open && status.water_flow &&
+      now - *valve_closed_since_ >= hal::from_seconds(config_.faults.water_stop_s)) {
+    // Nothing the controller does closes it (a valve stuck open, its output
+    // stuck energised): the safe state stops the pump and reports it.
+    std::ostringstream message;
+    message << "the flow switch still reports water " << hal::seconds(now - *valve_closed_since_)
+            << " s after the valve was commanded closed";
+    faults.push_back({TransitionReason::water_not_stopped, message.str()});
+  }
   if (camera == hal::CameraResult::failed) {
     faults.push_back({TransitionReason::camera_failed, devices.camera.error()});
   }

@@ -82,6 +82,8 @@ std::string_view name(TransitionReason reason) {
       return "flow_lost";
     case TransitionReason::output_failed:
       return "output_failed";
+    case TransitionReason::water_not_stopped:
+      return "water_not_stopped";
   }
   return "unknown";
 }
@@ -97,6 +99,7 @@ bool is_fault_reason(TransitionReason reason) {
     case TransitionReason::no_water_flow:
     case TransitionReason::flow_lost:
     case TransitionReason::output_failed:
+    case TransitionReason::water_not_stopped:
       return true;
     default:
       return false;

@@ -21,7 +21,8 @@ constexpr std::array kAlwaysDetectable{R::estop,
                                        R::axis_fault,
                                        R::axis_communication_lost,
                                        R::filter_not_in_position,
-                                       R::output_failed};
+                                       R::output_failed,
+                                       R::water_not_stopped};
 
 std::vector<Transition> build_table() {
   std::vector<Transition> rows = {

@@ -128,6 +128,38 @@ TEST_F(ControllerSafety, AResetReopensAFailedCamera) {
   EXPECT_EQ(controller.state(), SupervisorState::idle);
 }
 
+// Water the valve does not stop (stuck open, its driver stuck energised):
+// the flow switch still reports water water_stop_s after the valve was
+// commanded closed (here: never opened). The pump stops, the fault relay
+// says so; once the water has stopped, a reset is taken.
+TEST_F(ControllerSafety, WaterThatDoesNotStopIsAFaultOnlyAfterTheWaterStopTime) {
+  config_.control.faults.water_stop_s = 2.0;
+  Controller& controller = start();
+  run(controller, 0.2);
+  robot_.flow.reading.high = true;  // wired active high: water flows
+  run(controller, 1.6);             // 1.8 s since the start, with the valve closed
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+  EXPECT_FALSE(controller.status().faults_present.test(
+      static_cast<std::size_t>(TransitionReason::water_not_stopped)));
+  run(controller, 0.4);
+  ASSERT_EQ(controller.state(), SupervisorState::fault);
+  EXPECT_EQ(controller.status().fault, TransitionReason::water_not_stopped);
+  EXPECT_NE(controller.transitions().back().detail.find("after the valve was commanded closed"),
+            std::string::npos)
+      << controller.transitions().back().detail;
+  EXPECT_FALSE(robot_.valve.high);
+  EXPECT_FALSE(robot_.pump.high);
+  EXPECT_FALSE(robot_.fault_relay.high);  // de-energised: the panel sees the fault
+  controller.request_reset();
+  run(controller, 0.2);
+  EXPECT_EQ(controller.state(), SupervisorState::fault) << "reset with the water still flowing";
+  robot_.flow.reading.high = false;
+  run(controller, 0.2);
+  controller.request_reset();
+  controller.step();
+  EXPECT_EQ(controller.state(), SupervisorState::idle);
+}
+
 TEST_F(ControllerSafety, AnOutputThatCannotBeWrittenIsAFaultNamingIt) {
   Controller& controller = start();
   run(controller, 0.2);

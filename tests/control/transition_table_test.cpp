@@ -10,7 +10,7 @@
 namespace firetrack::control {
 namespace {
 
-constexpr int kReasonCount = static_cast<int>(TransitionReason::output_failed) + 1;
+constexpr int kReasonCount = static_cast<int>(TransitionReason::water_not_stopped) + 1;
 
 std::vector<SupervisorState> all_states() {
   std::vector<SupervisorState> states;

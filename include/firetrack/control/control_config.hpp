@@ -221,6 +221,11 @@ struct FaultConfig {
   double filter_settle_s = 0.05;
   // While the valve is open, the flow switch may drop for at most this long.
   double flow_loss_s = 0.1;
+  // The flow switch may still report water for at most this long after the
+  // valve was commanded closed (or since the start, never opened): the
+  // valve's stroke (2 s by default in the simulator), the flow switch's
+  // release delay (0.5 s) and a margin (1 s). Longer: water_not_stopped.
+  double water_stop_s = 3.5;
   // The safe state per fault (a fault reason); any fault not listed: stop.
   // keep_water is allowed only where the water can still be trusted to
   // go where it was aimed (fail_operational_allowed); with it, the water

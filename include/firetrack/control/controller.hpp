@@ -8,6 +8,7 @@
 // robot or the simulator. It never throws from a cycle and never blocks
 // beyond the camera's wait.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,10 @@ class Controller {
   // Why the frames since the last usable one could not be used, for the
   // camera stall's record; empty where none arrived at all.
   std::string unusable_since_usable_;
+  // Since when the valve has been commanded closed (from the start, until
+  // it is first opened): the flow switch reporting water long after that
+  // is water the valve did not stop.
+  std::optional<hal::Timestamp> valve_closed_since_;
   MissionContext mission_;
   StateMachine machine_;
   bool shut_down_ = false;

@@ -48,10 +48,14 @@ enum class TransitionReason {
   filter_not_in_position,
   no_water_flow,  // the flow switch never confirmed water
   flow_lost,      // water stopped while spraying
-  output_failed,  // a valve, pump or relay write failed (keep it last: kTransitionReasonCount)
+  output_failed,  // a valve, pump or relay write failed
+  // Water still flowing (by the flow switch) a while after the valve was
+  // commanded closed: a valve stuck open, or its output stuck energised.
+  // Keep it last: kTransitionReasonCount.
+  water_not_stopped,
 };
 inline constexpr std::size_t kTransitionReasonCount =
-    static_cast<std::size_t>(TransitionReason::output_failed) + 1;
+    static_cast<std::size_t>(TransitionReason::water_not_stopped) + 1;
 
 std::string_view name(SupervisorState state);
 std::string_view name(TransitionReason reason);

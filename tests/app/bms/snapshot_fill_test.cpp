@@ -18,7 +18,7 @@ namespace {
 using control::SupervisorState;
 using control::TransitionReason;
 
-constexpr int kLastReason = static_cast<int>(TransitionReason::output_failed);
+constexpr int kLastReason = static_cast<int>(TransitionReason::water_not_stopped);
 
 control::ControllerStatus spraying_status() {
   control::ControllerStatus status;
@@ -162,12 +162,13 @@ TEST(SnapshotFill, OneDistinctFaultBitPerFaultReason) {
     EXPECT_NE(bit, 0) << control::name(reason);
     bits.insert(bit);
   }
-  EXPECT_EQ(bits.size(), 9U);
-  // The documented numbering: estop first, output_failed last.
+  EXPECT_EQ(bits.size(), 10U);
+  // The documented numbering: estop first, water_not_stopped last.
   EXPECT_EQ(fault_bit(TransitionReason::estop), 1U << 0);
   EXPECT_EQ(fault_bit(TransitionReason::camera_stall), 1U << 1);
   EXPECT_EQ(fault_bit(TransitionReason::flow_lost), 1U << 7);
   EXPECT_EQ(fault_bit(TransitionReason::output_failed), 1U << 8);
+  EXPECT_EQ(fault_bit(TransitionReason::water_not_stopped), 1U << 9);
 
   control::ControllerStatus status;
   status.state = SupervisorState::fault;
