@@ -202,6 +202,12 @@ bool SimWorld::in_safe_state() const {
   return !water_.valve_open && !water_.pump_on && azimuth_.halted() && elevation_.halted();
 }
 
+RelayTruth SimWorld::relays() const {
+  return {fire_relay_.high == wiring_.relays_active_high,
+          spraying_relay_.high == wiring_.relays_active_high,
+          fault_relay_.high == wiring_.fault_relay_active_high};
+}
+
 bool SimWorld::axes_halted() const { return azimuth_.halted() && elevation_.halted(); }
 
 const ScenarioFault* SimWorld::active_fault(FaultKind kind, double t_s, int axis) const {
@@ -269,11 +275,14 @@ void SimWorld::apply_faults(double t_s) {
        {std::pair{"valve", &valve_}, std::pair{"pump", &pump_},
         std::pair{"fire_confirmed_relay", &fire_relay_},
         std::pair{"spraying_relay", &spraying_relay_}, std::pair{"fault_relay", &fault_relay_}}) {
+    // A failed output driver refuses the writes and its line keeps the
+    // level it had (a GPIO chip's output latch): a valve open stays open,
+    // a pump running runs on, a relay stays as it was (docs/simulator.md).
     output->failing = output_fault_active(name, t_s);
-    // A failed output driver de-energises its line: a normally-closed
-    // valve (wired active high, as recommended) closes, a pump stops.
-    if (output->failing) output->high = false;
   }
+  // The valve's driver stuck energised: the valve opens, the writes succeed.
+  if (fault_active(FaultKind::valve_stuck_energised, t_s)) valve_.high = wiring_.valve_active_high;
+  water_physics_->supply.set_valve_stuck(fault_active(FaultKind::valve_stuck, t_s));
 }
 
 bool SimWorld::output_fault_active(std::string_view output, double t_s) const {

@@ -145,5 +145,121 @@ TEST(SimFaults, CorruptedFramesArriveWrongInEveryWayInTurn) {
   EXPECT_EQ(frame.stride_bytes, stride);
 }
 
+// The output faults as they happen (issue 20.2): the world, not the fault,
+// decides what the line does.
+Scenario instant_supply() {
+  Scenario scenario;
+  scenario.supply.pump_run_up_s = 0.0;
+  scenario.supply.valve_stroke_s = 0.0;
+  scenario.supply.flow_switch_delay_s = 0.0;
+  return scenario;
+}
+
+ScenarioFault output_failure(const char* output) {
+  ScenarioFault fault = fault_of(FaultKind::output_failed);
+  fault.output = output;
+  return fault;
+}
+
+// A failed driver refuses the writes and its line keeps the level it had,
+// for every output: the pump runs on, a relay keeps signalling.
+TEST(SimFaults, AFailedOutputKeepsItsLineWhereItWas) {
+  SimWorld world(instant_supply(), robot(), SimWiring{});
+  hal::Devices& devices = world.devices();
+  ASSERT_TRUE(devices.pump.write(true));
+  ASSERT_TRUE(devices.valve.write(true));
+  ASSERT_TRUE(devices.spraying_relay.write(true));
+  world.advance_to(0.5);
+  ASSERT_TRUE(world.water().flowing);
+  for (const char* output :
+       {"valve", "pump", "fire_confirmed_relay", "spraying_relay", "fault_relay"}) {
+    world.inject(output_failure(output));
+  }
+  world.advance_to(0.51);
+  EXPECT_FALSE(devices.valve.write(false));
+  EXPECT_FALSE(devices.pump.write(false));
+  EXPECT_FALSE(devices.fire_confirmed_relay.write(true));
+  EXPECT_FALSE(devices.spraying_relay.write(false));
+  EXPECT_FALSE(devices.fault_relay.write(false));  // energised: healthy, as wired by default
+  world.advance_to(1.0);
+  EXPECT_TRUE(world.water().valve_open);
+  EXPECT_TRUE(world.water().pump_on);
+  EXPECT_TRUE(world.water().flowing);
+  EXPECT_FALSE(world.relays().fire_confirmed);
+  EXPECT_TRUE(world.relays().spraying);
+  EXPECT_TRUE(world.relays().fault);  // never written: de-energised, signalling a fault
+  world.clear(FaultKind::output_failed);
+  world.advance_to(1.01);
+  EXPECT_TRUE(devices.valve.write(false));
+  EXPECT_TRUE(devices.pump.write(false));
+  world.advance_to(1.1);
+  EXPECT_FALSE(world.water().flowing);
+}
+
+// A valve stuck open passes water while the pump runs, and with a standing
+// pressure in the supply even once it has stopped; stuck shut, it lets none
+// through. The writes succeed either way.
+TEST(SimFaults, AStuckValveStaysWhereItWasWhateverItsLineDoes) {
+  Scenario scenario = instant_supply();
+  scenario.supply.standing_pressure = 0.25;
+  SimWorld world(scenario, robot(), SimWiring{});
+  hal::Devices& devices = world.devices();
+  ASSERT_TRUE(devices.pump.write(true));
+  ASSERT_TRUE(devices.valve.write(true));
+  world.advance_to(0.5);
+  world.inject(fault_of(FaultKind::valve_stuck));
+  world.advance_to(0.51);
+  EXPECT_TRUE(devices.valve.write(false));
+  EXPECT_TRUE(devices.pump.write(false));
+  world.advance_to(1.5);
+  EXPECT_FALSE(world.water().valve_open);  // the line
+  EXPECT_FALSE(world.water().pump_on);
+  EXPECT_EQ(world.water().valve_opening, 1.0);
+  EXPECT_TRUE(world.water().flowing);
+  EXPECT_NEAR(world.water().flow_fraction, 0.5, 0.05);  // the square root of the standing share
+  EXPECT_TRUE(world.water().flow_switch);
+  world.clear(FaultKind::valve_stuck);
+  world.advance_to(1.6);
+  EXPECT_EQ(world.water().valve_opening, 0.0);
+  EXPECT_FALSE(world.water().flowing);
+
+  // Stuck shut: opened, no water comes.
+  world.inject(fault_of(FaultKind::valve_stuck));
+  world.advance_to(1.61);
+  EXPECT_TRUE(devices.pump.write(true));
+  EXPECT_TRUE(devices.valve.write(true));
+  world.advance_to(2.5);
+  EXPECT_TRUE(world.water().valve_open);
+  EXPECT_EQ(world.water().valve_opening, 0.0);
+  EXPECT_FALSE(world.water().flowing);
+}
+
+// A driver stuck energised opens the valve whatever is written, and says
+// every write succeeded. Without a standing pressure, the pump stopped,
+// no water flows.
+TEST(SimFaults, AValveStuckEnergisedOpensWhateverIsWritten) {
+  for (const double standing : {0.0, 0.25}) {
+    Scenario scenario = instant_supply();
+    scenario.supply.standing_pressure = standing;
+    SimWorld world(scenario, robot(), SimWiring{});
+    hal::Devices& devices = world.devices();
+    world.advance_to(0.2);
+    ASSERT_FALSE(world.water().valve_open);
+    world.inject(fault_of(FaultKind::valve_stuck_energised));
+    world.advance_to(0.21);
+    EXPECT_TRUE(devices.valve.write(false));
+    EXPECT_TRUE(devices.pump.write(false));
+    world.advance_to(0.5);
+    EXPECT_TRUE(world.water().valve_open) << standing;
+    EXPECT_EQ(world.water().valve_opening, 1.0) << standing;
+    EXPECT_EQ(world.water().flowing, standing > 0.0) << standing;
+    world.clear(FaultKind::valve_stuck_energised);
+    EXPECT_TRUE(devices.valve.write(false));
+    world.advance_to(0.6);
+    EXPECT_FALSE(world.water().valve_open) << standing;
+    EXPECT_FALSE(world.water().flowing) << standing;
+  }
+}
+
 }  // namespace
 }  // namespace firetrack::sim

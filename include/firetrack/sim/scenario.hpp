@@ -102,6 +102,10 @@ struct ScenarioSupply {
   double valve_stroke_s = 2.0;
   double flow_switch_delay_s = 0.5;
   double flow_switch_threshold = 0.3;
+  // The supply's pressure with the pump stopped (a mains, a tank above the
+  // robot), a share of the pump's at full speed: water flows through an open
+  // valve whatever the pump does. 0: no water without the pump.
+  double standing_pressure = 0.0;
 };
 
 // One raising of the fire-alarm panel's relay.
@@ -156,6 +160,12 @@ enum class FaultKind {
   output_failed,
   frames_corrupted,  // frames arrive, but torn or with a header that does not fit them
   alarm_chatter,     // the fire-alarm line toggles faster than its debounce
+  // The valve's body stuck where it is (open, shut or between), whatever
+  // its line does; the writes succeed.
+  valve_stuck,
+  // The valve's output driver stuck at its active level: the valve opens
+  // (or stays open) whatever is written, and the writes succeed.
+  valve_stuck_energised,
 };
 std::string_view name(FaultKind kind);
 

@@ -34,6 +34,15 @@ struct SimWiring {
   bool flow_active_high = true;
   bool valve_active_high = true;
   bool pump_active_high = true;
+  bool relays_active_high = true;        // fire confirmed, spraying
+  bool fault_relay_active_high = false;  // a healthy controller holds it energised
+};
+
+// The relays' lines as the panel reads them, by the wiring: signalling or not.
+struct RelayTruth {
+  bool fire_confirmed = false;
+  bool spraying = false;
+  bool fault = false;
 };
 
 struct FireTruth {
@@ -120,6 +129,8 @@ class SimWorld {
   void clear(FaultKind kind);
   // The safe state: valve closed, pump off, both axes halted.
   bool in_safe_state() const;
+  // The relays' lines now, as the panel reads them.
+  RelayTruth relays() const;
   // Both drives halted (commanded to stop, disabled, or stopped by a fault
   // of their own): the safe state's part that fail-operational water keeps.
   bool axes_halted() const;

@@ -38,6 +38,8 @@ sim::SimWiring sim_wiring(const control::ControlConfig& control) {
   wiring.flow_active_high = control.water_flow.active_high;
   wiring.valve_active_high = control.valve_active_high;
   wiring.pump_active_high = control.pump_active_high;
+  wiring.relays_active_high = control.relays_active_high;
+  wiring.fault_relay_active_high = control.fault_relay_active_high;
   return wiring;
 }
 

@@ -48,6 +48,7 @@ SupplySetup supply_setup(const ScenarioWater& water, const ScenarioSupply& suppl
   setup.valve_stroke_s = supply.valve_stroke_s;
   setup.flow_switch_delay_s = supply.flow_switch_delay_s;
   setup.flow_switch_threshold = supply.flow_switch_threshold;
+  setup.standing_pressure = supply.standing_pressure;
   return setup;
 }
 

@@ -34,8 +34,10 @@ double WaterSupply::valve_loss_ratio(double opening) {
 void WaterSupply::step(double t_s, double dt_s, bool pump_on, bool valve_open,
                        bool water_available) {
   pump_speed_ = moved_toward(pump_speed_, pump_on ? 1.0 : 0.0, setup_.pump_run_up_s, dt_s);
-  valve_opening_ =
-      moved_toward(valve_opening_, valve_open ? 1.0 : 0.0, setup_.valve_stroke_s, dt_s);
+  if (!valve_stuck_) {
+    valve_opening_ =
+        moved_toward(valve_opening_, valve_open ? 1.0 : 0.0, setup_.valve_stroke_s, dt_s);
+  }
 
   // Relative to the nozzle's K: the pump curve's droop a (p_pump = P0 - a
   // K Q^2) and the valve's loss b. Full flow at the rated pressure fixes
@@ -49,7 +51,8 @@ void WaterSupply::step(double t_s, double dt_s, bool pump_on, bool valve_open,
                 std::sin(2.0 * std::numbers::pi * setup_.pulsation_hz * t_s + pulsation_phase_rad_);
   // A centrifugal pump's pressure grows with the square of its speed.
   const double shutoff_mpa = setup_.rated_pressure_mpa * (1.0 + droop + kOpenValveLoss) * drift *
-                             pulsation * pump_speed_ * pump_speed_;
+                             pulsation *
+                             std::max(pump_speed_ * pump_speed_, setup_.standing_pressure);
   const double valve_loss = valve_loss_ratio(valve_opening_);
   nozzle_pressure_mpa_ =
       water_available && std::isfinite(valve_loss) ? shutoff_mpa / (1.0 + droop + valve_loss) : 0.0;

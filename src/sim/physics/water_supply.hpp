@@ -25,6 +25,10 @@ struct SupplySetup {
   double valve_stroke_s = 2.0;  // shut to fully open (and back)
   double flow_switch_delay_s = 0.5;
   double flow_switch_threshold = 0.3;  // share of the full flow that closes it
+  // The supply's pressure with the pump stopped, a share of the pump's at
+  // full speed: the higher of the two drives the water (a check valve
+  // between them).
+  double standing_pressure = 0.0;
 };
 
 class WaterSupply {
@@ -35,6 +39,8 @@ class WaterSupply {
   // water_available false: nothing reaches the nozzle (a burst hose, an
   // empty tank) whatever the pump and valve do.
   void step(double t_s, double dt_s, bool pump_on, bool valve_open, bool water_available);
+  // A valve stuck: its opening stays where it is whatever it is commanded.
+  void set_valve_stuck(bool stuck) { valve_stuck_ = stuck; }
 
   double valve_opening() const { return valve_opening_; }  // 0 shut .. 1 open
   double pump_speed() const { return pump_speed_; }        // 0 .. 1 of full speed
@@ -54,6 +60,7 @@ class WaterSupply {
   SupplySetup setup_;
   double pulsation_phase_rad_;
   double valve_opening_ = 0.0;
+  bool valve_stuck_ = false;
   double pump_speed_ = 0.0;
   double nozzle_pressure_mpa_ = 0.0;
   double flow_fraction_ = 0.0;

@@ -29,9 +29,10 @@ constexpr long long kMaxImageSidePx = 4096;
 // same order; name() and the parsers below both use these lists.
 constexpr std::array<std::string_view, 5> kDistractorNames{"sun_glare", "white_shirt", "car",
                                                            "puddle", "hot_object"};
-constexpr std::array<std::string_view, 10> kFaultNames{
-    "camera_stall", "axis_comm_loss", "filter_stuck",  "flow_lost",        "estop",
-    "axis_fault",   "camera_failed",  "output_failed", "frames_corrupted", "alarm_chatter"};
+constexpr std::array<std::string_view, 12> kFaultNames{
+    "camera_stall", "axis_comm_loss",       "filter_stuck",  "flow_lost",        "estop",
+    "axis_fault",   "camera_failed",        "output_failed", "frames_corrupted", "alarm_chatter",
+    "valve_stuck",  "valve_stuck_energised"};
 
 const NumberRange kTimeRange = NumberRange::between(0.0, kMaxDurationS);
 const NumberRange kCoordinateRange = NumberRange::between(-kMaxCoordinateM, kMaxCoordinateM);
@@ -263,6 +264,10 @@ const config::Keys<ScenarioSupply>& supply_keys() {
       config::number("flow_switch_threshold", &Supply::flow_switch_threshold,
                      NumberRange::between(0.01, 1.0), "",
                      "the share of full flow that closes the flow switch"),
+      config::number("standing_pressure", &Supply::standing_pressure,
+                     NumberRange::between(0.0, 1.0), "",
+                     "the supply's pressure with the pump stopped (a mains, a tank above), a "
+                     "share of the pump's; 0: no water without the pump"),
   };
   return keys;
 }

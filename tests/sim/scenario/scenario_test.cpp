@@ -110,6 +110,7 @@ pulsation_hz = 2.0
 valve_stroke_s = 2.5
 flow_switch_delay_s = 0.8
 flow_switch_threshold = 0.4
+standing_pressure = 0.25
 )";
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -191,6 +192,7 @@ TEST(ScenarioLoading, FullScenarioParsesIntoExactlyTheValuesWritten) {
   EXPECT_DOUBLE_EQ(s.supply.valve_stroke_s, 2.5);
   EXPECT_DOUBLE_EQ(s.supply.flow_switch_delay_s, 0.8);
   EXPECT_DOUBLE_EQ(s.supply.flow_switch_threshold, 0.4);
+  EXPECT_DOUBLE_EQ(s.supply.standing_pressure, 0.25);
 
   ASSERT_EQ(s.alarms.size(), 1u);
   EXPECT_EQ(s.alarms[0].at_s, 1.5);
@@ -329,6 +331,7 @@ TEST(ScenarioLoading, AbsentSectionsAndKeysTakeTheHeadersDefaults) {
   EXPECT_EQ(s.supply.valve_stroke_s, defaults.supply.valve_stroke_s);
   EXPECT_EQ(s.supply.flow_switch_delay_s, defaults.supply.flow_switch_delay_s);
   EXPECT_EQ(s.supply.flow_switch_threshold, defaults.supply.flow_switch_threshold);
+  EXPECT_EQ(s.supply.standing_pressure, 0.0);
   EXPECT_TRUE(s.alarms.empty());
   EXPECT_TRUE(s.fires.empty());
   EXPECT_TRUE(s.distractors.empty());
@@ -400,7 +403,9 @@ TEST(ScenarioLoading, EveryFaultKindNameParses) {
       {FaultKind::camera_failed, "camera_failed"},
       {FaultKind::output_failed, "output_failed"},
       {FaultKind::frames_corrupted, "frames_corrupted"},
-      {FaultKind::alarm_chatter, "alarm_chatter"}};
+      {FaultKind::alarm_chatter, "alarm_chatter"},
+      {FaultKind::valve_stuck, "valve_stuck"},
+      {FaultKind::valve_stuck_energised, "valve_stuck_energised"}};
   for (const auto& [kind, text] : kinds) {
     EXPECT_EQ(firetrack::sim::name(kind), text);
     const Scenario s = parse_scenario("[[fault]]\nkind = \"" + text + "\"\nat_s = 3.0\n", "s.toml");
@@ -495,7 +500,8 @@ TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
               HasSubstr("s.toml:66: fault[0].kind: must be one of \"camera_stall\", "
                         "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\", "
                         "\"axis_fault\", \"camera_failed\", \"output_failed\", "
-                        "\"frames_corrupted\", \"alarm_chatter\" (got \"power_cut\")"));
+                        "\"frames_corrupted\", \"alarm_chatter\", \"valve_stuck\", "
+                        "\"valve_stuck_energised\" (got \"power_cut\")"));
 }
 
 TEST(ScenarioErrors, AlarmClearedBeforeItIsRaisedIsRefused) {
