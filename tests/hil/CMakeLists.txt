@@ -18,14 +18,15 @@ firetrack_add_test(hil_fault_matrix_test
                    SOURCES fault_matrix_test.cpp fault_matrix_run.cpp fault_matrix_cells.cpp
                            fault_edges_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions firetrack_daemon
-                             app_records_test_support
+                             firetrack_bms app_records_test_support
                    LABELS hil)
 
 # The representative hil subset, label hil_subset (as well as hil): what the
 # default sanitizer pass runs of the 202 hil tests (tools/asan-ci.sh,
 # docs/reliability.md#ci); tools/test.sh --full runs them all. Why it is
 # enough: the fault matrix cells below strike every fault kind of the matrix
-# (the ten of the simulated world and the full disk) once, and their places
+# (the sixteen of the simulated world, each output's failure its own, and the
+# full disk) once, and their places
 # are every supervisor state (idle, scan, locate, compensate, spray_track,
 # soak, verify, maintenance, fault) plus the test shots; together they show
 # every reaction of docs/fault-matrix.md (a fault, a jam seen only at the
@@ -46,6 +47,12 @@ set(hil_subset_cells
     flow_lost_in_soak
     estop_in_idle
     output_failed_in_maintenance
+    output_failed_pump_in_spray_track
+    output_failed_fire_confirmed_relay_in_soak
+    output_failed_spraying_relay_in_compensate
+    output_failed_fault_relay_in_idle
+    valve_stuck_in_verify
+    valve_stuck_energised_in_scan
     alarm_chatter_in_test_shots
     disk_full_in_spray_track
     camera_stall_in_spray_track_keep_water

@@ -7,10 +7,23 @@
 namespace firetrack::hil {
 namespace {
 
-constexpr Strike kStrikes[] = {
-    Strike::camera_stall,  Strike::frames_corrupted, Strike::camera_failed, Strike::axis_comm_loss,
-    Strike::axis_fault,    Strike::filter_stuck,     Strike::flow_lost,     Strike::estop,
-    Strike::output_failed, Strike::alarm_chatter,    Strike::disk_full};
+constexpr Strike kStrikes[] = {Strike::camera_stall,
+                               Strike::frames_corrupted,
+                               Strike::camera_failed,
+                               Strike::axis_comm_loss,
+                               Strike::axis_fault,
+                               Strike::filter_stuck,
+                               Strike::flow_lost,
+                               Strike::estop,
+                               Strike::output_failed,
+                               Strike::output_failed_pump,
+                               Strike::output_failed_fire_confirmed_relay,
+                               Strike::output_failed_spraying_relay,
+                               Strike::output_failed_fault_relay,
+                               Strike::valve_stuck,
+                               Strike::valve_stuck_energised,
+                               Strike::alarm_chatter,
+                               Strike::disk_full};
 constexpr Where kPlaces[] = {Where::idle,        Where::scan, Where::locate, Where::compensate,
                              Where::spray_track, Where::soak, Where::verify, Where::maintenance,
                              Where::test_shots,  Where::fault};
@@ -37,6 +50,18 @@ std::string_view name(Strike strike) {
       return "estop";
     case Strike::output_failed:
       return "output_failed";
+    case Strike::output_failed_pump:
+      return "output_failed_pump";
+    case Strike::output_failed_fire_confirmed_relay:
+      return "output_failed_fire_confirmed_relay";
+    case Strike::output_failed_spraying_relay:
+      return "output_failed_spraying_relay";
+    case Strike::output_failed_fault_relay:
+      return "output_failed_fault_relay";
+    case Strike::valve_stuck:
+      return "valve_stuck";
+    case Strike::valve_stuck_energised:
+      return "valve_stuck_energised";
     case Strike::alarm_chatter:
       return "alarm_chatter";
     case Strike::disk_full:
@@ -113,7 +138,15 @@ std::optional<sim::FaultKind> world_fault(Strike strike) {
     case Strike::estop:
       return sim::FaultKind::estop;
     case Strike::output_failed:
+    case Strike::output_failed_pump:
+    case Strike::output_failed_fire_confirmed_relay:
+    case Strike::output_failed_spraying_relay:
+    case Strike::output_failed_fault_relay:
       return sim::FaultKind::output_failed;
+    case Strike::valve_stuck:
+      return sim::FaultKind::valve_stuck;
+    case Strike::valve_stuck_energised:
+      return sim::FaultKind::valve_stuck_energised;
     case Strike::alarm_chatter:
       return sim::FaultKind::alarm_chatter;
     case Strike::disk_full:
@@ -141,12 +174,62 @@ std::optional<control::TransitionReason> fault_reason(Strike strike) {
     case Strike::estop:
       return R::estop;
     case Strike::output_failed:
+    case Strike::output_failed_pump:
+    case Strike::output_failed_fire_confirmed_relay:
+    case Strike::output_failed_spraying_relay:
+    case Strike::output_failed_fault_relay:
       return R::output_failed;
+    case Strike::valve_stuck:
+    case Strike::valve_stuck_energised:
+      return R::water_not_stopped;
     case Strike::alarm_chatter:
     case Strike::disk_full:
       return std::nullopt;
   }
   return std::nullopt;
+}
+
+sim::ScenarioFault world_fault_of(Strike strike) {
+  sim::ScenarioFault fault;
+  fault.kind = world_fault(strike).value_or(sim::FaultKind::estop);
+  // Joint 2's drive faults (as in fault_axis_drive.toml); joint 1's link is lost.
+  fault.axis = fault.kind == sim::FaultKind::axis_fault ? 2 : 1;
+  switch (strike) {
+    case Strike::output_failed_pump:
+      fault.output = "pump";
+      break;
+    case Strike::output_failed_fire_confirmed_relay:
+      fault.output = "fire_confirmed_relay";
+      break;
+    case Strike::output_failed_spraying_relay:
+      fault.output = "spraying_relay";
+      break;
+    case Strike::output_failed_fault_relay:
+      fault.output = "fault_relay";
+      break;
+    default:
+      fault.output = "valve";
+      break;
+  }
+  return fault;
+}
+
+bool robot_closes_valve(Strike strike) {
+  return strike != Strike::output_failed && strike != Strike::valve_stuck &&
+         strike != Strike::valve_stuck_energised;
+}
+
+bool safe_for(Strike strike, const SafeTruth& truth) {
+  if (!robot_closes_valve(strike)) {
+    // The water is not the robot's to stop: it stops what it can, and says so.
+    return truth.pump_off && truth.axes_halted && truth.fault_relay_signalling &&
+           truth.bms_reports_a_fault;
+  }
+  if (strike == Strike::output_failed_pump) {
+    // The pump runs on as it was: the valve shuts the water off.
+    return truth.valve_shut && truth.axes_halted;
+  }
+  return truth.line_safe;
 }
 
 bool may_keep_water(Strike strike) {
@@ -163,6 +246,11 @@ bool cause_shows_in_fault(Strike strike) {
     case Strike::axis_fault:
     case Strike::estop:
     case Strike::output_failed:
+    case Strike::output_failed_pump:
+    case Strike::output_failed_fire_confirmed_relay:
+    case Strike::output_failed_spraying_relay:
+    case Strike::output_failed_fault_relay:
+    case Strike::valve_stuck_energised:  // it opens the valve the robot closed
       return true;
     default:
       return false;
@@ -189,10 +277,13 @@ std::vector<Cell> matrix_cells() {
       cells.push_back({strike, Where::fault, Variant::keep_water});
     }
   }
-  // Powered off once halted: while spraying, where the axes were moving.
+  // Powered off once halted: while spraying, where the axes were moving
+  // (for the faults seen there).
   for (const Strike strike : kStrikes) {
-    if (fault_reason(strike))
+    if (fault_reason(strike) &&
+        expected({strike, Where::spray_track, Variant::stop}).reaction == Reaction::fault) {
       cells.push_back({strike, Where::spray_track, Variant::stop_and_disable});
+    }
   }
   return cells;
 }
@@ -225,6 +316,28 @@ Expectation expected(const Cell& cell) {
           return {Reaction::fault, "water was flowing"};
         default:
           return {Reaction::none, "no water is flowing: nothing to lose"};
+      }
+    case Strike::valve_stuck:
+      if (cell.where == Where::verify) {
+        return {Reaction::fault,
+                "verify closes the water and the valve stays open: the flow switch still reports "
+                "water water_stop_s later",
+                kMatrixWaterStopS + 0.2};
+      }
+      return {Reaction::none,
+              "stuck where the controller wants it (shut while it waits, open while it sprays): "
+              "nothing shows until it is moved"};
+    case Strike::valve_stuck_energised:
+      switch (cell.where) {
+        case Where::spray_track:
+        case Where::soak:
+        case Where::test_shots:
+          return {Reaction::none, "the valve is commanded open already: nothing changes"};
+        default:
+          // (Compensate opens the water only once the nozzle is on its aim.)
+          return {Reaction::fault,
+                  "the valve opens against the command: water water_stop_s after it was closed",
+                  kMatrixWaterStopS + 0.2};
       }
     default:
       return {Reaction::fault, "detected in every state"};

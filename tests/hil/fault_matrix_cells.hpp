@@ -14,6 +14,10 @@
 
 namespace firetrack::hil {
 
+// The matrix's [control.faults] water_stop_s: its supply answers at once
+// (no stroke, no release delay), so only a margin.
+inline constexpr double kMatrixWaterStopS = 0.5;
+
 // What is struck: a fault of the simulated world, or the records' disk
 // filling up (ENOSPC) under the daemon.
 enum class Strike {
@@ -25,7 +29,13 @@ enum class Strike {
   filter_stuck,
   flow_lost,
   estop,
-  output_failed,
+  output_failed,  // the valve's output
+  output_failed_pump,
+  output_failed_fire_confirmed_relay,
+  output_failed_spraying_relay,
+  output_failed_fault_relay,
+  valve_stuck,            // the valve's body, where it was
+  valve_stuck_energised,  // the valve's driver, at its active level
   alarm_chatter,
   disk_full,
 };
@@ -68,8 +78,26 @@ void PrintTo(const Cell& cell, std::ostream* out);
 
 std::vector<Cell> matrix_cells();
 
-// The simulated world's fault for a strike; none for disk_full.
+// The simulated world's fault for a strike; none for disk_full. With its
+// output, for output_failed.
 std::optional<sim::FaultKind> world_fault(Strike strike);
+sim::ScenarioFault world_fault_of(Strike strike);
+// The robot closes the valve in its safe state: not where the valve's
+// output has failed (its line keeps its level), the valve is stuck or its
+// driver stuck energised. There the safe state is what the robot can do:
+// the pump off, the axes halted, the fault relay and the BMS saying so.
+bool robot_closes_valve(Strike strike);
+// The world in the safe state for this strike, by its truth (and the BMS's
+// registers, which are the robot's report to the building).
+struct SafeTruth {
+  bool valve_shut = false;  // its body: no water passes
+  bool pump_off = false;
+  bool axes_halted = false;
+  bool fault_relay_signalling = false;
+  bool bms_reports_a_fault = false;
+  bool line_safe = false;  // SimWorld::in_safe_state(): valve and pump lines off, axes halted
+};
+bool safe_for(Strike strike, const SafeTruth& truth);
 // The supervisor's fault reason for a strike; none where it is not a fault
 // (chatter, a full disk).
 std::optional<control::TransitionReason> fault_reason(Strike strike);
@@ -88,6 +116,9 @@ struct Expectation {
   Reaction reaction = Reaction::none;
   // Why, where the reaction is not the obvious one: for a failure message.
   std::string why;
+  // The fault within this of its taking effect (water that does not stop
+  // shows only water_stop_s after the valve was commanded closed).
+  double detect_within_s = 0.2;
 };
 
 Expectation expected(const Cell& cell);

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "fake_record_files.hpp"
+#include "firetrack/app/bms/snapshot_fill.hpp"
 #include "firetrack/app/daemon/daemon.hpp"
 #include "firetrack/app/daemon/incident_event_feed.hpp"
 #include "firetrack/app/records/event_reader.hpp"
@@ -66,13 +67,16 @@ struct DiskHooks {
   std::function<bool()> failed_once = [] { return true; };
 };
 
-sim::ScenarioFault world_fault_of(sim::FaultKind kind) {
+// The fault column's first fault.
+sim::ScenarioFault first_fault_of(sim::FaultKind kind) {
   sim::ScenarioFault fault;
   fault.kind = kind;
-  // Joint 2's drive faults (as in fault_axis_drive.toml); joint 1's link is lost.
-  fault.axis = kind == sim::FaultKind::axis_fault ? 2 : 1;
   return fault;
 }
+
+// Where the robot cannot close the valve, the supply has a standing
+// pressure (a mains): a valve left open lets water out with the pump off.
+constexpr double kStandingPressure = 0.25;
 
 bool water_on_a_fire(const sim::SimWorld& world) {
   const sim::WaterTruth& water = world.water();
@@ -230,7 +234,7 @@ class CellScript {
     if (cell_.where == Where::fault) {
       first_fault_ = cell_.strike == Strike::filter_stuck ? sim::FaultKind::camera_failed
                                                           : sim::FaultKind::filter_stuck;
-      world.inject(world_fault_of(*first_fault_));
+      world.inject(first_fault_of(*first_fault_));
       enter(Phase::first_fault, now_s);
       return;
     }
@@ -241,8 +245,8 @@ class CellScript {
     sample(controller, world);  // the state struck, as the hold's first sample
     run_.strike_s = world.now_s();
     run_.water_at_strike = world.water().flowing;
-    if (const auto kind = world_fault(cell_.strike)) {
-      world.inject(world_fault_of(*kind));
+    if (world_fault(cell_.strike)) {
+      world.inject(world_fault_of(cell_.strike));
     } else {
       disk_.fill();
     }
@@ -253,11 +257,34 @@ class CellScript {
     Sample sample;
     sample.t_s = world.now_s();
     sample.state = controller.state();
-    sample.safe = world.in_safe_state();
-    sample.safe_since_s = world.safe_since_s();
+    app::bms::StatusSnapshot bms;
+    app::bms::fill_status_snapshot(controller, {}, bms);
+    sample.bms_fault_bits = bms.fault_bits;
+    sample.bms_faults_present_bits = bms.faults_present_bits;
+    SafeTruth truth;
+    truth.valve_shut = world.water().valve_opening <= 0.0;
+    truth.pump_off = !world.water().pump_on;
+    truth.axes_halted = world.axes_halted();
+    truth.fault_relay_signalling = world.relays().fault;
+    truth.bms_reports_a_fault = bms.fault_bits != 0;
+    truth.line_safe = world.in_safe_state();
+    sample.safe = safe_for(cell_.strike, truth);
+    if (robot_closes_valve(cell_.strike) && cell_.strike != Strike::output_failed_pump) {
+      sample.safe_since_s = world.safe_since_s();  // to the device step
+    } else {
+      // To the cycle: the world knows only its own safe state's start.
+      if (!sample.safe) {
+        safe_since_s_.reset();
+      } else if (!safe_since_s_) {
+        safe_since_s_ = sample.t_s;
+      }
+      sample.safe_since_s = safe_since_s_;
+    }
+    sample.pump_on = world.water().pump_on;
+    sample.fault_relay_signalling = truth.fault_relay_signalling;
     sample.axes_halted = world.axes_halted();
     sample.axes_still_since_s = world.axes_still_since_s();
-    sample.valve_open = world.water().valve_open;
+    sample.valve_open = !truth.valve_shut;
     sample.water_kept = sample.state == SupervisorState::fault && sample.valve_open;
     sample.faults_present = controller.status().faults_present;
     run_.hold.push_back(sample);
@@ -326,6 +353,7 @@ class CellScript {
   bool water_released_ = false;
   std::optional<double> test_water_since_s_;
   std::optional<sim::FaultKind> first_fault_;
+  std::optional<double> safe_since_s_;  // safe_for, to the cycle
   CellRun run_;
 };
 
@@ -333,6 +361,7 @@ sim::Scenario matrix_scenario(const Cell& cell) {
   sim::Scenario scenario = sim::load_scenario(kSource / "scenarios" / "fault_matrix.toml");
   if (cell.where == Where::maintenance) scenario.alarms.at(0).at_s = kMaintenanceAlarmS;
   if (cell.where == Where::test_shots) scenario.alarms.at(0).at_s = kTestShotsAlarmS;
+  if (!robot_closes_valve(cell.strike)) scenario.supply.standing_pressure = kStandingPressure;
   return scenario;
 }
 
@@ -464,6 +493,7 @@ app::FiretrackConfig matrix_config(const Cell& cell) {
   config.control.soak.verify_s = 2.0;
   config.control.track.ir_check_period_s = 2.0;
   config.control.faults.fail_operational_max_s = kKeptWaterS;
+  config.control.faults.water_stop_s = kMatrixWaterStopS;
   for (std::size_t index = 0; index < control::kTransitionReasonCount; ++index) {
     const auto reason = static_cast<control::TransitionReason>(index);
     if (!control::is_fault_reason(reason)) continue;

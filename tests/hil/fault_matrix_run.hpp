@@ -7,6 +7,7 @@
 // that fails with ENOSPC, and compared with the same run on a healthy disk.
 
 #include <bitset>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,12 +34,19 @@ inline constexpr double kStillWithinS = 0.5;
 struct Sample {
   double t_s = 0.0;
   control::SupervisorState state = control::SupervisorState::idle;
-  bool safe = false;  // valve closed, pump off, both axes halted
+  // The strike's safe state (safe_for): valve closed, pump off, both axes
+  // halted, or where the robot cannot close the valve, what it can do.
+  bool safe = false;
   std::optional<double> safe_since_s;
   bool axes_halted = false;
   // Both joints' true speeds below SimWorld::kStillDps, and since when.
   std::optional<double> axes_still_since_s;
-  bool valve_open = false;  // the world's valve
+  bool valve_open = false;  // the world's valve: its body open, water may pass
+  bool pump_on = false;     // the world's pump line
+  bool fault_relay_signalling = false;
+  // The BMS's registers 5 and 45 (docs/modbus.md).
+  std::uint16_t bms_fault_bits = 0;
+  std::uint16_t bms_faults_present_bits = 0;
   // The world's valve open in fault: for the cycle the fault came in (its
   // closing takes effect at the next device step), or kept.
   bool water_kept = false;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fault_matrix_run.hpp"
+#include "firetrack/app/bms/status_snapshot.hpp"
 
 namespace firetrack::hil {
 namespace {
@@ -50,8 +51,31 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
   ASSERT_NE(fault, nullptr) << "no fault\n" << log;
   EXPECT_EQ(fault->reason, *fault_reason(cell.strike)) << log;
   const double detected_s = at_s(*fault) - *run.effect_s;
+  const Expectation expectation = expected(cell);
   EXPECT_GE(detected_s, 0.0) << log;
-  EXPECT_LE(detected_s, kSafeWithinS) << log;
+  EXPECT_LE(detected_s, expectation.detect_within_s) << log;
+  // A fault that shows only later (water that does not stop) has its safe
+  // state as late.
+  const double late_s = expectation.detect_within_s - kSafeWithinS;
+  if (!robot_closes_valve(cell.strike)) {
+    // Nothing the robot does closes the valve: the pump stopped, the axes
+    // halted, and the fault relay and the BMS say so, for the rest of the
+    // hold (safe_for); the fault's own bit among the faults present.
+    const auto safe = safe_after_s(run.hold, *run.effect_s);
+    ASSERT_TRUE(safe) << "the pump not off or the fault not reported at the end of the hold\n"
+                      << log;
+    EXPECT_LE(*safe, kSafeWithinS + late_s) << log;
+    const auto still = still_after_s(run.hold, *run.effect_s);
+    ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
+    EXPECT_LE(*still, kStillWithinS + late_s) << log;
+    const Sample& last = run.hold.back();
+    EXPECT_FALSE(last.pump_on) << log;
+    EXPECT_TRUE(last.fault_relay_signalling) << log;
+    EXPECT_NE(last.bms_faults_present_bits & app::bms::fault_bit(*fault_reason(cell.strike)), 0)
+        << "the BMS does not report " << control::name(*fault_reason(cell.strike)) << "\n"
+        << log;
+    return;
+  }
   if (cell.strike == Strike::frames_corrupted) {
     EXPECT_NE(fault->detail.find("the frames arrive unusable"), std::string::npos) << log;
   }
@@ -89,11 +113,11 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
   } else {
     const auto safe = safe_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(safe) << "not in the safe state at the end of the hold\n" << log;
-    EXPECT_LE(*safe, kSafeWithinS) << log;
+    EXPECT_LE(*safe, kSafeWithinS + late_s) << log;
     EXPECT_LE(water_in_fault_s(run.hold), kSafeWithinS) << log;
     const auto still = still_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
-    EXPECT_LE(*still, kStillWithinS) << log;
+    EXPECT_LE(*still, kStillWithinS + late_s) << log;
   }
   if (run.mid_hold_reset_s) {
     for (const Sample& sample : run.hold) {
@@ -156,8 +180,11 @@ void expect_second_fault(const Cell& cell, const CellRun& run, const std::string
   }
   const bool kept_at_strike = run.hold.front().water_kept;
   const auto reason = fault_reason(cell.strike);
+  // A flow lost or a valve stuck shows only with the water kept (the valve
+  // stuck open then: the flow goes on once the kept water is closed).
   const bool acts =
-      cause_shows_in_fault(cell.strike) || (cell.strike == Strike::flow_lost && kept_at_strike);
+      cause_shows_in_fault(cell.strike) ||
+      ((cell.strike == Strike::flow_lost || cell.strike == Strike::valve_stuck) && kept_at_strike);
   if (acts) {
     const bool reported = std::any_of(run.hold.begin(), run.hold.end(), [&](const Sample& sample) {
       return sample.faults_present.test(static_cast<std::size_t>(*reason));
@@ -176,7 +203,11 @@ void expect_second_fault(const Cell& cell, const CellRun& run, const std::string
     return;
   }
   ASSERT_TRUE(kept_at_strike) << "the first fault did not keep the water\n" << log;
-  const bool closes_now = acts && !may_keep_water(cell.strike);
+  // A valve stuck open or energised goes unseen while the kept water is
+  // meant to flow: it shows once that water is closed.
+  const bool seen_with_the_water_on =
+      cell.strike != Strike::valve_stuck && cell.strike != Strike::valve_stuck_energised;
+  const bool closes_now = acts && !may_keep_water(cell.strike) && seen_with_the_water_on;
   const double closed_by_s =
       closes_now ? run.strike_s + kSafeWithinS : *run.first_fault_s + kKeptWaterS + kSafeWithinS;
   for (const Sample& sample : run.hold) {
