@@ -16,7 +16,7 @@ firetrack_add_test(hil_wrong_model_test SOURCES wrong_model_test.cpp
 # (docs/fault-matrix.md); a full disk under the daemon.
 firetrack_add_test(hil_fault_matrix_test
                    SOURCES fault_matrix_test.cpp fault_matrix_run.cpp fault_matrix_cells.cpp
-                           fault_edges_test.cpp
+                           fault_edges_test.cpp fault_matrix_water_not_stopped_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions firetrack_daemon
                              firetrack_bms app_records_test_support
                    LABELS hil)
