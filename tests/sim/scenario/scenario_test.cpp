@@ -421,7 +421,7 @@ TEST(ScenarioErrors, UnknownTopLevelKeyNamesFileLineAndKey) {
 
 TEST(ScenarioErrors, UnknownTableIsReported) {
   EXPECT_THAT(message_of(kFull + "\n[weather]\nx = 3\n"),
-              HasSubstr("s.toml:86: weather: unknown table"));
+              HasSubstr("s.toml:87: weather: unknown table"));
 }
 
 TEST(ScenarioErrors, UnknownKeyInATableNamesTheDottedKey) {
