@@ -22,7 +22,7 @@ firetrack_add_test(hil_fault_matrix_test
                    LABELS hil)
 
 # The representative hil subset, label hil_subset (as well as hil): what the
-# default sanitizer pass runs of the 202 hil tests (tools/asan-ci.sh,
+# default sanitizer pass runs of the 275 hil tests (tools/asan-ci.sh,
 # docs/reliability.md#ci); tools/test.sh --full runs them all. Why it is
 # enough: the fault matrix cells below strike every fault kind of the matrix
 # (the sixteen of the simulated world, each output's failure its own, and the
