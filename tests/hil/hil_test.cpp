@@ -192,6 +192,37 @@ TEST(HilFalseAlarm, GlareAndReflectionsReleaseNoWater) {
   EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
 }
 
+// Hot things that flicker or glow in the IR band without being a fire
+// (exhausts, water glints, a hot object): no water.
+TEST(HilFalseAlarm, ExhaustsGlintsAndHotObjectsReleaseNoWater) {
+  const IncidentRun result = run_scenario("false_alarm_hot.toml");
+  EXPECT_EQ(result.report.outcome, "no_fire_found") << result.log;
+  EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
+}
+
+// A fire leaving glowing embers, beside an exhaust and water glints: put out;
+// declared out no earlier than the world's truth; and after that nothing is
+// confirmed again (the embers cool, they are no new fire).
+TEST(HilFlames, EmbersAfterTheFireAreNoNewFireAndOutIsJudgedByTheWorld) {
+  const IncidentRun result = run_scenario("residue_embers.toml");
+  expect_extinguished(result);
+  ASSERT_EQ(result.report.fires.size(), 1u);
+  ASSERT_TRUE(result.report.fires[0].extinguished_s) << result.log;
+  const double world_out_s = *result.report.fires[0].extinguished_s;
+  std::optional<double> declared_out_s;
+  for (const TransitionReport& transition : result.report.transitions) {
+    if (transition.reason == "fire_out" && !declared_out_s) declared_out_s = transition.t_s;
+    if (declared_out_s && transition.t_s > *declared_out_s) {
+      EXPECT_NE(transition.reason, "fire_confirmed") << result.log;
+      EXPECT_NE(transition.reason, "water_confirmed") << result.log;
+    }
+  }
+  ASSERT_TRUE(declared_out_s) << result.log;
+  EXPECT_GE(*declared_out_s, world_out_s) << result.log;
+  std::printf("figures residue_embers: world out %.2f s, declared out %.2f s after the alarm\n",
+              world_out_s, *declared_out_s);
+}
+
 struct FaultCase {
   const char* scenario;
   const char* reason;  // the supervisor's fault reason
