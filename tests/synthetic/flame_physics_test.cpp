@@ -122,8 +122,12 @@ TEST(IrBodies, ASmallBodyFillsItsPixelInPartAndKeepsItsRadiance) {
     sum = cv::sum(field.intensity)[0];
     const double area = std::numbers::pi * radius * radius;
     EXPECT_NEAR(sum, area, 0.12 * area + 0.02) << radius;
-    if (radius < 0.5) EXPECT_LT(peak, 0.35) << radius;
-    if (radius > 2.0) EXPECT_NEAR(peak, 1.0, 1e-6) << radius;
+    if (radius < 0.5) {
+      EXPECT_LT(peak, 0.35) << radius;
+    }
+    if (radius > 2.0) {
+      EXPECT_NEAR(peak, 1.0, 1e-6) << radius;
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <opencv2/core.hpp>
@@ -189,7 +190,11 @@ TEST_F(IrSources, EmbersGlowSteadilyWhereAFlameFlickers) {
     const double mean = sum / frames;
     return std::sqrt(std::max(0.0, squares / frames - mean * mean)) / mean;
   };
-  EXPECT_GT(draw({embers}, joints, 0).peak, 40.0);
+  // Embers of 3 to 8 cm at 30 m fill their pixels in part: some of the
+  // radiance they would give filling them, (240 - 18) * 0.5 * 0.75.
+  const double embers_peak = draw({embers}, joints, 0).peak;
+  EXPECT_GT(embers_peak, 0.2 * 83.0);
+  EXPECT_LT(embers_peak, 83.0);
   EXPECT_LT(variation(embers), 0.005);
   EXPECT_GT(variation(fire_at(at, 1.5, 2.0)), 0.03);
   embers.residue_glow = 0.0;
@@ -208,8 +213,11 @@ TEST_F(IrSources, AnExhaustIsAsBrightAsItsGasIsHot) {
   const double hot = draw({}, joints, 0, {exhaust}).peak;
   exhaust.temperature_c = 150.0;
   const double warm = draw({}, joints, 0, {exhaust}).peak;
-  EXPECT_GT(hot, 40.0);
+  // The 8 cm pipe at 900 C, about 1.5 px across at 29 m, fills its pixels in
+  // part; at 150 C it is lost in the ground's own texture.
+  EXPECT_GT(hot, 20.0);
   EXPECT_LT(warm, 8.0);
+  EXPECT_GT(hot, 4.0 * std::max(warm, 1.0));
 }
 
 }  // namespace
