@@ -83,7 +83,7 @@ firetrack_add_test(firetrack_detect_evaluate_tests SOURCES detect_evaluate_test.
 add_dependencies(firetrack_detect_evaluate_tests firetrack-detect)
 
 # firetrack-detect flames on 120 drawn IR sequences (label evaluate: about
-# 40 s of CPU).
+# 30 s of CPU).
 firetrack_add_test(firetrack_detect_flames_tests SOURCES detect_flames_test.cpp
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json
                    LABELS evaluate TIMEOUT 600)
