@@ -70,8 +70,10 @@ const config::Keys<WindDistributions>& wind_keys() {
               "the mean wind's speed"),
       uniform("direction_deg", &W::direction_deg, NumberRange::between(-360.0, 720.0), "deg",
               "where it blows to, counter-clockwise from the ground's x axis"),
-      uniform("gust_mps", &W::gust_mps, NumberRange::between(0.0, 30.0), "m/s",
-              "the gusts' standard deviation, each component"),
+      uniform("turbulence_intensity", &W::turbulence_intensity, NumberRange::between(0.0, 2.0), "",
+              "each gust component's standard deviation over the mean wind's speed"),
+      uniform("calm_gust_mps", &W::calm_gust_mps, NumberRange::between(0.0, 15.0), "m/s",
+              "the gusts' least standard deviation, each component: in light air"),
       uniform("gust_period_s", &W::gust_period_s, NumberRange::positive(600.0), "s",
               "the gusts' time scale (their correlation time)"),
   };

@@ -4,6 +4,7 @@
 
 #include "firetrack/campaign/trial_draw.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +68,21 @@ void turn_wind(sim::Scenario& s, double direction_deg, const geometry::JetParame
   turn(s.wind.mean_mps, direction_deg);
 }
 
+// Gusts in proportion to the mean wind (after its speed's row): the
+// turbulence intensity times the speed. The scenario reader's bound on
+// gust_mps caps it.
+constexpr double kMaxGustMps = 15.0;
+
+void set_gusts_by_intensity(sim::Scenario& s, double intensity, const geometry::JetParameters&) {
+  const double speed_mps = std::hypot(s.wind.mean_mps[0], s.wind.mean_mps[1]);
+  s.wind.gust_mps = rounded(std::min(intensity * speed_mps, kMaxGustMps));
+}
+
+// Light air still gusts: the gusts' least standard deviation.
+void at_least_calm_gusts(sim::Scenario& s, double calm_mps, const geometry::JetParameters&) {
+  s.wind.gust_mps = rounded(std::min(std::max(s.wind.gust_mps, calm_mps), kMaxGustMps));
+}
+
 // The misalignment's direction about the nozzle's axis: 0 to the right, 90 up.
 void set_misalignment(sim::Scenario& s, double angle_deg, const geometry::JetParameters&) {
   s.water.misalignment_deg = {angle_deg, 0.0};
@@ -86,8 +102,11 @@ const std::vector<DrawRow>& draw_table() {
        "wind.mean_mps", set_wind_speed},
       {"wind.direction_deg", [](const D& d) -> const Uniform& { return d.wind.direction_deg; },
        "wind.mean_mps.direction", turn_wind},
-      {"wind.gust_mps", [](const D& d) -> const Uniform& { return d.wind.gust_mps; },
-       "wind.gust_mps", [](sim::Scenario& s, double v, const J&) { s.wind.gust_mps = v; }},
+      {"wind.turbulence_intensity",
+       [](const D& d) -> const Uniform& { return d.wind.turbulence_intensity; }, "wind.gust_mps",
+       set_gusts_by_intensity},
+      {"wind.calm_gust_mps", [](const D& d) -> const Uniform& { return d.wind.calm_gust_mps; },
+       "wind.gust_mps.calm", at_least_calm_gusts},
       {"wind.gust_period_s", [](const D& d) -> const Uniform& { return d.wind.gust_period_s; },
        "wind.gust_time_s", [](sim::Scenario& s, double v, const J&) { s.wind.gust_time_s = v; }},
       {"jet.drag_factor", [](const D& d) -> const Uniform& { return d.jet.drag_factor; },

@@ -603,6 +603,7 @@ void MissionContext::update_status(hal::Timestamp now, bool in_incident) {
                    now - *fire.unreached_water_since >= hal::from_seconds(warning_s);
   }
   status.water_not_reaching = not_reaching;
+  status.spray_offset_m = spray_pattern.offset_m();
   const geometry::JetParameters& jet_in_use = jet_learning.jet().parameters();
   status.jet.fitted = jet_learning.fitted();
   status.jet.drag_per_m = jet_in_use.drag_per_m;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <sstream>
 #include <thread>
 
@@ -29,8 +30,15 @@ constexpr double kFinalWindowS = 10.0;
 constexpr double kFirstShotWindowS = 1.0;
 constexpr double kRecordPeriodS = 0.1;
 
+// The spray pattern's offsets as the controller commanded them, by time,
+// kept this long: the water landing now left the nozzle a flight time ago.
+constexpr double kOffsetHistoryS = 30.0;
+
 struct FireTally {
-  // (t, true landing point) while spraying it
+  // (t, true landing point less the spray pattern's offset it was aimed
+  // with) while spraying it: where the aim put the water relative to the
+  // point it meant, so that a sweep on a large fire's rim is not read as
+  // the aim missing its centre
   std::vector<std::pair<double, Eigen::Vector2d>> landings;
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
@@ -129,6 +137,15 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   LandingMeasurementTally landing_measurement;
   std::vector<double> found_landing_error_m;
   std::optional<Eigen::Vector2d> last_found_landing_m;
+  std::deque<std::pair<double, Eigen::Vector2d>> spray_offsets;  // (t, offset)
+  const auto spray_offset_at = [&](double t_s) -> Eigen::Vector2d {
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    for (const auto& [at_s, offset_m] : spray_offsets) {
+      if (at_s > t_s) break;
+      offset = offset_m;
+    }
+    return offset;
+  };
   auto take_picture = [&](const std::string& name, const std::string& caption) {
     if (pictures) {
       pictures->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
@@ -144,6 +161,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     const sim::WaterTruth& water = world.water();
     const control::ControllerStatus& status = controller.status();
     landing_measurement.observe(controller, water);
+    spray_offsets.emplace_back(now_s, status.spray_offset_m);
+    while (spray_offsets.front().first < now_s - kOffsetHistoryS) spray_offsets.pop_front();
 
     // Which truth fire the controller is spraying: the one nearest its target.
     std::optional<std::size_t> sprayed;
@@ -215,7 +234,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
             {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
              "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
       }
-      tally.landings.emplace_back(now_s, water.landing_m);
+      tally.landings.emplace_back(now_s,
+                                  water.landing_m - spray_offset_at(now_s - water.flight_time_s));
       if (out.water_on_target_s && fire.burning) {
         tally.spraying_after_reach_s += dt_s;
         if (fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m) {

@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -35,7 +36,8 @@ std::map<std::string, Uniform> ranges(const Distributions& d) {
   return {{"fire.diameter_m", d.fire.diameter_m},
           {"wind.speed_mps", d.wind.speed_mps},
           {"wind.direction_deg", d.wind.direction_deg},
-          {"wind.gust_mps", d.wind.gust_mps},
+          {"wind.turbulence_intensity", d.wind.turbulence_intensity},
+          {"wind.calm_gust_mps", d.wind.calm_gust_mps},
           {"wind.gust_period_s", d.wind.gust_period_s},
           {"jet.drag_factor", d.jet.drag_factor},
           {"jet.velocity_coefficient", d.jet.velocity_coefficient},
@@ -94,7 +96,11 @@ TEST_F(TrialDrawTest, TheScenarioHoldsTheDrawsAgainstTheConfiguredModel) {
         within(world.water.pressure_mpa / model.pressure_mpa, defaults.jet.pressure_factor));
     EXPECT_TRUE(within(world.water.nozzle_velocity_coefficient, defaults.jet.velocity_coefficient));
     EXPECT_LE(std::hypot(world.wind.mean_mps[0], world.wind.mean_mps[1]), 8.0 + 1e-6);
-    EXPECT_TRUE(within(world.wind.gust_mps, defaults.wind.gust_mps));
+    const double speed_mps = std::hypot(world.wind.mean_mps[0], world.wind.mean_mps[1]);
+    EXPECT_LE(world.wind.gust_mps, std::max(defaults.wind.turbulence_intensity.high * speed_mps,
+                                            defaults.wind.calm_gust_mps.high) +
+                                       1e-6);
+    EXPECT_GE(world.wind.gust_mps, defaults.wind.calm_gust_mps.low - 1e-6);
     EXPECT_TRUE(within(world.wind.gust_time_s, defaults.wind.gust_period_s));
     EXPECT_LE(std::hypot(world.water.misalignment_deg[0], world.water.misalignment_deg[1]),
               defaults.jet.misalignment_deg.high + 1e-6);
@@ -119,6 +125,33 @@ TEST_F(TrialDrawTest, TheScenarioHoldsTheDrawsAgainstTheConfiguredModel) {
     EXPECT_EQ(world.seed, draw.seed);
     ASSERT_EQ(world.fires.size(), 1u);
     EXPECT_TRUE(within(world.fires[0].diameter_m, defaults.fire.diameter_m));
+  }
+}
+
+// Gusts follow the mean wind (docs/simulator.md, "The gusts and their
+// sources"): the intensity times the speed, and at least the calm air's;
+// never metres a second of gusts on a breath of mean wind.
+TEST(TrialDraw, GustsAreTheTurbulenceIntensityTimesTheMeanWindAndAtLeastTheCalmAirs) {
+  for (std::size_t index = 0; index < 12; ++index) {
+    const TrialDraw draw = draw_trial(Distributions{}, sim_config(), 1, index);
+    double intensity = -1.0;
+    double calm_mps = -1.0;
+    for (const auto& value : draw.values) {
+      if (value.distribution == "wind.turbulence_intensity") intensity = value.drawn;
+      if (value.distribution == "wind.calm_gust_mps") calm_mps = value.drawn;
+    }
+    ASSERT_GE(intensity, 0.1);
+    ASSERT_GE(calm_mps, 0.3);
+    const auto& wind = draw.scenario.wind;
+    const double speed_mps = std::hypot(wind.mean_mps[0], wind.mean_mps[1]);
+    EXPECT_NEAR(wind.gust_mps, std::max(intensity * speed_mps, calm_mps), 1e-6) << index;
+    EXPECT_LE(wind.gust_mps, std::max(0.4 * speed_mps, 0.6) + 1e-6) << index;
+  }
+  // The campaign of the old draw's trials 7 and 17 (seed 1): light mean
+  // winds, which drew gusts of 2.2 and 2.7 m/s, now gust as light air does.
+  for (const std::size_t index : {7u, 17u}) {
+    const TrialDraw draw = draw_trial(Distributions{}, sim_config(), 1, index);
+    EXPECT_LE(draw.scenario.wind.gust_mps, 0.6 + 1e-6) << index;
   }
 }
 

@@ -43,8 +43,12 @@ struct FireDistributions {
 struct WindDistributions {
   Uniform speed_mps{0.0, 8.0};
   Uniform direction_deg{0.0, 360.0};  // where it blows to, from the x axis
-  Uniform gust_mps{0.0, 3.0};         // gusts' amplitude
-  Uniform gust_period_s{2.0, 10.0};   // and time scale
+  // The gusts follow the mean wind (docs/simulator.md, "The gusts and
+  // their sources"): each component's standard deviation is the turbulence
+  // intensity times the mean speed, and at least the calm air's.
+  Uniform turbulence_intensity{0.1, 0.4};
+  Uniform calm_gust_mps{0.3, 0.6};
+  Uniform gust_period_s{2.0, 10.0};  // their time scale
 };
 
 // The real jet against the configuration's [jet] model.

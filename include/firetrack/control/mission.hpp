@@ -80,6 +80,9 @@ struct ControllerStatus {
   bool pump_on = false;
   geometry::JointAngles joints;  // actual, joint angles
   std::optional<Eigen::Vector2d> target_m;
+  // Where the water is aimed off target_m by the spray pattern now (zero
+  // without one): a sweep over a large fire puts it on the rim on purpose.
+  Eigen::Vector2d spray_offset_m = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> landing_m;
   std::optional<double> landing_error_m;
   // Fire or landing point cannot both be in view at this aim: open loop.
