@@ -34,12 +34,18 @@ constexpr double kRecordPeriodS = 0.1;
 // kept this long: the water landing now left the nozzle a flight time ago.
 constexpr double kOffsetHistoryS = 30.0;
 
+struct AimedLanding {
+  double t_s = 0.0;
+  Eigen::Vector2d landing_m;  // the world's
+  // The spray pattern's offset the water was aimed with: where the aim put
+  // it relative to the point it meant, so that a sweep on a large fire's
+  // rim is not read as the aim missing its centre.
+  Eigen::Vector2d spray_offset_m;
+};
+
 struct FireTally {
-  // (t, true landing point less the spray pattern's offset it was aimed
-  // with) while spraying it: where the aim put the water relative to the
-  // point it meant, so that a sweep on a large fire's rim is not read as
-  // the aim missing its centre
-  std::vector<std::pair<double, Eigen::Vector2d>> landings;
+  // While spraying it.
+  std::vector<AimedLanding> landings;
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
 };
@@ -234,8 +240,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
             {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
              "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
       }
-      tally.landings.emplace_back(now_s,
-                                  water.landing_m - spray_offset_at(now_s - water.flight_time_s));
+      tally.landings.push_back(
+          {now_s, water.landing_m, spray_offset_at(now_s - water.flight_time_s)});
       if (out.water_on_target_s && fire.burning) {
         tally.spraying_after_reach_s += dt_s;
         if (fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m) {
@@ -339,20 +345,26 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       // not the turbulence's wander about it (the world's landing point
       // moves by tens of centimetres a few times a second, which no aim can
       // follow and the fire sees averaged).
-      const auto error_over = [&](double from_s, double to_s) {
-        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      // Each landing less the offset it was aimed with, so that a sweep is
+      // measured as the aim of its centre; and that mean offset itself.
+      const auto mean_over = [&](double from_s, double to_s) {
+        Eigen::Vector2d aimed_sum = Eigen::Vector2d::Zero();
+        Eigen::Vector2d offset_sum = Eigen::Vector2d::Zero();
         int count = 0;
-        for (const auto& [t_s, landing_m] : tally.landings) {
-          if (t_s < from_s || t_s > to_s) continue;
-          sum += landing_m;
+        for (const AimedLanding& landing : tally.landings) {
+          if (landing.t_s < from_s || landing.t_s > to_s) continue;
+          aimed_sum += landing.landing_m - landing.spray_offset_m;
+          offset_sum += landing.spray_offset_m;
           ++count;
         }
-        return (sum / count - out.truth_m).norm();
+        return std::pair{(aimed_sum / count - out.truth_m).norm(), (offset_sum / count).norm()};
       };
-      const double first_s = tally.landings.front().first;
-      const double last_s = tally.landings.back().first;
-      out.first_landing_error_m = error_over(first_s, first_s + kFirstShotWindowS);
-      out.final_landing_error_m = error_over(last_s - kFinalWindowS, last_s);
+      const double first_s = tally.landings.front().t_s;
+      const double last_s = tally.landings.back().t_s;
+      out.first_landing_error_m = mean_over(first_s, first_s + kFirstShotWindowS).first;
+      const auto [final_error_m, final_offset_m] = mean_over(last_s - kFinalWindowS, last_s);
+      out.final_landing_error_m = final_error_m;
+      out.final_spray_offset_m = final_offset_m;
     }
     if (tally.spraying_after_reach_s > 0.0) {
       out.on_target_fraction = tally.covered_after_reach_s / tally.spraying_after_reach_s;
@@ -440,6 +452,7 @@ nlohmann::json to_json(const IncidentReport& report) {
         {"water_on_target_s", optional_number(fire.water_on_target_s)},
         {"first_landing_error_m", optional_number(fire.first_landing_error_m)},
         {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
+        {"final_spray_offset_m", optional_number(fire.final_spray_offset_m)},
         {"on_target_fraction", optional_number(fire.on_target_fraction)},
         {"extinguished_s", optional_number(fire.extinguished_s)},
         {"first_water_s", optional_number(fire.first_water_s)},

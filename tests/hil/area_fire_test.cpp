@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "firetrack/app/config/config.hpp"
+#include "firetrack/harness/sim_incident.hpp"
 #include "firetrack/sim/scenario.hpp"
 #include "sim_bench.hpp"
 
@@ -123,6 +124,21 @@ TEST(HilAreaFire, WithoutTheSweepTheRimBurnsOn) {
   const AreaRun held = run(config);
   EXPECT_TRUE(held.burning);
   EXPECT_LT(held.out_fraction, 0.9);
+}
+
+// The harness measures a sweep's landing error as its aim's: each landing
+// less the offset the pattern aimed it with, against the fire's centre. At
+// the end the pattern holds the water on a point of the rim, on purpose;
+// taken against the centre alone the figure would be that offset.
+TEST(HilAreaFire, TheFinalLandingErrorOfASweepIsItsAimsNotItsOffset) {
+  const harness::IncidentReport report = harness::run_incident(sim_config(), area_fire());
+  ASSERT_EQ(report.fires.size(), 1u);
+  const harness::FireReport& fire = report.fires[0];
+  ASSERT_TRUE(fire.final_landing_error_m && fire.final_spray_offset_m);
+  std::printf("final landing error %.2f m with the pattern's mean offset %.2f m\n",
+              *fire.final_landing_error_m, *fire.final_spray_offset_m);
+  EXPECT_GE(*fire.final_spray_offset_m, 0.3) << "the final window was not on the rim";
+  EXPECT_LE(*fire.final_landing_error_m, 0.3);
 }
 
 }  // namespace

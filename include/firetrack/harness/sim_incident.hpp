@@ -28,7 +28,11 @@ struct FireReport {
   std::optional<double> detected_s;
   std::optional<double> water_on_target_s;
   std::optional<double> first_landing_error_m;
+  // Landing errors are of the aim: each landing less the spray pattern's
+  // offset it was aimed with (a sweep on a large fire's rim on purpose),
+  // against the fire's centre. The final window's mean offset beside it.
   std::optional<double> final_landing_error_m;
+  std::optional<double> final_spray_offset_m;
   std::optional<double> on_target_fraction;
   std::optional<double> extinguished_s;
   // When the valve first opened with the controller aiming at it.
