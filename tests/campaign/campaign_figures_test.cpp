@@ -37,14 +37,20 @@ const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 // 24.2 s, 0.68 m, 1.96 m, 8.2 s (17 of 20 out; the 3 not put out are 54 to
 // 64 m out in gusts of 2.2 to 2.7 m/s). The final median rose: the fires put
 // out now include the large ones, whose water the front keeps on their rim,
-// off their centre on purpose. The bounds are these figures with a margin
-// (the share less one trial).
-constexpr double kMinExtinguishedFraction = 0.8;
-constexpr double kMaxOnTargetMedianS = 25.0;
-constexpr double kMaxOnTargetP90S = 30.0;
-constexpr double kMaxFinalErrorMedianM = 0.9;
-constexpr double kMaxFinalErrorP90M = 3.0;
-constexpr double kMaxOffTargetMedianS = 12.0;
+// off their centre on purpose.
+// With gusts that follow the mean wind (turbulence intensity 0.1 to 0.4
+// times its speed, at least 0.3 to 0.6 m/s in light air; sources in
+// docs/simulator.md) and a sweep's landing error taken as its aim's (each
+// landing less the pattern's offset it was aimed with), branch campaign,
+// 2026-12-24: 1.0, 20.7 s, 25.4 s, 0.48 m, 1.33 m, 5.8 s (20 of 20 out).
+// The bounds are these figures with a small margin (the share less one
+// trial); the campaign is deterministic for a given build.
+constexpr double kMinExtinguishedFraction = 0.95;
+constexpr double kMaxOnTargetMedianS = 21.5;
+constexpr double kMaxOnTargetP90S = 27.0;
+constexpr double kMaxFinalErrorMedianM = 0.6;
+constexpr double kMaxFinalErrorP90M = 1.6;
+constexpr double kMaxOffTargetMedianS = 7.0;
 
 TEST(CampaignFigures, TwentyTrialsOfTheDefaultDistributions) {
   const ProcessResult result = run_process(
