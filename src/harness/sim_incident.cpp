@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <sstream>
 #include <thread>
 
@@ -29,9 +30,22 @@ constexpr double kFinalWindowS = 10.0;
 constexpr double kFirstShotWindowS = 1.0;
 constexpr double kRecordPeriodS = 0.1;
 
+// The spray pattern's offsets as the controller commanded them, by time,
+// kept this long: the water landing now left the nozzle a flight time ago.
+constexpr double kOffsetHistoryS = 30.0;
+
+struct AimedLanding {
+  double t_s = 0.0;
+  Eigen::Vector2d landing_m;  // the world's
+  // The spray pattern's offset the water was aimed with: where the aim put
+  // it relative to the point it meant, so that a sweep on a large fire's
+  // rim is not read as the aim missing its centre.
+  Eigen::Vector2d spray_offset_m;
+};
+
 struct FireTally {
-  // (t, true landing point) while spraying it
-  std::vector<std::pair<double, Eigen::Vector2d>> landings;
+  // While spraying it.
+  std::vector<AimedLanding> landings;
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
 };
@@ -129,6 +143,15 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   LandingMeasurementTally landing_measurement;
   std::vector<double> found_landing_error_m;
   std::optional<Eigen::Vector2d> last_found_landing_m;
+  std::deque<std::pair<double, Eigen::Vector2d>> spray_offsets;  // (t, offset)
+  const auto spray_offset_at = [&](double t_s) -> Eigen::Vector2d {
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    for (const auto& [at_s, offset_m] : spray_offsets) {
+      if (at_s > t_s) break;
+      offset = offset_m;
+    }
+    return offset;
+  };
   auto take_picture = [&](const std::string& name, const std::string& caption) {
     if (pictures) {
       pictures->save_frame(name, caption, world.last_frame(), frame_marks(world, controller));
@@ -144,6 +167,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     const sim::WaterTruth& water = world.water();
     const control::ControllerStatus& status = controller.status();
     landing_measurement.observe(controller, water);
+    spray_offsets.emplace_back(now_s, status.spray_offset_m);
+    while (spray_offsets.front().first < now_s - kOffsetHistoryS) spray_offsets.pop_front();
 
     // Which truth fire the controller is spraying: the one nearest its target.
     std::optional<std::size_t> sprayed;
@@ -215,7 +240,8 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
             {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
              "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
       }
-      tally.landings.emplace_back(now_s, water.landing_m);
+      tally.landings.push_back(
+          {now_s, water.landing_m, spray_offset_at(now_s - water.flight_time_s)});
       if (out.water_on_target_s && fire.burning) {
         tally.spraying_after_reach_s += dt_s;
         if (fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m) {
@@ -319,20 +345,26 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       // not the turbulence's wander about it (the world's landing point
       // moves by tens of centimetres a few times a second, which no aim can
       // follow and the fire sees averaged).
-      const auto error_over = [&](double from_s, double to_s) {
-        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      // Each landing less the offset it was aimed with, so that a sweep is
+      // measured as the aim of its centre; and that mean offset itself.
+      const auto mean_over = [&](double from_s, double to_s) {
+        Eigen::Vector2d aimed_sum = Eigen::Vector2d::Zero();
+        Eigen::Vector2d offset_sum = Eigen::Vector2d::Zero();
         int count = 0;
-        for (const auto& [t_s, landing_m] : tally.landings) {
-          if (t_s < from_s || t_s > to_s) continue;
-          sum += landing_m;
+        for (const AimedLanding& landing : tally.landings) {
+          if (landing.t_s < from_s || landing.t_s > to_s) continue;
+          aimed_sum += landing.landing_m - landing.spray_offset_m;
+          offset_sum += landing.spray_offset_m;
           ++count;
         }
-        return (sum / count - out.truth_m).norm();
+        return std::pair{(aimed_sum / count - out.truth_m).norm(), (offset_sum / count).norm()};
       };
-      const double first_s = tally.landings.front().first;
-      const double last_s = tally.landings.back().first;
-      out.first_landing_error_m = error_over(first_s, first_s + kFirstShotWindowS);
-      out.final_landing_error_m = error_over(last_s - kFinalWindowS, last_s);
+      const double first_s = tally.landings.front().t_s;
+      const double last_s = tally.landings.back().t_s;
+      out.first_landing_error_m = mean_over(first_s, first_s + kFirstShotWindowS).first;
+      const auto [final_error_m, final_offset_m] = mean_over(last_s - kFinalWindowS, last_s);
+      out.final_landing_error_m = final_error_m;
+      out.final_spray_offset_m = final_offset_m;
     }
     if (tally.spraying_after_reach_s > 0.0) {
       out.on_target_fraction = tally.covered_after_reach_s / tally.spraying_after_reach_s;
@@ -420,6 +452,7 @@ nlohmann::json to_json(const IncidentReport& report) {
         {"water_on_target_s", optional_number(fire.water_on_target_s)},
         {"first_landing_error_m", optional_number(fire.first_landing_error_m)},
         {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
+        {"final_spray_offset_m", optional_number(fire.final_spray_offset_m)},
         {"on_target_fraction", optional_number(fire.on_target_fraction)},
         {"extinguished_s", optional_number(fire.extinguished_s)},
         {"first_water_s", optional_number(fire.first_water_s)},
