@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <opencv2/imgcodecs.hpp>
@@ -21,6 +22,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "evaluate_draws.hpp"
+#include "evaluate_reference.hpp"
 #include "firetrack/common/statistics.hpp"
 #include "firetrack/sim/still_jet_frame.hpp"
 #include "firetrack/vision/landing_detector.hpp"
@@ -30,28 +33,6 @@ namespace firetrack::tools {
 namespace {
 
 using nlohmann::json;
-
-// A seeded stream whose draws are the same with every standard library
-// (std:: distributions are not): splitmix64 for the seed, mt19937_64's
-// fixed sequence, and uniform doubles from its top 53 bits.
-class Draws {
- public:
-  Draws(std::uint64_t seed, std::uint64_t index)
-      : engine_(mix(seed * 0x9E3779B97F4A7C15ULL + index)) {}
-  double uniform(double low, double high) {
-    return low + (high - low) * static_cast<double>(engine_() >> 11) * 0x1.0p-53;
-  }
-  bool chance(double share) { return uniform(0.0, 1.0) < share; }
-  std::uint64_t bits() { return engine_(); }
-
- private:
-  static std::uint64_t mix(std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  std::mt19937_64 engine_;
-};
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
@@ -255,20 +236,107 @@ std::string percent(double share) {
   return text.str();
 }
 
+// One way of finding the landing, scored over the frames.
+class MethodScore {
+ public:
+  // Counts one frame of `kind`; returns its result for the JSON (with its
+  // error where the landing is in view and found).
+  json count(const std::string& kind, const vision::JetDetection& detection,
+             const std::optional<Eigen::Vector2d>& truth_px) {
+    json result = {{"jet_found", detection.jet_found},
+                   {"found", detection.found},
+                   {"status", status_name(detection.status)},
+                   {"confidence", detection.confidence},
+                   {"landing_px", {detection.landing_px.x, detection.landing_px.y}},
+                   {"out_of_view", detection.landing_out_of_view}};
+    if (kind == "no_water") {
+      dry_jets_ += detection.jet_found ? 1 : 0;
+      dry_landings_ += detection.found ? 1 : 0;
+    } else if (kind == "in_view" && truth_px) {
+      ++statuses_[status_name(detection.status)];
+      if (detection.found) {
+        const double error = std::hypot(detection.landing_px.x - truth_px->x(),
+                                        detection.landing_px.y - truth_px->y());
+        errors_px_.push_back(error);
+        result["error_px"] = error;
+      }
+    } else if (kind == "out_of_view") {
+      out_landings_ += detection.found ? 1 : 0;
+      out_reported_ += detection.landing_out_of_view ? 1 : 0;
+    }
+    return result;
+  }
+
+  json summary(int in_view, int out_of_view, int dry, double height) const {
+    const auto median = firetrack::median(errors_px_);
+    const auto p90 = firetrack::percentile(errors_px_, 0.9);
+    const int found = static_cast<int>(errors_px_.size());
+    const double rate = in_view > 0 ? static_cast<double>(found) / in_view : 0.0;
+    return {
+        {"in_view",
+         {{"frames", in_view},
+          {"found", found},
+          {"found_rate", rate},
+          {"median_error_px", maybe(median)},
+          {"p90_error_px", maybe(p90)},
+          {"median_error_height_share", median ? json(*median / height) : json(nullptr)},
+          {"p90_error_height_share", p90 ? json(*p90 / height) : json(nullptr)},
+          {"status", statuses_}}},
+        {"out_of_view",
+         {{"frames", out_of_view},
+          {"reported_out_of_view", out_reported_},
+          {"landings_reported", out_landings_}}},
+        {"no_water",
+         {{"frames", dry}, {"jets_reported", dry_jets_}, {"landings_reported", dry_landings_}}}};
+  }
+
+  void print(int in_view, int out_of_view, int dry, double height) const {
+    const auto median = firetrack::median(errors_px_);
+    const auto p90 = firetrack::percentile(errors_px_, 0.9);
+    const int found = static_cast<int>(errors_px_.size());
+    const double rate = in_view > 0 ? static_cast<double>(found) / in_view : 0.0;
+    std::cout << "  landing in view: " << in_view << " frames, found " << found << " ("
+              << percent(rate) << ")";
+    if (median && p90) {
+      std::cout << ", error median " << std::fixed << std::setprecision(1) << *median << " px ("
+                << percent(*median / height) << " of the height), p90 " << *p90 << " px ("
+                << percent(*p90 / height) << ")";
+    }
+    std::cout << "\n  not found, by status:";
+    for (const auto& [status, frames] : statuses_) {
+      if (status != "landed") std::cout << " " << status << " " << frames;
+    }
+    std::cout << "\n  landing out of view: " << out_of_view << " frames, " << out_reported_
+              << " reported out of view, " << out_landings_ << " landings reported\n"
+              << "  no water: " << dry << " frames, " << dry_jets_ << " jets reported, "
+              << dry_landings_ << " landings reported\n";
+  }
+
+ private:
+  std::vector<double> errors_px_;
+  std::map<std::string, int> statuses_;
+  int out_landings_ = 0, out_reported_ = 0, dry_jets_ = 0, dry_landings_ = 0;
+};
+
 }  // namespace
 
 int run_evaluate(const EvaluateOptions& options) {
   if (options.frames < 1) throw std::invalid_argument("--frames must be at least 1");
+  if (options.reference_frames < 0) {
+    throw std::invalid_argument("--reference-frames must be 0 (off) or more");
+  }
   if (!options.save_folder.empty()) std::filesystem::create_directories(options.save_folder);
   const cv::Size size(options.width_px, options.height_px);
+  const bool with_reference = options.reference_frames > 0;
   vision::LandingPointDetector detector({}, size);
   vision::JetDetection detection;
   sim::StillJetRenderer renderer;
   cv::Mat frame;
 
-  std::vector<double> errors_px;
-  int in_view = 0, found = 0, out_of_view = 0, out_landings = 0, out_reported = 0;
-  int dry = 0, dry_jets = 0, dry_landings = 0, unseen = 0;
+  // The single image alone; by change against the water-off reference
+  // alone; and as the controller does: the reference, else the single image.
+  MethodScore single, by_reference, controller;
+  int in_view = 0, out_of_view = 0, dry = 0, unseen = 0;
   json records = json::array();
   for (int index = 0; index < options.frames; ++index) {
     json record = {{"index", index}};
@@ -285,33 +353,37 @@ int run_evaluate(const EvaluateOptions& options) {
                                std::clamp(truth.nozzle_px->y(), 0.0, size.height - 1.0));
       detector.detect(frame, nozzle, detection);
       record["nozzle_px"] = {nozzle.x, nozzle.y};
-      record["result"] = {{"jet_found", detection.jet_found},
-                          {"found", detection.found},
-                          {"status", status_name(detection.status)},
-                          {"confidence", detection.confidence},
-                          {"landing_px", {detection.landing_px.x, detection.landing_px.y}},
-                          {"out_of_view", detection.landing_out_of_view}};
       if (!truth.water) {
         kind = "no_water";
         ++dry;
-        dry_jets += detection.jet_found ? 1 : 0;
-        dry_landings += detection.found ? 1 : 0;
       } else if (truth.landing_px && inside(*truth.landing_px, size)) {
         kind = "in_view";
         ++in_view;
         record["truth_px"] = {truth.landing_px->x(), truth.landing_px->y()};
-        if (detection.found) {
-          ++found;
-          const double error = std::hypot(detection.landing_px.x - truth.landing_px->x(),
-                                          detection.landing_px.y - truth.landing_px->y());
-          errors_px.push_back(error);
-          record["error_px"] = error;
-        }
       } else {
         kind = "out_of_view";
         ++out_of_view;
-        out_landings += detection.found ? 1 : 0;
-        out_reported += detection.landing_out_of_view ? 1 : 0;
+      }
+      const std::optional<Eigen::Vector2d> truth_px =
+          kind == "in_view" ? truth.landing_px : std::nullopt;
+      record["result"] = single.count(kind, detection, truth_px);
+      if (const auto error = record["result"].find("error_px"); error != record["result"].end()) {
+        record["error_px"] = *error;
+      }
+      if (with_reference) {
+        const ReferenceJudgement judged =
+            judge_by_reference(scene, options.reference_frames, options.seed,
+                               static_cast<std::uint64_t>(index), frame, nozzle, renderer);
+        json by_change = by_reference.count(kind, judged.detection, truth_px);
+        by_change["reference_valid"] = judged.reference_valid;
+        record["reference"] = std::move(by_change);
+        // The controller judges the single image where the change found no
+        // landing (src/control/mission.cpp, observe_landing).
+        const bool by_change_found = judged.reference_valid && judged.detection.found;
+        json as_controller =
+            controller.count(kind, by_change_found ? judged.detection : detection, truth_px);
+        as_controller["method"] = by_change_found ? "water_off_reference" : "single_image";
+        record["controller"] = std::move(as_controller);
       }
     }
     record["kind"] = kind;
@@ -326,29 +398,18 @@ int run_evaluate(const EvaluateOptions& options) {
   }
 
   const double height = static_cast<double>(options.height_px);
-  const auto median = firetrack::median(errors_px);
-  const auto p90 = firetrack::percentile(errors_px, 0.9);
-  const double rate = in_view > 0 ? static_cast<double>(found) / in_view : 0.0;
-  const json summary = {
-      {"in_view",
-       {{"frames", in_view},
-        {"found", found},
-        {"found_rate", rate},
-        {"median_error_px", maybe(median)},
-        {"p90_error_px", maybe(p90)},
-        {"median_error_height_share", median ? json(*median / height) : json(nullptr)},
-        {"p90_error_height_share", p90 ? json(*p90 / height) : json(nullptr)}}},
-      {"out_of_view",
-       {{"frames", out_of_view},
-        {"reported_out_of_view", out_reported},
-        {"landings_reported", out_landings}}},
-      {"no_water",
-       {{"frames", dry}, {"jets_reported", dry_jets}, {"landings_reported", dry_landings}}},
-      {"jet_not_in_view", unseen}};
+  json summary = single.summary(in_view, out_of_view, dry, height);
+  summary["jet_not_in_view"] = unseen;
+  if (with_reference) {
+    summary["reference"] = by_reference.summary(in_view, out_of_view, dry, height);
+    summary["reference"]["frames_kept"] = options.reference_frames;
+    summary["controller"] = controller.summary(in_view, out_of_view, dry, height);
+  }
   if (options.json) {
     std::cout << json{{"seed", options.seed},
                       {"frames", options.frames},
                       {"size_px", {options.width_px, options.height_px}},
+                      {"reference_frames", options.reference_frames},
                       {"summary", summary},
                       {"per_frame", records}}
                      .dump()
@@ -357,18 +418,16 @@ int run_evaluate(const EvaluateOptions& options) {
   }
   std::cout << "firetrack-detect evaluate: " << options.frames << " frames, seed " << options.seed
             << ", " << options.width_px << "x" << options.height_px << "\n";
-  std::cout << "landing in view: " << in_view << " frames, found " << found << " (" << percent(rate)
-            << ")";
-  if (median && p90) {
-    std::cout << ", error median " << std::fixed << std::setprecision(1) << *median << " px ("
-              << percent(*median / height) << " of the height), p90 " << *p90 << " px ("
-              << percent(*p90 / height) << ")";
+  std::cout << "single image:\n";
+  single.print(in_view, out_of_view, dry, height);
+  if (with_reference) {
+    std::cout << "by change against the water-off reference (" << options.reference_frames
+              << " frames kept before the valve opened):\n";
+    by_reference.print(in_view, out_of_view, dry, height);
+    std::cout << "as the controller does (the reference, else the single image):\n";
+    controller.print(in_view, out_of_view, dry, height);
   }
-  std::cout << "\nlanding out of view: " << out_of_view << " frames, " << out_reported
-            << " reported out of view, " << out_landings << " landings reported\n"
-            << "no water: " << dry << " frames, " << dry_jets << " jets reported, " << dry_landings
-            << " landings reported\n"
-            << "jet nowhere in view: " << unseen << " frames (not scored)\n";
+  std::cout << "jet nowhere in view: " << unseen << " frames (not scored)\n";
   return 0;
 }
 

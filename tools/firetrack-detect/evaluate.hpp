@@ -15,6 +15,10 @@ struct EvaluateOptions {
   int width_px = 1280;
   int height_px = 720;
   bool json = false;
+  // Water-off frames drawn before each frame and kept as the controller
+  // keeps them ([vision.reference] frames), the frame then also judged by
+  // change against them; 0: the single image only.
+  int reference_frames = 5;
   std::string save_folder;  // empty: keep no frames
 };
 

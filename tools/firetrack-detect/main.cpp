@@ -7,7 +7,7 @@
 //   firetrack-detect jet --video FILE --nozzle U,V [--reference-frames N]
 //                    [--truth CSV]             against a water-off reference,
 //                                              scored against the truth
-//   firetrack-detect evaluate [--frames N] [--seed S] [--json]
+//   firetrack-detect evaluate [--frames N] [--seed S] [--reference-frames N] [--json]
 //                                              the landing detector on frames
 //                                              drawn from the simulated world
 //
@@ -404,6 +404,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(64, 4096));
   evaluate->add_option("--height", evaluation.height_px, "frame height, px")
       ->check(CLI::Range(64, 4096));
+  evaluate
+      ->add_option("--reference-frames", evaluation.reference_frames,
+                   "water-off frames kept before each frame, which is then also judged by change "
+                   "against them as the controller does (0: the single image only)")
+      ->check(CLI::Range(0, 50));
   evaluate->add_flag("--json", evaluation.json,
                      "one JSON object with every frame's draw and result");
   evaluate->add_option("--save", evaluation.save_folder,
