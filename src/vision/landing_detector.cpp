@@ -21,6 +21,10 @@ namespace {
 // walk's corridor (less than the splash check's splash_width_factor: the
 // corridor cuts a small splash's chords).
 constexpr double kCandidateWidthFactor = 1.35;
+// A jet entering at the frame's edge reaches at least this much deeper
+// into the view (at 720 rows, scaled): the direction trace's crest side
+// offset, the least width over which a ridge is told from the ground.
+constexpr double kEntryDepthPxAt720p = 16.0;
 
 void clear_detection(JetDetection& detection) {
   detection.found = false;
@@ -56,6 +60,34 @@ void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
   if (trace.left_frame) detection.exit_px = trace.end_px;
   detection.status =
       trace.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+}
+
+// Whether the water traced is a jet entering the view, where no landing
+// point was found (a splash that passed every check is itself the evidence
+// of a jet). Its water must reach min_length_fraction of the diagonal from
+// the nozzle, as the region search and the direction trace ask of a jet's
+// extent (a short trace into a car's roof or a fire is none). And a jet
+// that enters at the frame's edge comes into the view: the camera looks
+// along the nozzle, so the water runs from its entry toward the frame's
+// inside, never along the edge. Where the nozzle lies within entry_depth_px
+// of an edge, some of the water must lie that much deeper inside (a trace
+// hugging the top edge follows the horizon's haze or the frame's border).
+bool is_jet_entering_view(const JetDetection& detection, const cv::Point2d& nozzle_px,
+                          const detail::FrameScales& scales, double min_length_px) {
+  const double entry_depth_px = std::max(4.0, kEntryDepthPxAt720p * scales.rows_scale);
+  const cv::Size size = scales.frame_size;
+  const double nozzle_depth = detail::distance_inside(nozzle_px, size);
+  double reach_px = 0.0;
+  double deepest = nozzle_depth;
+  const auto consider = [&](const cv::Point2d& p) {
+    reach_px = std::max(reach_px, cv::norm(p - nozzle_px));
+    deepest = std::max(deepest, detail::distance_inside(p, size));
+  };
+  for (const cv::Point2d& p : detection.points) consider(p);
+  consider(detection.landing_px);
+  if (detection.landing_out_of_view) consider(detection.exit_px);
+  if (reach_px < min_length_px) return false;
+  return nozzle_depth >= entry_depth_px || deepest - nozzle_depth >= entry_depth_px;
 }
 
 // The walk through the droplets, from the coherent jet's measures.
@@ -189,6 +221,11 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     detection.jet_found = true;
   } else if (params_.direction_trace_min_ridge_grey > 0.0) {
     trace_along_direction(grey, nozzle_px, scales, params_, workspace.ridge, detection);
+  }
+  if (detection.jet_found && !detection.found &&
+      !is_jet_entering_view(detection, nozzle_px, scales,
+                            params_.min_length_fraction * scales.diagonal_px)) {
+    clear_detection(detection);
   }
 }
 

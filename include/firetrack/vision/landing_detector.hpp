@@ -82,10 +82,13 @@ struct LandingDetectorParams {
   // arriving stream) at least min_splash_contrast_grey above the ground's
   // median plus 10, at least min_splash_coverage of the disc above that,
   // and the mean at most max_splash_jet_contrast of the coherent jet's own
-  // contrast (spray is translucent; a white shirt, a car or glare is not).
+  // contrast. Where a real jet strikes the ground its water is broken into
+  // aerated whitewater, which scatters light as the stream does or more,
+  // so a splash may be as bright as the jet; a white shirt, a car's paint
+  // or glare is often brighter, and is still refused.
   double min_splash_contrast_grey = 12.0;
   double min_splash_coverage = 0.4;
-  double max_splash_jet_contrast = 0.7;
+  double max_splash_jet_contrast = 1.0;
   // The stream arriving in it: between min_stream_share (the jet's water
   // reaches it) and max_stream_share (it holds far more water than the
   // stream) of the water within its disc.
