@@ -9,6 +9,7 @@
 #include "landing_path.hpp"
 #include "landing_region.hpp"
 #include "landing_ridge.hpp"
+#include "landing_ridge_jet.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 #include "landing_workspace.hpp"
@@ -36,11 +37,12 @@ void clear_detection(JetDetection& detection) {
   detection.landing_out_of_view = false;
 }
 
+void report_ridge(const detail::RidgeTrace& trace, JetDetection& detection);
+
 // The trace along the jet's own direction, for a frame whose jet the region
 // search did not find. Its lengths are those of a 720-row frame, scaled.
-void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
-                           const detail::FrameScales& scales, const LandingDetectorParams& params,
-                           detail::RidgeTrace& trace, JetDetection& detection) {
+detail::RidgeSettings ridge_settings_for(const detail::FrameScales& scales,
+                                         const LandingDetectorParams& params) {
   const double scale = scales.rows_scale;
   detail::RidgeSettings settings;
   settings.side_offset_px = std::max(4.0, 16.0 * scale);
@@ -50,8 +52,23 @@ void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
   settings.start_radius_px = std::max(3.0, 10.0 * scale);
   settings.probe_length_px = std::max(24.0, 100.0 * scale);
   settings.min_length_px = params.min_length_fraction * scales.diagonal_px;
+  return settings;
+}
+
+void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
+                           const detail::RidgeSettings& settings, detail::RidgeTrace& trace,
+                           JetDetection& detection) {
   detail::trace_ridge(grey, nozzle_px, settings, trace);
   if (!trace.found) return;
+  report_ridge(trace, detection);
+}
+
+// The direction trace's own report: the jet, and where its water ends or
+// leaves the frame.
+void report_ridge(const detail::RidgeTrace& trace, JetDetection& detection) {
+  detection.found = false;
+  detection.confidence = 0.0;
+  detection.splash_radius_px = 0.0;
   detection.jet_found = true;
   detection.points.assign(trace.points.begin(), trace.points.end());
   detection.landing_px = trace.end_px;
@@ -168,6 +185,99 @@ cv::Point2d path_exit(const detail::JetPath& path, double along_a, cv::Size fram
   return last;
 }
 
+// Beyond a jet traced to points[coherent_end] (detection.points) and its
+// predicted path: the walk through the droplets, the splash candidates and
+// their checks, and the report (eq 14's landing point where one passed).
+void land_along_path(const cv::Mat& frame, const cv::Mat& grey, const detail::JetPath& path,
+                     std::size_t coherent_end, const detail::CoherentJet& jet, int band_half_width,
+                     const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
+                     JetDetection& detection) {
+  const detail::FrameScales& scales = workspace.scales;
+  std::vector<cv::Point2d>& points = detection.points;
+  // The walk through the droplets to the water's end. It starts back inside
+  // the coherent jet: the end test may have fired only past the splash.
+  const detail::WalkSettings walk_settings =
+      walk_settings_for(params, scales, jet, band_half_width);
+  const double coherent_end_a = path.along_of(points[coherent_end]);
+  const double start_a =
+      std::max(0.5 * coherent_end_a, coherent_end_a - 2.5 * scales.max_splash_radius_px);
+  detail::WalkResult walk;
+  detail::walk_path(frame, grey, path, start_a, walk_settings, workspace.walk, walk);
+
+  // The splash: the first candidate along the walk that passes its checks.
+  const detail::SplashSettings splash_settings = splash_settings_for(params, scales, jet);
+  detail::list_splash_candidates(walk, workspace.walk, splash_settings,
+                                 detail::kMaxSplashCandidates, workspace.splash);
+  const detail::SplashCheckContext context{walk, workspace.walk, walk_settings, splash_settings,
+                                           jet,  params,         frame.size()};
+  detail::SplashChoice choice;
+  detail::choose_splash(frame, grey, path, context, workspace.splash, choice);
+
+  // The report: the coherent trace, then (with a splash) the path every
+  // 4 px to it, and eq 14's landing point.
+  points.resize(coherent_end + 1);
+  if (choice.confidence < 0.0) {
+    detection.landing_px = path.at(walk.last_water_a);
+    detection.splash_centre_px = detection.landing_px;
+    detection.status =
+        walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+    detection.landing_out_of_view = walk.left_frame;
+    if (walk.left_frame) detection.exit_px = path_exit(path, walk.last_water_a, frame.size());
+    return;
+  }
+  const detail::SplashFinding& best = choice.best;
+  detection.splash_centre_px = best.centre_px;
+  detection.splash_radius_px = best.radius_px;
+  detection.landing_px = landing_point(best, path, jet.width_px);
+  for (double a = coherent_end_a + 4.0; a < best.along_a; a += 4.0) points.push_back(path.at(a));
+  detection.confidence = choice.confidence;
+  detection.found = detection.confidence >= params.min_confidence;
+  detection.status =
+      detection.found ? LandingStatus::landed : status_without_landing(choice, walk, frame.size());
+  if (detection.status == LandingStatus::splash_left_frame) {
+    detection.landing_out_of_view = true;
+    detection.exit_px = path_exit(path, best.along_a, frame.size());
+  }
+}
+
+// Beyond the direction trace, where the region search found no jet (a jet
+// against the sky, or against ground as bright as its region threshold):
+// its points are the jet followed, its width and contrast measured along
+// them, its path fitted, and the walk and the splash checks are the region
+// route's. Where no splash passes them the trace's own report stands.
+void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
+                       const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
+                       JetDetection& detection) {
+  const detail::RidgeTrace& trace = workspace.ridge;
+  if (trace.left_frame || trace.points.size() < 2) return;
+  const cv::Point2d chord = trace.end_px - trace.points.front();
+  const double chord_px = cv::norm(chord);
+  if (!(chord_px > 0.0)) return;
+  detail::JetPath path;
+  if (!detail::fit_jet_path(trace.points, trace.points.size(), chord / chord_px, path)) return;
+  const int band_half_width = workspace.scales.band_half_width;
+  detail::CoherentJet jet;
+  if (!detail::measure_ridge_jet(grey, trace.points, path, band_half_width,
+                                 params.water_contrast_grey, workspace.ridge_jet, jet)) {
+    return;
+  }
+  const bool by_rows = std::abs(chord.y) >= std::abs(chord.x);
+  double a0 = 0.0;
+  double a1 = 0.0;
+  if (!detail::fit_trace_line(trace.points, trace.points.size(), by_rows, a0, a1)) return;
+  detection.points.assign(trace.points.begin(), trace.points.end());
+  land_along_path(frame, grey, path, detection.points.size() - 1, jet, band_half_width, params,
+                  workspace, detection);
+  if (detection.found) {
+    detection.jet_found = true;
+    detection.scanned_by_rows = by_rows;
+    detection.a0 = a0;
+    detection.a1 = a1;
+    return;
+  }
+  report_ridge(trace, detection);
+}
+
 }  // namespace
 
 LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params, cv::Size frame_size)
@@ -220,7 +330,11 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   if (detection.status != LandingStatus::no_jet) {
     detection.jet_found = true;
   } else if (params_.direction_trace_min_ridge_grey > 0.0) {
-    trace_along_direction(grey, nozzle_px, scales, params_, workspace.ridge, detection);
+    const detail::RidgeSettings settings = ridge_settings_for(scales, params_);
+    trace_along_direction(grey, nozzle_px, settings, workspace.ridge, detection);
+    if (detection.jet_found) {
+      land_beyond_ridge(frame, grey, params_, workspace, detection);
+    }
   }
   if (detection.jet_found && !detection.found &&
       !is_jet_entering_view(detection, nozzle_px, scales,
@@ -266,50 +380,8 @@ void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat&
     return;
   }
 
-  // The walk through the droplets to the water's end. It starts back inside
-  // the coherent jet: the end test may have fired only past the splash.
-  const detail::WalkSettings walk_settings =
-      walk_settings_for(params_, scales, jet, plan.band_half_width);
-  const double coherent_end_a = path.along_of(points[coherent_end]);
-  const double start_a =
-      std::max(0.5 * coherent_end_a, coherent_end_a - 2.5 * scales.max_splash_radius_px);
-  detail::WalkResult walk;
-  detail::walk_path(frame, grey, path, start_a, walk_settings, workspace.walk, walk);
-
-  // The splash: the first candidate along the walk that passes its checks.
-  const detail::SplashSettings splash_settings = splash_settings_for(params_, scales, jet);
-  detail::list_splash_candidates(walk, workspace.walk, splash_settings,
-                                 detail::kMaxSplashCandidates, workspace.splash);
-  const detail::SplashCheckContext context{walk, workspace.walk, walk_settings, splash_settings,
-                                           jet,  params_,        frame.size()};
-  detail::SplashChoice choice;
-  detail::choose_splash(frame, grey, path, context, workspace.splash, choice);
-
-  // The report: the coherent trace, then (with a splash) the path every
-  // 4 px to it, and eq 14's landing point.
-  points.resize(coherent_end + 1);
-  if (choice.confidence < 0.0) {
-    detection.landing_px = path.at(walk.last_water_a);
-    detection.splash_centre_px = detection.landing_px;
-    detection.status =
-        walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
-    detection.landing_out_of_view = walk.left_frame;
-    if (walk.left_frame) detection.exit_px = path_exit(path, walk.last_water_a, frame.size());
-    return;
-  }
-  const detail::SplashFinding& best = choice.best;
-  detection.splash_centre_px = best.centre_px;
-  detection.splash_radius_px = best.radius_px;
-  detection.landing_px = landing_point(best, path, jet.width_px);
-  for (double a = coherent_end_a + 4.0; a < best.along_a; a += 4.0) points.push_back(path.at(a));
-  detection.confidence = choice.confidence;
-  detection.found = detection.confidence >= params_.min_confidence;
-  detection.status =
-      detection.found ? LandingStatus::landed : status_without_landing(choice, walk, frame.size());
-  if (detection.status == LandingStatus::splash_left_frame) {
-    detection.landing_out_of_view = true;
-    detection.exit_px = path_exit(path, best.along_a, frame.size());
-  }
+  land_along_path(frame, grey, path, coherent_end, jet, plan.band_half_width, params_, workspace,
+                  detection);
 }
 
 }  // namespace firetrack::vision

@@ -12,6 +12,7 @@
 #include "firetrack/vision/landing_detector.hpp"
 #include "landing_region.hpp"
 #include "landing_ridge.hpp"
+#include "landing_ridge_jet.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 
@@ -36,7 +37,8 @@ struct LandingWorkspace {
   TraceBuffers trace;
   WalkBuffers walk;
   SplashBuffers splash;
-  RidgeTrace ridge;  // the trace along the jet's own direction, where no region was found
+  RidgeTrace ridge;           // the trace along the jet's own direction, where no region was found
+  RidgeJetBuffers ridge_jet;  // its width and contrast, measured for the walk beyond it
   FrameScales scales;
 
   // Works out the scales for frame_size and sizes every buffer for them;
