@@ -51,6 +51,9 @@ detail::RidgeSettings ridge_settings_for(const detail::FrameScales& scales,
   settings.max_gap_px = std::max(8.0, 32.0 * scale);
   settings.start_radius_px = std::max(3.0, 10.0 * scale);
   settings.probe_length_px = std::max(24.0, 100.0 * scale);
+  // The jet's water may first show anywhere on the ray its direction was
+  // chosen on (its start against the sky when the camera looks high).
+  settings.max_first_gap_px = settings.start_radius_px + settings.probe_length_px;
   settings.min_length_px = params.min_length_fraction * scales.diagonal_px;
   return settings;
 }

@@ -160,7 +160,10 @@ void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSe
     } else {
       p = ahead;
       gap_px += 1.0;
-      if (gap_px > settings.max_gap_px) break;
+      const double max_gap_px = heights.empty() && settings.max_first_gap_px > 0.0
+                                    ? settings.max_first_gap_px
+                                    : settings.max_gap_px;
+      if (gap_px > max_gap_px) break;
     }
   }
   trace.end_px = trace.points.back();

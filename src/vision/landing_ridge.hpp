@@ -20,9 +20,13 @@ struct RidgeSettings {
   double min_ridge_grey = 8.0;      // the crest at least this far above both sides
   double ridge_share = 0.3;         // and this share of the trace's running median crest
   double max_gap_px = 12.0;         // along the direction without a crest ends the trace
-  double start_radius_px = 4.0;     // the direction search starts this far from the entry
-  double probe_length_px = 40.0;    // and runs this far along each direction
-  double min_length_px = 20.0;      // a shorter trace is no jet
+  // Before the first crest point, at most this far along the direction
+  // chosen (0: max_gap_px). The direction's ray holds the crest, but the
+  // jet's start may not show on it: against the sky, or in haze.
+  double max_first_gap_px = 0.0;
+  double start_radius_px = 4.0;   // the direction search starts this far from the entry
+  double probe_length_px = 40.0;  // and runs this far along each direction
+  double min_length_px = 20.0;    // a shorter trace is no jet
 };
 
 struct RidgeTrace {
