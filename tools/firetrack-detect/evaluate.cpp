@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -337,6 +338,7 @@ int run_evaluate(const EvaluateOptions& options) {
   // alone; and as the controller does: the reference, else the single image.
   MethodScore single, by_reference, controller;
   int in_view = 0, out_of_view = 0, dry = 0, unseen = 0;
+  std::vector<double> detect_cpu_ms_all;
   json records = json::array();
   for (int index = 0; index < options.frames; ++index) {
     json record = {{"index", index}};
@@ -351,7 +353,15 @@ int run_evaluate(const EvaluateOptions& options) {
       // Inside the frame, as the controller's projected entry point is.
       const cv::Point2d nozzle(std::clamp(truth.nozzle_px->x(), 0.0, size.width - 1.0),
                                std::clamp(truth.nozzle_px->y(), 0.0, size.height - 1.0));
+      // The detector's CPU time on this frame (the process's, so that any
+      // thread OpenCV hands work to counts; on a loaded machine it stays
+      // what one core spent, where wall time does not).
+      const std::clock_t before = std::clock();
       detector.detect(frame, nozzle, detection);
+      const double detect_cpu_ms =
+          1000.0 * static_cast<double>(std::clock() - before) / CLOCKS_PER_SEC;
+      detect_cpu_ms_all.push_back(detect_cpu_ms);
+      record["detect_cpu_ms"] = detect_cpu_ms;
       record["nozzle_px"] = {nozzle.x, nozzle.y};
       if (!truth.water) {
         kind = "no_water";
@@ -400,6 +410,13 @@ int run_evaluate(const EvaluateOptions& options) {
   const double height = static_cast<double>(options.height_px);
   json summary = single.summary(in_view, out_of_view, dry, height);
   summary["jet_not_in_view"] = unseen;
+  const auto cpu_median = firetrack::median(detect_cpu_ms_all);
+  const auto cpu_p90 = firetrack::percentile(detect_cpu_ms_all, 0.9);
+  const double cpu_max = detect_cpu_ms_all.empty() ? 0.0
+                                                   : *std::max_element(detect_cpu_ms_all.begin(),
+                                                                       detect_cpu_ms_all.end());
+  summary["single_image_detect_cpu_ms"] = {
+      {"median", maybe(cpu_median)}, {"p90", maybe(cpu_p90)}, {"max", cpu_max}};
   if (with_reference) {
     summary["reference"] = by_reference.summary(in_view, out_of_view, dry, height);
     summary["reference"]["frames_kept"] = options.reference_frames;
@@ -428,6 +445,10 @@ int run_evaluate(const EvaluateOptions& options) {
     controller.print(in_view, out_of_view, dry, height);
   }
   std::cout << "jet nowhere in view: " << unseen << " frames (not scored)\n";
+  if (cpu_median && cpu_p90) {
+    std::cout << "single-image detection, CPU time a frame: median " << std::setprecision(2)
+              << *cpu_median << " ms, p90 " << *cpu_p90 << " ms, max " << cpu_max << " ms\n";
+  }
   return 0;
 }
 
