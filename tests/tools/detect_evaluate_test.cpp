@@ -27,7 +27,7 @@ json evaluate(int frames, int seed, int reference_frames = 5) {
 
 constexpr int kFrames = 40;
 
-TEST(DetectEvaluate, ScoresEveryFrameAgainstItsTruthWithinLooseBounds) {
+TEST(DetectEvaluate, ScoresEveryFrameAgainstItsTruthWithinBoundsJustBeyondTodaysFigures) {
   const json out = evaluate(kFrames, 3);
   EXPECT_EQ(out["seed"], 3);
   ASSERT_EQ(out["per_frame"].size(), static_cast<std::size_t>(kFrames));
