@@ -9,6 +9,7 @@
 #include "landing_path.hpp"
 #include "landing_region.hpp"
 #include "landing_ridge.hpp"
+#include "landing_ridge_jet.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 #include "landing_workspace.hpp"
@@ -21,6 +22,10 @@ namespace {
 // walk's corridor (less than the splash check's splash_width_factor: the
 // corridor cuts a small splash's chords).
 constexpr double kCandidateWidthFactor = 1.35;
+// A jet entering at the frame's edge reaches at least this much deeper
+// into the view (at 720 rows, scaled): the direction trace's crest side
+// offset, the least width over which a ridge is told from the ground.
+constexpr double kEntryDepthPxAt720p = 16.0;
 
 void clear_detection(JetDetection& detection) {
   detection.found = false;
@@ -32,11 +37,12 @@ void clear_detection(JetDetection& detection) {
   detection.landing_out_of_view = false;
 }
 
+void report_ridge(const detail::RidgeTrace& trace, JetDetection& detection);
+
 // The trace along the jet's own direction, for a frame whose jet the region
 // search did not find. Its lengths are those of a 720-row frame, scaled.
-void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
-                           const detail::FrameScales& scales, const LandingDetectorParams& params,
-                           detail::RidgeTrace& trace, JetDetection& detection) {
+detail::RidgeSettings ridge_settings_for(const detail::FrameScales& scales,
+                                         const LandingDetectorParams& params) {
   const double scale = scales.rows_scale;
   detail::RidgeSettings settings;
   settings.side_offset_px = std::max(4.0, 16.0 * scale);
@@ -45,9 +51,27 @@ void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
   settings.max_gap_px = std::max(8.0, 32.0 * scale);
   settings.start_radius_px = std::max(3.0, 10.0 * scale);
   settings.probe_length_px = std::max(24.0, 100.0 * scale);
+  // The jet's water may first show anywhere on the ray its direction was
+  // chosen on (its start against the sky when the camera looks high).
+  settings.max_first_gap_px = settings.start_radius_px + settings.probe_length_px;
   settings.min_length_px = params.min_length_fraction * scales.diagonal_px;
+  return settings;
+}
+
+void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
+                           const detail::RidgeSettings& settings, detail::RidgeTrace& trace,
+                           JetDetection& detection) {
   detail::trace_ridge(grey, nozzle_px, settings, trace);
   if (!trace.found) return;
+  report_ridge(trace, detection);
+}
+
+// The direction trace's own report: the jet, and where its water ends or
+// leaves the frame.
+void report_ridge(const detail::RidgeTrace& trace, JetDetection& detection) {
+  detection.found = false;
+  detection.confidence = 0.0;
+  detection.splash_radius_px = 0.0;
   detection.jet_found = true;
   detection.points.assign(trace.points.begin(), trace.points.end());
   detection.landing_px = trace.end_px;
@@ -56,6 +80,34 @@ void trace_along_direction(const cv::Mat& grey, const cv::Point2d& nozzle_px,
   if (trace.left_frame) detection.exit_px = trace.end_px;
   detection.status =
       trace.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+}
+
+// Whether the water traced is a jet entering the view, where no landing
+// point was found (a splash that passed every check is itself the evidence
+// of a jet). Its water must reach min_length_fraction of the diagonal from
+// the nozzle, as the region search and the direction trace ask of a jet's
+// extent (a short trace into a car's roof or a fire is none). And a jet
+// that enters at the frame's edge comes into the view: the camera looks
+// along the nozzle, so the water runs from its entry toward the frame's
+// inside, never along the edge. Where the nozzle lies within entry_depth_px
+// of an edge, some of the water must lie that much deeper inside (a trace
+// hugging the top edge follows the horizon's haze or the frame's border).
+bool is_jet_entering_view(const JetDetection& detection, const cv::Point2d& nozzle_px,
+                          const detail::FrameScales& scales, double min_length_px) {
+  const double entry_depth_px = std::max(4.0, kEntryDepthPxAt720p * scales.rows_scale);
+  const cv::Size size = scales.frame_size;
+  const double nozzle_depth = detail::distance_inside(nozzle_px, size);
+  double reach_px = 0.0;
+  double deepest = nozzle_depth;
+  const auto consider = [&](const cv::Point2d& p) {
+    reach_px = std::max(reach_px, cv::norm(p - nozzle_px));
+    deepest = std::max(deepest, detail::distance_inside(p, size));
+  };
+  for (const cv::Point2d& p : detection.points) consider(p);
+  consider(detection.landing_px);
+  if (detection.landing_out_of_view) consider(detection.exit_px);
+  if (reach_px < min_length_px) return false;
+  return nozzle_depth >= entry_depth_px || deepest - nozzle_depth >= entry_depth_px;
 }
 
 // The walk through the droplets, from the coherent jet's measures.
@@ -136,6 +188,99 @@ cv::Point2d path_exit(const detail::JetPath& path, double along_a, cv::Size fram
   return last;
 }
 
+// Beyond a jet traced to points[coherent_end] (detection.points) and its
+// predicted path: the walk through the droplets, the splash candidates and
+// their checks, and the report (eq 14's landing point where one passed).
+void land_along_path(const cv::Mat& frame, const cv::Mat& grey, const detail::JetPath& path,
+                     std::size_t coherent_end, const detail::CoherentJet& jet, int band_half_width,
+                     const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
+                     JetDetection& detection) {
+  const detail::FrameScales& scales = workspace.scales;
+  std::vector<cv::Point2d>& points = detection.points;
+  // The walk through the droplets to the water's end. It starts back inside
+  // the coherent jet: the end test may have fired only past the splash.
+  const detail::WalkSettings walk_settings =
+      walk_settings_for(params, scales, jet, band_half_width);
+  const double coherent_end_a = path.along_of(points[coherent_end]);
+  const double start_a =
+      std::max(0.5 * coherent_end_a, coherent_end_a - 2.5 * scales.max_splash_radius_px);
+  detail::WalkResult walk;
+  detail::walk_path(frame, grey, path, start_a, walk_settings, workspace.walk, walk);
+
+  // The splash: the first candidate along the walk that passes its checks.
+  const detail::SplashSettings splash_settings = splash_settings_for(params, scales, jet);
+  detail::list_splash_candidates(walk, workspace.walk, splash_settings,
+                                 detail::kMaxSplashCandidates, workspace.splash);
+  const detail::SplashCheckContext context{walk, workspace.walk, walk_settings, splash_settings,
+                                           jet,  params,         frame.size()};
+  detail::SplashChoice choice;
+  detail::choose_splash(frame, grey, path, context, workspace.splash, choice);
+
+  // The report: the coherent trace, then (with a splash) the path every
+  // 4 px to it, and eq 14's landing point.
+  points.resize(coherent_end + 1);
+  if (choice.confidence < 0.0) {
+    detection.landing_px = path.at(walk.last_water_a);
+    detection.splash_centre_px = detection.landing_px;
+    detection.status =
+        walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
+    detection.landing_out_of_view = walk.left_frame;
+    if (walk.left_frame) detection.exit_px = path_exit(path, walk.last_water_a, frame.size());
+    return;
+  }
+  const detail::SplashFinding& best = choice.best;
+  detection.splash_centre_px = best.centre_px;
+  detection.splash_radius_px = best.radius_px;
+  detection.landing_px = landing_point(best, path, jet.width_px);
+  for (double a = coherent_end_a + 4.0; a < best.along_a; a += 4.0) points.push_back(path.at(a));
+  detection.confidence = choice.confidence;
+  detection.found = detection.confidence >= params.min_confidence;
+  detection.status =
+      detection.found ? LandingStatus::landed : status_without_landing(choice, walk, frame.size());
+  if (detection.status == LandingStatus::splash_left_frame) {
+    detection.landing_out_of_view = true;
+    detection.exit_px = path_exit(path, best.along_a, frame.size());
+  }
+}
+
+// Beyond the direction trace, where the region search found no jet (a jet
+// against the sky, or against ground as bright as its region threshold):
+// its points are the jet followed, its width and contrast measured along
+// them, its path fitted, and the walk and the splash checks are the region
+// route's. Where no splash passes them the trace's own report stands.
+void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
+                       const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
+                       JetDetection& detection) {
+  const detail::RidgeTrace& trace = workspace.ridge;
+  if (trace.left_frame || trace.points.size() < 2) return;
+  const cv::Point2d chord = trace.end_px - trace.points.front();
+  const double chord_px = cv::norm(chord);
+  if (!(chord_px > 0.0)) return;
+  detail::JetPath path;
+  if (!detail::fit_jet_path(trace.points, trace.points.size(), chord / chord_px, path)) return;
+  const int band_half_width = workspace.scales.band_half_width;
+  detail::CoherentJet jet;
+  if (!detail::measure_ridge_jet(grey, trace.points, path, band_half_width,
+                                 params.water_contrast_grey, workspace.ridge_jet, jet)) {
+    return;
+  }
+  const bool by_rows = std::abs(chord.y) >= std::abs(chord.x);
+  double a0 = 0.0;
+  double a1 = 0.0;
+  if (!detail::fit_trace_line(trace.points, trace.points.size(), by_rows, a0, a1)) return;
+  detection.points.assign(trace.points.begin(), trace.points.end());
+  land_along_path(frame, grey, path, detection.points.size() - 1, jet, band_half_width, params,
+                  workspace, detection);
+  if (detection.found) {
+    detection.jet_found = true;
+    detection.scanned_by_rows = by_rows;
+    detection.a0 = a0;
+    detection.a1 = a1;
+    return;
+  }
+  report_ridge(trace, detection);
+}
+
 }  // namespace
 
 LandingPointDetector::LandingPointDetector(const LandingDetectorParams& params, cv::Size frame_size)
@@ -188,7 +333,16 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   if (detection.status != LandingStatus::no_jet) {
     detection.jet_found = true;
   } else if (params_.direction_trace_min_ridge_grey > 0.0) {
-    trace_along_direction(grey, nozzle_px, scales, params_, workspace.ridge, detection);
+    const detail::RidgeSettings settings = ridge_settings_for(scales, params_);
+    trace_along_direction(grey, nozzle_px, settings, workspace.ridge, detection);
+    if (detection.jet_found) {
+      land_beyond_ridge(frame, grey, params_, workspace, detection);
+    }
+  }
+  if (detection.jet_found && !detection.found &&
+      !is_jet_entering_view(detection, nozzle_px, scales,
+                            params_.min_length_fraction * scales.diagonal_px)) {
+    clear_detection(detection);
   }
 }
 
@@ -229,50 +383,8 @@ void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat&
     return;
   }
 
-  // The walk through the droplets to the water's end. It starts back inside
-  // the coherent jet: the end test may have fired only past the splash.
-  const detail::WalkSettings walk_settings =
-      walk_settings_for(params_, scales, jet, plan.band_half_width);
-  const double coherent_end_a = path.along_of(points[coherent_end]);
-  const double start_a =
-      std::max(0.5 * coherent_end_a, coherent_end_a - 2.5 * scales.max_splash_radius_px);
-  detail::WalkResult walk;
-  detail::walk_path(frame, grey, path, start_a, walk_settings, workspace.walk, walk);
-
-  // The splash: the first candidate along the walk that passes its checks.
-  const detail::SplashSettings splash_settings = splash_settings_for(params_, scales, jet);
-  detail::list_splash_candidates(walk, workspace.walk, splash_settings,
-                                 detail::kMaxSplashCandidates, workspace.splash);
-  const detail::SplashCheckContext context{walk, workspace.walk, walk_settings, splash_settings,
-                                           jet,  params_,        frame.size()};
-  detail::SplashChoice choice;
-  detail::choose_splash(frame, grey, path, context, workspace.splash, choice);
-
-  // The report: the coherent trace, then (with a splash) the path every
-  // 4 px to it, and eq 14's landing point.
-  points.resize(coherent_end + 1);
-  if (choice.confidence < 0.0) {
-    detection.landing_px = path.at(walk.last_water_a);
-    detection.splash_centre_px = detection.landing_px;
-    detection.status =
-        walk.left_frame ? LandingStatus::splash_left_frame : LandingStatus::trace_lost;
-    detection.landing_out_of_view = walk.left_frame;
-    if (walk.left_frame) detection.exit_px = path_exit(path, walk.last_water_a, frame.size());
-    return;
-  }
-  const detail::SplashFinding& best = choice.best;
-  detection.splash_centre_px = best.centre_px;
-  detection.splash_radius_px = best.radius_px;
-  detection.landing_px = landing_point(best, path, jet.width_px);
-  for (double a = coherent_end_a + 4.0; a < best.along_a; a += 4.0) points.push_back(path.at(a));
-  detection.confidence = choice.confidence;
-  detection.found = detection.confidence >= params_.min_confidence;
-  detection.status =
-      detection.found ? LandingStatus::landed : status_without_landing(choice, walk, frame.size());
-  if (detection.status == LandingStatus::splash_left_frame) {
-    detection.landing_out_of_view = true;
-    detection.exit_px = path_exit(path, best.along_a, frame.size());
-  }
+  land_along_path(frame, grey, path, coherent_end, jet, plan.band_half_width, params_, workspace,
+                  detection);
 }
 
 }  // namespace firetrack::vision
