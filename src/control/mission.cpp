@@ -323,8 +323,14 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
   // reference did not see, or hidden in the change of a resampled view),
   // the single image may still: it is tried as well.
   LandingEvidence& evidence = status.landing_evidence;
-  const bool by_reference = landing_by_change.judge(frame_view(frame), at_capture, nozzle_px,
-                                                    command, vision.jet, evidence);
+  std::optional<cv::Point2d> expected_landing_px;
+  if (jet.landing_m) {
+    if (const auto pixel = model.localiser.pixel_from_ground(*jet.landing_m, at_capture)) {
+      expected_landing_px = cv::Point2d(pixel->x(), pixel->y());
+    }
+  }
+  const bool by_reference = landing_by_change.judge(
+      frame_view(frame), at_capture, nozzle_px, command, vision.jet, evidence, expected_landing_px);
   if (by_reference && vision.jet.found) {
     evidence.method = LandingMethod::water_off_reference;
     ++evidence.frames_by_reference;

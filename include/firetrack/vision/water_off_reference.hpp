@@ -82,11 +82,15 @@ class WaterOffReference {
   void forget(const std::string& why);
 
   // The reference as seen at orientation `now`, and the pixels it does not
-  // cover (255) in `uncovered` (empty where it covers all): turned by rotation_homography where the
-  // view has turned (the turn is kept for the next frame at the same
-  // orientation). Null where there is no valid reference, or where the
-  // view has changed too much (state dropped, note says why).
-  const cv::Mat* view_at(const CameraRotation& now, const cv::Mat** uncovered);
+  // cover (255) in `uncovered` (empty where it covers all): turned by
+  // rotation_homography where the view has turned (the turn is kept for the
+  // next frame at the same orientation). Null where there is no valid
+  // reference, or where the view has changed too much (state dropped, note
+  // says why). `region` (empty: the whole frame) is the part of the frame
+  // that will be judged: a turned view is resampled only there, and the
+  // rest is uncovered. The resampling is most of a turned frame's cost.
+  const cv::Mat* view_at(const CameraRotation& now, const cv::Mat** uncovered,
+                         const cv::Rect& region = {});
 
   ReferenceState state() const { return state_; }
   // Why there is no valid reference; empty while valid.
@@ -110,12 +114,15 @@ class WaterOffReference {
   cv::Mat reference_;
   cv::Mat reference_uncovered_;
   bool reference_has_uncovered_ = false;
+  // The share of the frame the kept frames, as turned, left uncovered.
+  double reference_uncovered_share_ = 0.0;
   const cv::Mat no_uncovered_;  // empty: nothing to mask
   CameraRotation orientation_ = CameraRotation::eye();
   // The last turned view and the orientation it is for.
   cv::Mat turned_;
   cv::Mat turned_uncovered_;
   CameraRotation turned_for_ = CameraRotation::eye();
+  cv::Rect turned_region_;  // the part of turned_ resampled
   bool turned_valid_ = false;
 };
 
