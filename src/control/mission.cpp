@@ -365,11 +365,19 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
 }
 
 bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) {
-  if (light.mode() == ViewMode::flame_only) return track_flame_only(now);
+  if (light.mode() == ViewMode::flame_only) {
+    // Lit but blind: the lit view is still judged, and a landing found in
+    // it gives the loop back.
+    if (light.illuminator_on()) look_while_blind(now, frame);
+    return track_flame_only(now);
+  }
   request_filter(hal::FilterPosition::visible, now);
   const bool steady = axes_on(command, config.compensate.on_target_tolerance_deg);
   if (!frame || !steady || !trusted(*frame, hal::FilterPosition::visible)) return steady;
   observe_landing(*frame);
+  if (light.illuminator_on()) {
+    light.landing_search(landing_seen(), now, config.light.blind_after_s + settle_after_flight_s());
+  }
   KnownFire& fire = fires[target_fire];
   const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
   bool jet_changed = false;

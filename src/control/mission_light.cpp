@@ -17,6 +17,19 @@ void MissionContext::step_light(hal::Timestamp now, const hal::Frame* frame) {
   status.visible_mean_grey = light.last_mean_grey();
 }
 
+bool MissionContext::landing_seen() const {
+  return vision.jet.found && vision.jet.status == vision::LandingStatus::landed;
+}
+
+void MissionContext::look_while_blind(hal::Timestamp now, const hal::Frame* frame) {
+  if (frame == nullptr || !trusted(*frame, hal::FilterPosition::visible) ||
+      !axes_on(command, config.compensate.on_target_tolerance_deg)) {
+    return;
+  }
+  observe_landing(*frame);
+  light.landing_search(landing_seen(), now, config.light.blind_after_s + settle_after_flight_s());
+}
+
 bool MissionContext::track_flame_only(hal::Timestamp now) {
   request_filter(hal::FilterPosition::visible, now);
   // No landing is measured: none is reported, and none is learned from.
