@@ -329,8 +329,14 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
       expected_landing_px = cv::Point2d(pixel->x(), pixel->y());
     }
   }
-  const bool by_reference = landing_by_change.judge(
-      frame_view(frame), at_capture, nozzle_px, command, vision.jet, evidence, expected_landing_px);
+  // Not while lit at night: the fire's own light flickers on the ground
+  // about it, and that change is taken into the splash (docs/vision.md,
+  // "Night": 0.48 to 0.72 m off at the median where the single image in the
+  // lit view is 0.13 to 0.18 m).
+  const bool by_reference =
+      !light.illuminator_on() &&
+      landing_by_change.judge(frame_view(frame), at_capture, nozzle_px, command, vision.jet,
+                              evidence, expected_landing_px);
   if (by_reference && vision.jet.found) {
     evidence.method = LandingMethod::water_off_reference;
     ++evidence.frames_by_reference;

@@ -11,7 +11,15 @@ void MissionContext::step_light(hal::Timestamp now, const hal::Frame* frame) {
       trusted(*frame, hal::FilterPosition::visible)) {
     light.observe_visible(*frame);
   }
+  const bool was_lit = light.illuminator_on();
   light.update(status.state, now);
+  if (light.illuminator_on() != was_lit) {
+    // The water-off frames (or the reference) were lit otherwise than the
+    // frames to be judged: all of the view would be change.
+    landing_by_change.reference().forget(
+        light.illuminator_on() ? "the illuminator went on: water-off frames kept afresh"
+                               : "the illuminator went off: water-off frames kept afresh");
+  }
   status.view_mode = light.mode();
   status.illuminator_on = light.illuminator_on();
   status.visible_mean_grey = light.last_mean_grey();
