@@ -18,9 +18,9 @@ namespace firetrack::vision {
 struct WaterOffReferenceParams {
   // Frames kept for the reference (their per-pixel median). 0 turns the
   // reference off: the landing is found from single images only. Off by
-  // default until its far-range error is fixed (at 60 to 64 m its landings
-  // were 0.6 to 1.0 m off at the median, docs/vision.md's limits): a site
-  // turns it on where single images are confused (a bright floor).
+  // default for a site without the key; config/sim.toml turns it on (5),
+  // its landings at least as near the water as the single image's at the
+  // median at every range of the paper's test points (docs/vision.md).
   int frames = 0;
   // Before opening, the controller waits up to this long for `frames`
   // frames of the still view (after that it opens with what it has).
