@@ -236,7 +236,7 @@ TEST(HilNight, LitButBlindFallsBackToFlameOnlyTrackingAndWetsTheFire) {
       "night, lit but blind at 64 m: the world's water from the fire, median %.3f m over "
       "%zu, flame-only %ld cycles\n",
       median_m, run.water_to_fire_m.size(), static_cast<long>(flame_only));
-  // The learned aim's accuracy at 64 m (0.59 m measured), the blind phase
+  // The learned aim's accuracy at 64 m (0.67 m measured), the blind phase
   // before the fallback included.
   EXPECT_LE(median_m, 0.75);
   EXPECT_FALSE(run.fire_burning) << "the world's fire still burns";
