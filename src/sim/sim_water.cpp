@@ -8,7 +8,9 @@
 
 #include "firetrack/sim/sim_world.hpp"
 #include "physics/nozzle_pose.hpp"
+#include "physics/steam_plume.hpp"
 #include "physics/water_physics.hpp"
+#include "physics/wet_ground.hpp"
 
 namespace firetrack::sim {
 namespace {
@@ -157,6 +159,11 @@ void SimWorld::render_frame(std::uint64_t index) {
   view.theta2_speed_dps = speeds.theta2_dps;
   view.illuminator_on = illuminator_.high == wiring_.illuminator_active_high;
   const hal::FilterStatus filter = filter_.status();
+  if (filter.position != hal::FilterPosition::ir_in) {
+    // What the water has left, as of this frame (the visible light's).
+    rendered_jet_.wet_ground = wet_ground_->rendered(now_s_);
+    rendered_jet_.steam = steam_->puffs();
+  }
   if (filter.position == hal::FilterPosition::ir_in) {
     renderer_.render_ir(view, rendered_fires_, index, frame_);
   } else if (filter.position == hal::FilterPosition::visible) {

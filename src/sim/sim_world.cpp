@@ -9,8 +9,11 @@
 #include <random>
 
 #include "firetrack/geometry/angles.hpp"
+#include "frame_drops.hpp"
 #include "physics/fire.hpp"
+#include "physics/steam_plume.hpp"
 #include "physics/water_physics.hpp"
+#include "physics/wet_ground.hpp"
 
 namespace firetrack::sim {
 namespace {
@@ -101,7 +104,10 @@ geometry::RobotGeometry true_geometry(const Scenario& scenario,
 class SimWorld::Camera final : public hal::Camera {
  public:
   explicit Camera(SimWorld& world)
-      : world_(world), jitter_random_(world.scenario_.seed ^ kJitterStream) {}
+      : world_(world),
+        jitter_random_(world.scenario_.seed ^ kJitterStream),
+        drops_(world.scenario_.camera.drop_probability, world.scenario_.camera.drop_burst_frames,
+               world.scenario_.seed ^ kDropStream) {}
 
   hal::CameraResult wait_for_frame(hal::Duration timeout, hal::Frame& frame) override {
     const double period_s = 1.0 / world_.scenario_.camera.fps;
@@ -114,15 +120,27 @@ class SimWorld::Camera final : public hal::Camera {
         world_.advance_to(deadline_s);
         return hal::CameraResult::timeout;
       }
+      // Decided once per frame exposed, in order, whatever else befalls it,
+      // so that the same seed loses the same frames.
+      if (!lost_decided_) {
+        lost_ = drops_.next_lost();
+        lost_decided_ = true;
+      }
       if (world_.fault_active(FaultKind::camera_stall, capture_s)) {
-        ++next_index_;  // a stalled camera delivers nothing
+        next_frame();  // a stalled camera delivers nothing
+        continue;
+      }
+      if (lost_) {
+        // Exposed, never delivered: the next frame delivered shows the gap
+        // in its sequence number and its stamp.
+        next_frame();
         continue;
       }
       if (world_.fault_active(FaultKind::camera_failed, capture_s)) {
         // The device reports an error where the frame was due, as a V4L2
         // driver's dequeue fails once the camera has gone.
         world_.advance_to(std::max(delivery_s, world_.now_s_));
-        ++next_index_;
+        next_frame();
         error_ = "simulated camera: VIDIOC_DQBUF failed: Input/output error";
         return hal::CameraResult::failed;
       }
@@ -142,7 +160,7 @@ class SimWorld::Camera final : public hal::Camera {
       if (world_.fault_active(FaultKind::frames_corrupted, capture_s)) {
         corrupt(frame, world_.frame_, next_index_);
       }
-      ++next_index_;
+      next_frame();
       return hal::CameraResult::frame;
     }
   }
@@ -150,6 +168,12 @@ class SimWorld::Camera final : public hal::Camera {
 
  private:
   static constexpr std::uint64_t kJitterStream = 0x7157A3D1ULL;
+  static constexpr std::uint64_t kDropStream = 0xD809F5A3ULL;
+
+  void next_frame() {
+    ++next_index_;
+    lost_decided_ = false;
+  }
 
   // The timestamp a frame exposed at capture_s carries: off by the offset
   // and this frame's jitter, yet never before the previous frame's (the
@@ -171,6 +195,9 @@ class SimWorld::Camera final : public hal::Camera {
   std::uint64_t next_index_ = 0;
   std::mt19937_64 jitter_random_;
   std::optional<double> last_stamp_s_;
+  FrameDrops drops_;
+  bool lost_decided_ = false;
+  bool lost_ = false;
 };
 
 SimWorld::SimWorld(const Scenario& scenario, const geometry::RobotGeometry& believed_robot,
@@ -189,6 +216,8 @@ SimWorld::SimWorld(const Scenario& scenario, const geometry::RobotGeometry& beli
     fire_physics_.emplace_back(fire);
     fires_.push_back(fire_physics_.back().truth());
   }
+  wet_ground_ = std::make_unique<physics::WetGround>(scenario.ground);
+  steam_ = std::make_unique<physics::SteamPlume>();
   fault_started_.assign(scenario.faults.size(), false);
   illuminator_.high = !wiring_.illuminator_active_high;  // off until the controller says
 
@@ -270,8 +299,12 @@ void SimWorld::apply_faults(double t_s) {
     if (fault.duration_s && t_s >= fault.at_s + *fault.duration_s) continue;
     if (fault.kind == FaultKind::filter_stuck && !filter_was_requested_) continue;
     fault_started_[index] = true;
-    FaultEvent event{fault.kind, t_s, std::nullopt};
+    FaultEvent event{fault.kind, t_s, std::nullopt, std::nullopt};
     if (fault.duration_s) event.end_s = fault.at_s + *fault.duration_s;
+    if (fault.kind == FaultKind::filter_stuck &&
+        filter_.status().position == hal::FilterPosition::moving) {
+      event.filter_mid_travel_s = filter_.progress() * filter_.travel_s();
+    }
     fault_events_.push_back(event);
   }
   const hal::Timestamp now = stamp(t_s);
@@ -329,7 +362,15 @@ void SimWorld::step_fires(double t_s, double dt_s) {
       rendered_fires_.push_back(*rendered);
     }
   }
+  wet_ground_->add(footprint, t_s, dt_s);
+  steam_->step(dt_s, fires_, water_.wind_mps);
 }
+
+double SimWorld::ground_water_mm(const Eigen::Vector2d& point_m) const {
+  return wet_ground_->water_mm(point_m, now_s_);
+}
+
+const std::vector<RenderedSteamPuff>& SimWorld::steam() const { return steam_->puffs(); }
 
 void SimWorld::step_devices(double t_s, double dt_s) {
   const hal::Timestamp now = stamp(t_s);

@@ -19,6 +19,9 @@ firetrack_add_test(hil_landing_reference_test SOURCES landing_reference_test.cpp
 # An area fire wider than the splash: the sweep wets it whole ([control.sweep]).
 firetrack_add_test(hil_area_fire_test SOURCES area_fire_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
+# Frames the camera loses: gaps the controller copes with, a stall beyond them.
+firetrack_add_test(hil_dropped_frames_test SOURCES dropped_frames_test.cpp
+                   LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)
 # Night: the IR illuminator, and flame-only tracking without one.
 firetrack_add_test(hil_night_test SOURCES night_test.cpp
                    LIBRARIES firetrack_harness firetrack_no_illegal_transitions LABELS hil)

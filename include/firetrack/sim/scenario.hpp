@@ -54,6 +54,12 @@ struct ScenarioCamera {
   // and a jitter drawn evenly within +-timestamp_jitter_ms each frame.
   double timestamp_offset_ms = 15.0;
   double timestamp_jitter_ms = 5.0;
+  // Frames the camera exposed but never delivered (a USB or driver queue
+  // overrun): the share lost on average, and the mean length of a run of
+  // lost frames. Delivered frames keep their sequence numbers and stamps,
+  // so a loss shows as a gap in both, as V4L2's sequence counter does.
+  double drop_probability = 0.0;
+  double drop_burst_frames = 1.0;
 };
 
 struct ScenarioWater {
@@ -106,6 +112,14 @@ struct ScenarioSupply {
   // robot), a share of the pump's at full speed: water flows through an open
   // valve whatever the pump does. 0: no water without the pump.
   double standing_pressure = 0.0;
+};
+
+// The ground under the water: how much of the water that falls on it stays
+// on its surface (the rest runs off or soaks in) and how fast that dries.
+// What stays darkens the ground the visible camera sees (docs/simulator.md).
+struct ScenarioGround {
+  double water_held_mm = 1.0;
+  double drying_mm_per_h = 0.5;
 };
 
 // One raising of the fire-alarm panel's relay.
@@ -202,6 +216,7 @@ struct Scenario {
   ScenarioWater water;
   ScenarioWind wind;
   ScenarioSupply supply;
+  ScenarioGround ground;
   // In time order, each cleared before the next is raised; none: the
   // controller is never called out.
   std::vector<ScenarioAlarm> alarms;
@@ -222,10 +237,10 @@ Scenario parse_scenario(std::string_view toml_text, std::string source_name);
 std::string scenario_toml(const Scenario& scenario);
 
 // The plain tables of a scenario file ([robot], [camera], [water], [wind],
-// [supply] and each [[fire]]) with their keys, ranges and defaults, from the descriptors the
-// reader reads them by (docs/simulator.md lists them). The root's keys and
-// [alarm], [[distractor]] and [[fault]] are read by hand: which keys apply
-// depends on the kind, and their times on the ones before.
+// [supply], [ground] and each [[fire]]) with their keys, ranges and defaults, from the descriptors
+// the reader reads them by (docs/simulator.md lists them). The root's keys and [alarm],
+// [[distractor]] and [[fault]] are read by hand: which keys apply depends on the kind, and their
+// times on the ones before.
 std::vector<config::SectionInfo> scenario_sections();
 
 // The root's keys read by descriptors (today `light`), beside duration_s

@@ -29,6 +29,24 @@ struct RenderedFire {
   std::uint32_t index = 0;      // stable per fire: drives its own flicker
 };
 
+// The water on the ground, in ground cells: how wet each is, 0 dry to 1
+// soaked (it darkens the ground there, docs/simulator.md).
+struct RenderedWetGround {
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  // the centre of cell (row 0, column 0)
+  double cell_m = 0.25;
+  cv::Mat wetness;  // CV_32F, rows along y, columns along x; empty: dry everywhere
+};
+
+// One puff of the plume of steam and smoke that rises where water falls on
+// flames: a soft ball of radius_m whose optical depth through its centre
+// (for visible light) is optical_depth.
+struct RenderedSteamPuff {
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.5;
+  double optical_depth = 0.0;
+  double smoke_share = 0.0;  // of its extinction: grey smoke, the rest white condensed steam
+};
+
 struct RenderedJet {
   bool present = false;  // water in the air this frame
   // The jet's centreline in the world frame (x, y on the ground, z up), m,
@@ -47,6 +65,11 @@ struct RenderedJet {
   double footprint_along_m = 0.0;
   double footprint_across_m = 0.0;
   Eigen::Vector2d wind_mps = Eigen::Vector2d::Zero();
+  // What the water leaves, drawn whether or not water is in the air: the
+  // ground it has wetted, and the steam and smoke rising off the flames it
+  // falls on.
+  RenderedWetGround wet_ground;
+  std::vector<RenderedSteamPuff> steam;
 };
 
 // The true camera this frame: its lens and where it is.

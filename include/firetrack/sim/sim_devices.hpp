@@ -121,6 +121,7 @@ class SimFilter final : public hal::FilterSwitch {
   // Progress of the current move, 0..1 (1 when at rest).
   double progress() const;
   hal::FilterPosition moving_to() const { return target_; }
+  double travel_s() const { return travel_s_; }
 
  private:
   double travel_s_;

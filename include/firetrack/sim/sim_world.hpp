@@ -23,6 +23,8 @@
 namespace firetrack::sim {
 namespace physics {
 class Fire;
+class SteamPlume;
+class WetGround;
 struct WaterPhysics;
 }  // namespace physics
 
@@ -62,6 +64,12 @@ struct FireTruth {
   // or more now, and put out.
   double wetted_fraction = 0.0;
   double out_fraction = 0.0;
+  // The water falling on its burning parts now, litres per minute, on how
+  // much of their area, and where (the centre of that water): what boils
+  // off as steam.
+  double water_on_flames_lpm = 0.0;
+  double wetted_burning_area_m2 = 0.0;
+  Eigen::Vector2d water_on_flames_m = Eigen::Vector2d::Zero();
 };
 
 struct WaterTruth {
@@ -100,6 +108,9 @@ struct FaultEvent {
   FaultKind kind;
   double at_s = 0.0;  // when it took effect (a jammed filter: at the first move it stopped)
   std::optional<double> end_s;
+  // A filter jammed while it travelled (it stays between positions): how
+  // long the move had been under way when it struck.
+  std::optional<double> filter_mid_travel_s;
 };
 
 // [water] keys that make the world's jet fly as the controller's model
@@ -169,6 +180,10 @@ class SimWorld {
     return {azimuth_.true_velocity_dps(), elevation_.true_velocity_dps()};
   }
   const Scenario& scenario() const { return scenario_; }
+  // The water on the ground's surface at a point now, mm, and the steam
+  // and smoke in the air (docs/simulator.md).
+  double ground_water_mm(const Eigen::Vector2d& point_m) const;
+  const std::vector<RenderedSteamPuff>& steam() const;
   // The last frame rendered, for recording.
   const cv::Mat& last_frame() const { return frame_; }
 
@@ -234,6 +249,8 @@ class SimWorld {
   std::vector<WaterParcel> parcels_;
   std::optional<WaterParcel> last_landed_;
   std::vector<physics::Fire> fire_physics_;
+  std::unique_ptr<physics::WetGround> wet_ground_;
+  std::unique_ptr<physics::SteamPlume> steam_;
   std::vector<FireTruth> fires_;  // their truth, as of the last water step
   WaterTruth water_;
   RenderedJet rendered_jet_;

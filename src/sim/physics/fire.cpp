@@ -52,6 +52,9 @@ void Fire::update_truth() {
   truth_.wetted_fraction = truth_.burning ? cells_.wetted_fraction() : 0.0;
   truth_.out_fraction = started_ ? cells_.out_fraction() : 0.0;
   truth_.intensity = truth_.burning ? 1.0 - kMaxKnockdown * cells_.knockdown() : 0.0;
+  truth_.water_on_flames_lpm = truth_.burning ? cells_.water_on_flames_lpm() : 0.0;
+  truth_.wetted_burning_area_m2 = truth_.burning ? cells_.wetted_burning_area_m2() : 0.0;
+  truth_.water_on_flames_m = cells_.water_on_flames_m();
 }
 
 std::optional<RenderedFire> Fire::rendered(std::uint32_t index) const {

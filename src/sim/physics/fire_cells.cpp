@@ -81,8 +81,17 @@ void FireCells::step(double dt_s, const WaterFootprint& water) {
   if (burning())
     front_radius_m_ = std::min(front_radius_m_ + p.growth_mps * dt_s,
                                0.5 * std::max(p.max_diameter_m, p.diameter_m));
+  const double cell_area_m2 = cell_m_ * cell_m_;
+  water_on_flames_lpm_ = 0.0;
+  wetted_burning_area_m2_ = 0.0;
+  Eigen::Vector2d water_centre_sum = Eigen::Vector2d::Zero();
   for (Cell& cell : cells_) {
     const double rate = application_rate_lpm_per_m2(water, cell.centre_m);
+    if (cell.state == State::burning && rate > 0.0) {
+      water_on_flames_lpm_ += rate * cell_area_m2;
+      wetted_burning_area_m2_ += cell_area_m2;
+      water_centre_sum += rate * cell_area_m2 * cell.centre_m;
+    }
     cell.wetted = rate > 0.0 && rate >= p.required_rate_lpm_per_m2;
     if (cell.wetted) {
       cell.water = std::min(most, cell.water + (p.dose_is_seconds ? dt_s : rate * dt_s / 60.0));
@@ -106,6 +115,9 @@ void FireCells::step(double dt_s, const WaterFootprint& water) {
         break;
     }
   }
+  water_on_flames_m_ = water_on_flames_lpm_ > 0.0
+                           ? Eigen::Vector2d(water_centre_sum / water_on_flames_lpm_)
+                           : parameters_.centre_m;
   count();
 }
 

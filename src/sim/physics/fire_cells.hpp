@@ -53,6 +53,12 @@ class FireCells {
   Eigen::Vector2d burning_centroid_m() const;
   // The water the burning parts hold over the dose, on average (0 to 1).
   double knockdown() const;
+  // The last step's water on the parts burning as it began: litres per
+  // minute, the area it fell on, and its centre (the fire's centre when
+  // none fell on flames).
+  double water_on_flames_lpm() const { return water_on_flames_lpm_; }
+  double wetted_burning_area_m2() const { return wetted_burning_area_m2_; }
+  Eigen::Vector2d water_on_flames_m() const { return water_on_flames_m_; }
   // The state of the part at a ground point; nullopt outside the fuel.
   std::optional<State> state_at(const Eigen::Vector2d& point_m) const;
 
@@ -79,6 +85,9 @@ class FireCells {
   double front_radius_m_ = 0.0;
   std::size_t burning_cells_ = 0;
   std::size_t front_cells_ = 0;
+  double water_on_flames_lpm_ = 0.0;
+  double wetted_burning_area_m2_ = 0.0;
+  Eigen::Vector2d water_on_flames_m_ = Eigen::Vector2d::Zero();
 };
 
 }  // namespace firetrack::sim::physics

@@ -11,6 +11,7 @@ add_library(firetrack_sim_render STATIC
   scene_objects.cpp
   scene_renderer.cpp
   sensor_noise.cpp
+  steam_drawing.cpp
   true_camera.cpp
 )
 target_include_directories(firetrack_sim_render PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -218,6 +218,51 @@ void render_visible_ground(const CameraView& view, const GroundTextures& t, doub
   cv::multiply(b.upscaled, b.detail_bgr, out, 1.0 / 128.0);
 }
 
+void darken_wet_ground(const RenderedWetGround& wet, double wet_brightness, GroundBuffers& b,
+                       cv::Mat& out) {
+  if (wet.wetness.empty() || !(wet.cell_m > 0.0) || b.low_map_x.empty()) return;
+  // The coarse grid's macro texel coordinates back to ground metres, and
+  // on to the wet map's cells (the sky reads outside it: dry).
+  const cv::Size size = b.low_map_x.size();
+  b.low_wet_x.create(size, CV_32F);
+  b.low_wet_y.create(size, CV_32F);
+  const double texel_m = GroundTextures::kMacroTexelM;
+  const double origin = 0.5 * GroundTextures::kMacroPx - 0.5;
+  const double per_cell = 1.0 / wet.cell_m;
+  std::size_t index = 0;
+  for (int y = 0; y < size.height; ++y) {
+    const auto* mx = b.low_map_x.ptr<float>(y);
+    const auto* my = b.low_map_y.ptr<float>(y);
+    auto* wx = b.low_wet_x.ptr<float>(y);
+    auto* wy = b.low_wet_y.ptr<float>(y);
+    for (int x = 0; x < size.width; ++x, ++index) {
+      if (b.low_rays[index].haze < 0.0F) {
+        wx[x] = -2.0F;
+        wy[x] = -2.0F;
+        continue;
+      }
+      wx[x] = static_cast<float>(((mx[x] - origin) * texel_m - wet.origin_m.x()) * per_cell);
+      wy[x] = static_cast<float>(((my[x] - origin) * texel_m - wet.origin_m.y()) * per_cell);
+    }
+  }
+  cv::remap(wet.wetness, b.low_wet, b.low_wet_x, b.low_wet_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+            cv::Scalar(0.0));
+  if (cv::countNonZero(b.low_wet > 0.0F) == 0) return;
+  cv::resize(b.low_wet, b.wet, out.size(), 0.0, 0.0, cv::INTER_LINEAR);
+  const auto darkening = static_cast<float>(1.0 - std::clamp(wet_brightness, 0.0, 1.0));
+  for (int y = 0; y < out.rows; ++y) {
+    const auto* w = b.wet.ptr<float>(y);
+    auto* p = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < out.cols; ++x) {
+      if (!(w[x] > 0.0F)) continue;
+      const float keep = 1.0F - darkening * std::min(w[x], 1.0F);
+      for (int c = 0; c < 3; ++c) {
+        p[x][c] = cv::saturate_cast<std::uint8_t>(static_cast<float>(p[x][c]) * keep);
+      }
+    }
+  }
+}
+
 void render_ir_ground(const CameraView& view, const GroundTextures& t, double background_level,
                       GroundBuffers& b, cv::Mat& out) {
   cast_low(view, b);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "camera_view.hpp"
+#include "firetrack/sim/scene_renderer.hpp"
 #include "ground_texture.hpp"
 
 namespace firetrack::sim::render {
@@ -25,11 +26,24 @@ struct GroundBuffers {
     int azimuth_bin = 0;
   };
   std::vector<LowRay> low_rays;
+  cv::Mat low_wet_x, low_wet_y, low_wet, wet;  // the wet ground's map, read on the coarse grid
 };
 
 // CV_8UC3; `out` must already have the camera's size.
 void render_visible_ground(const CameraView& view, const GroundTextures& textures,
                            double ground_level, GroundBuffers& buffers, cv::Mat& out);
+// Wet ground reflects less: Lekner and Dorf ("Why some things are darker
+// when wet", Applied Optics 27(7), 1278-1280, 1988) explain it by the water
+// film's internal reflection; 0.65 of the dry brightness is taken here,
+// within the darkening they discuss for soils and fabrics.
+constexpr double kWetGroundBrightness = 0.65;
+
+// The ground darkened where it is wet: each pixel's brightness times 1 -
+// (1 - wet_brightness) * wetness, the wetness read from the map where the
+// pixel's ray meets the ground. Right after render_visible_ground, whose
+// coarse grid it reads from `buffers`.
+void darken_wet_ground(const RenderedWetGround& wet, double wet_brightness, GroundBuffers& buffers,
+                       cv::Mat& out);
 // CV_8UC1.
 void render_ir_ground(const CameraView& view, const GroundTextures& textures,
                       double background_level, GroundBuffers& buffers, cv::Mat& out);

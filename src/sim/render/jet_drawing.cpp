@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "firetrack/synthetic/drawing.hpp"
+#include "ground_rendering.hpp"
 #include "scene_objects.hpp"
 
 namespace firetrack::sim::render {
@@ -176,10 +177,9 @@ void draw_broken(const std::vector<JetSample>& samples, const Run& run, double b
 // comes down, and mist that the wind carries downwind.
 //
 // The constants are the water's:
-// - wet ground reflects less: Lekner and Dorf ("Why some things are darker
-//   when wet", Applied Optics 27(7), 1278-1280, 1988) explain it by the
-//   water film's internal reflection; 0.65 of the dry brightness is taken
-//   here, within the darkening they discuss for soils and fabrics;
+// - wet ground reflects less (kWetGroundBrightness, ground_rendering.hpp);
+//   where the world keeps a wet map (RenderedJet::wet_ground) the ground is
+//   darkened from it instead, and stays so after the water has gone;
 // - the mist is the spray's fine drops, about 0.2 mm, whose terminal speed
 //   is about 0.7 m/s (Gunn and Kinzer, J. Meteorology 6, 243-248, 1949);
 //   thrown up about 0.5 m they drift downwind by wind * 0.5 / 0.7 before
@@ -188,7 +188,6 @@ void draw_broken(const std::vector<JetSample>& samples, const Run& run, double b
 //   its horizontal motion, at a fraction of its impact speed (A. L. Yarin,
 //   "Drop impact dynamics", Annu. Rev. Fluid Mech. 38, 159-192, 2006): at
 //   15 to 20 m/s of impact, a few m/s, which carries them about a metre.
-constexpr double kWetBrightness = 0.65;
 constexpr double kMistRiseM = 0.5;
 constexpr double kMistFallMps = 0.7;
 // The footprint is never smaller than the drops' own bounce about it.
@@ -258,14 +257,17 @@ void draw_splash(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
   const ImageEllipse footprint = image_ellipse(*jacobian, along, along_m, across_m);
   const double minor_px = footprint.half_axes.height;
 
-  // Wet ground: dark over about two deviations, patchy.
-  syn::Canvas wet(roi);
-  wet.ellipse(c, footprint.half_axes * 2.2, footprint.angle_deg);
-  cv::Mat wetness = wet.field(0.6 * minor_px + 0.5);
-  const cv::Mat patches = syn::smooth_noise(roi.size(), std::max(2.0, minor_px / 2.0), rng);
-  wetness = wetness.mul(0.8 + 0.2 * patches);
-  syn::blend_colour(frame, roi, wetness, {0.0F, 0.0F, 0.0F},
-                    static_cast<float>(1.0 - kWetBrightness));
+  // Wet ground: dark over about two deviations, patchy (unless the world's
+  // wet map has darkened it already).
+  if (jet.wet_ground.wetness.empty()) {
+    syn::Canvas wet(roi);
+    wet.ellipse(c, footprint.half_axes * 2.2, footprint.angle_deg);
+    cv::Mat wetness = wet.field(0.6 * minor_px + 0.5);
+    const cv::Mat patches = syn::smooth_noise(roi.size(), std::max(2.0, minor_px / 2.0), rng);
+    wetness = wetness.mul(0.8 + 0.2 * patches);
+    syn::blend_colour(frame, roi, wetness, {0.0F, 0.0F, 0.0F},
+                      static_cast<float>(1.0 - kWetGroundBrightness));
+  }
 
   // Mist: from the footprint downwind, widening and thinning as it goes.
   syn::Canvas mist(roi);
@@ -314,9 +316,9 @@ void draw_splash(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
                     1.0F);
 }
 
-// The simulator's default splash until the footprint's passes the hil
-// label (docs/simulator.md): the ground circle of splash_radius_m round the
-// landing point, drawn through the local projection of the ground there.
+// The splash without RenderSettings::footprint_splash: the ground circle of
+// splash_radius_m round the landing point, drawn through the local
+// projection of the ground there.
 void draw_circle_splash(cv::Mat& frame, const CameraView& view, const RenderedJet& jet,
                         cv::RNG& rng) {
   const double radius_m = std::max(jet.splash_radius_m, 0.05);

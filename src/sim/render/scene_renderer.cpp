@@ -17,6 +17,7 @@
 #include "scene_light.hpp"
 #include "scene_objects.hpp"
 #include "sensor_noise.hpp"
+#include "steam_drawing.hpp"
 
 namespace firetrack::sim {
 namespace {
@@ -69,12 +70,14 @@ struct SceneRenderer::Impl {
     const render::CameraView camera = view_of(view, settings.size);
     out.create(settings.size, CV_8UC3);
     render::render_visible_ground(camera, textures, settings.visible_ground_level, ground, out);
+    render::darken_wet_ground(jet.wet_ground, render::kWetGroundBrightness, ground, out);
     render::draw_visible_distractors(out, camera, distractors, settings.seed);
     if (lighting.changes_frames()) {
       // What the light falls on is lit and exposed; the flames give their
       // own light, so they are drawn after.
       render::draw_water_jet(out, camera, jet, settings.sun, settings.footprint_splash, frame_index,
                              settings.seed, jet_workspace);
+      render::draw_steam(out, camera, jet.steam, settings.sun);
       lighting.light_and_expose(out, camera, fires, view.illuminator_on);
       render::draw_visible_fires(out, camera, fires, frame_index, settings.seed);
       image_velocity_px_per_s = render::image_velocity_px_per_s(camera, view);
@@ -83,6 +86,7 @@ struct SceneRenderer::Impl {
     render::draw_visible_fires(out, camera, fires, frame_index, settings.seed);
     render::draw_water_jet(out, camera, jet, settings.sun, settings.footprint_splash, frame_index,
                            settings.seed, jet_workspace);
+    render::draw_steam(out, camera, jet.steam, settings.sun);
     image_velocity_px_per_s = render::image_velocity_px_per_s(camera, view);
   }
 

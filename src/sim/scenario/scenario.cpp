@@ -165,6 +165,11 @@ const config::Keys<ScenarioCamera>& camera_keys() {
       config::number("timestamp_jitter_ms", &Camera::timestamp_jitter_ms,
                      NumberRange::between(0.0, 40.0), "ms",
                      "and its jitter, drawn evenly within plus or minus this"),
+      config::number("drop_probability", &Camera::drop_probability, NumberRange::between(0.0, 0.9),
+                     "", "the share of frames exposed but never delivered, on average"),
+      config::number("drop_burst_frames", &Camera::drop_burst_frames,
+                     NumberRange::between(1.0, 100.0), "frames",
+                     "the mean length of a run of frames lost together"),
   };
   return keys;
 }
@@ -274,6 +279,17 @@ const config::Keys<ScenarioSupply>& supply_keys() {
   return keys;
 }
 
+const config::Keys<ScenarioGround>& ground_keys() {
+  using Ground = ScenarioGround;
+  static const config::Keys<Ground> keys{
+      config::number("water_held_mm", &Ground::water_held_mm, NumberRange::between(0.01, 50.0),
+                     "mm", "the water the surface keeps where the jet fell; the rest runs off"),
+      config::number("drying_mm_per_h", &Ground::drying_mm_per_h, NumberRange::between(0.0, 100.0),
+                     "mm/h", "how fast that water dries; 0: never"),
+  };
+  return keys;
+}
+
 const config::Keys<ScenarioFire>& fire_keys() {
   using Fire = ScenarioFire;
   static const config::Keys<Fire> keys{
@@ -351,6 +367,11 @@ void read_wind(TableReader& table, ScenarioWind& wind, bool water_has_wind) {
 
 void read_supply(TableReader& table, ScenarioSupply& supply) {
   config::read_keys(table, supply_keys(), supply);
+  table.reject_unknown_keys();
+}
+
+void read_ground(TableReader& table, ScenarioGround& ground) {
+  config::read_keys(table, ground_keys(), ground);
   table.reject_unknown_keys();
 }
 
@@ -469,6 +490,7 @@ Scenario read_root(TableReader& root) {
     read_wind(*wind, scenario.wind, scenario.water.wind_mps.has_value());
   }
   if (auto supply = root.optional_table("supply")) read_supply(*supply, scenario.supply);
+  if (auto ground = root.optional_table("ground")) read_ground(*ground, scenario.ground);
   for (TableReader& alarm : root.table_or_array("alarm")) read_alarm(alarm, reading);
   for (TableReader& fire : root.table_array("fire")) {
     scenario.fires.push_back(read_fire(fire, reading));
@@ -503,6 +525,7 @@ std::vector<config::SectionInfo> scenario_sections() {
           {"water", doc, config::describe_keys(water_keys(), ScenarioWater{})},
           {"wind", doc, config::describe_keys(wind_keys(), ScenarioWind{})},
           {"supply", doc, config::describe_keys(supply_keys(), ScenarioSupply{})},
+          {"ground", doc, config::describe_keys(ground_keys(), ScenarioGround{})},
           {"fire", doc, config::describe_keys(fire_keys(), ScenarioFire{})}};
 }
 
@@ -538,6 +561,8 @@ std::string scenario_toml(const Scenario& scenario) {
   write_keys(text, wind_keys(), scenario.wind);
   text << "\n[supply]\n";
   write_keys(text, supply_keys(), scenario.supply);
+  text << "\n[ground]\n";
+  write_keys(text, ground_keys(), scenario.ground);
   for (const ScenarioAlarm& alarm : scenario.alarms) {
     text << "\n[[alarm]]\nat_s = " << config::toml_text(alarm.at_s) << "\n";
     if (alarm.clear_s) text << "clear_s = " << config::toml_text(*alarm.clear_s) << "\n";

@@ -263,6 +263,34 @@ TEST(ScenarioLoading, TheCamerasClockKeysParseIntoTheValuesWritten) {
               HasSubstr("s.toml:2: camera.timestamp_jitter_ms: must be at least 0 and at most 40"));
 }
 
+TEST(ScenarioLoading, TheLostFramesAndTheWetGroundKeysParseAndAreChecked) {
+  const Scenario s = parse_scenario(
+      "[camera]\ndrop_probability = 0.1\ndrop_burst_frames = 3\n"
+      "[ground]\nwater_held_mm = 2.5\ndrying_mm_per_h = 0\n",
+      "s.toml");
+  EXPECT_DOUBLE_EQ(s.camera.drop_probability, 0.1);
+  EXPECT_DOUBLE_EQ(s.camera.drop_burst_frames, 3.0);
+  EXPECT_DOUBLE_EQ(s.ground.water_held_mm, 2.5);
+  EXPECT_DOUBLE_EQ(s.ground.drying_mm_per_h, 0.0);
+  // Off by default: no frame lost; a surface that keeps 1 mm, drying at 0.5 mm/h.
+  const Scenario defaults = parse_scenario("", "s.toml");
+  EXPECT_DOUBLE_EQ(defaults.camera.drop_probability, 0.0);
+  EXPECT_DOUBLE_EQ(defaults.ground.water_held_mm, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.ground.drying_mm_per_h, 0.5);
+  const std::string errors = message_of(
+      "[camera]\ndrop_probability = 1.5\ndrop_burst_frames = 0.5\n"
+      "[ground]\nwater_held_mm = 0\ndrying_mm_per_h = -1\nwetness = 1\n");
+  EXPECT_THAT(errors,
+              HasSubstr("s.toml:2: camera.drop_probability: must be at least 0 and at most 0.9"));
+  EXPECT_THAT(errors,
+              HasSubstr("s.toml:3: camera.drop_burst_frames: must be at least 1 and at most 100"));
+  EXPECT_THAT(errors,
+              HasSubstr("s.toml:5: ground.water_held_mm: must be at least 0.01 and at most 50"));
+  EXPECT_THAT(errors,
+              HasSubstr("s.toml:6: ground.drying_mm_per_h: must be at least 0 and at most 100"));
+  EXPECT_THAT(errors, HasSubstr("s.toml:7: ground.wetness: unknown key"));
+}
+
 TEST(ScenarioLoading, AFireTakesTheDoseOrTheDeprecatedSecondsNotBoth) {
   EXPECT_THAT(message_of("[[fire]]\nx_m = 1\ny_m = 2\ndose_l_per_m2 = 25.0\n"
                          "extinguish_dose_s = 6.0\n"),
