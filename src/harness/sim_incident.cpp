@@ -351,6 +351,7 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       }
     }
     fault.water_flowing = i < flowing_at.size() && flowing_at[i];
+    fault.mid_travel_s = world.faults()[i].filter_mid_travel_s;
     report.faults.push_back(std::move(fault));
   }
 
@@ -437,7 +438,8 @@ nlohmann::json to_json(const IncidentReport& report) {
                              {"safe_s", optional_number(fault.safe_s)},
                              {"safe_to_end_s", optional_number(fault.safe_to_end_s)},
                              {"still_to_end_s", optional_number(fault.still_to_end_s)},
-                             {"water_flowing", fault.water_flowing}});
+                             {"water_flowing", fault.water_flowing},
+                             {"mid_travel_s", optional_number(fault.mid_travel_s)}});
   }
   out["transitions"] = nlohmann::json::array();
   for (const TransitionReport& transition : report.transitions) {

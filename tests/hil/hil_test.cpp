@@ -213,7 +213,19 @@ TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
   // It struck while spraying: the world's water left the nozzle.
   EXPECT_TRUE(fault.water_flowing) << result.log;
   ASSERT_TRUE(fault.safe_s) << result.log;
-  EXPECT_LE(*fault.safe_s, 0.2) << result.log;
+  // A filter that jams mid-travel stays between positions, which no sensor
+  // shows: it is a fault once the travel is overdue, filter_travel_s after
+  // the move was asked, plus a cycle (docs/fault-matrix.md). The world says
+  // whether it struck so, and how long the move had been under way.
+  double safe_within_s = 0.2;
+  if (fault.mid_travel_s) {
+    const FiretrackConfig config = load_config(kSource / "config" / "sim.toml");
+    safe_within_s = config.control.faults.filter_travel_s - *fault.mid_travel_s +
+                    1.0 / config.control.frame_rate_hz + 0.01;
+    std::printf("fault %s: struck %.3f s into the filter's move\n", fault.kind.c_str(),
+                *fault.mid_travel_s);
+  }
+  EXPECT_LE(*fault.safe_s, safe_within_s) << result.log;
   // And the world stayed safe from then to the end of the run.
   ASSERT_TRUE(fault.safe_to_end_s) << "not safe at the end of the run\n" << result.log;
   EXPECT_EQ(*fault.safe_to_end_s, *fault.safe_s) << "the world left the safe state\n" << result.log;
@@ -221,7 +233,7 @@ TEST_P(Fault, TheSafeStateWithin200MsOfTheInjection) {
   ASSERT_TRUE(fault.still_to_end_s) << "the joints still move at the end\n" << result.log;
   std::printf("fault %s: safe after %.3f s, safe and still after %.3f s\n", fault.kind.c_str(),
               *fault.safe_s, *fault.still_to_end_s);
-  EXPECT_LE(*fault.still_to_end_s, kStillWithinS) << result.log;
+  EXPECT_LE(*fault.still_to_end_s, kStillWithinS + (safe_within_s - 0.2)) << result.log;
   std::string fault_reason;
   for (const TransitionReport& transition : result.report.transitions) {
     if (transition.to == "fault") fault_reason = transition.reason;

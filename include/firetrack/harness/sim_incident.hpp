@@ -50,6 +50,9 @@ struct FaultReport {
   std::optional<double> still_to_end_s;
   // The world's water left the nozzle in the cycle before it took effect.
   bool water_flowing = false;
+  // A filter jam that struck while the filter travelled: how long its move
+  // had been under way (no sensor shows it until the travel is overdue).
+  std::optional<double> mid_travel_s;
 };
 
 struct TransitionReport {

@@ -110,10 +110,9 @@ struct RenderSettings {
   Sunlight sun;
   CameraChain chain;
   // The splash from the water's footprint (wet ground, spray thrown
-  // forward, mist downwind); false: the wetted circle's disc of spray, the
-  // simulator's default until the controller passes the hil label with it
+  // forward, mist downwind); false: the wetted circle's disc of spray
   // (docs/simulator.md).
-  bool footprint_splash = false;
+  bool footprint_splash = true;
   // The visible frames' light (src/sim/render/scene_light.hpp): by day as
   // drawn; at dusk and night darker and noisier, lit by the fires and the
   // illuminator within its range.
