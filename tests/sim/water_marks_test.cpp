@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
@@ -95,6 +96,12 @@ double fog_total(const std::vector<RenderedSteamPuff>& puffs) {
   return total;
 }
 
+double highest_m(const std::vector<RenderedSteamPuff>& puffs) {
+  double top = 0.0;
+  for (const RenderedSteamPuff& puff : puffs) top = std::max(top, puff.centre_m.z());
+  return top;
+}
+
 TEST(SteamPlume, RisesAndDriftsDownwindOnlyWhileWaterFallsOnTheFlames) {
   physics::SteamPlume plume;
   const Eigen::Vector2d wind(3.0, -1.0);
@@ -103,7 +110,9 @@ TEST(SteamPlume, RisesAndDriftsDownwindOnlyWhileWaterFallsOnTheFlames) {
   out.burning = false;
   for (int step = 0; step < 100; ++step) plume.step(0.02, {burning_fire(0.0), out}, wind);
   EXPECT_TRUE(plume.puffs().empty());
-  for (int step = 0; step < 250; ++step) plume.step(0.02, {burning_fire(1850.0)}, wind);
+  // A fire wetted over 1 m^2: in a 3 m/s wind a pan's plume would be
+  // diluted within a metre.
+  for (int step = 0; step < 250; ++step) plume.step(0.02, {burning_fire(1850.0, 1.0)}, wind);
   ASSERT_GT(plume.puffs().size(), 5u);
   for (const RenderedSteamPuff& puff : plume.puffs()) {
     const Eigen::Vector3d offset = puff.centre_m - Eigen::Vector3d(25.0, 25.0, 0.3);
@@ -138,8 +147,10 @@ TEST(SteamPlume, TheAmountFollowsTheWaterOnTheFlamesUpToWhatTheirHeatCanBoil) {
     small.step(0.02, {burning_fire(0.3)}, {0.0, 0.0});
     large.step(0.02, {burning_fire(0.6)}, {0.0, 0.0});
   }
-  EXPECT_NEAR(fog_total(large.puffs()), 2.0 * fog_total(small.puffs()),
-              1e-6 * fog_total(large.puffs()));
+  // Twice the steam fills twice the air before the air takes it all up:
+  // more fog, shown higher up.
+  EXPECT_GT(fog_total(large.puffs()), 2.0 * fog_total(small.puffs()));
+  EXPECT_GT(highest_m(large.puffs()), highest_m(small.puffs()) + 0.3);
 }
 
 // The renderer's view of (25, 25) from the fixture robot.
@@ -152,6 +163,7 @@ struct View {
     RenderSettings s;
     s.size = size;
     s.noise_sigma = 0.0;
+    s.steam_plume = true;
     return s;
   }
 };
@@ -194,7 +206,7 @@ TEST(WaterMarksRendering, WetGroundIsDrawnDarkerByTheWetSurfacesShare) {
   EXPECT_NEAR(mean_grey(dried, centre), mean_grey(dry, centre), 0.5);
 }
 
-TEST(WaterMarksRendering, SteamShowsWhiteOverTheFireInVisibleFramesOnly) {
+TEST(WaterMarksRendering, SteamShowsWhiteOverTheFire) {
   View v;
   SceneRenderer renderer(v.settings(), {});
   physics::SteamPlume plume;
@@ -318,15 +330,26 @@ TEST(WaterMarksWorld, SteamRisesOnlyWhileTheWaterFallsOnABurningFireAndDriftsDow
       EXPECT_GT(from_fire.normalized().dot(wind.normalized()), 0.95);
     }
   }
-  // In the visible frame, the plume over the fire.
-  const cv::Mat steamy = next_frame(world);
   water(world, false);
   world.advance_to(world.now_s() + 25.0);
   EXPECT_TRUE(world.steam().empty()) << "the water stopped: the plume has blown away";
-  const cv::Mat clear = next_frame(world);
-  const cv::Rect above = around(world.true_camera(), world.true_joints(),
-                                {landing_m.x(), landing_m.y() + 1.0, 1.0}, 3);
-  EXPECT_GT(mean_grey(steamy, above), mean_grey(clear, above) + 20.0);
+}
+
+TEST(WaterMarksRendering, TheSimulatorsDefaultDrawsNoSteamYet) {
+  View v;
+  RenderSettings settings = v.settings();
+  settings.steam_plume = RenderSettings{}.steam_plume;
+  ASSERT_FALSE(settings.steam_plume);
+  SceneRenderer renderer(settings, {});
+  physics::SteamPlume plume;
+  for (int step = 0; step < 100; ++step) plume.step(0.02, {burning_fire(1850.0)}, {0.0, 0.0});
+  RenderedJet jet;
+  jet.steam = plume.puffs();
+  cv::Mat with;
+  cv::Mat without;
+  renderer.render_visible(v.view, {}, jet, 1, with);
+  renderer.render_visible(v.view, {}, RenderedJet{}, 1, without);
+  EXPECT_EQ(cv::norm(with, without, cv::NORM_INF), 0.0);
 }
 
 }  // namespace

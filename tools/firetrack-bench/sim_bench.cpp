@@ -1,6 +1,7 @@
 // The simulator's renderer, one core: a visible and an IR frame of a fire
 // at 35 m with the jet landing short of it and daylight distractors in
-// view, with a plain copy of the same frame as the baseline.
+// view, with a plain copy of the same frame as the baseline; and the
+// visible frame once the water has left its marks (wet ground, steam).
 
 #include <benchmark/benchmark.h>
 
@@ -70,9 +71,26 @@ struct SimScene {
   sim::RenderSettings settings;
 };
 
-void render_visible(benchmark::State& state, cv::Size size) {
+// What a minute of water leaves: a soaked patch 8 m across about the
+// landing, and a plume of 40 puffs rising over the fire.
+void leave_water_marks(sim::RenderedJet& jet, const Eigen::Vector2d& fire_m) {
+  jet.wet_ground.cell_m = 0.25;
+  jet.wet_ground.origin_m = jet.landing_m - Eigen::Vector2d(4.0, 4.0);
+  jet.wet_ground.wetness = cv::Mat(33, 33, CV_32F, cv::Scalar(1.0));
+  for (int k = 0; k < 40; ++k) {
+    const double rise_m = 0.3 + 0.3 * k;
+    jet.steam.push_back({Eigen::Vector3d(fire_m.x() + 0.4 * rise_m, fire_m.y(), rise_m),
+                         0.3 + 0.12 * rise_m * 1.1, 3.0 * std::exp(-0.25 * k), 0.25});
+  }
+}
+
+void render_visible(benchmark::State& state, cv::Size size, bool water_marks = false) {
   cv::setNumThreads(1);
-  const SimScene scene(size);
+  SimScene scene(size);
+  if (water_marks) {
+    leave_water_marks(scene.jet, scene.fires[0].ground_m);
+    scene.settings.steam_plume = true;
+  }
   sim::SceneRenderer renderer(scene.settings, scene.distractors);
   cv::Mat frame;
   std::uint64_t frame_index = 0;
@@ -122,6 +140,9 @@ void copy_frame(benchmark::State& state, cv::Size size, bool visible) {
 
 void BM_SimRenderVisible640x360(benchmark::State& state) { render_visible(state, {640, 360}); }
 void BM_SimRenderIr640x360(benchmark::State& state) { render_ir(state, {640, 360}); }
+void BM_SimRenderVisibleWaterMarks640x360(benchmark::State& state) {
+  render_visible(state, {640, 360}, true);
+}
 void BM_SimRenderVisible1280x720(benchmark::State& state) { render_visible(state, {1280, 720}); }
 void BM_SimRenderIr1280x720(benchmark::State& state) { render_ir(state, {1280, 720}); }
 void BM_SimRenderBaselineCopyVisible640x360(benchmark::State& state) {
@@ -141,6 +162,7 @@ void BM_SimRenderBaselineCopyIr1280x720(benchmark::State& state) {
 
 BENCHMARK(BM_SimRenderBaselineCopyVisible640x360);
 BENCHMARK(BM_SimRenderVisible640x360);
+BENCHMARK(BM_SimRenderVisibleWaterMarks640x360);
 BENCHMARK(BM_SimRenderBaselineCopyIr640x360);
 BENCHMARK(BM_SimRenderIr640x360);
 BENCHMARK(BM_SimRenderBaselineCopyVisible1280x720);

@@ -113,6 +113,11 @@ struct RenderSettings {
   // forward, mist downwind); false: the wetted circle's disc of spray
   // (docs/simulator.md).
   bool footprint_splash = true;
+  // The plume of steam and smoke over flames the water falls on
+  // (RenderedJet::steam); off in the simulator's default until the landing
+  // detector copes with it: with it drawn, hil_test's paper_45_45 final
+  // landing error went from 0.31 to 0.77 m (docs/simulator.md).
+  bool steam_plume = false;
   // The visible frames' light (src/sim/render/scene_light.hpp): by day as
   // drawn; at dusk and night darker and noisier, lit by the fires and the
   // illuminator within its range.

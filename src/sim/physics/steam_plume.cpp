@@ -20,9 +20,14 @@ constexpr double kHeatToWaterWPerM2 = 250e3;
 constexpr double kBoilJPerKg = 2.64e6;
 constexpr double kWaterKgPerL = 0.998;
 // The visible plume is the steam that condenses into fog as it meets the
-// cooler air (chosen: half of it at once) and the smoke the doused fire
-// gives off with it (chosen: a quarter of the plume's extinction).
-constexpr double kFogShare = 0.5;
+// cooler air, and the smoke the doused fire gives off with it (chosen: a
+// quarter of the plume's extinction). The fog lasts while the air the plume
+// has taken in is saturated: it is what the puff's water holds beyond what
+// that air can take up as vapour, the saturation density of air at 20 C,
+// 17.3 g/m^3, less what it holds already at a relative humidity of 60 %
+// (chosen). A puff's air is its share of the plume: a stretch as long as
+// the plume moves between two releases, as wide as the puff.
+constexpr double kAirCanTakeKgPerM3 = 17.3e-3 * (1.0 - 0.6);
 constexpr double kSmokeShare = 0.25;
 // Fog droplets of about 5 um radius extinguish light with an efficiency of
 // about 2 (geometric optics, large drops against the wavelength): a mass
@@ -37,9 +42,6 @@ constexpr double kRiseMps = 1.5;
 constexpr double kSpreadPerM = 0.12;
 constexpr double kReleaseRadiusM = 0.3;
 constexpr double kReleaseHeightM = 0.3;
-// Its fog evaporates into the unsaturated air it takes in (chosen: by e
-// every 3 s, so that a plume shows a few metres to some ten metres).
-constexpr double kFogLifetimeS = 3.0;
 // A puff this faint is no longer drawn.
 constexpr double kFaintestDepth = 0.01;
 
@@ -59,11 +61,10 @@ void SteamPlume::step(double dt_s, const std::vector<FireTruth>& fires,
                       const Eigen::Vector2d& wind_mps) {
   const Eigen::Vector3d velocity(wind_mps.x(), wind_mps.y(), kRiseMps);
   const double speed_mps = velocity.norm();
-  const double fading = std::exp(-dt_s / kFogLifetimeS);
+  const double spacing_m = speed_mps * kReleaseEveryS;
   for (Puff& puff : puffs_state_) {
     puff.centre_m += velocity * dt_s;
     puff.path_m += speed_mps * dt_s;
-    puff.fog_kg *= fading;
   }
   since_release_s_.resize(fires.size(), kReleaseEveryS);
   for (std::size_t index = 0; index < fires.size(); ++index) {
@@ -76,7 +77,7 @@ void SteamPlume::step(double dt_s, const std::vector<FireTruth>& fires,
     if (since_release_s_[index] < kReleaseEveryS) continue;
     const Eigen::Vector2d at = fires[index].water_on_flames_m;
     puffs_state_.push_back({Eigen::Vector3d(at.x(), at.y(), kReleaseHeightM), 0.0,
-                            kFogShare * rate_kg_per_s * since_release_s_[index], kSmokeShare});
+                            rate_kg_per_s * since_release_s_[index], kSmokeShare});
     since_release_s_[index] = 0.0;
   }
   puffs_.clear();
@@ -84,9 +85,12 @@ void SteamPlume::step(double dt_s, const std::vector<FireTruth>& fires,
   kept.reserve(puffs_state_.size());
   for (const Puff& puff : puffs_state_) {
     const double radius_m = radius_of(puff.path_m);
+    const double cross_section_m2 = std::numbers::pi * radius_m * radius_m;
+    const double fog_kg = puff.water_kg - kAirCanTakeKgPerM3 * cross_section_m2 * spacing_m;
+    if (!(fog_kg > 0.0)) continue;  // all of it evaporated: gone
     // The fog over the puff's cross-section, the smoke adding its share.
-    const double depth = kMassExtinctionM2PerKg * puff.fog_kg /
-                         (std::numbers::pi * radius_m * radius_m) / (1.0 - puff.smoke_share);
+    const double depth =
+        kMassExtinctionM2PerKg * fog_kg / cross_section_m2 / (1.0 - puff.smoke_share);
     if (depth < kFaintestDepth) continue;
     kept.push_back(puff);
     puffs_.push_back({puff.centre_m, radius_m, depth, puff.smoke_share});

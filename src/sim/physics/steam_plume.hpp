@@ -1,8 +1,8 @@
 #pragma once
 // The plume of steam and smoke that rises where the water falls on flames:
 // puffs released from the water on each fire's burning parts, rising,
-// carried downwind, spreading as they take in air, and fading as their
-// condensed droplets evaporate into it. How much comes off follows the
+// carried downwind, spreading as they take in air, and fading as the air
+// they take in evaporates their fog. How much comes off follows the
 // water on the flames (the world's truth, FireTruth::water_on_flames_lpm),
 // bounded by the heat the burning parts give it (docs/simulator.md gives
 // the constants and why).
@@ -33,7 +33,7 @@ class SteamPlume {
   struct Puff {
     Eigen::Vector3d centre_m;
     double path_m = 0.0;       // travelled since release
-    double fog_kg = 0.0;       // condensed water in it
+    double water_kg = 0.0;     // the steam released in it
     double smoke_share = 0.0;  // of its extinction
   };
   std::vector<Puff> puffs_state_;

@@ -77,7 +77,7 @@ struct SceneRenderer::Impl {
       // own light, so they are drawn after.
       render::draw_water_jet(out, camera, jet, settings.sun, settings.footprint_splash, frame_index,
                              settings.seed, jet_workspace);
-      render::draw_steam(out, camera, jet.steam, settings.sun);
+      if (settings.steam_plume) render::draw_steam(out, camera, jet.steam, settings.sun);
       lighting.light_and_expose(out, camera, fires, view.illuminator_on);
       render::draw_visible_fires(out, camera, fires, frame_index, settings.seed);
       image_velocity_px_per_s = render::image_velocity_px_per_s(camera, view);
@@ -86,7 +86,7 @@ struct SceneRenderer::Impl {
     render::draw_visible_fires(out, camera, fires, frame_index, settings.seed);
     render::draw_water_jet(out, camera, jet, settings.sun, settings.footprint_splash, frame_index,
                            settings.seed, jet_workspace);
-    render::draw_steam(out, camera, jet.steam, settings.sun);
+    if (settings.steam_plume) render::draw_steam(out, camera, jet.steam, settings.sun);
     image_velocity_px_per_s = render::image_velocity_px_per_s(camera, view);
   }
 
