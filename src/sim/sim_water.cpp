@@ -161,7 +161,7 @@ void SimWorld::render_frame(std::uint64_t index) {
   const hal::FilterStatus filter = filter_.status();
   if (filter.position != hal::FilterPosition::ir_in) {
     // What the water has left, as of this frame (the visible light's).
-    rendered_jet_.wet_ground = wet_ground_->rendered(now_s_);
+    if (renderer_.settings().wet_ground) rendered_jet_.wet_ground = wet_ground_->rendered(now_s_);
     rendered_jet_.steam = steam_->puffs();
   }
   if (filter.position == hal::FilterPosition::ir_in) {

@@ -270,20 +270,11 @@ Eigen::Vector2d landing_at_aim(const Scenario& scenario) {
   return world.water().landing_m;
 }
 
-cv::Mat next_frame(SimWorld& world) {
-  hal::Frame frame;
-  while (world.devices().camera.wait_for_frame(hal::from_seconds(0.06), frame) !=
-         hal::CameraResult::frame) {
-  }
-  return world.last_frame().clone();
-}
-
-TEST(WaterMarksWorld, AReferenceKeptMinutesBeforeTheWaterDiffersFromTheGroundAfterIt) {
+TEST(WaterMarksWorld, TheWaterStaysOnTheGroundMinutesAfterTheJetHasGone) {
   const Scenario scenario = calm();
   const Eigen::Vector2d landing_m = landing_at_aim(scenario);
   SimWorld world(scenario, robot(), SimWiring{});
   aim(world);
-  const cv::Mat before = next_frame(world);
   water(world, true);
   world.advance_to(world.now_s() + 8.0);
   water(world, false);
@@ -293,14 +284,12 @@ TEST(WaterMarksWorld, AReferenceKeptMinutesBeforeTheWaterDiffersFromTheGroundAft
   // Dried at 0.5 mm/h since the last water came down (a flight after the
   // valve shut).
   EXPECT_NEAR(world.ground_water_mm(landing_m), 1.0 - 0.5 * 300.0 / 3600.0, 0.001);
-  const cv::Mat after = next_frame(world);
-  const cv::Rect wet =
-      around(world.true_camera(), world.true_joints(), {landing_m.x(), landing_m.y(), 0.0}, 4);
-  EXPECT_NEAR(mean_grey(after, wet) / mean_grey(before, wet), 0.65, 0.03);
-  const Eigen::Vector2d beside_m = landing_m * (1.0 - 4.0 / landing_m.norm());  // 4 m nearer
-  const cv::Rect dry =
-      around(world.true_camera(), world.true_joints(), {beside_m.x(), beside_m.y(), 0.0}, 4);
-  EXPECT_NEAR(mean_grey(after, dry), mean_grey(before, dry), 1.0);
+  // Four metres nearer the robot it stayed dry.
+  const Eigen::Vector2d beside_m = landing_m * (1.0 - 4.0 / landing_m.norm());
+  EXPECT_DOUBLE_EQ(world.ground_water_mm(beside_m), 0.0);
+  // The simulator's frames draw it only with RenderSettings::wet_ground
+  // (off by default); WaterMarksRendering above draws the map itself.
+  EXPECT_FALSE(RenderSettings{}.wet_ground);
 }
 
 TEST(WaterMarksWorld, SteamRisesOnlyWhileTheWaterFallsOnABurningFireAndDriftsDownwind) {

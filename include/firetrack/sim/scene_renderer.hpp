@@ -110,14 +110,21 @@ struct RenderSettings {
   Sunlight sun;
   CameraChain chain;
   // The splash from the water's footprint (wet ground, spray thrown
-  // forward, mist downwind); false: the wetted circle's disc of spray
+  // forward, mist downwind); false: the wetted circle's disc of spray, the
+  // simulator's default until the hil label passes with it: with it and
+  // wet_ground on, HilReach's two tests and HilLandingReference failed
   // (docs/simulator.md).
-  bool footprint_splash = true;
+  bool footprint_splash = false;
   // The plume of steam and smoke over flames the water falls on
   // (RenderedJet::steam); off in the simulator's default until the landing
   // detector copes with it: with it drawn, hil_test's paper_45_45 final
   // landing error went from 0.31 to 0.77 m (docs/simulator.md).
   bool steam_plume = false;
+  // The simulator's ground darkened from the world's wet map (what the
+  // water has left, RenderedJet::wet_ground, which the world fills only
+  // with this on); off in the simulator's default until the hil label
+  // passes with it (docs/simulator.md).
+  bool wet_ground = false;
   // The visible frames' light (src/sim/render/scene_light.hpp): by day as
   // drawn; at dusk and night darker and noisier, lit by the fires and the
   // illuminator within its range.
