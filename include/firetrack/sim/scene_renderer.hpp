@@ -35,6 +35,24 @@ struct RenderedFire {
   double burnt_diameter_m = 0.0;  // the residue's extent
 };
 
+// The water on the ground, in ground cells: how wet each is, 0 dry to 1
+// soaked (it darkens the ground there, docs/simulator.md).
+struct RenderedWetGround {
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();  // the centre of cell (row 0, column 0)
+  double cell_m = 0.25;
+  cv::Mat wetness;  // CV_32F, rows along y, columns along x; empty: dry everywhere
+};
+
+// One puff of the plume of steam and smoke that rises where water falls on
+// flames: a soft ball of radius_m whose optical depth through its centre
+// (for visible light) is optical_depth.
+struct RenderedSteamPuff {
+  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.5;
+  double optical_depth = 0.0;
+  double smoke_share = 0.0;  // of its extinction: grey smoke, the rest white condensed steam
+};
+
 struct RenderedJet {
   bool present = false;  // water in the air this frame
   // The jet's centreline in the world frame (x, y on the ground, z up), m,
@@ -53,6 +71,11 @@ struct RenderedJet {
   double footprint_along_m = 0.0;
   double footprint_across_m = 0.0;
   Eigen::Vector2d wind_mps = Eigen::Vector2d::Zero();
+  // What the water leaves, drawn whether or not water is in the air: the
+  // ground it has wetted, and the steam and smoke rising off the flames it
+  // falls on.
+  RenderedWetGround wet_ground;
+  std::vector<RenderedSteamPuff> steam;
 };
 
 // The true camera this frame: its lens and where it is.
@@ -94,9 +117,20 @@ struct RenderSettings {
   CameraChain chain;
   // The splash from the water's footprint (wet ground, spray thrown
   // forward, mist downwind); false: the wetted circle's disc of spray, the
-  // simulator's default until the controller passes the hil label with it
+  // simulator's default until the hil label passes with it: with it and
+  // wet_ground on, HilReach's two tests and HilLandingReference failed
   // (docs/simulator.md).
   bool footprint_splash = false;
+  // The plume of steam and smoke over flames the water falls on
+  // (RenderedJet::steam); off in the simulator's default until the landing
+  // detector copes with it: with it drawn, hil_test's paper_45_45 final
+  // landing error went from 0.31 to 0.77 m (docs/simulator.md).
+  bool steam_plume = false;
+  // The simulator's ground darkened from the world's wet map (what the
+  // water has left, RenderedJet::wet_ground, which the world fills only
+  // with this on); off in the simulator's default until the hil label
+  // passes with it (docs/simulator.md).
+  bool wet_ground = false;
   // The visible frames' light (src/sim/render/scene_light.hpp): by day as
   // drawn; at dusk and night darker and noisier, lit by the fires and the
   // illuminator within its range.
