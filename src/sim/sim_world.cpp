@@ -33,6 +33,7 @@ RenderSettings render_settings(const Scenario& scenario) {
   settings.noise_sigma = scenario.camera.noise_sigma;
   settings.seed = scenario.seed;
   settings.light = scenario.light;
+  settings.frame_rate_hz = scenario.camera.fps;
   return settings;
 }
 
@@ -359,6 +360,7 @@ void SimWorld::step_fires(double t_s, double dt_s) {
     fire.step(t_s, dt_s, footprint);
     fires_[index] = fire.truth();
     if (auto rendered = fire.rendered(static_cast<std::uint32_t>(index))) {
+      rendered->wind_mps = water_.wind_mps;
       rendered_fires_.push_back(*rendered);
     }
   }

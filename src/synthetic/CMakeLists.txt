@@ -4,8 +4,10 @@
 # rasterising, flames, sensor effects), which the simulator's renderer
 # (src/sim/render) uses too.
 add_library(firetrack_synthetic STATIC
+  flame_physics.cpp
   flame_shape.cpp
   imaging.cpp
+  ir_bodies.cpp
   ir_rendering.cpp
   jet.cpp
   random.cpp
@@ -15,4 +17,4 @@ add_library(firetrack_synthetic STATIC
   visible_rendering.cpp
 )
 target_include_directories(firetrack_synthetic PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(firetrack_synthetic PUBLIC opencv_core opencv_imgproc PRIVATE firetrack_warnings)
+target_link_libraries(firetrack_synthetic PUBLIC opencv_core opencv_imgproc Eigen3::Eigen PRIVATE firetrack_warnings)

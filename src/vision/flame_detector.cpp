@@ -15,6 +15,69 @@ constexpr double kReferencePixels = 1280.0 * 720.0;
 
 double clamp01(double value) { return std::clamp(value, 0.0, 1.0); }
 
+// Each reduced pixel the brightest of its block at full resolution: a far
+// fire a few pixels across keeps its peak (an average would dim it below
+// the threshold), while the background's statistics come from the
+// averaged copy.
+void reduce_by_maximum(const cv::Mat& grey, cv::Size reduced_to, cv::Mat& out) {
+  out.create(reduced_to, CV_8U);
+  const int block_x = grey.cols / reduced_to.width;
+  const int block_y = grey.rows / reduced_to.height;
+  for (int y = 0; y < reduced_to.height; ++y) {
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    std::fill(o, o + reduced_to.width, std::uint8_t{0});
+    for (int dy = 0; dy < block_y; ++dy) {
+      const std::uint8_t* in = grey.ptr<std::uint8_t>(y * block_y + dy);
+      for (int x = 0; x < reduced_to.width; ++x) {
+        const std::uint8_t* block = in + x * block_x;
+        for (int dx = 0; dx < block_x; ++dx) o[x] = std::max(o[x], block[dx]);
+      }
+    }
+  }
+}
+
+// A smaller blob just above a flame, within its width and less than its
+// height over its top, is a puff the flame has shed (the intermittent zone above a
+// fire's continuous flame) or a tongue the threshold cut off: part of that
+// flame, not another fire. Merged into the lower one, whose base stays.
+void merge_puffs_into_flames(std::vector<FlameCandidate>& candidates) {
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t lower = 0; lower < candidates.size() && !merged; ++lower) {
+      for (std::size_t upper = 0; upper < candidates.size() && !merged; ++upper) {
+        if (upper == lower) continue;
+        FlameCandidate& flame = candidates[lower];
+        const FlameCandidate& puff = candidates[upper];
+        if (puff.bottom_px.y >= flame.bottom_px.y) continue;
+        const cv::Rect& f = flame.bbox_px;
+        const cv::Rect& p = puff.bbox_px;
+        const int gap_px = f.y - p.br().y;
+        const bool above = gap_px <= f.height && p.br().y <= f.br().y - f.height / 2;
+        const bool within = p.x < f.br().x + f.width / 2 && p.br().x > f.x - f.width / 2;
+        // A shed puff is smaller than its flame and no wider.
+        const bool smaller = puff.area_px <= flame.area_px && p.width <= f.width;
+        if (!above || !within || !smaller) continue;
+        const double area = flame.area_px + puff.area_px;
+        flame.centroid_px =
+            (flame.centroid_px * flame.area_px + puff.centroid_px * puff.area_px) / area;
+        flame.mean_intensity =
+            (flame.mean_intensity * flame.area_px + puff.mean_intensity * puff.area_px) / area;
+        flame.area_px = area;
+        flame.peak_intensity = std::max(flame.peak_intensity, puff.peak_intensity);
+        flame.radiant_sum += puff.radiant_sum;
+        flame.confidence = std::max(flame.confidence, puff.confidence);
+        // The union's width is not the base's: the box keeps the base's
+        // width, grown upward to the puff.
+        const int top = std::min(f.y, p.y);
+        flame.bbox_px = cv::Rect(f.x, top, f.width, f.br().y - top);
+        candidates.erase(candidates.begin() + static_cast<std::ptrdiff_t>(upper));
+        merged = true;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 FlameDetector::FlameDetector(const FlameDetectorParams& params) : params_(params) {
@@ -87,6 +150,19 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
   candidate.area_px = area;
   candidate.peak_intensity = peak;
   candidate.mean_intensity = sum_intensity / area;
+
+  const int margin =
+      std::max(2, static_cast<int>(0.25 * std::max(candidate.bbox_px.width, height)));
+  const cv::Rect around = cv::Rect(min_u - margin, min_v - margin,
+                                   candidate.bbox_px.width + 2 * margin, height + 2 * margin) &
+                          cv::Rect(0, 0, grey.cols, grey.rows);
+  double radiant = 0.0;
+  for (int row = around.y; row < around.br().y; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = around.x; column < around.br().x; ++column)
+      radiant += std::max(0.0, pixels[column] - background);
+  }
+  candidate.radiant_sum = radiant;
 }
 
 void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
@@ -111,13 +187,17 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
   detection.threshold_grey = threshold;
   if (detection.verdict != FrameVerdict::usable) return;
 
-  cv::threshold(reduced_, binary_, threshold, 255, cv::THRESH_BINARY);
-  // The paper's dilate/erode clean-up: closing joins a flame's tongues into
-  // one blob, opening then removes specks of noise and glints.
+  if (reduced_.size() != grey->size()) {
+    reduce_by_maximum(*grey, reduced_.size(), brightest_);
+  } else {
+    grey->copyTo(brightest_);
+  }
+  cv::threshold(brightest_, binary_, threshold, 255, cv::THRESH_BINARY);
+  // The paper's dilate/erode clean-up, its closing only: it joins a flame's
+  // tongues into one blob. An opening would also wipe out a far fire a few
+  // pixels across; specks of noise and glints are left to the area filter.
   dilate_3x3(binary_, cleaned_, scratch_);
   erode_3x3(cleaned_, binary_, scratch_);
-  erode_3x3(binary_, cleaned_, scratch_);
-  dilate_3x3(cleaned_, binary_, scratch_);
   const int label_count = cv::connectedComponentsWithStats(binary_, labels_, stats_, centroids_, 8,
                                                            CV_32S, cv::CCL_GRANA);
 
@@ -152,6 +232,7 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
     candidate.confidence = (peak_score + area_score + fill_score) / 3.0;
     detection.candidates.push_back(candidate);
   }
+  merge_puffs_into_flames(detection.candidates);
   std::sort(detection.candidates.begin(), detection.candidates.end(),
             [](const FlameCandidate& a, const FlameCandidate& b) { return a.area_px > b.area_px; });
 }

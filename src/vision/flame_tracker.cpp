@@ -65,9 +65,7 @@ void FlameTracker::record(std::size_t track, const FlameCandidate* candidate) {
   history.hit[slot] = candidate != nullptr;
   if (candidate != nullptr) {
     history.base[slot] = candidate->bottom_px;
-    history.height[slot] = candidate->bbox_px.height;
-    history.area[slot] = candidate->area_px;
-    history.brightness[slot] = candidate->mean_intensity;
+    history.radiance[slot] = candidate->radiant_sum;
     flames_[track].latest = *candidate;
     flames_[track].frames_since_seen = 0;
   } else {
@@ -93,9 +91,7 @@ void FlameTracker::evaluate(std::size_t track, double diagonal_px) {
         consistent = false;
     }
   }
-  flame.flicker = std::max({coefficient_of_variation(history.height, history.hit),
-                            coefficient_of_variation(history.area, history.hit),
-                            coefficient_of_variation(history.brightness, history.hit)});
+  flame.flicker = coefficient_of_variation(history.radiance, history.hit);
   const bool flickers = !params_.require_flicker || flame.flicker >= params_.min_flicker;
   flame.confirmed = flame.hits_in_window >= params_.confirm_hits && consistent && flickers;
 }

@@ -19,6 +19,7 @@ FlameCandidate candidate_at(double u, double v, double area = 400.0, double brig
   candidate.centroid_px = {u, v - 10.0};
   candidate.area_px = area;
   candidate.mean_intensity = brightness;
+  candidate.radiant_sum = area * brightness;
   candidate.peak_intensity = 250.0;
   return candidate;
 }

@@ -8,6 +8,7 @@
 //                    [--truth CSV]             against a water-off reference,
 //                                              scored against the truth
 //   firetrack-detect evaluate [--frames N] [--seed S] [--reference-frames N] [--json]
+//   firetrack-detect flames [--sequences N] [--frames F] [--seed S] [--json]
 //                                              the landing detector on frames
 //                                              drawn from the simulated world
 //
@@ -35,6 +36,7 @@
 #include "firetrack/vision/flame_tracker.hpp"
 #include "firetrack/vision/landing_detector.hpp"
 #include "firetrack/vision/landing_video.hpp"
+#include "flame_evaluate.hpp"
 #include "landing_status_name.hpp"
 #include "truth_csv.hpp"
 
@@ -414,6 +416,22 @@ int main(int argc, char** argv) {
   evaluate->add_option("--save", evaluation.save_folder,
                        "write each frame (PNG) and its draw and truth (JSON) into this folder");
 
+  CLI::App* flames = app.add_subcommand(
+      "flames", "the flame detector and tracker on IR sequences drawn from the simulated world");
+  tools::FlameEvaluateOptions flame_evaluation;
+  flames->add_option("--sequences", flame_evaluation.sequences, "how many sequences to draw")
+      ->check(CLI::Range(1, 100000));
+  flames->add_option("--frames", flame_evaluation.frames, "frames per sequence (25 per second)")
+      ->check(CLI::Range(7, 10000));
+  flames->add_option("--seed", flame_evaluation.seed, "the draws' seed (printed)");
+  flames->add_option("--width", flame_evaluation.width_px, "frame width, px")
+      ->check(CLI::Range(64, 4096));
+  flames->add_option("--height", flame_evaluation.height_px, "frame height, px")
+      ->check(CLI::Range(64, 4096));
+  flames->add_flag("--json", flame_evaluation.json, "one JSON object with every sequence's score");
+  flames->add_option("--save", flame_evaluation.save_folder,
+                     "write each sequence's last frame (PNG) into this folder");
+
   cv::Point2d nozzle_px;
   try {
     app.parse(argc, argv);
@@ -443,6 +461,7 @@ int main(int argc, char** argv) {
 
   try {
     if (evaluate->parsed()) return tools::run_evaluate(evaluation);
+    if (flames->parsed()) return tools::run_flame_evaluate(flame_evaluation);
     const Annotator annotator(annotate_folder);
     if (jet->parsed() && !video_path.empty())
       return run_jet_video(video_path, nozzle_px, reference_frames, truth_path);

@@ -155,9 +155,16 @@ struct ScenarioFire {
   // 900 s is 4 L/(m^2 min)).
   double reheat_s = 900.0;
   std::optional<double> reignite_after_s;  // the whole fire, after going out
+  // Hot residue once it is out: embers over the burnt area whose in-band
+  // radiance starts at this share of the flames' (0: none) and falls with
+  // the time constant residue_cooling_s (IR frames; docs/simulator.md).
+  double residue_glow = 0.0;
+  double residue_cooling_s = 60.0;
 };
 
-enum class DistractorKind { sun_glare, white_shirt, car, puddle, hot_object };
+// exhaust: a vehicle's or generator's exhaust pipe and its hot plume;
+// water_glint: sun glints on rippling water (both flicker in IR frames).
+enum class DistractorKind { sun_glare, white_shirt, car, puddle, hot_object, exhaust, water_glint };
 std::string_view name(DistractorKind kind);
 
 struct ScenarioDistractor {
@@ -165,6 +172,15 @@ struct ScenarioDistractor {
   double x_m = 0.0;
   double y_m = 0.0;
   double size_m = 1.0;
+  // exhaust: the gas's temperature at the outlet, the outlet's height and
+  // the way the pipe points (counter-clockwise from the ground's x axis).
+  double temperature_c = 450.0;
+  double height_m = 0.8;
+  double direction_deg = 0.0;
+  // water_glint: a glint's in-band radiance as a share of a flame's, and
+  // how often the ripples turn a facet to the sun and away.
+  double glint_level = 0.3;
+  double ripple_hz = 4.0;
 };
 
 enum class FaultKind {

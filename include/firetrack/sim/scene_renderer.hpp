@@ -27,6 +27,12 @@ struct RenderedFire {
   double flame_height_m = 1.0;  // at full intensity
   double intensity = 1.0;       // 0 (out) .. 1 (fully burning); scales height and brightness
   std::uint32_t index = 0;      // stable per fire: drives its own flicker
+  // The wind at the fire: its flames lean downwind (IR frames).
+  Eigen::Vector2d wind_mps = Eigen::Vector2d::Zero();
+  // Embers glowing where it burnt, once out (intensity 0): their in-band
+  // radiance now as a share of the flame's core, 0 for none (IR frames).
+  double residue_glow = 0.0;
+  double burnt_diameter_m = 0.0;  // the residue's extent
 };
 
 // The water on the ground, in ground cells: how wet each is, 0 dry to 1
@@ -130,6 +136,9 @@ struct RenderSettings {
   // illuminator within its range.
   SceneLight light = SceneLight::day;
   double illuminator_range_m = 80.0;
+  // The frames' rate: frame_index / frame_rate_hz is the time the flames
+  // and the flickering distractors are drawn at (IR frames).
+  double frame_rate_hz = 25.0;
 };
 
 class SceneRenderer {

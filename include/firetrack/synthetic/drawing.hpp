@@ -110,6 +110,29 @@ struct FlameFields {
 FlameFields render_flame(const Flame& flame, cv::Size image, std::size_t flame_index,
                          int frame_index, std::uint64_t seed);
 
+// ---- Hot bodies in the IR band (ir_bodies.cpp) ----
+
+// A disc of hot gas or glowing matter in the image: its level is a share
+// (0..1) of the amplitude it is drawn with.
+struct ImageDisc {
+  cv::Point2d centre_px;
+  double radius_px = 1.0;
+  double level = 1.0;
+};
+
+// Discs and one polygon (the burning bed; may be empty), the brightest
+// wins where they overlap (an optically thick gas does not add up),
+// rasterised with their true pixel coverage: drawn up to 4 times finer and
+// averaged back, so that a body smaller than a pixel fills it only in part;
+// then blurred by the optics' spread (Gaussian, psf_sigma_px).
+struct IrBodyField {
+  cv::Rect roi;
+  cv::Mat intensity;  // CV_32F over roi, 0..1
+};
+IrBodyField rasterise_ir_body(cv::Size image, const std::vector<cv::Point2d>& polygon_px,
+                              double polygon_level, const std::vector<ImageDisc>& discs,
+                              double psf_sigma_px);
+
 // ---- Frames (ir_rendering.cpp, visible_rendering.cpp, visible_distractors.cpp, jet.cpp) ----
 
 // The steady backgrounds, cached per thread for the last few seeds.

@@ -19,15 +19,15 @@ struct FlameDetectorParams {
   // Threshold = median + threshold_sigmas * robust sigma, but never below
   // min_threshold_grey nor above max_threshold_grey.
   double threshold_sigmas = 8.0;
-  int min_threshold_grey = 90;
+  int min_threshold_grey = 60;
   int max_threshold_grey = 200;
   // Candidate filters. Areas are for a 1280x720 frame and scale with the
   // frame's pixel count.
-  double min_area_px_at_720p = 40.0;
+  double min_area_px_at_720p = 12.0;
   double max_area_fraction = 0.25;
-  int min_peak_grey = 150;
+  int min_peak_grey = 70;
   // The blob's mean over the background's median, in grey levels.
-  double min_mean_contrast_grey = 60.0;
+  double min_mean_contrast_grey = 50.0;
   // Share of the bounding box the blob fills, and the limits of its
   // width-to-height ratio: flames are compact, neither lines nor rings.
   double min_fill_ratio = 0.25;
@@ -46,6 +46,10 @@ struct FlameCandidate {
   double area_px = 0.0;
   double peak_intensity = 0.0;
   double mean_intensity = 0.0;
+  // The blob's radiance over the background, summed over its box and a
+  // margin about it (grey levels x pixels): what a flame's pulsing changes,
+  // little moved by where a threshold cuts its edge.
+  double radiant_sum = 0.0;
   double confidence = 0.0;  // 0..1
 };
 
@@ -75,6 +79,7 @@ class FlameDetector {
   FlameDetectorParams params_;
   cv::Mat grey_;
   cv::Mat reduced_;
+  cv::Mat brightest_;
   cv::Mat binary_;
   cv::Mat cleaned_;
   cv::Mat labels_;

@@ -23,13 +23,12 @@ struct FlameTrackerParams {
   // The bases of a track's hits in the window must stay within this share
   // of the image diagonal of their mean (a consistent position).
   double position_tolerance_fraction = 0.015;
-  // Flicker: the coefficient of variation of area or of mean brightness over
-  // the window's hits must reach min_flicker.
+  // Flicker: the coefficient of variation of the blob's radiant sum over
+  // the window's hits must reach min_flicker. A flame's radiant output
+  // pulses with its height at the puffing frequency (docs/vision.md,
+  // "Flames", gives the argument for the value).
   bool require_flicker = true;
-  // 0.008 separates a steady hot object (at most 0.006 with sensor noise
-  // sigma 5) from flames that flicker (at least 0.009 over any 7-frame window
-  // for the generator's flicker 0.2 and above); see docs/vision.md.
-  double min_flicker = 0.008;
+  double min_flicker = 0.01;
 };
 
 // Checks the parameters; returns an empty string or what is wrong.
@@ -39,7 +38,7 @@ struct TrackedFlame {
   std::uint32_t id = 0;
   FlameCandidate latest;  // the most recent detection
   int hits_in_window = 0;
-  double flicker = 0.0;  // the larger coefficient of variation (area, brightness)
+  double flicker = 0.0;  // the coefficient of variation of the radiant sum over the window
   bool confirmed = false;
   int frames_since_seen = 0;
 };
@@ -61,16 +60,10 @@ class FlameTracker {
   struct History {
     History() = default;
     explicit History(std::size_t window)
-        : hit(window, false),
-          base(window),
-          height(window, 0.0),
-          area(window, 0.0),
-          brightness(window, 0.0) {}
+        : hit(window, false), base(window), radiance(window, 0.0) {}
     std::vector<bool> hit;  // ring of window_frames entries
     std::vector<cv::Point2d> base;
-    std::vector<double> height;
-    std::vector<double> area;
-    std::vector<double> brightness;
+    std::vector<double> radiance;
   };
   void record(std::size_t track, const FlameCandidate* candidate);
   void evaluate(std::size_t track, double diagonal_px);

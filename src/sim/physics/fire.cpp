@@ -9,6 +9,8 @@ namespace {
 
 // Water knocks the flames down before it puts them out: at most by this share.
 constexpr double kMaxKnockdown = 0.6;
+// Embers dimmer than this share of the flames' radiance are not drawn.
+constexpr double kFaintestResidue = 0.005;
 
 }  // namespace
 
@@ -31,6 +33,7 @@ Fire::Fire(const ScenarioFire& setup) : setup_(setup), cells_(fire_parameters(se
 }
 
 void Fire::step(double t_s, double dt_s, const WaterFootprint& water) {
+  now_s_ = t_s;
   if (!started_ && t_s >= setup_.start_s) {
     started_ = true;
     cells_.ignite();
@@ -58,7 +61,20 @@ void Fire::update_truth() {
 }
 
 std::optional<RenderedFire> Fire::rendered(std::uint32_t index) const {
-  if (!truth_.burning) return std::nullopt;
+  if (!truth_.burning) {
+    if (!truth_.out_at_s || !(setup_.residue_glow > 0.0)) return std::nullopt;
+    const double cooled_s = std::max(0.0, now_s_ - *truth_.out_at_s);
+    const double glow = setup_.residue_glow * std::exp(-cooled_s / setup_.residue_cooling_s);
+    if (glow < kFaintestResidue) return std::nullopt;
+    RenderedFire residue;
+    residue.ground_m = truth_.ground_m;
+    residue.diameter_m = 0.0;
+    residue.intensity = 0.0;
+    residue.index = index;
+    residue.residue_glow = glow;
+    residue.burnt_diameter_m = truth_.diameter_m;
+    return residue;
+  }
   RenderedFire rendered;
   rendered.ground_m = cells_.burning_centroid_m();
   rendered.diameter_m = std::sqrt(4.0 * truth_.burning_area_m2 / std::numbers::pi);

@@ -28,7 +28,8 @@ class Fire {
   const FireTruth& truth() const { return truth_; }
   const FireCells& cells() const { return cells_; }
   // What the camera sees of it: the flames over the parts still burning;
-  // nullopt while none burns.
+  // once out, the embers while they glow (intensity 0, residue_glow above
+  // 0); nullopt when nothing shows.
   std::optional<RenderedFire> rendered(std::uint32_t index) const;
 
  private:
@@ -37,6 +38,7 @@ class Fire {
   ScenarioFire setup_;
   FireCells cells_;
   bool started_ = false;
+  double now_s_ = 0.0;
   FireTruth truth_;
 };
 

@@ -6,6 +6,7 @@ add_library(firetrack_sim_render STATIC
   camera_view.cpp
   ground_rendering.cpp
   ground_texture.cpp
+  ir_sources.cpp
   jet_drawing.cpp
   scene_light.cpp
   scene_objects.cpp

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "firetrack/synthetic/drawing.hpp"
+#include "ir_sources.hpp"
 
 namespace firetrack::sim::render {
 namespace {
@@ -31,7 +32,10 @@ synthetic::DistractorKind generator_kind(DistractorKind kind) {
     case DistractorKind::puddle:
       return synthetic::DistractorKind::puddle;
     case DistractorKind::hot_object:
+    case DistractorKind::exhaust:  // the generator's casing, in visible frames
       return synthetic::DistractorKind::hot_object;
+    case DistractorKind::water_glint:  // the water's surface, in visible frames
+      return synthetic::DistractorKind::puddle;
   }
   return synthetic::DistractorKind::sun_glare;
 }
@@ -44,12 +48,14 @@ double centre_height_share(DistractorKind kind) {
   switch (kind) {
     case DistractorKind::sun_glare:
     case DistractorKind::puddle:
+    case DistractorKind::water_glint:
       return 0.0;
     case DistractorKind::white_shirt:
       return 0.5;
     case DistractorKind::car:
       return 0.21;
     case DistractorKind::hot_object:
+    case DistractorKind::exhaust:
       return 0.3;
   }
   return 0.0;
@@ -127,6 +133,8 @@ void draw_ir_distractors(cv::Mat& frame, const CameraView& view,
                          const std::vector<ScenarioDistractor>& distractors, std::uint64_t seed,
                          double background_level) {
   for (std::size_t i = 0; i < distractors.size(); ++i) {
+    // Exhausts and glints flicker: drawn in 3-D (ir_sources.hpp).
+    if (is_flickering_distractor(distractors[i].kind)) continue;
     if (const auto d = project_distractor(view, distractors[i])) {
       syn::draw_ir_distractor(frame, *d, i, seed, background_level);
     }
@@ -141,22 +149,6 @@ void draw_visible_fires(cv::Mat& frame, const CameraView& view,
       const syn::FlameFields fields =
           syn::render_flame(*flame, frame.size(), fire.index, frame_number(frame_index), seed);
       syn::draw_visible_flame(frame, *flame, fields);
-    }
-  }
-}
-
-void draw_ir_fires(cv::Mat& frame, const CameraView& view, const std::vector<RenderedFire>& fires,
-                   std::uint64_t frame_index, std::uint64_t seed, double background_level) {
-  for (const RenderedFire& fire : fires) {
-    const auto flame = project_flame(view, fire);
-    if (!flame) {
-      continue;
-    }
-    const syn::FlameFields fields =
-        syn::render_flame(*flame, frame.size(), fire.index, frame_number(frame_index), seed);
-    if (!fields.roi.empty()) {
-      const double amplitude = (flame->peak_intensity - background_level) * fields.brightness;
-      syn::add_grey(frame, fields.roi, fields.intensity, static_cast<float>(amplitude));
     }
   }
 }

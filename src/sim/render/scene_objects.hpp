@@ -38,7 +38,4 @@ void draw_ir_distractors(cv::Mat& frame, const CameraView& view,
 void draw_visible_fires(cv::Mat& frame, const CameraView& view,
                         const std::vector<RenderedFire>& fires, std::uint64_t frame_index,
                         std::uint64_t seed);
-void draw_ir_fires(cv::Mat& frame, const CameraView& view, const std::vector<RenderedFire>& fires,
-                   std::uint64_t frame_index, std::uint64_t seed, double background_level);
-
 }  // namespace firetrack::sim::render

@@ -13,6 +13,7 @@
 #include "camera_view.hpp"
 #include "ground_rendering.hpp"
 #include "ground_texture.hpp"
+#include "ir_sources.hpp"
 #include "jet_drawing.hpp"
 #include "scene_light.hpp"
 #include "scene_objects.hpp"
@@ -101,8 +102,10 @@ struct SceneRenderer::Impl {
     render::render_ir_ground(camera, textures, settings.ir_background_level, ground, out);
     render::draw_ir_distractors(out, camera, distractors, settings.seed,
                                 settings.ir_background_level);
-    render::draw_ir_fires(out, camera, fires, frame_index, settings.seed,
-                          settings.ir_background_level);
+    const double time_s = static_cast<double>(frame_index) / std::max(settings.frame_rate_hz, 1.0);
+    render::draw_ir_flickering_distractors(out, camera, distractors, time_s, settings.seed,
+                                           settings.ir_background_level);
+    render::draw_ir_fires(out, camera, fires, time_s, settings.seed, settings.ir_background_level);
   }
 };
 

@@ -27,8 +27,8 @@ constexpr long long kMaxImageSidePx = 4096;
 
 // Indexed by the enums' values, so the names and the enums must keep the
 // same order; name() and the parsers below both use these lists.
-constexpr std::array<std::string_view, 5> kDistractorNames{"sun_glare", "white_shirt", "car",
-                                                           "puddle", "hot_object"};
+constexpr std::array<std::string_view, 7> kDistractorNames{
+    "sun_glare", "white_shirt", "car", "puddle", "hot_object", "exhaust", "water_glint"};
 constexpr std::array<std::string_view, 12> kFaultNames{
     "camera_stall", "axis_comm_loss",       "filter_stuck",  "flow_lost",        "estop",
     "axis_fault",   "camera_failed",        "output_failed", "frames_corrupted", "alarm_chatter",
@@ -328,6 +328,11 @@ const config::Keys<ScenarioFire>& fire_keys() {
           [](Fire& fire, double value) { fire.reignite_after_s = value; },
           NumberRange::positive(kMaxDurationS), "s",
           "it burns again this long after going out; absent: never"),
+      config::number("residue_glow", &Fire::residue_glow, NumberRange::between(0.0, 1.0), "",
+                     "embers once it is out: their in-band radiance as a share of the flames'"),
+      config::number("residue_cooling_s", &Fire::residue_cooling_s,
+                     NumberRange::between(1.0, 3600.0), "s",
+                     "the embers' radiance falls with this time constant"),
   };
   return keys;
 }
@@ -423,6 +428,19 @@ ScenarioDistractor read_distractor(TableReader& table) {
   distractor.x_m = table.required_number("x_m", kCoordinateRange);
   distractor.y_m = table.required_number("y_m", kCoordinateRange);
   distractor.size_m = table.number_or("size_m", distractor.size_m, NumberRange::positive(50.0));
+  if (distractor.kind == DistractorKind::exhaust) {
+    distractor.temperature_c = table.number_or("temperature_c", distractor.temperature_c,
+                                               NumberRange::between(50.0, 1000.0));
+    distractor.height_m =
+        table.number_or("height_m", distractor.height_m, NumberRange::between(0.0, 10.0));
+    distractor.direction_deg = table.number_or("direction_deg", distractor.direction_deg,
+                                               NumberRange::between(-360.0, 360.0));
+  } else if (distractor.kind == DistractorKind::water_glint) {
+    distractor.glint_level =
+        table.number_or("glint_level", distractor.glint_level, NumberRange::between(0.0, 1.0));
+    distractor.ripple_hz =
+        table.number_or("ripple_hz", distractor.ripple_hz, NumberRange::between(0.1, 30.0));
+  }
   table.reject_unknown_keys();
   return distractor;
 }
@@ -581,6 +599,14 @@ std::string scenario_toml(const Scenario& scenario) {
          << "\nx_m = " << config::toml_text(distractor.x_m)
          << "\ny_m = " << config::toml_text(distractor.y_m)
          << "\nsize_m = " << config::toml_text(distractor.size_m) << "\n";
+    if (distractor.kind == DistractorKind::exhaust) {
+      text << "temperature_c = " << config::toml_text(distractor.temperature_c)
+           << "\nheight_m = " << config::toml_text(distractor.height_m)
+           << "\ndirection_deg = " << config::toml_text(distractor.direction_deg) << "\n";
+    } else if (distractor.kind == DistractorKind::water_glint) {
+      text << "glint_level = " << config::toml_text(distractor.glint_level)
+           << "\nripple_hz = " << config::toml_text(distractor.ripple_hz) << "\n";
+    }
   }
   for (const ScenarioFault& fault : scenario.faults) {
     text << "\n[[fault]]\nkind = " << quoted(name(fault.kind))

@@ -117,7 +117,9 @@ TEST_P(FlameBase, DetectorFindsTheFireAtItsProjectedBase) {
     const double error_px =
         std::hypot(flame->bottom_px.x - base_px.x(), flame->bottom_px.y - base_px.y());
     worst_px = std::max(worst_px, error_px);
-    EXPECT_LE(error_px, 1.5) << "frame " << frame_index << ": detected (" << flame->bottom_px.x
+    // The optics' spread (sigma 0.7 px) and the rim's partial pixels put the
+    // last row at half the peak up to a row and a half above the rim.
+    EXPECT_LE(error_px, 2.0) << "frame " << frame_index << ": detected (" << flame->bottom_px.x
                              << ", " << flame->bottom_px.y << "), near edge (" << base_px.x()
                              << ", " << base_px.y() << ")";
   }
