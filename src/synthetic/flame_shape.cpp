@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "firetrack/synthetic/drawing.hpp"
+#include "firetrack/synthetic/flame_physics.hpp"
 
 namespace firetrack::synthetic::drawing {
 namespace {
@@ -27,6 +28,20 @@ double flicker_signal(int frame, const std::array<double, 4>& phase, double jitt
     sum += kWeight[i] * std::sin(kFrequency[i] * frame + phase[i]);
   }
   return std::clamp(0.75 * sum / 2.7 + 0.35 * jitter, -1.0, 1.0);
+}
+
+// A fire's pulsing at its puffing frequency (flame_physics.hpp): the
+// fundamental strongest, then weaker terms at 2.3, 3.7 and 6.1 times it
+// (the turbulence), and a little per-frame jitter.
+double puffing_signal(double time_s, double frequency_hz, const std::array<double, 4>& phase,
+                      double jitter) {
+  static constexpr std::array<double, 4> kMultiple{1.0, 2.3, 3.7, 6.1};
+  static constexpr std::array<double, 4> kWeight{1.0, 0.35, 0.2, 0.15};
+  double sum = 0.0;
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    sum += kWeight[i] * std::sin(kTwoPi * kMultiple[i] * frequency_hz * time_s + phase[i]);
+  }
+  return std::clamp(sum / 1.7 + 0.1 * jitter, -1.0, 1.0);
 }
 
 // Ripples along one edge; zero at the base, so the base stays put.
@@ -83,7 +98,10 @@ FlameFields render_flame(const Flame& flame, cv::Size image, std::size_t flame_i
       p = own.uniform(0.0, kTwoPi);
     }
   }
-  const double lean = own.gaussian(0.06) * width;
+  // Its own slight lean, and the wind's (the centreline's offset at the tip).
+  const double lean =
+      own.gaussian(0.06) * width +
+      std::tan(std::clamp(flame.lean_deg, -80.0, 80.0) * kTwoPi / 360.0) * rest_height;
   std::array<EdgeWaves, 2> edges{};
   std::array<double, 2> wave_speed{};
   for (std::size_t side = 0; side < 2; ++side) {
@@ -96,9 +114,17 @@ FlameFields render_flame(const Flame& flame, cv::Size image, std::size_t flame_i
   // This frame: height, brightness and sway flicker; the ripples travel up.
   cv::RNG now =
       make_rng(seed, Stream::flame_frame, flame_index, static_cast<std::uint64_t>(frame_index));
-  const double s_height = flicker_signal(frame_index, phases[0], now.gaussian(1.0));
-  const double s_bright = flicker_signal(frame_index, phases[1], now.gaussian(1.0));
-  const double s_sway = flicker_signal(frame_index, phases[2], now.gaussian(1.0));
+  const bool physical = flame.diameter_m > 0.0 && flame.frame_rate_hz > 0.0;
+  const double time_s = physical ? frame_index / flame.frame_rate_hz : 0.0;
+  const double puffing_hz = physical ? puffing_frequency_hz(flame.diameter_m) : 0.0;
+  auto signal = [&](const std::array<double, 4>& phase) {
+    const double jitter = now.gaussian(1.0);
+    return physical ? puffing_signal(time_s, puffing_hz, phase, jitter)
+                    : flicker_signal(frame_index, phase, jitter);
+  };
+  const double s_height = signal(phases[0]);
+  const double s_bright = signal(phases[1]);
+  const double s_sway = signal(phases[2]);
   const double height = rest_height * (1.0 + 0.3 * flicker * s_height);
   out.height_px = height;
   out.brightness = 1.0 + 0.12 * flicker * s_bright;

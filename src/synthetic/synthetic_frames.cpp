@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "firetrack/synthetic/drawing.hpp"
+#include "firetrack/synthetic/flame_physics.hpp"
 
 namespace firetrack::synthetic {
 
@@ -30,7 +31,9 @@ cv::Mat render_ir_frame(const IrScene& scene, int frame_index, std::uint64_t see
     const drawing::FlameFields fields =
         drawing::render_flame(flame, scene.size, i, frame_index, seed);
     if (!fields.roi.empty()) {
-      const double amplitude = (flame.peak_intensity - scene.background_level) * fields.brightness;
+      const double transmittance = flame.range_m > 0.0 ? band_transmittance(flame.range_m) : 1.0;
+      const double amplitude =
+          (flame.peak_intensity - scene.background_level) * fields.brightness * transmittance;
       drawing::add_grey(frame, fields.roi, fields.intensity, static_cast<float>(amplitude));
     }
     if (truth != nullptr) {

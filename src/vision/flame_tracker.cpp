@@ -8,24 +8,31 @@ namespace firetrack::vision {
 
 namespace {
 
-// Coefficient of variation of the values whose `use` flag is set.
-template <typename Values>
-double coefficient_of_variation(const Values& values, const std::vector<bool>& use) {
-  double sum = 0.0;
-  double count = 0.0;
+// A robust coefficient of variation of the values whose `use` flag is set:
+// 1.4826 x the median absolute deviation over the median (the standard
+// deviation's estimate for normal scatter). A flame's pulsing moves every
+// sample; a frame where the threshold joined a neighbour to a steady blob
+// (embers, a hot object beside something) moves one, and is ignored.
+double robust_variation(const std::vector<double>& values, const std::vector<bool>& use,
+                        std::vector<double>& scratch) {
+  scratch.clear();
   for (std::size_t index = 0; index < values.size(); ++index) {
-    if (!use[index]) continue;
-    sum += values[index];
-    count += 1.0;
+    if (use[index]) scratch.push_back(values[index]);
   }
-  if (count < 2.0 || sum <= 0.0) return 0.0;
-  const double mean = sum / count;
-  double squares = 0.0;
-  for (std::size_t index = 0; index < values.size(); ++index) {
-    if (!use[index]) continue;
-    squares += (values[index] - mean) * (values[index] - mean);
-  }
-  return std::sqrt(squares / (count - 1.0)) / mean;
+  if (scratch.size() < 2) return 0.0;
+  auto median_of = [](std::vector<double>& v) {
+    const std::size_t middle = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(middle), v.end());
+    const double upper = v[middle];
+    if (v.size() % 2 == 1) return upper;
+    const double lower =
+        *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(middle));
+    return 0.5 * (lower + upper);
+  };
+  const double median = median_of(scratch);
+  if (!(median > 0.0)) return 0.0;
+  for (double& value : scratch) value = std::abs(value - median);
+  return 1.4826 * median_of(scratch) / median;
 }
 
 }  // namespace
@@ -91,7 +98,7 @@ void FlameTracker::evaluate(std::size_t track, double diagonal_px) {
         consistent = false;
     }
   }
-  flame.flicker = coefficient_of_variation(history.radiance, history.hit);
+  flame.flicker = robust_variation(history.radiance, history.hit, scratch_);
   const bool flickers = !params_.require_flicker || flame.flicker >= params_.min_flicker;
   flame.confirmed = flame.hits_in_window >= params_.confirm_hits && consistent && flickers;
 }

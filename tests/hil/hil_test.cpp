@@ -91,8 +91,11 @@ FigureBounds figure_bounds(const std::string& scenario) {
       {"paper_35_35.toml", {5.5, 0.15, 0.7}},
       // measured 4.84 s, 0.137 m, 0.832
       {"paper_45_45.toml", {7.5, 0.3, 0.7}},
-      // measured 6.96 s, 0.012 m, 0.987
-      {"crosswind.toml", {10.5, 0.15, 0.85}},
+      // measured 6.96 s, 0.012 m, 0.987; with the 3-D flames 7.96 s, 0.252 m,
+      // 1.000: the flame leans about 65 degrees across the view in the 3 m/s
+      // wind (docs/simulator.md, "Flames in the IR band"), its base estimate
+      // moved downwind.
+      {"crosswind.toml", {10.5, 0.40, 0.85}},
       // measured 3.64 s, 0.014 m, 0.784
       {"pressure_drift.toml", {5.5, 0.15, 0.65}},
       // measured 3.64 s, 2.126 m, 0.803
@@ -190,6 +193,37 @@ TEST(HilFalseAlarm, GlareAndReflectionsReleaseNoWater) {
   const IncidentRun result = run_scenario("false_alarm_glare.toml");
   EXPECT_EQ(result.report.outcome, "no_fire_found") << result.log;
   EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
+}
+
+// Hot things that flicker or glow in the IR band without being a fire
+// (exhausts, water glints, a hot object): no water.
+TEST(HilFalseAlarm, ExhaustsGlintsAndHotObjectsReleaseNoWater) {
+  const IncidentRun result = run_scenario("false_alarm_hot.toml");
+  EXPECT_EQ(result.report.outcome, "no_fire_found") << result.log;
+  EXPECT_EQ(result.report.water_released_s, 0.0) << result.log;
+}
+
+// A fire leaving glowing embers, beside an exhaust and water glints: put out;
+// declared out no earlier than the world's truth; and after that nothing is
+// confirmed again (the embers cool, they are no new fire).
+TEST(HilFlames, EmbersAfterTheFireAreNoNewFireAndOutIsJudgedByTheWorld) {
+  const IncidentRun result = run_scenario("residue_embers.toml");
+  expect_extinguished(result);
+  ASSERT_EQ(result.report.fires.size(), 1u);
+  ASSERT_TRUE(result.report.fires[0].extinguished_s) << result.log;
+  const double world_out_s = *result.report.fires[0].extinguished_s;
+  std::optional<double> declared_out_s;
+  for (const TransitionReport& transition : result.report.transitions) {
+    if (transition.reason == "fire_out" && !declared_out_s) declared_out_s = transition.t_s;
+    if (declared_out_s && transition.t_s > *declared_out_s) {
+      EXPECT_NE(transition.reason, "fire_confirmed") << result.log;
+      EXPECT_NE(transition.reason, "water_confirmed") << result.log;
+    }
+  }
+  ASSERT_TRUE(declared_out_s) << result.log;
+  EXPECT_GE(*declared_out_s, world_out_s) << result.log;
+  std::printf("figures residue_embers: world out %.2f s, declared out %.2f s after the alarm\n",
+              world_out_s, *declared_out_s);
 }
 
 struct FaultCase {

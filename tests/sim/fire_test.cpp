@@ -239,3 +239,71 @@ TEST(Fire, ByDefaultAPanGoesOutAboveTheCriticalFlowDensityAndNeverBelowIt) {
 
 }  // namespace
 }  // namespace firetrack::sim::physics
+
+namespace firetrack::sim::physics {
+namespace {
+
+// Hot residue: once out, the fire shows as embers over the area it
+// reached, glowing at residue_glow and cooling with residue_cooling_s,
+// with no flame (intensity 0, so no light and no flames drawn); without
+// residue_glow nothing shows.
+TEST(FireResidue, EmbersGlowOnceOutAndCoolWithTheirTimeConstant) {
+  ScenarioFire setup;
+  setup.x_m = 20.0;
+  setup.y_m = 10.0;
+  setup.diameter_m = 1.0;
+  setup.max_diameter_m = 1.0;
+  setup.growth_mps = 0.0;
+  setup.required_rate_lpm_per_m2 = 10.0;
+  setup.dose_l_per_m2 = 30.0;
+  setup.residue_glow = 0.4;
+  setup.residue_cooling_s = 10.0;
+  Fire fire(setup);
+  WaterFootprint water;
+  water.landing = true;
+  water.centre_m = {20.0, 10.0};
+  water.radius_m = 2.0;
+  water.flow_lpm = 60.0 * std::numbers::pi * 4.0;
+  double t_s = 0.0;
+  while (!fire.truth().out_at_s && t_s < 120.0) {
+    t_s += 0.1;
+    fire.step(t_s, 0.1, water);
+    if (!fire.truth().out_at_s) {
+      const auto burning = fire.rendered(0);
+      ASSERT_TRUE(burning);
+      EXPECT_GT(burning->intensity, 0.0);
+      EXPECT_EQ(burning->residue_glow, 0.0);
+    }
+  }
+  ASSERT_TRUE(fire.truth().out_at_s);
+  const double out_s = *fire.truth().out_at_s;
+  const auto just_out = fire.rendered(3);
+  ASSERT_TRUE(just_out);
+  EXPECT_EQ(just_out->intensity, 0.0);
+  EXPECT_NEAR(just_out->residue_glow, 0.4, 1e-9);
+  EXPECT_NEAR(just_out->burnt_diameter_m, 1.0, 0.05);
+  EXPECT_EQ(just_out->index, 3U);
+  const WaterFootprint dry{};
+  for (double later = out_s; later < out_s + 10.0 - 1e-9;) {
+    later += 0.1;
+    fire.step(later, 0.1, dry);
+  }
+  const auto cooled = fire.rendered(3);
+  ASSERT_TRUE(cooled);
+  EXPECT_NEAR(cooled->residue_glow, 0.4 * std::exp(-1.0), 0.01);
+  for (double later = out_s + 10.0; later < out_s + 60.0;) {
+    later += 0.1;
+    fire.step(later, 0.1, dry);
+  }
+  // 0.4 e^-6 is below the faintest drawn (0.005): nothing shows.
+  EXPECT_FALSE(fire.rendered(3));
+
+  setup.residue_glow = 0.0;
+  Fire cold(setup);
+  for (double t = 0.1; !cold.truth().out_at_s && t < 120.0; t += 0.1) cold.step(t, 0.1, water);
+  ASSERT_TRUE(cold.truth().out_at_s);
+  EXPECT_FALSE(cold.rendered(0));
+}
+
+}  // namespace
+}  // namespace firetrack::sim::physics

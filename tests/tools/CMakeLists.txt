@@ -81,3 +81,10 @@ firetrack_add_test(firetrack_detect_evaluate_tests SOURCES detect_evaluate_test.
                    LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json
                    LABELS evaluate TIMEOUT 600)
 add_dependencies(firetrack_detect_evaluate_tests firetrack-detect)
+
+# firetrack-detect flames on 120 drawn IR sequences (label evaluate: about
+# 30 s of CPU).
+firetrack_add_test(firetrack_detect_flames_tests SOURCES detect_flames_test.cpp
+                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json
+                   LABELS evaluate TIMEOUT 600)
+add_dependencies(firetrack_detect_flames_tests firetrack-detect)

@@ -238,6 +238,61 @@ TEST(FlameDetection, BlindedAndDarkFramesAreReportedNotJudged) {
   EXPECT_EQ(detection.verdict, FrameVerdict::under_exposed);
 }
 
+// A far fire: a few pixels across and dimmed by the air (its peak 80 over
+// the background, as a knocked-down flame at the monitor's edge): still a
+// candidate at the default reduction, its base within two pixels.
+TEST(FlameDetection, AFarFireAFewPixelsAcrossIsACandidate) {
+  FlameDetector detector;
+  FlameDetection detection;
+  int found = 0;
+  for (int frame = 0; frame < 10; ++frame) {
+    IrScene scene;
+    scene.imaging.noise_sigma = 3.0;
+    Flame flame;
+    flame.base_centre_px = {641.3, 402.0};
+    flame.width_px = 4.0;
+    flame.height_px = 6.0;
+    flame.peak_intensity = 18.0 + 80.0;
+    flame.flicker = 0.4;
+    scene.flames = {flame};
+    IrFrameTruth truth;
+    const cv::Mat image = synthetic::render_ir_frame(scene, frame, 71, &truth);
+    detector.detect(image, detection);
+    if (nearest(detection, truth.flames[0].base_centre_px, 2.0) != nullptr) ++found;
+  }
+  EXPECT_GE(found, 9);
+}
+
+// A puff shed just above a flame is part of it: one candidate, the flame's
+// base kept, its box grown up to the puff.
+TEST(FlameDetection, APuffShedAboveAFlameIsPartOfThatFlame) {
+  IrScene scene;
+  Flame flame;
+  flame.base_centre_px = {600.0, 500.0};
+  flame.width_px = 40.0;
+  flame.height_px = 70.0;
+  flame.flicker = 0.0;
+  Flame puff = flame;
+  puff.base_centre_px = {605.0, 500.0 - 70.0 - 18.0};
+  puff.width_px = 14.0;
+  puff.height_px = 16.0;
+  scene.flames = {flame, puff};
+  IrFrameTruth truth;
+  const cv::Mat image = synthetic::render_ir_frame(scene, 0, 73, &truth);
+  FlameDetector detector;
+  FlameDetection detection;
+  detector.detect(image, detection);
+  ASSERT_EQ(detection.candidates.size(), 1U);
+  const FlameCandidate& found = detection.candidates[0];
+  EXPECT_NEAR(found.bottom_px.y, 500.0, 2.0);
+  EXPECT_NEAR(found.bottom_px.x, 600.0, 2.0);
+  EXPECT_LE(found.bbox_px.y, truth.flames[1].bbox_px.y + 2);
+  // A second fire beside it, not above, stays a fire of its own.
+  scene.flames[1].base_centre_px = {700.0, 500.0};
+  detector.detect(synthetic::render_ir_frame(scene, 0, 73), detection);
+  EXPECT_EQ(detection.candidates.size(), 2U);
+}
+
 TEST(FlameDetection, SmallerResolutionsWork) {
   IrScene scene;
   scene.size = {640, 360};

@@ -62,7 +62,8 @@ struct FlameShape3d {
   double height_m = 0.0;                    // this instant's
   double frequency_hz = 0.0;
 };
-inline constexpr double kBedRadiance = 0.85;
+// The flame's base layer over the bed is flame, as bright as its core.
+inline constexpr double kBedRadiance = 1.0;
 FlameShape3d flame_shape_3d(const FireBody& fire, double time_s, std::uint64_t seed,
                             std::uint32_t index);
 

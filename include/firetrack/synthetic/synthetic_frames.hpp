@@ -38,6 +38,18 @@ struct Flame {
   double height_px = 40.0;        // base to tip, at rest
   double peak_intensity = 240.0;  // grey level of the core in an IR frame, 0..255
   double flicker = 0.3;  // 0: steady; 1: strong frame-to-frame variation of height and brightness
+  // A fire's physics (flame_physics.hpp), where given. diameter_m > 0: the
+  // height, brightness and sway pulse at the puffing frequency 1.5/sqrt(D) Hz
+  // and its multiples, frame_index / frame_rate_hz being the time (0: the
+  // frame-to-frame flicker of incommensurate sines).
+  double diameter_m = 0.0;
+  double frame_rate_hz = 25.0;
+  // The flame's lean in the image from the wind, degrees from upright,
+  // positive to the right (flame_tilt_rad gives it for a wind across the view).
+  double lean_deg = 0.0;
+  // The range to the camera, m: the band's transmittance dims the flame in
+  // IR frames (0: not applied).
+  double range_m = 0.0;
 };
 
 // Sensor and optics effects applied to a whole frame.

@@ -23,8 +23,9 @@ struct FlameTrackerParams {
   // The bases of a track's hits in the window must stay within this share
   // of the image diagonal of their mean (a consistent position).
   double position_tolerance_fraction = 0.015;
-  // Flicker: the coefficient of variation of the blob's radiant sum over
-  // the window's hits must reach min_flicker. A flame's radiant output
+  // Flicker: the robust coefficient of variation (1.4826 x the median
+  // absolute deviation over the median) of the blob's radiant sum over the
+  // window's hits must reach min_flicker. A flame's radiant output
   // pulses with its height at the puffing frequency (docs/vision.md,
   // "Flames", gives the argument for the value).
   bool require_flicker = true;
@@ -38,7 +39,7 @@ struct TrackedFlame {
   std::uint32_t id = 0;
   FlameCandidate latest;  // the most recent detection
   int hits_in_window = 0;
-  double flicker = 0.0;  // the coefficient of variation of the radiant sum over the window
+  double flicker = 0.0;  // the robust coefficient of variation of the radiant sum over the window
   bool confirmed = false;
   int frames_since_seen = 0;
 };
@@ -73,6 +74,7 @@ class FlameTracker {
   std::vector<History> histories_;
   std::vector<int> assignment_;  // per detection: track index or -1
   std::vector<bool> track_taken_;
+  std::vector<double> scratch_;
   std::uint32_t next_id_ = 1;
   int ring_position_ = 0;
 };

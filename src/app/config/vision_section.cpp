@@ -55,8 +55,9 @@ Keys<vision::FlameTrackerParams> tracker_keys() {
                      "a confirmed flame's base may wander this share of the diagonal"),
       config::boolean("require_flicker", &Tracker::require_flicker,
                       "a flame must flicker to be confirmed"),
-      config::number("min_flicker", &Tracker::min_flicker, NumberRange::between(0.0, 10.0), "",
-                     "the least relative change of area that counts as flicker"),
+      config::number(
+          "min_flicker", &Tracker::min_flicker, NumberRange::between(0.0, 10.0), "",
+          "the least coefficient of variation of the radiant sum that counts as flicker"),
   };
 }
 

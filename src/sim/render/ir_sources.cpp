@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 
 #include "firetrack/synthetic/drawing.hpp"
 #include "firetrack/synthetic/flame_physics.hpp"
@@ -24,6 +25,8 @@ constexpr double kPsfSigmaPx = 0.7;
 // A knocked-down flame is thinner, so less of the band's radiance: its
 // radiance falls to this share at the smallest intensity.
 constexpr double kThinFlameShare = 0.55;
+// The base layer's height as a share of the fire's diameter.
+constexpr double kBaseLayerShare = 0.15;
 
 // Embers: about this many glowing lumps per square metre of burnt area (at
 // most kMaxEmbers), each 3 to 8 cm across, on a bed glowing at a third of
@@ -86,15 +89,31 @@ void draw_flame(cv::Mat& frame, const CameraView& view, const RenderedFire& fire
   body.intensity = fire.intensity;
   body.wind_mps = fire.wind_mps;
   const synthetic::FlameShape3d shape = synthetic::flame_shape_3d(body, time_s, seed, fire.index);
-  std::vector<cv::Point2d> bed;
-  bed.reserve(shape.bed_ring_m.size());
+  // The flame's base layer: flames rise from the whole burning surface, so
+  // its lowest part is a short wall of flame over the bed's edge (the
+  // bed's ring and the same ring kBaseLayerShare of the diameter up, their
+  // outline), whose near rim is the flame's lowest point seen from above.
+  std::vector<cv::Point2f> outline;
+  outline.reserve(2 * shape.bed_ring_m.size());
+  const double layer_m =
+      std::min(kBaseLayerShare * fire.diameter_m, 0.5 * std::max(shape.height_m, 0.0));
+  bool bed_in_view = true;
   for (const Eigen::Vector3d& point : shape.bed_ring_m) {
-    const std::optional<ImagePoint> p = view.project(point);
-    if (!p || p->depth_m < kMinDepthM) {
-      bed.clear();
-      break;
+    for (const double z : {0.0, layer_m}) {
+      const std::optional<ImagePoint> p = view.project(point + Eigen::Vector3d(0.0, 0.0, z));
+      if (!p || p->depth_m < kMinDepthM) {
+        bed_in_view = false;
+        break;
+      }
+      outline.emplace_back(static_cast<float>(p->pixel_px.x), static_cast<float>(p->pixel_px.y));
     }
-    bed.push_back(p->pixel_px);
+    if (!bed_in_view) break;
+  }
+  std::vector<cv::Point2d> bed;
+  if (bed_in_view && outline.size() >= 3) {
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(outline, hull);
+    for (const cv::Point2f& p : hull) bed.emplace_back(p.x, p.y);
   }
   std::vector<syn::ImageDisc> discs;
   discs.reserve(shape.puffs.size());

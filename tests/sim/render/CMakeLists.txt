@@ -1,6 +1,6 @@
 # The simulator's renderer, checked through the detectors it feeds.
 firetrack_add_test(sim_render_test
-  SOURCES scene_renderer_test.cpp
+  SOURCES scene_renderer_test.cpp ir_sources_test.cpp
   LIBRARIES firetrack_sim_render firetrack_vision
 )
 

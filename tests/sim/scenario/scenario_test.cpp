@@ -520,10 +520,61 @@ TEST(ScenarioErrors, MissingDistractorKindAndFaultTimeAreReported) {
   EXPECT_EQ(error.issues()[1].to_string(), "s.toml:64: fault[0].at_s: required key is missing");
 }
 
+// The IR band's distractors and a fire's residue: their keys read, kept by
+// the writer, and refused where they do not apply or out of range.
+TEST(ScenarioFlames, ExhaustGlintAndResidueKeysAreReadWrittenAndChecked) {
+  const std::string text = R"(
+[[fire]]
+x_m = 10.0
+y_m = 5.0
+residue_glow = 0.4
+residue_cooling_s = 30.0
+
+[[distractor]]
+kind = "exhaust"
+x_m = 3.0
+y_m = 4.0
+temperature_c = 700.0
+height_m = 1.2
+direction_deg = 45.0
+
+[[distractor]]
+kind = "water_glint"
+x_m = 6.0
+y_m = 7.0
+glint_level = 0.5
+ripple_hz = 8.0
+)";
+  const Scenario scenario = parse_scenario(text, "s.toml");
+  ASSERT_EQ(scenario.fires.size(), 1u);
+  EXPECT_EQ(scenario.fires[0].residue_glow, 0.4);
+  EXPECT_EQ(scenario.fires[0].residue_cooling_s, 30.0);
+  ASSERT_EQ(scenario.distractors.size(), 2u);
+  EXPECT_EQ(scenario.distractors[0].kind, DistractorKind::exhaust);
+  EXPECT_EQ(scenario.distractors[0].temperature_c, 700.0);
+  EXPECT_EQ(scenario.distractors[0].height_m, 1.2);
+  EXPECT_EQ(scenario.distractors[0].direction_deg, 45.0);
+  EXPECT_EQ(scenario.distractors[1].kind, DistractorKind::water_glint);
+  EXPECT_EQ(scenario.distractors[1].glint_level, 0.5);
+  EXPECT_EQ(scenario.distractors[1].ripple_hz, 8.0);
+  const Scenario again = parse_scenario(scenario_toml(scenario), "again.toml");
+  EXPECT_EQ(again.fires[0].residue_glow, 0.4);
+  EXPECT_EQ(again.distractors[0].temperature_c, 700.0);
+  EXPECT_EQ(again.distractors[1].ripple_hz, 8.0);
+  // A glint has no temperature; a glow above the flames' own is refused.
+  EXPECT_THROW(parse_scenario("[[distractor]]\nkind = \"water_glint\"\nx_m = 1.0\ny_m = 1.0\n"
+                              "temperature_c = 300.0\n",
+                              "s.toml"),
+               ConfigError);
+  EXPECT_THROW(parse_scenario("[[fire]]\nx_m = 1.0\ny_m = 1.0\nresidue_glow = 1.5\n", "s.toml"),
+               ConfigError);
+}
+
 TEST(ScenarioErrors, BadKindListsTheAllowedValues) {
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"car\"", "kind = \"truck\"")),
               HasSubstr("s.toml:60: distractor[0].kind: must be one of \"sun_glare\", "
-                        "\"white_shirt\", \"car\", \"puddle\", \"hot_object\" (got \"truck\")"));
+                        "\"white_shirt\", \"car\", \"puddle\", \"hot_object\", \"exhaust\", "
+                        "\"water_glint\" (got \"truck\")"));
   EXPECT_THAT(message_of(replaced(kFull, "kind = \"axis_comm_loss\"", "kind = \"power_cut\"")),
               HasSubstr("s.toml:66: fault[0].kind: must be one of \"camera_stall\", "
                         "\"axis_comm_loss\", \"filter_stuck\", \"flow_lost\", \"estop\", "
