@@ -52,9 +52,12 @@ IrBodyField rasterise_ir_body(cv::Size image, const std::vector<cv::Point2d>& po
   const int k = supersampling(std::max(max_x - min_x, max_y - min_y));
   const cv::Size fine(out.roi.width * k, out.roi.height * k);
   cv::Mat field(fine, CV_32F, cv::Scalar(0.0));
-  // A fine pixel's centre (i + 0.5) / k in roi pixels.
+  // A fine pixel's centre (i + 0.5) / k in roi pixels. Image coordinates
+  // put a pixel's centre on its integer index (the camera model's
+  // convention: cx = (width - 1) / 2 is the middle of the image), so pixel
+  // j covers [j - 0.5, j + 0.5).
   auto fine_of = [&](const cv::Point2d& p) {
-    return cv::Point2d((p.x - out.roi.x) * k, (p.y - out.roi.y) * k);
+    return cv::Point2d((p.x + 0.5 - out.roi.x) * k, (p.y + 0.5 - out.roi.y) * k);
   };
   if (polygon_px.size() >= 3 && polygon_level > 0.0) {
     constexpr int kShift = 4;

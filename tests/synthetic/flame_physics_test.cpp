@@ -131,6 +131,31 @@ TEST(IrBodies, ASmallBodyFillsItsPixelInPartAndKeepsItsRadiance) {
   }
 }
 
+// The camera model puts a pixel's centre on its integer index (cx is
+// (width - 1) / 2 for the middle of the image): a body centred on a point
+// is drawn about that point, not half a pixel up and to the left of it.
+TEST(IrBodies, ABodyIsDrawnAboutItsCentreInTheCameraModelsPixels) {
+  const cv::Size image(64, 64);
+  for (const cv::Point2d centre : {cv::Point2d(31.0, 30.0), cv::Point2d(20.25, 40.6)}) {
+    for (const double psf_sigma_px : {0.0, 0.7}) {
+      const drawing::IrBodyField field =
+          drawing::rasterise_ir_body(image, {}, 0.0, {{centre, 3.0, 1.0}}, psf_sigma_px);
+      double sum = 0.0;
+      cv::Point2d weighted(0.0, 0.0);
+      for (int row = 0; row < field.intensity.rows; ++row) {
+        for (int column = 0; column < field.intensity.cols; ++column) {
+          const double value = field.intensity.at<float>(row, column);
+          sum += value;
+          weighted += value * cv::Point2d(field.roi.x + column, field.roi.y + row);
+        }
+      }
+      ASSERT_GT(sum, 0.0);
+      EXPECT_NEAR(weighted.x / sum, centre.x, 0.02) << psf_sigma_px;
+      EXPECT_NEAR(weighted.y / sum, centre.y, 0.02) << psf_sigma_px;
+    }
+  }
+}
+
 TEST(GeneratorFlame, WithItsDiameterTheHeightPulsesAtThePuffingFrequency) {
   for (const double diameter : {0.25, 1.0}) {
     IrScene scene;
