@@ -222,8 +222,14 @@ std::optional<Eigen::Vector2d> MissionContext::fire_ground(
 
 std::optional<geometry::FlameBaseEstimate> MissionContext::fire_base(
     const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
+  std::array<geometry::FlameBaseRow, vision::FlameCandidate::kMaxBaseRows> rows;
+  const auto count = static_cast<std::size_t>(flame.base_row_count);
+  for (std::size_t k = 0; k < count; ++k) {
+    rows[k] = {flame.base_rows[k].v_px, flame.base_rows[k].left_px, flame.base_rows[k].right_px};
+  }
   const auto base = geometry::locate_flame_base(
-      model.localiser, {flame.bottom_px.x, flame.bottom_px.y}, flame.bbox_px.width, at_capture);
+      model.localiser, {flame.bottom_px.x, flame.bottom_px.y}, std::span(rows.data(), count),
+      static_cast<std::size_t>(flame.base_band_rows), at_capture);
   if (!base) return std::nullopt;
   return *base;
 }

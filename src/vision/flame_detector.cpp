@@ -78,6 +78,69 @@ void merge_puffs_into_flames(std::vector<FlameCandidate>& candidates) {
   }
 }
 
+// Where `level` is crossed between a pixel at `inside` and its neighbour
+// at `outside` one pixel further out, as a share of that pixel: the edge of
+// a blurred body lies where its brightness falls through half its height.
+double crossing_share(double inside, double outside, double level) {
+  if (!(inside > outside)) return 0.0;
+  return std::clamp((inside - level) / (inside - outside), 0.0, 1.0);
+}
+
+// The flame's base, where it meets the ground: its lowest extent and its
+// rows' edges from there up, each to a fraction of a pixel, since a far
+// fire is a few pixels across and one pixel of its base is a fifth of a
+// metre on the ground. Also the widest of the band's rows.
+void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_v, int band_rows,
+                  double level, FlameCandidate& candidate) {
+  candidate.base_row_count = 0;
+  candidate.base_band_rows = 0;
+  candidate.base_width_px = 0.0;
+  double band_centre_u = 0.5 * (min_u + max_u);
+  for (int row = max_v; row >= min_v && candidate.base_row_count < FlameCandidate::kMaxBaseRows;
+       --row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    int left = -1;
+    int right = -1;
+    for (int column = min_u; column <= max_u; ++column) {
+      if (pixels[column] < level) continue;
+      if (left < 0) left = column;
+      right = column;
+    }
+    if (left < 0) continue;
+    FlameCandidate::Row& edges = candidate.base_rows[candidate.base_row_count++];
+    edges.v_px = row;
+    edges.left_px = left - (left > 0 ? crossing_share(pixels[left], pixels[left - 1], level) : 0.0);
+    edges.right_px =
+        right +
+        (right + 1 < grey.cols ? crossing_share(pixels[right], pixels[right + 1], level) : 0.0);
+    const double width_px = edges.right_px - edges.left_px;
+    if (max_v - row >= band_rows) continue;
+    candidate.base_band_rows = candidate.base_row_count;
+    if (width_px > candidate.base_width_px) {
+      candidate.base_width_px = width_px;
+      band_centre_u = 0.5 * (edges.left_px + edges.right_px);
+    }
+  }
+  // The lowest extent: below the lowest row at level, the brightest
+  // column's fall through it. Its column is where the base's outline is
+  // lowest; the bottom row's middle is the base's, least moved by a lean.
+  const std::uint8_t* bottom = grey.ptr<std::uint8_t>(max_v);
+  int lowest_column = min_u;
+  for (int column = min_u; column <= max_u; ++column) {
+    if (bottom[column] > bottom[lowest_column]) lowest_column = column;
+  }
+  double lowest_v = static_cast<double>(max_v);
+  if (max_v + 1 < grey.rows) {
+    lowest_v += crossing_share(bottom[lowest_column],
+                               grey.ptr<std::uint8_t>(max_v + 1)[lowest_column], level);
+  }
+  const double lowest_u =
+      candidate.base_row_count > 0
+          ? 0.5 * (candidate.base_rows[0].left_px + candidate.base_rows[0].right_px)
+          : band_centre_u;
+  candidate.bottom_px = {lowest_u, lowest_v};
+}
+
 }  // namespace
 
 FlameDetector::FlameDetector(const FlameDetectorParams& params) : params_(params) {
@@ -134,17 +197,7 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
   const int height = max_v - min_v + 1;
   const int band_rows =
       std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
-  double band_sum_u = 0.0;
-  double band_count = 0.0;
-  for (int row = std::max(min_v, max_v - band_rows + 1); row <= max_v; ++row) {
-    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
-    for (int column = min_u; column <= max_u; ++column) {
-      if (pixels[column] < level) continue;
-      band_sum_u += column;
-      band_count += 1.0;
-    }
-  }
-  candidate.bottom_px = {band_sum_u / band_count, static_cast<double>(max_v)};
+  measure_base(grey, min_u, max_u, min_v, max_v, band_rows, level, candidate);
   candidate.centroid_px = {sum_u / area, sum_v / area};
   candidate.bbox_px = cv::Rect(min_u, min_v, max_u - min_u + 1, height);
   candidate.area_px = area;

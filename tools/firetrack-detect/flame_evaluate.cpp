@@ -270,7 +270,7 @@ SequenceScore score_sequence(const Sequence& s, sim::SceneRenderer& renderer,
     for (const vision::TrackedFlame& flame : tracker.flames()) {
       const auto base = geometry::locate_flame_base(
           localiser, {flame.latest.bottom_px.x, flame.latest.bottom_px.y},
-          flame.latest.bbox_px.width, s.joints);
+          flame.latest.base_width_px, s.joints);
       const bool on_fire =
           s.has_fire && base && (base->centre_m - s.fire.ground_m).norm() <= match_m;
       if (flame.hits_in_window >= vision::FlameTrackerParams{}.confirm_hits) {

@@ -5,6 +5,7 @@
 // dilate/erode clean-up, connected components, then filters on area,
 // brightness against the background and compactness.
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -40,7 +41,24 @@ struct FlameDetectorParams {
 };
 
 struct FlameCandidate {
-  cv::Point2d bottom_px;  // centre of the flame's base: the point the paper localises
+  // The centre of the flame's base, where it meets the ground (its lowest
+  // extent, to a fraction of a pixel): the point the paper localises.
+  cv::Point2d bottom_px;
+  // The base's width, edge to edge, at the widest row of its band (the
+  // box's width includes a flame leaning across the view).
+  double base_width_px = 0.0;
+  // The blob's rows from its lowest up (at most kMaxBaseRows, fewer for a
+  // shorter blob), each's edges at the measuring level to a fraction of a
+  // pixel: the outline of the base, where the flame meets the ground.
+  static constexpr int kMaxBaseRows = 32;
+  struct Row {
+    double v_px = 0.0;
+    double left_px = 0.0;
+    double right_px = 0.0;
+  };
+  std::array<Row, kMaxBaseRows> base_rows{};
+  int base_row_count = 0;
+  int base_band_rows = 0;  // of those, the base band's (base_band_fraction of the height)
   cv::Point2d centroid_px;
   cv::Rect bbox_px;
   double area_px = 0.0;
