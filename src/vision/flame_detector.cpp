@@ -95,16 +95,22 @@ void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_
   candidate.base_row_count = 0;
   candidate.base_band_rows = 0;
   candidate.base_width_px = 0.0;
-  double band_centre_u = 0.5 * (min_u + max_u);
+  double band_sum_u = 0.0;
+  double band_count = 0.0;
   for (int row = max_v; row >= min_v && candidate.base_row_count < FlameCandidate::kMaxBaseRows;
        --row) {
     const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    const bool in_band = max_v - row < band_rows;
     int left = -1;
     int right = -1;
     for (int column = min_u; column <= max_u; ++column) {
       if (pixels[column] < level) continue;
       if (left < 0) left = column;
       right = column;
+      if (in_band) {
+        band_sum_u += column;
+        band_count += 1.0;
+      }
     }
     if (left < 0) continue;
     FlameCandidate::Row& edges = candidate.base_rows[candidate.base_row_count++];
@@ -114,16 +120,14 @@ void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_
         right +
         (right + 1 < grey.cols ? crossing_share(pixels[right], pixels[right + 1], level) : 0.0);
     const double width_px = edges.right_px - edges.left_px;
-    if (max_v - row >= band_rows) continue;
+    if (!in_band) continue;
     candidate.base_band_rows = candidate.base_row_count;
-    if (width_px > candidate.base_width_px) {
-      candidate.base_width_px = width_px;
-      band_centre_u = 0.5 * (edges.left_px + edges.right_px);
-    }
+    candidate.base_width_px = std::max(candidate.base_width_px, width_px);
   }
   // The lowest extent: below the lowest row at level, the brightest
   // column's fall through it. Its column is where the base's outline is
-  // lowest; the bottom row's middle is the base's, least moved by a lean.
+  // lowest. Across, the base's centre is the band's lit pixels' mean
+  // column (a ragged bottom row's middle is not).
   const std::uint8_t* bottom = grey.ptr<std::uint8_t>(max_v);
   int lowest_column = min_u;
   for (int column = min_u; column <= max_u; ++column) {
@@ -134,11 +138,7 @@ void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_
     lowest_v += crossing_share(bottom[lowest_column],
                                grey.ptr<std::uint8_t>(max_v + 1)[lowest_column], level);
   }
-  const double lowest_u =
-      candidate.base_row_count > 0
-          ? 0.5 * (candidate.base_rows[0].left_px + candidate.base_rows[0].right_px)
-          : band_centre_u;
-  candidate.bottom_px = {lowest_u, lowest_v};
+  candidate.bottom_px = {band_sum_u / std::max(band_count, 1.0), lowest_v};
 }
 
 }  // namespace
