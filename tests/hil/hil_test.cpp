@@ -91,11 +91,13 @@ FigureBounds figure_bounds(const std::string& scenario) {
       {"paper_35_35.toml", {5.5, 0.15, 0.7}},
       // measured 4.84 s, 0.137 m, 0.832
       {"paper_45_45.toml", {7.5, 0.3, 0.7}},
-      // measured 6.96 s, 0.012 m, 0.987; with the 3-D flames 7.96 s, 0.252 m,
-      // 1.000: the flame leans about 65 degrees across the view in the 3 m/s
-      // wind (docs/simulator.md, "Flames in the IR band"), its base estimate
-      // moved downwind.
-      {"crosswind.toml", {10.5, 0.40, 0.85}},
+      // measured 6.96 s, 0.012 m, 0.987 with the upright 2-D flame; with the
+      // 3-D flame leaning about 65 degrees across the view and its base
+      // measured where it meets the ground, 3.68 s, 0.071 m, 0.796: the
+      // water first touches the fire 3 s earlier, then leaves it for 3 s
+      // (the off-target water in all, 6.9 s, is as before), so the share
+      // is below its bound (not loosened).
+      {"crosswind.toml", {10.5, 0.15, 0.85}},
       // measured 3.64 s, 0.014 m, 0.784
       {"pressure_drift.toml", {5.5, 0.15, 0.65}},
       // measured 3.64 s, 2.126 m, 0.803
