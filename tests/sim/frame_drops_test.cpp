@@ -11,6 +11,7 @@
 
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
+#include "sim_test_world.hpp"
 
 namespace firetrack::sim {
 namespace {
@@ -53,10 +54,7 @@ struct Delivered {
 };
 
 std::vector<Delivered> deliver(const Scenario& scenario, int frames) {
-  geometry::RobotGeometry robot;
-  robot.height_m = 25.0;
-  robot.link_m = 0.6;
-  SimWorld world(scenario, robot, SimWiring{});
+  SimWorld world(scenario, sim_test::roof_robot(), SimWiring{});
   std::vector<Delivered> out;
   hal::Frame frame;
   while (static_cast<int>(out.size()) < frames) {

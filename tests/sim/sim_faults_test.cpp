@@ -11,16 +11,12 @@
 
 #include "firetrack/sim/scenario.hpp"
 #include "firetrack/sim/sim_world.hpp"
+#include "sim_test_world.hpp"
 
 namespace firetrack::sim {
 namespace {
 
-geometry::RobotGeometry robot() {
-  geometry::RobotGeometry geometry;
-  geometry.height_m = 25.0;
-  geometry.link_m = 0.6;
-  return geometry;
-}
+geometry::RobotGeometry robot() { return sim_test::roof_robot(); }
 
 ScenarioFault fault_of(FaultKind kind) {
   ScenarioFault fault;

@@ -13,29 +13,14 @@
 #include "firetrack/sim/sim_world.hpp"
 #include "physics/nozzle_pose.hpp"
 #include "physics/water_physics.hpp"
+#include "sim_test_world.hpp"
 
 namespace firetrack::sim {
 namespace {
 
-geometry::RobotGeometry robot() {
-  geometry::RobotGeometry geometry;
-  geometry.height_m = 25.0;
-  geometry.link_m = 0.6;
-  return geometry;
-}
+geometry::RobotGeometry robot() { return sim_test::roof_robot(); }
 
-// The default water with nothing that moves it about: calm, steady, an
-// instant valve and pump, no wander. The physics, not the noise, is tested.
-Scenario still_water() {
-  Scenario scenario;
-  scenario.wind.gust_mps = 0.0;
-  scenario.supply.pulsation = 0.0;
-  scenario.supply.valve_stroke_s = 0.0;
-  scenario.supply.pump_run_up_s = 0.0;
-  scenario.supply.flow_switch_delay_s = 0.0;
-  scenario.water.turbulence_m = 0.0;
-  return scenario;
-}
+Scenario still_water() { return sim_test::still_scenario(); }
 
 struct Jet {
   Eigen::Vector2d landing_m;

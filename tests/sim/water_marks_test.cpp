@@ -16,6 +16,7 @@
 #include "physics/steam_plume.hpp"
 #include "physics/wet_ground.hpp"
 #include "render/render_fixture.hpp"
+#include "sim_test_world.hpp"
 
 namespace firetrack::sim {
 namespace {
@@ -226,21 +227,10 @@ TEST(WaterMarksRendering, SteamShowsWhiteOverTheFire) {
 }
 
 // The world: water from its own jet, the controller's part played by hand.
-geometry::RobotGeometry robot() {
-  geometry::RobotGeometry geometry;
-  geometry.height_m = 25.0;
-  geometry.link_m = 0.6;
-  return geometry;
-}
+geometry::RobotGeometry robot() { return sim_test::roof_robot(); }
 
 Scenario calm(const Eigen::Vector2d& wind_mps = Eigen::Vector2d::Zero()) {
-  Scenario scenario;
-  scenario.wind.mean_mps = {wind_mps.x(), wind_mps.y()};
-  scenario.wind.gust_mps = 0.0;
-  scenario.wind.direction_swing_deg = 0.0;
-  scenario.supply.valve_stroke_s = 0.0;
-  scenario.supply.pump_run_up_s = 0.0;
-  scenario.water.turbulence_m = 0.0;
+  Scenario scenario = sim_test::still_scenario(wind_mps);
   scenario.camera.noise_sigma = 0.0;
   return scenario;
 }
