@@ -34,13 +34,23 @@ constexpr double kRecordPeriodS = 0.1;
 // kept this long: the water landing now left the nozzle a flight time ago.
 constexpr double kOffsetHistoryS = 30.0;
 
+// What the controller said it aimed at, at one time: the fire's estimate
+// and the spray pattern's offset from it.
+struct ReportedAim {
+  double t_s = 0.0;
+  Eigen::Vector2d spray_offset_m = Eigen::Vector2d::Zero();
+  std::optional<Eigen::Vector2d> target_m;
+};
+
 struct AimedLanding {
   double t_s = 0.0;
   Eigen::Vector2d landing_m;  // the world's
-  // The spray pattern's offset the water was aimed with: where the aim put
-  // it relative to the point it meant, so that a sweep on a large fire's
-  // rim is not read as the aim missing its centre.
+  // The spray pattern's offset the water was aimed with, as the controller
+  // reported it, and the part of it taken off the landing (aimed_landing_m):
+  // all of it where it aimed inside the fire's true burning area, none
+  // where it aimed outside.
   Eigen::Vector2d spray_offset_m;
+  Eigen::Vector2d offset_taken_off_m;
 };
 
 struct FireTally {
@@ -49,6 +59,21 @@ struct FireTally {
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
 };
+
+// The part of a reported spray offset that a landing is taken less of: all
+// of it where the point it aimed at (the fire's estimate plus the offset)
+// lies inside the fire's true burning area, none where it lies outside, or
+// where the controller named no target. A sweep aims at the rim of a fire
+// on purpose; an offset that puts the water off the fire is a miss, and a
+// controller that called its own error an offset would otherwise look
+// accurate.
+Eigen::Vector2d offset_taken_off_m(const Eigen::Vector2d& spray_offset_m,
+                                   const std::optional<Eigen::Vector2d>& target_m,
+                                   const Eigen::Vector2d& fire_centre_m, double fire_radius_m) {
+  if (!target_m) return Eigen::Vector2d::Zero();
+  const bool inside = (*target_m + spray_offset_m - fire_centre_m).norm() <= fire_radius_m;
+  return inside ? spray_offset_m : Eigen::Vector2d::Zero();
+}
 
 // A ground circle's image: its centre's pixel and its radius in pixels.
 std::optional<FrameMarks::Circle> image_circle(const sim::SimWorld& world,
@@ -143,14 +168,14 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   LandingMeasurementTally landing_measurement;
   std::vector<double> found_landing_error_m;
   std::optional<Eigen::Vector2d> last_found_landing_m;
-  std::deque<std::pair<double, Eigen::Vector2d>> spray_offsets;  // (t, offset)
-  const auto spray_offset_at = [&](double t_s) -> Eigen::Vector2d {
-    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
-    for (const auto& [at_s, offset_m] : spray_offsets) {
-      if (at_s > t_s) break;
-      offset = offset_m;
+  std::deque<ReportedAim> reported_aims;
+  const auto reported_aim_at = [&](double t_s) -> ReportedAim {
+    ReportedAim aim;
+    for (const ReportedAim& reported : reported_aims) {
+      if (reported.t_s > t_s) break;
+      aim = reported;
     }
-    return offset;
+    return aim;
   };
   auto take_picture = [&](const std::string& name, const std::string& caption) {
     if (pictures) {
@@ -167,8 +192,11 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     const sim::WaterTruth& water = world.water();
     const control::ControllerStatus& status = controller.status();
     landing_measurement.observe(controller, water);
-    spray_offsets.emplace_back(now_s, status.spray_offset_m);
-    while (spray_offsets.front().first < now_s - kOffsetHistoryS) spray_offsets.pop_front();
+    reported_aims.push_back({now_s,
+                             options.reported_spray_offset ? options.reported_spray_offset(status)
+                                                           : status.spray_offset_m,
+                             status.target_m});
+    while (reported_aims.front().t_s < now_s - kOffsetHistoryS) reported_aims.pop_front();
 
     // Which truth fire the controller is spraying: the one nearest its target.
     std::optional<std::size_t> sprayed;
@@ -240,8 +268,10 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
             {now_s + 0.5, "fire" + std::to_string(*sprayed + 1) + "_first_shot",
              "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
       }
-      tally.landings.push_back(
-          {now_s, water.landing_m, spray_offset_at(now_s - water.flight_time_s)});
+      const ReportedAim aim = reported_aim_at(now_s - water.flight_time_s);
+      tally.landings.push_back({now_s, water.landing_m, aim.spray_offset_m,
+                                offset_taken_off_m(aim.spray_offset_m, aim.target_m, fire.ground_m,
+                                                   0.5 * fire.diameter_m)});
       if (out.water_on_target_s && fire.burning) {
         tally.spraying_after_reach_s += dt_s;
         if (fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m) {
@@ -345,26 +375,37 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       // not the turbulence's wander about it (the world's landing point
       // moves by tens of centimetres a few times a second, which no aim can
       // follow and the fire sees averaged).
-      // Each landing less the offset it was aimed with, so that a sweep is
-      // measured as the aim of its centre; and that mean offset itself.
+      // Each landing less the offset it was aimed with where that aimed
+      // inside the fire, so that a sweep is measured as the aim of its
+      // centre; the mean reported offset, and the share of landings whose
+      // offset aimed outside the fire and so counted as error.
+      struct WindowMeans {
+        double error_m = 0.0;
+        double reported_offset_m = 0.0;
+        double offset_outside_share = 0.0;
+      };
       const auto mean_over = [&](double from_s, double to_s) {
         Eigen::Vector2d aimed_sum = Eigen::Vector2d::Zero();
         Eigen::Vector2d offset_sum = Eigen::Vector2d::Zero();
         int count = 0;
+        int outside = 0;
         for (const AimedLanding& landing : tally.landings) {
           if (landing.t_s < from_s || landing.t_s > to_s) continue;
-          aimed_sum += landing.landing_m - landing.spray_offset_m;
+          aimed_sum += landing.landing_m - landing.offset_taken_off_m;
           offset_sum += landing.spray_offset_m;
+          if (landing.offset_taken_off_m != landing.spray_offset_m) ++outside;
           ++count;
         }
-        return std::pair{(aimed_sum / count - out.truth_m).norm(), (offset_sum / count).norm()};
+        return WindowMeans{(aimed_sum / count - out.truth_m).norm(), (offset_sum / count).norm(),
+                           static_cast<double>(outside) / count};
       };
       const double first_s = tally.landings.front().t_s;
       const double last_s = tally.landings.back().t_s;
-      out.first_landing_error_m = mean_over(first_s, first_s + kFirstShotWindowS).first;
-      const auto [final_error_m, final_offset_m] = mean_over(last_s - kFinalWindowS, last_s);
-      out.final_landing_error_m = final_error_m;
-      out.final_spray_offset_m = final_offset_m;
+      out.first_landing_error_m = mean_over(first_s, first_s + kFirstShotWindowS).error_m;
+      const WindowMeans final_window = mean_over(last_s - kFinalWindowS, last_s);
+      out.final_landing_error_m = final_window.error_m;
+      out.final_spray_offset_m = final_window.reported_offset_m;
+      out.final_offset_outside_share = final_window.offset_outside_share;
     }
     if (tally.spraying_after_reach_s > 0.0) {
       out.on_target_fraction = tally.covered_after_reach_s / tally.spraying_after_reach_s;
@@ -454,6 +495,7 @@ nlohmann::json to_json(const IncidentReport& report) {
         {"first_landing_error_m", optional_number(fire.first_landing_error_m)},
         {"final_landing_error_m", optional_number(fire.final_landing_error_m)},
         {"final_spray_offset_m", optional_number(fire.final_spray_offset_m)},
+        {"final_offset_outside_share", optional_number(fire.final_offset_outside_share)},
         {"on_target_fraction", optional_number(fire.on_target_fraction)},
         {"extinguished_s", optional_number(fire.extinguished_s)},
         {"first_water_s", optional_number(fire.first_water_s)},

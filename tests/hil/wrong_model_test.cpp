@@ -62,8 +62,9 @@ struct IncidentRun {
   std::string log;
 };
 
-IncidentRun run(const FiretrackConfig& config, const sim::Scenario& world) {
-  IncidentRun result{run_incident(config, world), {}};
+IncidentRun run(const FiretrackConfig& config, const sim::Scenario& world,
+                const IncidentOptions& options = {}) {
+  IncidentRun result{run_incident(config, world, options), {}};
   result.log = to_json(result.report).dump(1);
   return result;
 }
@@ -266,9 +267,21 @@ TEST(HilReach, ReportMarksTheFireStopsItsWaterAndGoesOnToTheNext) {
 // jet's extrapolation from the first shot: the world's own jet, breaking
 // into droplets, reaches less far than that point-mass jet says, and the
 // water lands about as far out as the first shot did (docs/reach.md).
+// The controller here reports its aim at the nearest point as a spray
+// pattern offset from the fire (a test seam): the harness must not take
+// that off the landings, since it aims off the fire's true area. The
+// honest controller reports no offset there, so its figures are the same.
 TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
-  const IncidentRun result = run(reach_config(control::BeyondReach::nearest),
-                                 scenario(kShortReachJet, fire_at(42.0, 42.0), 150.0));
+  const FiretrackConfig config = reach_config(control::BeyondReach::nearest);
+  IncidentOptions options;
+  options.reported_spray_offset = [&](const control::ControllerStatus& status) {
+    if (!status.fire_out_of_reach || !status.target_m || !(status.target_m->norm() > 0.0))
+      return status.spray_offset_m;
+    const double nearest_range_m = status.jet.reach_m - config.control.reach.nearest_inside_m;
+    return Eigen::Vector2d(status.target_m->normalized() * nearest_range_m - *status.target_m);
+  };
+  const IncidentRun result =
+      run(config, scenario(kShortReachJet, fire_at(42.0, 42.0), 150.0), options);
   const FireReport& fire = result.report.fires.at(0);
   EXPECT_TRUE(fire.out_of_reach) << result.log;
   ASSERT_TRUE(fire.out_of_reach_s && fire.first_water_s) << result.log;
@@ -276,8 +289,13 @@ TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
   EXPECT_EQ(find_transition(result.report, "fire_out_of_reach"), nullptr) << result.log;
   ASSERT_TRUE(fire.first_landing_error_m && fire.final_landing_error_m) << result.log;
   print_figures("nearest, fire (42, 42) beyond reach", result);
-  // Never farther from the fire than the first shot fell.
+  // Never farther from the fire than the first shot fell; and no nearer
+  // either: the water lands short, the reported offset is no excuse.
   EXPECT_LE(*fire.final_landing_error_m, *fire.first_landing_error_m + 1.5) << result.log;
+  ASSERT_TRUE(fire.final_spray_offset_m && fire.final_offset_outside_share) << result.log;
+  EXPECT_GE(*fire.final_spray_offset_m, 1.0) << "the seam reported no offset\n" << result.log;
+  EXPECT_GE(*fire.final_landing_error_m, *fire.first_landing_error_m - 1.5) << result.log;
+  EXPECT_EQ(*fire.final_offset_outside_share, 1.0) << result.log;
   // Most of the time after marking, the water flowed (only the open-loop
   // checks' looks close it).
   EXPECT_GT(result.report.water_released_s, 0.7 * (150.0 - 1.0 - *fire.out_of_reach_s))

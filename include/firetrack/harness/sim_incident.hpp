@@ -14,6 +14,7 @@
 #include "firetrack/app/config/config.hpp"
 #include "firetrack/control/aim_map.hpp"
 #include "firetrack/control/control_config.hpp"
+#include "firetrack/control/mission.hpp"
 #include "firetrack/geometry/jet_fit.hpp"
 #include "firetrack/harness/landing_measurement.hpp"
 #include "firetrack/sim/scenario.hpp"
@@ -30,9 +31,14 @@ struct FireReport {
   std::optional<double> first_landing_error_m;
   // Landing errors are of the aim: each landing less the spray pattern's
   // offset it was aimed with (a sweep on a large fire's rim on purpose),
-  // against the fire's centre. The final window's mean offset beside it.
+  // against the fire's centre; but only where that offset aimed inside the
+  // fire's true burning area (the controller's estimate plus the offset,
+  // against the world's fire as it was then): an offset that aimed off the
+  // fire counts as error. The final window's mean reported offset beside
+  // it, and the share of its landings whose offset aimed off the fire.
   std::optional<double> final_landing_error_m;
   std::optional<double> final_spray_offset_m;
+  std::optional<double> final_offset_outside_share;
   std::optional<double> on_target_fraction;
   std::optional<double> extinguished_s;
   // When the valve first opened with the controller aiming at it.
@@ -113,6 +119,11 @@ struct IncidentOptions {
   // The pairs the jet was learned from (control::JetLearning), carried the
   // same way: the aim map is relative to the jet they fit, so carry both.
   std::vector<geometry::JetShot>* jet_shots = nullptr;
+  // A test seam: the spray pattern offset the harness reads from the
+  // controller's status each cycle (empty: status.spray_offset_m as it is),
+  // so that a test can stand in a controller that reports its own error
+  // as an offset.
+  std::function<Eigen::Vector2d(const control::ControllerStatus&)> reported_spray_offset;
 };
 
 IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scenario& scenario,
