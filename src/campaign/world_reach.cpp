@@ -39,6 +39,11 @@ std::optional<double> measure_reach_m(const sim::Scenario& world,
   dry.alarms.clear();
   dry.distractors.clear();
   dry.faults.clear();
+  // In the mean wind, without its gusts: the farthest landing of a sweep
+  // through gusts is the farthest a tailwind gust carried it for a moment,
+  // metres beyond where the water comes down on average, so a fire drawn
+  // within that reach could lie beyond what any aim holds on it.
+  dry.wind.gust_mps = 0.0;
   const sim::SimWiring wiring = app::sim_wiring(config.control);
   sim::SimWorld sim_world(dry, config.robot, wiring);
   hal::Devices& devices = sim_world.devices();

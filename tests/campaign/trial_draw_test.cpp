@@ -269,4 +269,23 @@ TEST(WorldReach, MorePressureAndATailwindReachFarther) {
   EXPECT_LT(head_m, calm_m - 1.0);
 }
 
+// The reach is the mean wind's: gusts carry the water farther for a moment
+// and shorter for another, and the farthest landing of a sweep through them
+// would be the strongest tailwind gust's. Worlds that differ only in their
+// gusts reach as far.
+TEST(WorldReach, IsTheMeanWindsWhateverTheGusts) {
+  firetrack::sim::Scenario world;
+  world.robot.height_m = sim_config().robot.height_m;
+  world.wind.mean_mps = {2.0, 0.0};
+  world.wind.gust_mps = 0.0;
+  const double steady_m =
+      firetrack::campaign::measure_reach_m(world, sim_config(), 0.0).value_or(0.0);
+  EXPECT_GT(steady_m, 30.0);
+  world.wind.gust_mps = 2.0;
+  world.wind.gust_time_s = 2.0;
+  const double gusty_m =
+      firetrack::campaign::measure_reach_m(world, sim_config(), 0.0).value_or(0.0);
+  EXPECT_NEAR(gusty_m, steady_m, 0.2);
+}
+
 }  // namespace

@@ -11,7 +11,8 @@
 namespace firetrack::campaign {
 
 // The farthest ground range, m, the water of `world` (its robot, water and
-// wind; its fires, alarms and faults are left out) lands at with joint 1
+// mean wind, its gusts left out; its fires, alarms and faults too) lands at
+// with joint 1
 // aimed at `azimuth_deg` (the geometric azimuth, atan2(y, x)) and joint 2
 // anywhere within the configuration's limits above 80 degrees (the far
 // side of the horizon, where the farthest landing lies). Nullopt where no
