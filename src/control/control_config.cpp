@@ -396,6 +396,11 @@ config::Keys<LightConfig> light_keys() {
                      config::NumberRange::positive(10.0), "m",
                      "flame-only tracking re-aims once the fire's localised centre has moved "
                      "this far from the aim point"),
+      config::number("blind_after_s", &LightConfig::blind_after_s,
+                     config::NumberRange::positive(60.0), "s",
+                     "lit, but no landing found in the lit view for this long beyond the "
+                     "water's flight: flame-only tracking, the illuminator kept on and a landing "
+                     "found there ending it"),
   };
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace firetrack::control {
 
@@ -95,6 +96,7 @@ void LandingByChange::valve_opening(LandingEvidence& evidence) {
   waiting_since_.reset();
   dry_since_.reset();
   window_command_.reset();
+  last_landing_px_.reset();
   detector_.restart_window();
   if (!reference_.enabled()) {
     evidence.reference_valid = false;
@@ -112,10 +114,15 @@ void LandingByChange::valve_opening(LandingEvidence& evidence) {
 
 bool LandingByChange::judge(const cv::Mat& frame, const geometry::JointAngles& at_capture,
                             const cv::Point2d& nozzle_px, const geometry::JointAngles& command,
-                            vision::JetDetection& detection, LandingEvidence& evidence) {
+                            vision::JetDetection& detection, LandingEvidence& evidence,
+                            const std::optional<cv::Point2d>& expected_landing_px) {
   const bool was_valid = reference_.state() == vision::ReferenceState::valid;
   const cv::Mat* uncovered = nullptr;
-  const cv::Mat* reference = reference_.view_at(orientation(at_capture), &uncovered);
+  std::vector<cv::Point2d> expected;
+  if (expected_landing_px) expected.push_back(*expected_landing_px);
+  if (last_landing_px_) expected.push_back(*last_landing_px_);
+  const cv::Rect region = vision::landing_search_region(frame.size(), nozzle_px, expected);
+  const cv::Mat* reference = reference_.view_at(orientation(at_capture), &uncovered, region);
   evidence.reference_valid = reference != nullptr;
   evidence.reference_note = reference_.note();
   if (!reference) {
@@ -127,7 +134,7 @@ bool LandingByChange::judge(const cv::Mat& frame, const geometry::JointAngles& a
     detector_.restart_window();
     window_command_ = command;
   }
-  detector_.process_against(frame, *reference, *uncovered, nozzle_px, last_);
+  detector_.process_against(frame, *reference, *uncovered, nozzle_px, last_, region);
 
   detection = vision::JetDetection{};
   detection.verdict = vision::FrameVerdict::usable;
@@ -142,6 +149,7 @@ bool LandingByChange::judge(const cv::Mat& frame, const geometry::JointAngles& a
     detection.splash_centre_px = last_.landing_px;
     detection.splash_radius_px = last_.splash_radius_px;
     detection.confidence = 1.0;
+    last_landing_px_ = last_.landing_px;
   } else if (last_.landing_out_of_view) {
     detection.status = vision::LandingStatus::splash_left_frame;
   } else {

@@ -73,6 +73,8 @@ void LightMode::update(SupervisorState state, hal::Timestamp now) {
     switch_off(now);
     low_light_.reset();
     aimed_at_m.reset();
+    blind_ = false;
+    searching_since_.reset();
     if (state == SupervisorState::idle) mode_ = ViewMode::daylight;
     return;
   }
@@ -83,16 +85,29 @@ void LightMode::update(SupervisorState state, hal::Timestamp now) {
   }
   if (illuminator_.present && can_illuminate_) {
     on_ = true;
-    mode_ = ViewMode::illuminated;
+    // Lit but blind: the water is aimed from the flame, as without one.
+    mode_ = blind_ ? ViewMode::flame_only : ViewMode::illuminated;
   } else {
     mode_ = ViewMode::flame_only;
   }
+}
+
+void LightMode::landing_search(bool found, hal::Timestamp now, double blind_after_s) {
+  if (!on_) return;
+  if (found || !searching_since_) searching_since_ = now;
+  if (found) {
+    blind_ = false;
+    return;
+  }
+  if (now - *searching_since_ >= hal::from_seconds(blind_after_s)) blind_ = true;
 }
 
 void LightMode::illuminator_failed(hal::Timestamp now) {
   switch_off(now);
   lost_ = true;
   can_illuminate_ = false;
+  blind_ = false;
+  searching_since_.reset();
   if (mode_ == ViewMode::illuminated) mode_ = ViewMode::flame_only;
 }
 

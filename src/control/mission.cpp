@@ -323,8 +323,20 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
   // reference did not see, or hidden in the change of a resampled view),
   // the single image may still: it is tried as well.
   LandingEvidence& evidence = status.landing_evidence;
-  const bool by_reference = landing_by_change.judge(frame_view(frame), at_capture, nozzle_px,
-                                                    command, vision.jet, evidence);
+  std::optional<cv::Point2d> expected_landing_px;
+  if (jet.landing_m) {
+    if (const auto pixel = model.localiser.pixel_from_ground(*jet.landing_m, at_capture)) {
+      expected_landing_px = cv::Point2d(pixel->x(), pixel->y());
+    }
+  }
+  // Not while lit at night: the fire's own light flickers on the ground
+  // about it, and that change is taken into the splash (docs/vision.md,
+  // "Night": 0.48 to 0.72 m off at the median where the single image in the
+  // lit view is 0.13 to 0.18 m).
+  const bool by_reference =
+      !light.illuminator_on() &&
+      landing_by_change.judge(frame_view(frame), at_capture, nozzle_px, command, vision.jet,
+                              evidence, expected_landing_px);
   if (by_reference && vision.jet.found) {
     evidence.method = LandingMethod::water_off_reference;
     ++evidence.frames_by_reference;
@@ -359,11 +371,19 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
 }
 
 bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) {
-  if (light.mode() == ViewMode::flame_only) return track_flame_only(now);
+  if (light.mode() == ViewMode::flame_only) {
+    // Lit but blind: the lit view is still judged, and a landing found in
+    // it gives the loop back.
+    if (light.illuminator_on()) look_while_blind(now, frame);
+    return track_flame_only(now);
+  }
   request_filter(hal::FilterPosition::visible, now);
   const bool steady = axes_on(command, config.compensate.on_target_tolerance_deg);
   if (!frame || !steady || !trusted(*frame, hal::FilterPosition::visible)) return steady;
   observe_landing(*frame);
+  if (light.illuminator_on()) {
+    light.landing_search(landing_seen(), now, config.light.blind_after_s + settle_after_flight_s());
+  }
   KnownFire& fire = fires[target_fire];
   const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
   bool jet_changed = false;

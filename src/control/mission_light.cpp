@@ -11,10 +11,31 @@ void MissionContext::step_light(hal::Timestamp now, const hal::Frame* frame) {
       trusted(*frame, hal::FilterPosition::visible)) {
     light.observe_visible(*frame);
   }
+  const bool was_lit = light.illuminator_on();
   light.update(status.state, now);
+  if (light.illuminator_on() != was_lit) {
+    // The water-off frames (or the reference) were lit otherwise than the
+    // frames to be judged: all of the view would be change.
+    landing_by_change.reference().forget(
+        light.illuminator_on() ? "the illuminator went on: water-off frames kept afresh"
+                               : "the illuminator went off: water-off frames kept afresh");
+  }
   status.view_mode = light.mode();
   status.illuminator_on = light.illuminator_on();
   status.visible_mean_grey = light.last_mean_grey();
+}
+
+bool MissionContext::landing_seen() const {
+  return vision.jet.found && vision.jet.status == vision::LandingStatus::landed;
+}
+
+void MissionContext::look_while_blind(hal::Timestamp now, const hal::Frame* frame) {
+  if (frame == nullptr || !trusted(*frame, hal::FilterPosition::visible) ||
+      !axes_on(command, config.compensate.on_target_tolerance_deg)) {
+    return;
+  }
+  observe_landing(*frame);
+  light.landing_search(landing_seen(), now, config.light.blind_after_s + settle_after_flight_s());
 }
 
 bool MissionContext::track_flame_only(hal::Timestamp now) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <stdexcept>
 
 #include "landing_ridge.hpp"
@@ -102,10 +103,12 @@ cv::Point2d walk_beyond(const cv::Mat& change, double threshold, const cv::Point
 // water's far end, the change pixels, droplets joined (a closing) and the
 // stream and loose droplets removed (an opening wider than the stream: a
 // splash is wide where the stream is narrow); the blob nearest the far end,
-// its change-weighted centroid.
+// holes filled, and the centroid of its part wide across the water's
+// arrival `direction` (below).
 Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_over_blue,
-                   double threshold, const cv::Point2d& far_px, double radius_px, int opening_px,
-                   int min_pixels, cv::Mat& mask, cv::Mat& fire_mask) {
+                   double threshold, const cv::Point2d& far_px, const cv::Point2d& direction,
+                   double radius_px, int opening_px, int min_pixels, cv::Mat& mask,
+                   cv::Mat& fire_mask) {
   Splash splash;
   const int reach = static_cast<int>(std::ceil(2.0 * radius_px));
   const cv::Rect around =
@@ -149,25 +152,81 @@ Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_o
   const auto chosen =
       static_cast<int>(std::min_element(nearest.begin() + 1, nearest.end()) - nearest.begin());
   if (nearest[static_cast<std::size_t>(chosen)] > radius_px * radius_px) return splash;
-  double sum_weight = 0.0;
-  cv::Point2d sum{0, 0};
+  // The blob's width across the water's direction, by 1 px steps along it.
+  // The splash lies on the ground, symmetric about the landing, and is
+  // widest across its middle; the water still in the air (the breaking jet,
+  // its falling droplets, joined to the splash by the closing) comes into
+  // it from upstream and is narrower. Seen from behind the nozzle that
+  // water projects onto ground beyond the landing, so counting it in would
+  // put the landing too far: where the blob is far away and only a few
+  // pixels high, by metres. Only the steps at least kWideShare of the
+  // widest count toward the centre.
+  constexpr double kWideShare = 0.6;
+  const int steps = 2 * reach + 3;
+  const auto step_of = [&](int col, int row) {
+    const double along = (cv::Point2d(col, row) - far_in_region).dot(direction);
+    return std::clamp(static_cast<int>(std::lround(along)) + reach + 1, 0, steps - 1);
+  };
+  // The blob with its holes filled: a fire where the water lands is not
+  // change (above), and leaves a hole in the splash's middle that would
+  // make its widest steps the rim's.
+  cv::Mat blob(labels.rows + 2, labels.cols + 2, CV_8UC1, cv::Scalar(0));
+  cv::Mat blob_inside = blob(cv::Rect(1, 1, labels.cols, labels.rows));
+  cv::compare(labels, chosen, blob_inside, cv::CMP_EQ);
+  cv::Mat outside = blob.clone();
+  cv::floodFill(outside, cv::Point(0, 0), cv::Scalar(255));
+  cv::bitwise_or(blob_inside, ~outside(cv::Rect(1, 1, labels.cols, labels.rows)), blob_inside);
+  std::vector<int> width(static_cast<std::size_t>(steps), 0);
   int pixels = 0;
   for (int row = 0; row < labels.rows; ++row) {
-    const int* line = labels.ptr<int>(row);
-    const uchar* values = region.ptr<uchar>(row);
+    const uchar* line = blob_inside.ptr<uchar>(row);
     for (int col = 0; col < labels.cols; ++col) {
-      if (line[col] != chosen) continue;
-      const double weight = std::max(1.0, values[col] - threshold + 1.0);
-      sum += weight * cv::Point2d(col, row);
-      sum_weight += weight;
+      if (line[col] == 0) continue;
+      ++width[static_cast<std::size_t>(step_of(col, row))];
       ++pixels;
     }
   }
   if (pixels < min_pixels) return splash;
+  const int widest = *std::max_element(width.begin(), width.end());
+  // Unweighted: the stream over the splash's upstream half changes more
+  // than the spray does, and would pull a change-weighted centre upstream.
+  double sum_weight = 0.0;
+  cv::Point2d sum{0, 0};
+  for (int row = 0; row < labels.rows; ++row) {
+    const uchar* line = blob_inside.ptr<uchar>(row);
+    for (int col = 0; col < labels.cols; ++col) {
+      if (line[col] == 0) continue;
+      if (width[static_cast<std::size_t>(step_of(col, row))] < kWideShare * widest) continue;
+      sum += cv::Point2d(col, row);
+      sum_weight += 1.0;
+    }
+  }
   splash.found = true;
   splash.centre_px = sum / sum_weight + cv::Point2d(around.x, around.y);
   splash.radius_px = std::sqrt(pixels / std::numbers::pi);
   return splash;
+}
+
+// The water's direction as it arrives: the trace's chord from three splash
+// radii back (or its start, if nearer) to one back. Not its end's own
+// direction: within the splash the trace may turn along the splash's long
+// axis (a far splash, seen nearly edge on, is several times wider than
+// high), or around a fire in it.
+cv::Point2d arrival_direction(const detail::RidgeTrace& trace, double radius_px) {
+  std::optional<cv::Point2d> near_end;
+  std::optional<cv::Point2d> far_back;
+  for (auto point = trace.points.rbegin(); point != trace.points.rend(); ++point) {
+    const double from_end = cv::norm(*point - trace.end_px);
+    if (!near_end && from_end >= radius_px) near_end = *point;
+    if (near_end) far_back = *point;
+    if (from_end >= 3.0 * radius_px) break;
+  }
+  if (near_end && far_back) {
+    const cv::Point2d chord = *near_end - *far_back;
+    const double length = cv::norm(chord);
+    if (length > 0.5 * radius_px) return chord / length;
+  }
+  return trace.end_direction;
 }
 
 double median_of(std::vector<double> values) {
@@ -177,6 +236,32 @@ double median_of(std::vector<double> values) {
 }
 
 }  // namespace
+
+cv::Rect landing_search_region(cv::Size frame_size, const cv::Point2d& nozzle_px,
+                               const std::vector<cv::Point2d>& expected_landings_px,
+                               double margin_share) {
+  const cv::Rect whole({0, 0}, frame_size);
+  if (expected_landings_px.empty()) return whole;
+  const auto clamp_x = [&](double x) { return std::clamp(x, 0.0, frame_size.width - 1.0); };
+  const auto clamp_y = [&](double y) { return std::clamp(y, 0.0, frame_size.height - 1.0); };
+  double left = clamp_x(nozzle_px.x);
+  double right = left;
+  double top = clamp_y(nozzle_px.y);
+  double bottom = top;
+  for (const cv::Point2d& landing : expected_landings_px) {
+    if (!std::isfinite(landing.x) || !std::isfinite(landing.y)) return whole;
+    left = std::min(left, clamp_x(landing.x));
+    right = std::max(right, clamp_x(landing.x));
+    top = std::min(top, clamp_y(landing.y));
+    bottom = std::max(bottom, clamp_y(landing.y));
+  }
+  const double margin = margin_share * frame_size.height;
+  const auto low = [](double value) { return static_cast<int>(std::floor(value)); };
+  const auto high = [](double value) { return static_cast<int>(std::ceil(value)); };
+  return cv::Rect(cv::Point(low(left - margin), low(top - margin)),
+                  cv::Point(high(right + margin) + 1, high(bottom + margin) + 1)) &
+         whole;
+}
 
 VideoLandingDetector::VideoLandingDetector(const VideoLandingParams& params,
                                            const cv::Point2d& nozzle_px)
@@ -201,23 +286,35 @@ void VideoLandingDetector::process(const cv::Mat& frame, VideoLanding& landing) 
     return;
   }
   VideoLanding judged;
-  judge(frame, grey, reference_, cv::Mat(), nozzle_px_, judged);
+  judge(frame, grey, reference_, cv::Mat(), nozzle_px_, cv::Rect({0, 0}, grey.size()), judged);
   update_window(judged, landing);
 }
 
 void VideoLandingDetector::process_against(const cv::Mat& frame, const cv::Mat& reference,
                                            const cv::Mat& uncovered, const cv::Point2d& nozzle_px,
-                                           VideoLanding& landing) {
+                                           VideoLanding& landing, const cv::Rect& region) {
   landing = VideoLanding{};
-  const cv::Mat grey = to_grey(frame, grey_);
-  if (reference.type() != CV_8UC1 || reference.size() != grey.size()) {
+  if (frame.type() != CV_8UC1 && frame.type() != CV_8UC3) {
+    throw std::invalid_argument("a video frame must be 8-bit grey or BGR");
+  }
+  if (reference.type() != CV_8UC1 || reference.size() != frame.size()) {
     throw std::invalid_argument("the water-off reference must be 8-bit grey of the frame's size");
   }
-  if (!uncovered.empty() && (uncovered.type() != CV_8UC1 || uncovered.size() != grey.size())) {
+  if (!uncovered.empty() && (uncovered.type() != CV_8UC1 || uncovered.size() != frame.size())) {
     throw std::invalid_argument("the reference's uncovered mask must be 8-bit of the frame's size");
   }
+  const cv::Rect whole({0, 0}, frame.size());
+  const cv::Rect judged_region = region.empty() ? whole : region & whole;
+  // Grey only where it is judged: outside the region nothing is read.
+  grey_.create(frame.size(), CV_8UC1);
+  if (frame.type() == CV_8UC3) {
+    cv::Mat grey_part = grey_(judged_region);
+    cv::cvtColor(frame(judged_region), grey_part, cv::COLOR_BGR2GRAY);
+  } else {
+    frame(judged_region).copyTo(grey_(judged_region));
+  }
   VideoLanding judged;
-  judge(frame, grey, reference, uncovered, nozzle_px, judged);
+  judge(frame, grey_, reference, uncovered, nozzle_px, judged_region, judged);
   update_window(judged, landing);
 }
 
@@ -247,12 +344,20 @@ void VideoLandingDetector::build_reference() {
 
 void VideoLandingDetector::judge(const cv::Mat& frame, const cv::Mat& grey,
                                  const cv::Mat& reference, const cv::Mat& uncovered,
-                                 const cv::Point2d& nozzle_px, VideoLanding& landing) {
-  cv::absdiff(grey, reference, change_);
+                                 const cv::Point2d& nozzle_px, const cv::Rect& region,
+                                 VideoLanding& landing) {
+  // Outside the region nothing is known to change.
+  raw_change_.create(grey.size(), CV_8UC1);
+  if (region.size() != grey.size()) raw_change_.setTo(0);
+  cv::Mat raw_part = raw_change_(region);
+  cv::absdiff(grey(region), reference(region), raw_part);
   // Where the (turned) reference does not see, nothing is known to change.
-  if (!uncovered.empty()) change_.setTo(0, uncovered);
+  if (!uncovered.empty()) raw_part.setTo(0, uncovered(region));
   // A 3x3 mean: the trace and the splash see water, not single noisy pixels.
-  cv::blur(change_, change_, {3, 3});
+  change_.create(grey.size(), CV_8UC1);
+  if (region.size() != grey.size()) change_.setTo(0);
+  cv::Mat change_part = change_(region);
+  cv::blur(raw_part, change_part, {3, 3});
   const double scale = grey.rows / 720.0;
   detail::RidgeSettings settings;
   settings.side_offset_px = std::max(4.0, 16.0 * scale);
@@ -273,7 +378,7 @@ void VideoLandingDetector::judge(const cv::Mat& frame, const cv::Mat& grey,
     return;
   }
   const double threshold =
-      change_threshold(change_, params_.change_sigmas, params_.min_splash_change_grey);
+      change_threshold(change_part, params_.change_sigmas, params_.min_splash_change_grey);
   const double radius_px = std::max(6.0, params_.splash_radius_px_at_720p * scale);
   bool left_frame = false;
   const cv::Point2d far_px = walk_beyond(change_, threshold, trace.end_px, trace.end_direction,
@@ -285,9 +390,9 @@ void VideoLandingDetector::judge(const cv::Mat& frame, const cv::Mat& grey,
   }
   // Wider than any stream at this scale (jets are 4 to 14 px wide at 720 rows).
   const int opening_px = std::max(5, static_cast<int>(std::lround(20.0 * scale))) | 1;
-  const Splash splash =
-      find_splash(change_, frame, params_.max_red_over_blue, threshold, far_px, radius_px,
-                  opening_px, params_.min_splash_pixels, splash_mask_, fire_mask_);
+  const Splash splash = find_splash(change_, frame, params_.max_red_over_blue, threshold, far_px,
+                                    arrival_direction(trace, radius_px), radius_px, opening_px,
+                                    params_.min_splash_pixels, splash_mask_, fire_mask_);
   if (params_.require_splash && !splash.found) return;
   landing.splash_found = splash.found;
   landing.landing_in_view = true;

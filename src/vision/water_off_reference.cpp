@@ -33,36 +33,75 @@ void per_pixel_median(std::vector<cv::Mat>& frames, cv::Mat& median) {
   frames[(count - 1) / 2].copyTo(median);
 }
 
-// `uncovered` may be empty: the image covers its whole view.
+// The image's outline as turned by the homography (a convex
+// quadrilateral for any turn that keeps the view in front of the camera),
+// shrunk by `margin_px`; false where part of the view is behind the camera.
+bool turned_outline(cv::Size size, const cv::Matx33d& homography, double margin_px,
+                    std::vector<cv::Point2f>& outline) {
+  const double low = margin_px - 0.5;
+  const double right = size.width - 0.5 - margin_px;
+  const double bottom = size.height - 0.5 - margin_px;
+  const cv::Point2d corners[] = {{low, low}, {right, low}, {right, bottom}, {low, bottom}};
+  outline.clear();
+  for (const cv::Point2d& corner : corners) {
+    const cv::Vec3d mapped = homography * cv::Vec3d(corner.x, corner.y, 1.0);
+    if (!(mapped[2] > 0.0)) return false;
+    outline.emplace_back(static_cast<float>(mapped[0] / mapped[2]),
+                         static_cast<float>(mapped[1] / mapped[2]));
+  }
+  return true;
+}
+
+// The share of the frame the image covers once turned: its outline's
+// area within the frame, worked out from the four corners rather than
+// counted over a resampled mask.
+double covered_share(cv::Size size, const cv::Matx33d& homography) {
+  std::vector<cv::Point2f> outline;
+  if (!turned_outline(size, homography, 0.0, outline)) return 0.0;
+  const float right = static_cast<float>(size.width) - 0.5F;
+  const float bottom = static_cast<float>(size.height) - 0.5F;
+  const std::vector<cv::Point2f> frame{
+      {-0.5F, -0.5F}, {right, -0.5F}, {right, bottom}, {-0.5F, bottom}};
+  std::vector<cv::Point2f> inside;
+  const float area = cv::intersectConvexConvex(outline, frame, inside, true);
+  return std::max(0.0, static_cast<double>(area)) / (static_cast<double>(size.area()));
+}
+
+// The image turned by the homography, resampled only within `region` of
+// the result (the part to be judged); every pixel outside it, and within
+// it those the image does not see, is uncovered. `uncovered` may be
+// empty: the image covers its whole view.
 void turn_image(const cv::Mat& image, const cv::Mat& uncovered, const cv::Matx33d& homography,
-                cv::Mat& turned, cv::Mat& turned_uncovered) {
-  cv::warpPerspective(image, turned, homography, image.size(), cv::INTER_LINEAR,
-                      cv::BORDER_REPLICATE);
+                const cv::Rect& region, cv::Mat& turned, cv::Mat& turned_uncovered) {
+  turned.create(image.size(), image.type());
   turned_uncovered.create(image.size(), CV_8UC1);
+  turned_uncovered.setTo(255);
+  // Into the region's own pixels: the homography followed by the shift to
+  // the region's corner, written through a header onto the full image.
+  const cv::Matx33d to_region =
+      cv::Matx33d(1.0, 0.0, -region.x, 0.0, 1.0, -region.y, 0.0, 0.0, 1.0) * homography;
+  cv::Mat turned_part = turned(region);
+  cv::warpPerspective(image, turned_part, to_region, region.size(), cv::INTER_LINEAR,
+                      cv::BORDER_REPLICATE);
+  CV_Assert(turned_part.data == turned(region).data);
+  cv::Mat uncovered_part = turned_uncovered(region);
   if (uncovered.empty()) {
-    // Outside the image's outline as turned (a convex quadrilateral for any
-    // turn that keeps the view in front of the camera), shrunk by the
-    // margin: one polygon, not a second resampling.
-    const double low = kEdgeMarginPx - 0.5;
-    const double right = image.cols - 0.5 - kEdgeMarginPx;
-    const double bottom = image.rows - 0.5 - kEdgeMarginPx;
-    const cv::Point2d corners[] = {{low, low}, {right, low}, {right, bottom}, {low, bottom}};
-    std::vector<cv::Point> outline;
-    turned_uncovered.setTo(255);
-    for (const cv::Point2d& corner : corners) {
-      const cv::Vec3d mapped = homography * cv::Vec3d(corner.x, corner.y, 1.0);
-      if (!(mapped[2] > 0.0)) return;  // part of the view behind the camera: none covered
-      outline.emplace_back(cvRound(mapped[0] / mapped[2]), cvRound(mapped[1] / mapped[2]));
-    }
-    cv::fillConvexPoly(turned_uncovered, outline, cv::Scalar(0));
+    // Outside the outline, shrunk by the margin: one polygon, not a second
+    // resampling.
+    std::vector<cv::Point2f> outline;
+    if (!turned_outline(image.size(), to_region, kEdgeMarginPx, outline)) return;  // none covered
+    std::vector<cv::Point> corners;
+    for (const cv::Point2f& corner : outline)
+      corners.emplace_back(cvRound(corner.x), cvRound(corner.y));
+    cv::fillConvexPoly(uncovered_part, corners, cv::Scalar(0));
     return;
   }
   // The uncovered pixels: those whose source lies outside the image, or was
   // uncovered already.
-  cv::warpPerspective(uncovered, turned_uncovered, homography, image.size(), cv::INTER_NEAREST,
+  cv::warpPerspective(uncovered, uncovered_part, to_region, region.size(), cv::INTER_NEAREST,
                       cv::BORDER_CONSTANT, cv::Scalar(255));
   cv::dilate(
-      turned_uncovered, turned_uncovered,
+      uncovered_part, uncovered_part,
       cv::getStructuringElement(cv::MORPH_RECT, {2 * kEdgeMarginPx + 1, 2 * kEdgeMarginPx + 1}));
 }
 
@@ -157,13 +196,15 @@ bool WaterOffReference::freeze() {
       views.push_back(frame.clone());
       continue;
     }
-    turn_image(frame, cv::Mat(), rotation_homography(camera_matrix_, at, orientation_), turned,
-               turned_uncovered);
+    turn_image(frame, cv::Mat(), rotation_homography(camera_matrix_, at, orientation_),
+               cv::Rect({0, 0}, frame_size_), turned, turned_uncovered);
     views.push_back(turned.clone());
     cv::bitwise_or(reference_uncovered_, turned_uncovered, reference_uncovered_);
   }
   per_pixel_median(views, reference_);
-  reference_has_uncovered_ = cv::countNonZero(reference_uncovered_) > 0;
+  const int uncovered_pixels = cv::countNonZero(reference_uncovered_);
+  reference_has_uncovered_ = uncovered_pixels > 0;
+  reference_uncovered_share_ = static_cast<double>(uncovered_pixels) / reference_uncovered_.total();
   kept_count_ = 0;
   kept_next_ = 0;
   state_ = ReferenceState::valid;
@@ -180,7 +221,8 @@ void WaterOffReference::forget(const std::string& why) {
   note_ = why;
 }
 
-const cv::Mat* WaterOffReference::view_at(const CameraRotation& now, const cv::Mat** uncovered) {
+const cv::Mat* WaterOffReference::view_at(const CameraRotation& now, const cv::Mat** uncovered,
+                                          const cv::Rect& region) {
   if (state_ != ReferenceState::valid) return nullptr;
   const double turn_deg = turn_between_deg(orientation_, now);
   if (turn_deg > params_.max_turn_deg) {
@@ -198,13 +240,14 @@ const cv::Mat* WaterOffReference::view_at(const CameraRotation& now, const cv::M
     *uncovered = reference_has_uncovered_ ? &reference_uncovered_ : &no_uncovered_;
     return &reference_;
   }
-  if (!turned_valid_ || turn_between_deg(turned_for_, now) > kSameViewDeg) {
-    turn_image(reference_, reference_has_uncovered_ ? reference_uncovered_ : cv::Mat(),
-               rotation_homography(camera_matrix_, orientation_, now), turned_, turned_uncovered_);
-    turned_for_ = now;
-    turned_valid_ = true;
-    const double covered =
-        1.0 - static_cast<double>(cv::countNonZero(turned_uncovered_)) / turned_uncovered_.total();
+  const cv::Rect frame_rect({0, 0}, frame_size_);
+  const cv::Rect wanted = region.empty() ? frame_rect : region & frame_rect;
+  if (!turned_valid_ || turn_between_deg(turned_for_, now) > kSameViewDeg ||
+      (turned_region_ & wanted) != wanted) {
+    const cv::Matx33d homography = rotation_homography(camera_matrix_, orientation_, now);
+    // Of the whole frame, not only the region: whether the reference still
+    // serves this view does not depend on where the water is looked for.
+    const double covered = covered_share(frame_size_, homography) - reference_uncovered_share_;
     if (covered < params_.min_overlap) {
       state_ = ReferenceState::dropped;
       std::ostringstream why;
@@ -217,6 +260,11 @@ const cv::Mat* WaterOffReference::view_at(const CameraRotation& now, const cv::M
       turned_valid_ = false;
       return nullptr;
     }
+    turn_image(reference_, reference_has_uncovered_ ? reference_uncovered_ : cv::Mat(), homography,
+               wanted, turned_, turned_uncovered_);
+    turned_for_ = now;
+    turned_region_ = wanted;
+    turned_valid_ = true;
   }
   *uncovered = &turned_uncovered_;
   return &turned_;

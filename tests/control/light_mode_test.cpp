@@ -162,6 +162,51 @@ TEST(LightMode, AFailedIlluminatorIsAsNone) {
   EXPECT_TRUE(mode.illuminator_lost());
 }
 
+// Lit, but no landing in the lit view for blind_after_s: flame-only, the
+// illuminator still on; a landing found ends it, and so does the end of
+// the spray (the next one is judged afresh).
+TEST(LightMode, LitButBlindIsFlameOnlyWithTheIlluminatorOnUntilALandingIsFound) {
+  const LightConfig light;
+  LightMode mode(light, kIlluminator, true);
+  dark_while_spraying(mode);
+  ASSERT_EQ(mode.mode(), ViewMode::illuminated);
+  // No landing from 1 s on; blind 4 s later, not before.
+  for (double t = 1.0; t < 4.95; t += 0.1) {
+    mode.landing_search(false, at(t), 4.0);
+    mode.update(State::spray_track, at(t));
+    ASSERT_EQ(mode.mode(), ViewMode::illuminated) << t;
+  }
+  mode.landing_search(false, at(5.0), 4.0);
+  mode.update(State::spray_track, at(5.0));
+  EXPECT_TRUE(mode.blind());
+  EXPECT_EQ(mode.mode(), ViewMode::flame_only);
+  EXPECT_TRUE(mode.illuminator_on());
+  // A landing found in the lit view: the loop again.
+  mode.landing_search(true, at(6.0), 4.0);
+  mode.update(State::spray_track, at(6.0));
+  EXPECT_FALSE(mode.blind());
+  EXPECT_EQ(mode.mode(), ViewMode::illuminated);
+  // The timer runs from the last landing found: blind again 4 s after it.
+  mode.landing_search(false, at(9.9), 4.0);
+  EXPECT_FALSE(mode.blind());
+  mode.landing_search(false, at(10.0), 4.0);
+  mode.update(State::soak, at(10.0));
+  EXPECT_EQ(mode.mode(), ViewMode::flame_only);
+  // Verify, then the next spray: judged afresh, not blind.
+  mode.update(State::verify, at(11.0));
+  EXPECT_FALSE(mode.blind());
+  mode.observe_visible(TestFrame(12, 12.0).frame);
+  mode.update(State::spray_track, at(12.0));
+  EXPECT_EQ(mode.mode(), ViewMode::illuminated);
+  // Unlit (daylight, or no illuminator), the search counts for nothing.
+  const IlluminatorConfig none;
+  LightMode unlit(light, none, true);
+  dark_while_spraying(unlit);
+  unlit.landing_search(false, at(1.0), 4.0);
+  unlit.landing_search(false, at(20.0), 4.0);
+  EXPECT_FALSE(unlit.blind());
+}
+
 TEST(LightMode, EveryModeHasItsName) {
   EXPECT_EQ(name(ViewMode::daylight), "daylight");
   EXPECT_EQ(name(ViewMode::illuminated), "illuminated");

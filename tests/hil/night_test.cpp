@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 
@@ -196,6 +197,48 @@ TEST(HilNight, WithoutAnIlluminatorFlameOnlyTrackingStillWetsTheFire) {
   std::printf("night, flame only: the world's water from the fire, median %.3f m over %zu\n",
               median_m, run.water_to_fire_m.size());
   EXPECT_LE(median_m, 0.5);
+  EXPECT_FALSE(run.fire_burning) << "the world's fire still burns";
+}
+
+// Lit but blind: the paper's far test point (45, 45), 64 m away, where the
+// illuminator's light is too weak for the landing to be found. The
+// controller falls back to flame-only tracking with the illuminator kept
+// on, and the aim a day's incident at the site taught wets the fire, by
+// the world's water.
+TEST(HilNight, LitButBlindFallsBackToFlameOnlyTrackingAndWetsTheFire) {
+  const app::FiretrackConfig config = sim_config(true);
+  sim::Scenario day = sim::load_scenario(kSource / "scenarios" / "paper_45_45.toml");
+  control::AimMap map(config.control.aim_map);
+  std::vector<geometry::JetShot> jet_shots;
+  harness::IncidentOptions learned;
+  learned.aim_map = &map;
+  learned.jet_shots = &jet_shots;
+  const harness::IncidentReport by_day = harness::run_incident(config, day, learned);
+  ASSERT_EQ(by_day.outcome, "extinguished") << harness::to_json(by_day).dump(1);
+
+  sim::Scenario night = day;
+  night.light = sim::SceneLight::night;
+  hil::SimBench bench(config, night);
+  bench.controller().aim_map() = map;
+  bench.controller().jet_learning().restore(jet_shots);
+  const NightRun run = run_night(bench, 115.0);
+  ASSERT_GT(run.spraying_cycles, 50);
+  // Lit all the while it sprays, looking for the landing, finding none.
+  EXPECT_GE(run.lit_while_spraying, run.spraying_cycles - 2);
+  EXPECT_EQ(run.lit_otherwise, 0);
+  EXPECT_TRUE(run.found_landing_error_m.empty());
+  // Blind after blind_after_s beyond the flight: flame-only from then on.
+  const auto flame_only = std::count(run.modes_while_spraying.begin(),
+                                     run.modes_while_spraying.end(), control::ViewMode::flame_only);
+  EXPECT_GT(flame_only, static_cast<long>(run.modes_while_spraying.size()) / 2);
+  const double median_m = *median(run.water_to_fire_m);
+  std::printf(
+      "night, lit but blind at 64 m: the world's water from the fire, median %.3f m over "
+      "%zu, flame-only %ld cycles\n",
+      median_m, run.water_to_fire_m.size(), static_cast<long>(flame_only));
+  // The learned aim's accuracy at 64 m (0.67 m measured), the blind phase
+  // before the fallback included.
+  EXPECT_LE(median_m, 0.75);
   EXPECT_FALSE(run.fire_burning) << "the world's fire still burns";
 }
 

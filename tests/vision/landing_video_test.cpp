@@ -135,3 +135,51 @@ TEST(VideoLanding, ReferenceIsThePerPixelMedian) {
 }
 
 }  // namespace
+
+// A far landing, seen nearly edge on from behind the nozzle: the splash a
+// flat ellipse 28 x 8 px, the stream coming down into it from above and
+// breaking into a column of droplets over its last 30 px. That water is
+// still in the air and projects onto ground beyond the landing: the
+// landing is the splash's middle, not the middle of all the change there.
+TEST(VideoLanding, AFarSplashIsItsWideMiddleNotPulledUpTheFallingDroplets) {
+  const cv::Point2d landing{330.0, 200.0};
+  cv::RNG random(21);
+  cv::Mat ground(kSize, CV_8UC3);
+  random.fill(ground, cv::RNG::NORMAL, cv::Scalar(80, 110, 90), cv::Scalar(6, 6, 6));
+  cv::GaussianBlur(ground, ground, {5, 5}, 1.5);
+  VideoLandingParams params;
+  params.reference_frames = 3;
+  params.require_splash = true;
+  VideoLandingDetector detector(params, {330.0, 0.0});
+  VideoLanding landing_found;
+  for (int k = 0; k < 3; ++k) detector.process(ground, landing_found);
+  cv::Mat water_mask(kSize, CV_8UC1, cv::Scalar(0));
+  int within = 0;
+  for (int k = 0; k < 9; ++k) {
+    cv::Mat frame = ground.clone();
+    cv::Mat mask(kSize, CV_8UC1, cv::Scalar(0));
+    cv::line(mask, {330, 0}, {330, 170}, cv::Scalar(255), 3);
+    for (int drop = 0; drop < 70; ++drop) {
+      const cv::Point centre(cvRound(330.0 + random.gaussian(2.5)),
+                             cvRound(random.uniform(170.0, 200.0)));
+      cv::circle(mask, centre, 1, cv::Scalar(255), cv::FILLED);
+    }
+    cv::ellipse(mask, cv::Point(330, 200), {14, 4}, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+    frame.setTo(cv::Scalar(225, 225, 220), mask);
+    water_mask = mask;
+    detector.process(frame, landing_found);
+    ASSERT_TRUE(landing_found.jet_found) << k;
+    if (landing_found.landing_in_view && cv::norm(landing_found.landing_px - landing) <= 2.0) {
+      ++within;
+    }
+  }
+  // The scene fools a centroid of the water near the landing: that of the
+  // drawn water within the splash's search radius lies well upstream.
+  const cv::Rect near(330 - 24, 200 - 24, 49, 29);
+  const cv::Moments moments = cv::moments(water_mask(near), true);
+  EXPECT_LT(moments.m01 / moments.m00 + near.y, landing.y - 4.0);
+  EXPECT_EQ(within, 9);
+  ASSERT_TRUE(landing_found.window_found);
+  EXPECT_LT(cv::norm(landing_found.window_landing_px - landing), 1.5)
+      << landing_found.window_landing_px;
+}

@@ -237,3 +237,55 @@ TEST(WaterOffReference, TheLandingIsFoundInATurnedViewAgainstTheTurnedReference)
 }
 
 }  // namespace
+
+// After a turn only the region to be judged is resampled (the controller's
+// search region about the water): there the turned view is the one the
+// whole frame's resampling gives, pixel for pixel; outside it every pixel
+// is uncovered (no change), and a later region beyond the first at the
+// same orientation is resampled in turn.
+TEST(WaterOffReference, ATurnedViewIsResampledOnlyWithinTheRegionJudged) {
+  WaterOffReference whole(kReferenceOn, kCamera, kSize);
+  WaterOffReference part(kReferenceOn, kCamera, kSize);
+  const cv::Mat ground = textured(13);
+  for (int k = 0; k < 5; ++k) {
+    whole.offer(ground, turned(0, 0));
+    part.offer(ground, turned(0, 0));
+  }
+  ASSERT_TRUE(whole.freeze());
+  ASSERT_TRUE(part.freeze());
+  const CameraRotation now = turned(1.5, -1.0);
+  const cv::Mat* whole_uncovered = nullptr;
+  const cv::Mat* whole_view = whole.view_at(now, &whole_uncovered);
+  ASSERT_NE(whole_view, nullptr);
+  const cv::Rect region(200, 100, 180, 220);
+  const cv::Mat* part_uncovered = nullptr;
+  const cv::Mat* part_view = part.view_at(now, &part_uncovered, region);
+  ASSERT_NE(part_view, nullptr);
+  EXPECT_EQ(cv::norm((*part_view)(region), (*whole_view)(region), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm((*part_uncovered)(region), (*whole_uncovered)(region), cv::NORM_INF), 0.0);
+  cv::Mat outside = part_uncovered->clone();
+  outside(region).setTo(255);
+  EXPECT_EQ(cv::countNonZero(outside), kSize.area());
+  EXPECT_EQ(part_uncovered->at<uchar>(180, 320), 0);  // inside the region, seen
+  EXPECT_EQ(part_uncovered->at<uchar>(50, 50), 255);  // outside it
+  // Another region at the same orientation: resampled there too.
+  const cv::Rect other(20, 20, 100, 100);
+  part_view = part.view_at(now, &part_uncovered, other);
+  ASSERT_NE(part_view, nullptr);
+  EXPECT_EQ(cv::norm((*part_view)(other), (*whole_view)(other), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm((*part_uncovered)(other), (*whole_uncovered)(other), cv::NORM_INF), 0.0);
+}
+
+TEST(LandingSearchRegion, BoxesTheNozzleAndTheExpectedLandingsWithAMarginWithinTheFrame) {
+  // Margin 0.25 of 360 rows: 90 px each side.
+  const cv::Rect region = landing_search_region(kSize, {300.0, 359.0}, {{340.0, 120.0}});
+  EXPECT_EQ(region.x, 210);
+  EXPECT_EQ(region.y, 30);
+  EXPECT_EQ(region.x + region.width, 431);
+  EXPECT_EQ(region.y + region.height, 360);  // the frame's bottom
+  // A nozzle below the frame counts at the frame's edge; nothing expected
+  // is the whole frame.
+  const cv::Rect clipped = landing_search_region(kSize, {300.0, 900.0}, {{300.0, 200.0}});
+  EXPECT_EQ(clipped.y + clipped.height, 360);
+  EXPECT_EQ(landing_search_region(kSize, {300.0, 359.0}, {}), cv::Rect(0, 0, 640, 360));
+}

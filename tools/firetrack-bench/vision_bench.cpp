@@ -141,10 +141,14 @@ void BM_VideoJetDetect(benchmark::State& state) {
 
 // The controller's path in the loop (issue 18.1): the water-off reference
 // (5 frames, kept and frozen before the loop) as seen at the frame's
-// orientation, and the frame judged against it. range(0) = 0: the view as
-// at the reference (the steady aim, no resampling); 1: a new orientation
-// every frame, so that every frame resamples the reference (K R K^-1 by
-// warpPerspective), the worst case, as after each aim correction.
+// orientation, and the frame judged against it. range(0) ("turning") = 0:
+// the view as at the reference (the steady aim, no resampling); 1: a new
+// orientation every frame, so that every frame resamples the reference
+// (K R K^-1 by warpPerspective), the worst case, as after each aim
+// correction. range(1) ("region") = 0: the whole frame judged and
+// resampled; 1: only the controller's search region about the nozzle and
+// the landing it expects (here the true landing 20 px off, as a jet
+// model's error), as LandingByChange does.
 void BM_ReferenceJetDetect(benchmark::State& state) {
   cv::setNumThreads(1);
   synthetic::Jet jet;
@@ -173,21 +177,27 @@ void BM_ReferenceJetDetect(benchmark::State& state) {
   vision::VideoLandingDetector detector(params, jet.nozzle_px);
   vision::VideoLanding landing;
   const bool turning = state.range(0) == 1;
+  const cv::Rect region = state.range(1) == 1 ? vision::landing_search_region(
+                                                    frame.size(), jet.nozzle_px,
+                                                    {jet.landing_px + cv::Point2d(12.0, -16.0)})
+                                              : cv::Rect();
   std::size_t frame_index = 0;
   for (auto _ : state) {
     const std::size_t which = frame_index++ % 2;
     const vision::CameraRotation& now = turning ? orientations[which] : at_reference;
     const cv::Mat* uncovered = nullptr;
-    const cv::Mat* view = reference.view_at(now, &uncovered);
+    const cv::Mat* view = reference.view_at(now, &uncovered, region);
     if (!view) {
       state.SkipWithError(reference.note().c_str());
       break;
     }
     detector.process_against(turning ? frames[which] : frame, *view, *uncovered, jet.nozzle_px,
-                             landing);
+                             landing, region);
     benchmark::DoNotOptimize(landing.landing_px);
   }
   state.counters["landing_in_view"] = landing.landing_in_view ? 1.0 : 0.0;
+  state.counters["region_share"] =
+      region.empty() ? 1.0 : static_cast<double>(region.area()) / frame.size().area();
   // Against where the turn put it (the last frame's orientation).
   const cv::Matx33d last_turn = vision::rotation_homography(
       camera, at_reference, turning ? orientations[(frame_index + 1) % 2] : at_reference);
@@ -255,5 +265,5 @@ BENCHMARK(BM_BaselineSumVisible);
 BENCHMARK(BM_JetDetect);
 BENCHMARK(BM_JetDetectNoWater);
 BENCHMARK(BM_VideoJetDetect);
-BENCHMARK(BM_ReferenceJetDetect)->Arg(0)->Arg(1);
+BENCHMARK(BM_ReferenceJetDetect)->ArgNames({"turning", "region"})->ArgsProduct({{0, 1}, {0, 1}});
 BENCHMARK(BM_ReferenceFreeze);

@@ -78,9 +78,14 @@ class LandingByChange {
   // status landed only for a landing with its splash in the change), the
   // window's figures in `evidence`. False where there is no valid reference.
   // The caller judges the single image where this is false or found none.
+  // `expected_landing_px` (the jet model's landing in this frame, where it
+  // has one) bounds, with the last landing found, where the change is looked
+  // for (vision::landing_search_region): a turned view is resampled only
+  // there.
   bool judge(const cv::Mat& frame, const geometry::JointAngles& at_capture,
              const cv::Point2d& nozzle_px, const geometry::JointAngles& command,
-             vision::JetDetection& detection, LandingEvidence& evidence);
+             vision::JetDetection& detection, LandingEvidence& evidence,
+             const std::optional<cv::Point2d>& expected_landing_px = std::nullopt);
 
   const vision::WaterOffReference& reference() const { return reference_; }
   vision::WaterOffReference& reference() { return reference_; }
@@ -97,6 +102,8 @@ class LandingByChange {
   std::optional<hal::Timestamp> waiting_since_;
   std::optional<hal::Timestamp> last_wait_call_;
   std::optional<geometry::JointAngles> window_command_;
+  // The last landing found since the valve opened.
+  std::optional<cv::Point2d> last_landing_px_;
 };
 
 }  // namespace firetrack::control

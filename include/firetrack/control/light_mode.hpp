@@ -39,6 +39,11 @@ struct LightConfig {
   // Flame-only tracking re-aims once the fire's localised centre has moved
   // this far from the point the water is aimed at.
   double flame_only_reaim_m = 0.3;
+  // Lit, but no landing found in the lit view for this long (beyond the
+  // water's flight and settling): blind, so flame-only tracking, with the
+  // illuminator kept on and the lit view still judged (a landing found
+  // there ends it). A far fire beyond the illuminator's reach.
+  double blind_after_s = 4.0;
 };
 
 enum class ViewMode : std::uint8_t {
@@ -74,6 +79,13 @@ class LightMode {
   void illuminator_failed(hal::Timestamp now);
   bool illuminator_lost() const { return lost_; }
 
+  // While lit: whether the last lit frame judged showed a landing. Blind
+  // once none has for `blind_after_s` since the first frame judged (or the
+  // last landing); a landing found ends it.
+  void landing_search(bool found, hal::Timestamp now, double blind_after_s);
+  // Lit but blind: flame-only tracking with the illuminator on.
+  bool blind() const { return blind_; }
+
   ViewMode mode() const { return mode_; }
   bool illuminator_on() const { return on_; }
   // The last judged frame's mean grey, for the status.
@@ -94,6 +106,8 @@ class LightMode {
   // When the illuminator last went off (a frame exposed before that was lit).
   std::optional<hal::Timestamp> off_since_;
   ViewMode mode_ = ViewMode::daylight;
+  bool blind_ = false;
+  std::optional<hal::Timestamp> searching_since_;
 };
 
 // The states that find the landing in the visible view while water flows.

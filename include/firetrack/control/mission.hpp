@@ -377,9 +377,15 @@ class MissionContext {
   // The visible-frame part of the closed loop on the target fire; false
   // while the axes move.
   bool track_landing(hal::Timestamp now, const hal::Frame* frame);
-  // Low light without an illuminator: the water aimed at the target from
-  // the flame's localisation alone, re-aimed as that moves; no landing.
+  // Low light without an illuminator, or lit but blind: the water aimed at
+  // the target from the flame's localisation alone, re-aimed as that moves;
+  // no landing.
   bool track_flame_only(hal::Timestamp now);
+  // The last visible frame judged showed a landing (landed).
+  bool landing_seen() const;
+  // Lit but blind (flame-only with the illuminator on): a steady, trusted
+  // lit frame is still judged, and tells the light mode what it showed.
+  void look_while_blind(hal::Timestamp now, const hal::Frame* frame);
   // Once a cycle after the state stepped: the light judged from a trusted
   // visible frame, the mode and the illuminator set for the state.
   void step_light(hal::Timestamp now, const hal::Frame* frame);

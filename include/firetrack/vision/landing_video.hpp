@@ -61,6 +61,16 @@ struct VideoLanding {
   int window_landings = 0;
 };
 
+// Where the change is looked for, for a caller that knows roughly where
+// its water goes: the box about the nozzle's pixel and the landings it
+// expects (the jet model's, the last found), widened on every side by
+// margin_share of the frame's height (a jet model's error, the splash and
+// its search about the water's far end), within the frame. With nothing
+// expected, the whole frame.
+cv::Rect landing_search_region(cv::Size frame_size, const cv::Point2d& nozzle_px,
+                               const std::vector<cv::Point2d>& expected_landings_px,
+                               double margin_share = 0.25);
+
 class VideoLandingDetector {
  public:
   VideoLandingDetector(const VideoLandingParams& params, const cv::Point2d& nozzle_px);
@@ -74,8 +84,12 @@ class VideoLandingDetector {
   // WaterOffReference, turned to the frame's view): uncovered (CV_8UC1,
   // 255 where the reference does not see, or empty) is no change; the
   // nozzle is this frame's. The window goes on from the last frame judged.
+  // `region` (empty: the whole frame) bounds where change is looked for:
+  // the water's path and its splash, as the caller predicts them; the
+  // reference need be valid only there.
   void process_against(const cv::Mat& frame, const cv::Mat& reference, const cv::Mat& uncovered,
-                       const cv::Point2d& nozzle_px, VideoLanding& landing);
+                       const cv::Point2d& nozzle_px, VideoLanding& landing,
+                       const cv::Rect& region = {});
   // The window starts afresh (the aim moved: the landing moves).
   void restart_window();
 
@@ -84,7 +98,8 @@ class VideoLandingDetector {
  private:
   void build_reference();
   void judge(const cv::Mat& frame, const cv::Mat& grey, const cv::Mat& reference,
-             const cv::Mat& uncovered, const cv::Point2d& nozzle_px, VideoLanding& landing);
+             const cv::Mat& uncovered, const cv::Point2d& nozzle_px, const cv::Rect& region,
+             VideoLanding& landing);
   void update_window(const VideoLanding& landing, VideoLanding& out);
 
   VideoLandingParams params_;
@@ -93,6 +108,7 @@ class VideoLandingDetector {
   cv::Mat reference_;
   cv::Mat grey_;
   cv::Mat change_;
+  cv::Mat raw_change_;
   cv::Mat splash_mask_;
   cv::Mat fire_mask_;
   std::deque<bool> window_found_;

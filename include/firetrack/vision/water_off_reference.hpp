@@ -18,9 +18,10 @@ namespace firetrack::vision {
 struct WaterOffReferenceParams {
   // Frames kept for the reference (their per-pixel median). 0 turns the
   // reference off: the landing is found from single images only. Off by
-  // default until its far-range error is fixed (at 60 to 64 m its landings
-  // were 0.6 to 1.0 m off at the median, docs/vision.md's limits): a site
-  // turns it on where single images are confused (a bright floor).
+  // default for a site without the key, and in config/sim.toml: its far
+  // landings are now nearer the water than the single image's, but with it
+  // on a crosswind hil world's water was on the fire less often
+  // (docs/vision.md, "Landing by change in the loop").
   int frames = 0;
   // Before opening, the controller waits up to this long for `frames`
   // frames of the still view (after that it opens with what it has).
@@ -82,11 +83,15 @@ class WaterOffReference {
   void forget(const std::string& why);
 
   // The reference as seen at orientation `now`, and the pixels it does not
-  // cover (255) in `uncovered` (empty where it covers all): turned by rotation_homography where the
-  // view has turned (the turn is kept for the next frame at the same
-  // orientation). Null where there is no valid reference, or where the
-  // view has changed too much (state dropped, note says why).
-  const cv::Mat* view_at(const CameraRotation& now, const cv::Mat** uncovered);
+  // cover (255) in `uncovered` (empty where it covers all): turned by
+  // rotation_homography where the view has turned (the turn is kept for the
+  // next frame at the same orientation). Null where there is no valid
+  // reference, or where the view has changed too much (state dropped, note
+  // says why). `region` (empty: the whole frame) is the part of the frame
+  // that will be judged: a turned view is resampled only there, and the
+  // rest is uncovered. The resampling is most of a turned frame's cost.
+  const cv::Mat* view_at(const CameraRotation& now, const cv::Mat** uncovered,
+                         const cv::Rect& region = {});
 
   ReferenceState state() const { return state_; }
   // Why there is no valid reference; empty while valid.
@@ -110,12 +115,15 @@ class WaterOffReference {
   cv::Mat reference_;
   cv::Mat reference_uncovered_;
   bool reference_has_uncovered_ = false;
+  // The share of the frame the kept frames, as turned, left uncovered.
+  double reference_uncovered_share_ = 0.0;
   const cv::Mat no_uncovered_;  // empty: nothing to mask
   CameraRotation orientation_ = CameraRotation::eye();
   // The last turned view and the orientation it is for.
   cv::Mat turned_;
   cv::Mat turned_uncovered_;
   CameraRotation turned_for_ = CameraRotation::eye();
+  cv::Rect turned_region_;  // the part of turned_ resampled
   bool turned_valid_ = false;
 };
 
