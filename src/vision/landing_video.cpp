@@ -162,10 +162,15 @@ Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_o
   // pixels high, by metres. Only the steps at least kWideShare of the
   // widest count toward the centre.
   constexpr double kWideShare = 0.6;
-  const int steps = 2 * reach + 3;
+  // Every pixel of the box about the far end lies within half_span of it
+  // along any direction (the box's half diagonal), so each step is its own:
+  // none gathers the pixels beyond the steps' ends, which would make the
+  // stream's upstream part one "widest" step when the arrival is diagonal.
+  const int half_span = static_cast<int>(std::ceil(std::numbers::sqrt2 * (reach + 1))) + 1;
+  const int steps = 2 * half_span + 1;
   const auto step_of = [&](int col, int row) {
     const double along = (cv::Point2d(col, row) - far_in_region).dot(direction);
-    return std::clamp(static_cast<int>(std::lround(along)) + reach + 1, 0, steps - 1);
+    return std::clamp(static_cast<int>(std::lround(along)) + half_span, 0, steps - 1);
   };
   // The blob with its holes filled: a fire where the water lands is not
   // change (above), and leaves a hole in the splash's middle that would
