@@ -103,8 +103,8 @@ cv::Point2d walk_beyond(const cv::Mat& change, double threshold, const cv::Point
 // water's far end, the change pixels, droplets joined (a closing) and the
 // stream and loose droplets removed (an opening wider than the stream: a
 // splash is wide where the stream is narrow); the blob nearest the far end,
-// holes filled, and the centroid of its part wide across the water's
-// arrival `direction` (below).
+// holes filled, and the change-weighted centroid of its part wide across
+// the water's arrival `direction` (below).
 Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_over_blue,
                    double threshold, const cv::Point2d& far_px, const cv::Point2d& direction,
                    double radius_px, int opening_px, int min_pixels, cv::Mat& mask,
@@ -193,17 +193,23 @@ Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_o
   }
   if (pixels < min_pixels) return splash;
   const int widest = *std::max_element(width.begin(), width.end());
-  // Unweighted: the stream over the splash's upstream half changes more
-  // than the spray does, and would pull a change-weighted centre upstream.
+  // Change-weighted, over the blob's own pixels (not its filled holes) in
+  // the wide steps: the stream's narrow part is already left out by the
+  // steps, and the splash's strong change counts for more than the faint
+  // change about it. Unweighted, evaluate's reference p90 was 18.7 px
+  // against 15.1 px weighted (40 frames, seed 3), with the far landings as
+  // near (paper_45_45 0.25 m at the median either way).
   double sum_weight = 0.0;
   cv::Point2d sum{0, 0};
   for (int row = 0; row < labels.rows; ++row) {
-    const uchar* line = blob_inside.ptr<uchar>(row);
+    const int* own = labels.ptr<int>(row);
+    const uchar* values = region.ptr<uchar>(row);
     for (int col = 0; col < labels.cols; ++col) {
-      if (line[col] == 0) continue;
+      if (own[col] != chosen) continue;
       if (width[static_cast<std::size_t>(step_of(col, row))] < kWideShare * widest) continue;
-      sum += cv::Point2d(col, row);
-      sum_weight += 1.0;
+      const double weight = std::max(1.0, values[col] - threshold + 1.0);
+      sum += weight * cv::Point2d(col, row);
+      sum_weight += weight;
     }
   }
   splash.found = true;
