@@ -46,6 +46,11 @@ struct AimedLanding {
 struct FireTally {
   // While spraying it.
   std::vector<AimedLanding> landings;
+  // The on-target share's clock starts where the established water first
+  // covers the fire, the same water it counts: not where the pump's run-up
+  // water swept over it on its way out (crosswind.toml with the water-off
+  // reference on: one 0.04 s touch 3.2 s before the aim converged).
+  bool established_reached = false;
   double spraying_after_reach_s = 0.0;
   double covered_after_reach_s = 0.0;
 };
@@ -233,7 +238,6 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     if (sprayed && water.landing && water.landing_established) {
       const sim::FireTruth& fire = world.fires()[*sprayed];
       const double error_m = (water.landing_m - fire.ground_m).norm();
-      FireReport& out = report.fires[*sprayed];
       FireTally& tally = tallies[*sprayed];
       if (tally.landings.empty()) {
         pending_shots.push_back(
@@ -242,11 +246,11 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       }
       tally.landings.push_back(
           {now_s, water.landing_m, spray_offset_at(now_s - water.flight_time_s)});
-      if (out.water_on_target_s && fire.burning) {
+      const bool covered = fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m;
+      tally.established_reached |= covered && fire.burning;
+      if (tally.established_reached && fire.burning) {
         tally.spraying_after_reach_s += dt_s;
-        if (fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m) {
-          tally.covered_after_reach_s += dt_s;
-        }
+        if (covered) tally.covered_after_reach_s += dt_s;
       }
     }
 
