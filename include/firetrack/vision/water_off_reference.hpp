@@ -19,9 +19,9 @@ struct WaterOffReferenceParams {
   // Frames kept for the reference (their per-pixel median). 0 turns the
   // reference off: the landing is found from single images only. Off by
   // default for a site without the key, and in config/sim.toml: its far
-  // landings are now nearer the water than the single image's, but with it
-  // on a crosswind hil world's water was on the fire less often
-  // (docs/vision.md, "Landing by change in the loop").
+  // landings are nearer the water than the single image's, but the whole
+  // hil set has not yet been run with it on (docs/vision.md, "Landing by
+  // change in the loop").
   int frames = 0;
   // Before opening, the controller waits up to this long for `frames`
   // frames of the still view (after that it opens with what it has).
