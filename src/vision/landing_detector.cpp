@@ -1,7 +1,9 @@
 #include "firetrack/vision/landing_detector.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 
 #include "grey_frames.hpp"
 #include "landing_checks.hpp"
@@ -10,6 +12,7 @@
 #include "landing_region.hpp"
 #include "landing_ridge.hpp"
 #include "landing_ridge_jet.hpp"
+#include "landing_ridge_seeds.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 #include "landing_workspace.hpp"
@@ -26,6 +29,10 @@ constexpr double kCandidateWidthFactor = 1.35;
 // into the view (at 720 rows, scaled): the direction trace's crest side
 // offset, the least width over which a ridge is told from the ground.
 constexpr double kEntryDepthPxAt720p = 16.0;
+
+// A region's trace fire-coloured over more than this share of its steps is
+// no jet of water.
+constexpr double kMaxFireColouredShare = 0.5;
 
 void clear_detection(JetDetection& detection) {
   detection.found = false;
@@ -243,6 +250,24 @@ void land_along_path(const cv::Mat& frame, const cv::Mat& grey, const detail::Je
   }
 }
 
+// The arcs about the nozzle on which a far jet's water is looked for, and
+// how far the trace started there may turn from the way out.
+constexpr std::array<double, 4> kSeedArcRowShares{0.15, 0.3, 0.45, 0.6};
+constexpr double kSeedMaxStartTurnDeg = 30.0;
+// The trace from a seed follows a crest this share of the direction trace's.
+constexpr double kSeedTraceRidgeShare = 0.8;
+
+detail::RidgeSeedSettings seed_settings_for(const detail::FrameScales& scales,
+                                            const detail::RidgeSettings& ridge) {
+  detail::RidgeSeedSettings settings;
+  for (std::size_t k = 0; k < kSeedArcRowShares.size(); ++k) {
+    settings.arc_radii_px[k] = kSeedArcRowShares[k] * scales.frame_size.height;
+  }
+  settings.side_offset_px = ridge.side_offset_px;
+  settings.min_ridge_grey = ridge.min_ridge_grey;
+  return settings;
+}
+
 // Beyond the direction trace, where the region search found no jet (a jet
 // against the sky, or against ground as bright as its region threshold):
 // its points are the jet followed, its width and contrast measured along
@@ -250,7 +275,7 @@ void land_along_path(const cv::Mat& frame, const cv::Mat& grey, const detail::Je
 // route's. Where no splash passes them the trace's own report stands.
 void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
                        const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
-                       JetDetection& detection) {
+                       JetDetection& detection, double max_jet_width_px = 1e9) {
   const detail::RidgeTrace& trace = workspace.ridge;
   if (trace.left_frame || trace.points.size() < 2) return;
   const cv::Point2d chord = trace.end_px - trace.points.front();
@@ -261,7 +286,8 @@ void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
   const int band_half_width = workspace.scales.band_half_width;
   detail::CoherentJet jet;
   if (!detail::measure_ridge_jet(grey, trace.points, path, band_half_width,
-                                 params.water_contrast_grey, workspace.ridge_jet, jet)) {
+                                 params.water_contrast_grey, workspace.ridge_jet, jet) ||
+      jet.width_px > max_jet_width_px) {
     return;
   }
   const bool by_rows = std::abs(chord.y) >= std::abs(chord.x);
@@ -279,6 +305,43 @@ void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
     return;
   }
   report_ridge(trace, detection);
+}
+
+// Where neither the region search nor the direction trace from the nozzle
+// found the jet: a far jet whose water shows only well away from the
+// nozzle (landing_ridge_seeds.hpp). From each seed in turn, the trace runs
+// on away from the nozzle, and beyond it the walk and the splash checks.
+// Only a landing found stands: a ridge away from the nozzle that ends in no
+// splash is no evidence of a jet (a track in the ground, a pole).
+void land_from_far_seeds(const cv::Mat& frame, const cv::Mat& grey, const cv::Point2d& nozzle_px,
+                         const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
+                         JetDetection& detection) {
+  const detail::FrameScales& scales = workspace.scales;
+  detail::RidgeSettings settings = ridge_settings_for(scales, params);
+  settings.max_first_gap_px = 0.0;
+  settings.max_start_turn_deg = kSeedMaxStartTurnDeg;
+  settings.start_cross_reach_px = std::max(1.0, scales.rows_scale);
+  // The seed stood out across its arc; along the jet from it, a crest a
+  // little fainter is followed (a far jet is a few grey levels over ground
+  // it only partly covers).
+  const detail::RidgeSeedSettings seed_settings = seed_settings_for(scales, settings);
+  settings.min_ridge_grey *= kSeedTraceRidgeShare;
+  detail::find_ridge_seeds(grey, nozzle_px, seed_settings, workspace.arc_heights,
+                           workspace.ridge_seeds);
+  // A jet whose water shows only far off is far: thin. Its trace's chord
+  // runs away from the nozzle as its start did.
+  const double max_jet_width_px = 0.5 * settings.side_offset_px;
+  const double min_cosine = std::cos(kSeedMaxStartTurnDeg * std::numbers::pi / 180.0);
+  for (const detail::RidgeSeed& seed : workspace.ridge_seeds) {
+    settings.expected_direction = seed.outward;
+    detail::trace_ridge(grey, seed.point_px, settings, workspace.ridge);
+    if (!workspace.ridge.found) continue;
+    const cv::Point2d chord = workspace.ridge.end_px - seed.point_px;
+    if (chord.dot(seed.outward) < min_cosine * cv::norm(chord)) continue;
+    land_beyond_ridge(frame, grey, params, workspace, detection, max_jet_width_px);
+    if (detection.found) return;
+    clear_detection(detection);
+  }
 }
 
 }  // namespace
@@ -337,6 +400,8 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
     trace_along_direction(grey, nozzle_px, settings, workspace.ridge, detection);
     if (detection.jet_found) {
       land_beyond_ridge(frame, grey, params_, workspace, detection);
+    } else {
+      land_from_far_seeds(frame, grey, nozzle_px, params_, workspace, detection);
     }
   }
   if (detection.jet_found && !detection.found &&
@@ -385,6 +450,17 @@ void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat&
 
   land_along_path(frame, grey, path, coherent_end, jet, plan.band_half_width, params_, workspace,
                   detection);
+  // Without a landing, what the region's trace followed is a jet only if it
+  // looks like water: clear of its ground as the water test asks, and not
+  // fire-coloured over most of its length (a flame's bright core starts a
+  // region at the nozzle as readily as a jet does). Else the trace along
+  // the jet's own direction looks again.
+  if (!detection.found &&
+      (jet.contrast_grey < params_.water_contrast_grey ||
+       detail::fire_coloured_share(workspace.trace.colours, coherent_end + 1,
+                                   params_.max_red_over_blue) > kMaxFireColouredShare)) {
+    clear_detection(detection);
+  }
 }
 
 }  // namespace firetrack::vision

@@ -57,9 +57,14 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
                            std::vector<double>& scratch, double& best_median) {
   cv::Point2d best{0, 0};
   best_median = 0.0;
+  const cv::Point2d expected = settings.expected_direction;
+  const bool restricted = expected != cv::Point2d(0, 0) && settings.max_start_turn_deg < 180.0;
+  const double min_cosine =
+      restricted ? std::cos(settings.max_start_turn_deg * std::numbers::pi / 180.0) : -2.0;
   for (double angle_deg = 0.0; angle_deg < 360.0; angle_deg += kDirectionStepDeg) {
     const double angle = angle_deg * std::numbers::pi / 180.0;
     const cv::Point2d d{std::cos(angle), std::sin(angle)};
+    if (d.dot(expected) < min_cosine) continue;
     heights.clear();
     int outside = 0;
     for (double r = settings.start_radius_px;
@@ -69,7 +74,13 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
         ++outside;
         continue;
       }
-      heights.push_back(ridge_height(grey, p, d, settings.side_offset_px));
+      double height = ridge_height(grey, p, d, settings.side_offset_px);
+      for (double c = kCrossStepPx; c <= settings.start_cross_reach_px; c += kCrossStepPx) {
+        const cv::Point2d n{-d.y, d.x};
+        height = std::max({height, ridge_height(grey, p + c * n, d, settings.side_offset_px),
+                           ridge_height(grey, p - c * n, d, settings.side_offset_px)});
+      }
+      heights.push_back(height);
     }
     // A ray that leaves the frame at once says nothing.
     if (static_cast<double>(heights.size()) < 0.5 * settings.probe_length_px) continue;

@@ -27,6 +27,15 @@ struct RidgeSettings {
   double start_radius_px = 4.0;   // the direction search starts this far from the entry
   double probe_length_px = 40.0;  // and runs this far along each direction
   double min_length_px = 20.0;    // a shorter trace is no jet
+  // Where given (non-zero, unit), the start's direction is searched only
+  // within max_start_turn_deg of it: a trace started on the jet away from
+  // the nozzle runs on away from it.
+  cv::Point2d expected_direction{0, 0};
+  double max_start_turn_deg = 180.0;
+  // The start's direction search takes the crest within this of each
+  // point on its ray (0: on the ray): a thin jet a pixel or two wide is
+  // missed by a ray a degree off it.
+  double start_cross_reach_px = 0.0;
 };
 
 struct RidgeTrace {

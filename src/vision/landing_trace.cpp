@@ -171,6 +171,17 @@ std::size_t CoherentEndTest::last_coherent_step(int step_index) const {
   return i + 1 - static_cast<std::size_t>(confirm_steps_) + static_cast<std::size_t>(step_ / 2);
 }
 
+double fire_coloured_share(const std::vector<PatchColour>& colours, std::size_t count,
+                           double max_red_over_blue) {
+  count = std::min(count, colours.size());
+  if (count == 0) return 0.0;
+  std::size_t fire_coloured = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (colours[i].red - colours[i].blue > max_red_over_blue) ++fire_coloured;
+  }
+  return static_cast<double>(fire_coloured) / static_cast<double>(count);
+}
+
 std::size_t trace_coherent_jet(const cv::Mat& frame, const cv::Mat& grey, const TracePlan& plan,
                                const LandingDetectorParams& params, TraceBuffers& buffers,
                                std::vector<cv::Point2d>& points) {

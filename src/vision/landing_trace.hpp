@@ -110,6 +110,11 @@ class CoherentEndTest {
   int above_ = 0;
 };
 
+// The share of the first `count` steps whose patch (eq 10) is
+// fire-coloured: red more than max_red_over_blue above blue.
+double fire_coloured_share(const std::vector<PatchColour>& colours, std::size_t count,
+                           double max_red_over_blue);
+
 // The trace from the nozzle: M_i into points, one a step, and the per-step
 // record into buffers, until eq 12's termination, plan.max_gap_steps
 // without water, or the frame's edge. Returns the coherent jet's last

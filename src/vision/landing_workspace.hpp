@@ -13,6 +13,7 @@
 #include "landing_region.hpp"
 #include "landing_ridge.hpp"
 #include "landing_ridge_jet.hpp"
+#include "landing_ridge_seeds.hpp"
 #include "landing_splash.hpp"
 #include "landing_trace.hpp"
 
@@ -39,6 +40,8 @@ struct LandingWorkspace {
   SplashBuffers splash;
   RidgeTrace ridge;           // the trace along the jet's own direction, where no region was found
   RidgeJetBuffers ridge_jet;  // its width and contrast, measured for the walk beyond it
+  std::vector<RidgeSeed> ridge_seeds;  // where a far jet's water first shows, for the trace
+  std::vector<double> arc_heights;     // scratch: the ridge along one arc
   FrameScales scales;
 
   // Works out the scales for frame_size and sizes every buffer for them;
