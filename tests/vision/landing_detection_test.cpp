@@ -185,6 +185,44 @@ TEST(LandingDetection, JetLeavingTheFrameHasNoLandingPoint) {
   EXPECT_EQ(frames, 21);
 }
 
+// A far jet, seen from behind its nozzle at the top edge: over the sky
+// near its nozzle it is the sky's grey, and its water shows only from far
+// down the frame. Drawn here by taking the jet's first part from the same
+// frame without the jet. Its landing is found from where its water shows
+// (by region or by the trace from the nozzle, nothing is found).
+TEST(LandingDetection, FarJetWhoseWaterShowsOnlyFarFromItsNozzle) {
+  std::mt19937 rng(31);
+  LandingPointDetector detector;
+  JetDetection detection;
+  int found = 0;
+  int frames = 0;
+  for (const double direction_deg : {80.0, 90.0, 100.0}) {
+    for (int round = 0; round < 2; ++round) {
+      VisibleScene scene;
+      scene.jet = random_jet(rng, {640.0, 0.0}, direction_deg, 560.0);
+      scene.jet.width_px = 3.0 + round;
+      scene.jet.bend_px = 0.0;
+      VisibleFrameTruth truth;
+      const std::uint64_t seed = 500 + static_cast<std::uint64_t>(frames);
+      cv::Mat frame = synthetic::render_visible_frame(scene, 0, seed, &truth);
+      VisibleScene dry = scene;
+      dry.has_jet = false;
+      const cv::Mat without_jet = synthetic::render_visible_frame(dry, 0, seed);
+      // The jet's first 40 % (of the rows down to its landing) unseen.
+      const int hidden_rows = static_cast<int>(0.4 * truth.landing_px.y);
+      without_jet.rowRange(0, hidden_rows).copyTo(frame.rowRange(0, hidden_rows));
+      ++frames;
+      detector.detect(frame, scene.jet.nozzle_px, detection);
+      if (!detection.found) continue;
+      ++found;
+      EXPECT_LT(cv::norm(detection.landing_px - truth.landing_px), 0.01 * frame.rows)
+          << "direction " << direction_deg << " round " << round;
+    }
+  }
+  EXPECT_EQ(frames, 6);
+  EXPECT_GE(found, 5);
+}
+
 TEST(LandingDetection, NoJetMeansNotFound) {
   VisibleScene scene;
   scene.has_jet = false;
