@@ -321,6 +321,7 @@ void land_from_far_seeds(const cv::Mat& frame, const cv::Mat& grey, const cv::Po
   settings.max_first_gap_px = 0.0;
   settings.max_start_turn_deg = kSeedMaxStartTurnDeg;
   settings.start_cross_reach_px = std::max(1.0, scales.rows_scale);
+  settings.start_probe_step_px = 2.0;
   // The seed stood out across its arc; along the jet from it, a crest a
   // little fainter is followed (a far jet is a few grey levels over ground
   // it only partly covers).

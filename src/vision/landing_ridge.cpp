@@ -68,14 +68,16 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
     heights.clear();
     int outside = 0;
     for (double r = settings.start_radius_px;
-         r <= settings.start_radius_px + settings.probe_length_px; r += 1.0) {
+         r <= settings.start_radius_px + settings.probe_length_px;
+         r += settings.start_probe_step_px) {
       const cv::Point2d p = entry + r * d;
       if (!inside(grey, p, 1.0)) {
         ++outside;
         continue;
       }
       double height = ridge_height(grey, p, d, settings.side_offset_px);
-      for (double c = kCrossStepPx; c <= settings.start_cross_reach_px; c += kCrossStepPx) {
+      // Either side at the reach only: the crest of a thin jet is as wide.
+      for (double c = settings.start_cross_reach_px; c > 0.0; c = 0.0) {
         const cv::Point2d n{-d.y, d.x};
         height = std::max({height, ridge_height(grey, p + c * n, d, settings.side_offset_px),
                            ridge_height(grey, p - c * n, d, settings.side_offset_px)});
@@ -83,7 +85,9 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
       heights.push_back(height);
     }
     // A ray that leaves the frame at once says nothing.
-    if (static_cast<double>(heights.size()) < 0.5 * settings.probe_length_px) continue;
+    if (static_cast<double>(heights.size()) * settings.start_probe_step_px <
+        0.5 * settings.probe_length_px)
+      continue;
     const double median = median_of(heights, 0, scratch);
     if (median > best_median) {
       best_median = median;

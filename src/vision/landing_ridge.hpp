@@ -36,6 +36,7 @@ struct RidgeSettings {
   // point on its ray (0: on the ray): a thin jet a pixel or two wide is
   // missed by a ray a degree off it.
   double start_cross_reach_px = 0.0;
+  double start_probe_step_px = 1.0;  // the direction search's samples this far apart on a ray
 };
 
 struct RidgeTrace {

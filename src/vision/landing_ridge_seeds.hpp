@@ -17,7 +17,7 @@ struct RidgeSeedSettings {
   std::array<double, 4> arc_radii_px{};  // the arcs about the nozzle (0: none), nearest first
   double side_offset_px = 16.0;          // the ridge's sides, either side of it along the arc
   double min_ridge_grey = 20.0;          // a seed's crest at least this far above both sides
-  int seeds_per_arc = 2;                 // the highest crests of an arc, at most
+  int seeds_per_arc = 1;                 // the highest crests of an arc, at most
 };
 
 struct RidgeSeed {
