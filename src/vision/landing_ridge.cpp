@@ -77,7 +77,7 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
       }
       double height = ridge_height(grey, p, d, settings.side_offset_px);
       // Either side at the reach only: the crest of a thin jet is as wide.
-      for (double c = settings.start_cross_reach_px; c > 0.0; c = 0.0) {
+      if (const double c = settings.start_cross_reach_px; c > 0.0) {
         const cv::Point2d n{-d.y, d.x};
         height = std::max({height, ridge_height(grey, p + c * n, d, settings.side_offset_px),
                            ridge_height(grey, p - c * n, d, settings.side_offset_px)});

@@ -32,9 +32,9 @@ struct RidgeSettings {
   // the nozzle runs on away from it.
   cv::Point2d expected_direction{0, 0};
   double max_start_turn_deg = 180.0;
-  // The start's direction search takes the crest within this of each
-  // point on its ray (0: on the ray): a thin jet a pixel or two wide is
-  // missed by a ray a degree off it.
+  // The start's direction search takes the highest crest of each point on
+  // its ray and the two this far either side of it (0: on the ray alone):
+  // a thin jet a pixel or two wide is missed by a ray a degree off it.
   double start_cross_reach_px = 0.0;
   double start_probe_step_px = 1.0;  // the direction search's samples this far apart on a ray
 };
