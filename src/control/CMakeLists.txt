@@ -11,6 +11,7 @@ add_library(firetrack_control STATIC
   controller.cpp
   mission.cpp
   mission_light.cpp
+  ground_down.cpp
   light_mode.cpp
   states/compensate_state.cpp
   states/fault_state.cpp

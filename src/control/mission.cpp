@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firetrack/control/ground_down.hpp"
 #include "firetrack/geometry/aim_correction.hpp"
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/flame_base.hpp"
@@ -213,6 +214,11 @@ geometry::JointAngles MissionContext::view_command(const Eigen::Vector2d& ground
   return joint;
 }
 
+void MissionContext::detect_flames(const cv::Mat& image, const geometry::JointAngles& at_capture) {
+  const GroundDown down(model.localiser, at_capture);
+  vision.flame_detector.detect(image, vision.flames, &down);
+}
+
 std::optional<Eigen::Vector2d> MissionContext::fire_ground(
     const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const {
   const auto base = fire_base(flame, at_capture);
@@ -225,7 +231,8 @@ std::optional<geometry::FlameBaseEstimate> MissionContext::fire_base(
   std::array<geometry::FlameBaseRow, vision::FlameCandidate::kMaxBaseRows> rows;
   const auto count = static_cast<std::size_t>(flame.base_row_count);
   for (std::size_t k = 0; k < count; ++k) {
-    rows[k] = {flame.base_rows[k].v_px, flame.base_rows[k].left_px, flame.base_rows[k].right_px};
+    const vision::FlameCandidate::Row& row = flame.base_rows[k];
+    rows[k] = {{row.left_px.x, row.left_px.y}, {row.right_px.x, row.right_px.y}};
   }
   const auto base = geometry::locate_flame_base(
       model.localiser, {flame.bottom_px.x, flame.bottom_px.y}, std::span(rows.data(), count),

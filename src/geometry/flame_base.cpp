@@ -10,8 +10,8 @@ Expected<FlameBaseEstimate, LocaliseFailure> locate_flame_base(const GroundLocal
                                                                double base_width_px,
                                                                const JointAngles& at_capture) {
   const double half_px = 0.5 * std::max(base_width_px, 0.0);
-  const std::array<FlameBaseRow, 1> row{
-      FlameBaseRow{bottom_px.y(), bottom_px.x() - half_px, bottom_px.x() + half_px}};
+  const std::array<FlameBaseRow, 1> row{FlameBaseRow{bottom_px - Eigen::Vector2d(half_px, 0.0),
+                                                     bottom_px + Eigen::Vector2d(half_px, 0.0)}};
   return locate_flame_base(localiser, bottom_px, row, 1, at_capture);
 }
 
@@ -36,8 +36,8 @@ Expected<FlameBaseEstimate, LocaliseFailure> locate_flame_base(const GroundLocal
   std::size_t row_index = 0;
   for (const FlameBaseRow& row : rows) {
     const bool in_band = row_index++ < band_rows;
-    const auto left = localiser.ground_from_pixel({row.left_px, row.v_px}, at_capture);
-    const auto right = localiser.ground_from_pixel({row.right_px, row.v_px}, at_capture);
+    const auto left = localiser.ground_from_pixel(row.left_px, at_capture);
+    const auto right = localiser.ground_from_pixel(row.right_px, at_capture);
     if (!left || !right) continue;
     const double half_chord_m = 0.5 * (*right - *left).norm();
     const double behind_rim_m = below_camera ? 0.0 : (0.5 * (*left + *right) - *rim).dot(away);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "binary_morphology.hpp"
@@ -86,10 +87,11 @@ double crossing_share(double inside, double outside, double level) {
   return std::clamp((inside - level) / (inside - outside), 0.0, 1.0);
 }
 
-// The flame's base, where it meets the ground: its lowest extent and its
-// rows' edges from there up, each to a fraction of a pixel, since a far
-// fire is a few pixels across and one pixel of its base is a fifth of a
-// metre on the ground. Also the widest of the band's rows.
+// The flame's base, where it meets the ground, in an image whose down is
+// the way down: its lowest extent and its rows' edges from there up, each
+// to a fraction of a pixel, since a far fire is a few pixels across and one
+// pixel of its base is a fifth of a metre on the ground. Also the widest of
+// the band's rows.
 void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_v, int band_rows,
                   double level, FlameCandidate& candidate) {
   candidate.base_row_count = 0;
@@ -114,12 +116,14 @@ void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_
     }
     if (left < 0) continue;
     FlameCandidate::Row& edges = candidate.base_rows[candidate.base_row_count++];
-    edges.v_px = row;
-    edges.left_px = left - (left > 0 ? crossing_share(pixels[left], pixels[left - 1], level) : 0.0);
-    edges.right_px =
+    const double left_px =
+        left - (left > 0 ? crossing_share(pixels[left], pixels[left - 1], level) : 0.0);
+    const double right_px =
         right +
         (right + 1 < grey.cols ? crossing_share(pixels[right], pixels[right + 1], level) : 0.0);
-    const double width_px = edges.right_px - edges.left_px;
+    edges.left_px = {left_px, static_cast<double>(row)};
+    edges.right_px = {right_px, static_cast<double>(row)};
+    const double width_px = right_px - left_px;
     if (!in_band) continue;
     candidate.base_band_rows = candidate.base_row_count;
     candidate.base_width_px = std::max(candidate.base_width_px, width_px);
@@ -141,15 +145,120 @@ void measure_base(const cv::Mat& grey, int min_u, int max_u, int min_v, int max_
   candidate.bottom_px = {band_sum_u / std::max(band_count, 1.0), lowest_v};
 }
 
+// The grey level at a point between pixel centres, 0 off the image; at a
+// pixel's centre exactly that pixel's.
+std::uint8_t sample_bilinear(const cv::Mat& grey, const cv::Point2d& point_px) {
+  const double left = std::floor(point_px.x);
+  const double top = std::floor(point_px.y);
+  const double share_x = point_px.x - left;
+  const double share_y = point_px.y - top;
+  const auto at = [&](double column, double row) -> double {
+    if (column < 0.0 || row < 0.0 || column >= grey.cols || row >= grey.rows) return 0.0;
+    return grey.at<std::uint8_t>(static_cast<int>(row), static_cast<int>(column));
+  };
+  const double value =
+      (1.0 - share_y) * ((1.0 - share_x) * at(left, top) + share_x * at(left + 1.0, top)) +
+      share_y * ((1.0 - share_x) * at(left, top + 1.0) + share_x * at(left + 1.0, top + 1.0));
+  return cv::saturate_cast<std::uint8_t>(value);
+}
+
+// The way down at the blob, a unit vector; the image's own where not known.
+cv::Point2d base_direction(const ImageDown* down, const cv::Point2d& centroid_px) {
+  const cv::Point2d image_down(0.0, 1.0);
+  if (down == nullptr) return image_down;
+  const std::optional<cv::Point2d> direction = down->at(centroid_px);
+  if (!direction) return image_down;
+  const double length = std::hypot(direction->x, direction->y);
+  if (!(length > 1e-9) || !std::isfinite(length)) return image_down;
+  return *direction / length;
+}
+
 }  // namespace
 
 FlameDetector::FlameDetector(const FlameDetectorParams& params) : params_(params) {
   params_.reduction = std::clamp(params_.reduction, 1, 4);
 }
 
+// The blob's base measured with `down` as the down of the image: the blob
+// resampled onto a grid whose columns run down and whose rows run across
+// (left to right as the image's when down is the image's own), one pixel
+// of margin about its lit extent, and what is found there mapped back.
+// With the image's own down the grid is the image's pixels themselves.
+void FlameDetector::measure_upright(const cv::Mat& grey, const cv::Rect& roi, double level,
+                                    const cv::Point2d& down, FlameCandidate& candidate) {
+  const cv::Point2d across(down.y, -down.x);
+  double min_across = std::numeric_limits<double>::max();
+  double max_across = std::numeric_limits<double>::lowest();
+  double min_down = min_across;
+  double max_down = max_across;
+  for (int row = roi.y; row < roi.br().y; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = roi.x; column < roi.br().x; ++column) {
+      if (pixels[column] < level) continue;
+      const cv::Point2d offset(column - roi.x, row - roi.y);
+      min_across = std::min(min_across, offset.dot(across));
+      max_across = std::max(max_across, offset.dot(across));
+      min_down = std::min(min_down, offset.dot(down));
+      max_down = std::max(max_down, offset.dot(down));
+    }
+  }
+  // Whole grid steps from the roi's corner, so that with the image's own
+  // down every grid point is a pixel's centre.
+  const double first_across = std::floor(min_across + 1e-9) - 1.0;
+  const double first_down = std::floor(min_down + 1e-9) - 1.0;
+  const int columns = static_cast<int>(std::ceil(max_across - 1e-9) - first_across) + 2;
+  const int rows = static_cast<int>(std::ceil(max_down - 1e-9) - first_down) + 2;
+  const cv::Point2d origin = cv::Point2d(roi.x, roi.y) + first_across * across + first_down * down;
+  // Into a buffer that only grows, so that steady-state detection allocates
+  // nothing.
+  if (upright_.rows < rows || upright_.cols < columns) {
+    upright_.create(std::max(rows, upright_.rows), std::max(columns, upright_.cols), CV_8U);
+  }
+  cv::Mat grid = upright_(cv::Rect(0, 0, columns, rows));
+  for (int row = 0; row < rows; ++row) {
+    std::uint8_t* out = grid.ptr<std::uint8_t>(row);
+    for (int column = 0; column < columns; ++column) {
+      out[column] = sample_bilinear(grey, origin + column * across + row * down);
+    }
+  }
+
+  // The lit rows inside the margin.
+  int min_v = rows - 1;
+  int max_v = 0;
+  for (int row = 1; row + 1 < rows; ++row) {
+    const std::uint8_t* pixels = grid.ptr<std::uint8_t>(row);
+    for (int column = 1; column + 1 < columns; ++column) {
+      if (pixels[column] < level) continue;
+      min_v = std::min(min_v, row);
+      max_v = std::max(max_v, row);
+      break;
+    }
+  }
+  candidate.base_row_count = 0;
+  candidate.base_band_rows = 0;
+  candidate.base_width_px = 0.0;
+  if (max_v < min_v) {
+    candidate.bottom_px = candidate.centroid_px;
+    return;
+  }
+  const int height = max_v - min_v + 1;
+  const int band_rows =
+      std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
+  measure_base(grid, 1, columns - 2, min_v, max_v, band_rows, level, candidate);
+  const auto to_image = [&](const cv::Point2d& point) {
+    return origin + point.x * across + point.y * down;
+  };
+  candidate.bottom_px = to_image(candidate.bottom_px);
+  for (int k = 0; k < candidate.base_row_count; ++k) {
+    FlameCandidate::Row& edges = candidate.base_rows[static_cast<std::size_t>(k)];
+    edges.left_px = to_image(edges.left_px);
+    edges.right_px = to_image(edges.right_px);
+  }
+}
+
 void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bbox,
-                                 double threshold, double background,
-                                 FlameCandidate& candidate) const {
+                                 double threshold, double background, const ImageDown* down,
+                                 FlameCandidate& candidate) {
   const int reduction = params_.reduction;
   // The blob at full resolution, with a margin for what the reduction blurred.
   const cv::Rect roi =
@@ -195,10 +304,8 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
     return;
   }
   const int height = max_v - min_v + 1;
-  const int band_rows =
-      std::max(2, static_cast<int>(std::lround(params_.base_band_fraction * height)));
-  measure_base(grey, min_u, max_u, min_v, max_v, band_rows, level, candidate);
   candidate.centroid_px = {sum_u / area, sum_v / area};
+  measure_upright(grey, roi, level, base_direction(down, candidate.centroid_px), candidate);
   candidate.bbox_px = cv::Rect(min_u, min_v, max_u - min_u + 1, height);
   candidate.area_px = area;
   candidate.peak_intensity = peak;
@@ -218,7 +325,7 @@ void FlameDetector::measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bb
   candidate.radiant_sum = radiant;
 }
 
-void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
+void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection, const ImageDown* down) {
   detection.candidates.clear();
   detection.background_grey = 0.0;
   detection.threshold_grey = 0.0;
@@ -265,7 +372,7 @@ void FlameDetector::detect(const cv::Mat& frame, FlameDetection& detection) {
         stats_.at<int>(label, cv::CC_STAT_LEFT), stats_.at<int>(label, cv::CC_STAT_TOP),
         stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT));
     FlameCandidate candidate;
-    measure_blob(*grey, reduced_bbox, threshold, statistics_.median, candidate);
+    measure_blob(*grey, reduced_bbox, threshold, statistics_.median, down, candidate);
     if (candidate.area_px < min_area || candidate.area_px > max_area) continue;
     if (candidate.peak_intensity < params_.min_peak_grey) continue;
     if (candidate.mean_intensity - statistics_.median < params_.min_mean_contrast_grey) continue;

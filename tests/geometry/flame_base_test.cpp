@@ -103,14 +103,14 @@ PanOutline outline_of_pan_under_a_leaning_flame(const GroundLocaliser& localiser
       right = std::max(right, u);
     }
     if (left > right) continue;
-    outline.rows.push_back({v, left, right});
+    outline.rows.push_back({{left, v}, {right, v}});
     widest_px = std::max(widest_px, right - left);
   }
   // The flame above the middle: half as wide again as the pan, leaning right.
   for (int k = 0; k < 12; ++k) {
     const double v = std::floor(middle_v) - 1.0 - k;
     const double middle_u = lowest_u + 0.4 * widest_px * (k + 1);
-    outline.rows.push_back({v, middle_u - 0.75 * widest_px, middle_u + 0.75 * widest_px});
+    outline.rows.push_back({{middle_u - 0.75 * widest_px, v}, {middle_u + 0.75 * widest_px, v}});
   }
   return outline;
 }

@@ -326,6 +326,9 @@ class MissionContext {
   // Geometry.
   // The joint command that puts a ground point at the camera's centre.
   geometry::JointAngles view_command(const Eigen::Vector2d& ground_m) const;
+  // The IR frame's flames into vision.flames, each base measured at its
+  // blob's end toward the ground below the camera at capture.
+  void detect_flames(const cv::Mat& image, const geometry::JointAngles& at_capture);
   // The centre of what burns under a flame candidate, not its near rim.
   std::optional<Eigen::Vector2d> fire_ground(const vision::FlameCandidate& flame,
                                              const geometry::JointAngles& at_capture) const;

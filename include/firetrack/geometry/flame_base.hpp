@@ -20,11 +20,11 @@ struct FlameBaseEstimate {
   double width_m = 0.0;                                  // the base's width across the view
 };
 
-// One image row of the flame's base: its two edges, in pixels.
+// One row of the flame's base across the image's down there (an image row
+// when seen at a slant): its two edges, in pixels.
 struct FlameBaseRow {
-  double v_px = 0.0;
-  double left_px = 0.0;
-  double right_px = 0.0;
+  Eigen::Vector2d left_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d right_px = Eigen::Vector2d::Zero();
 };
 
 // bottom_px: the flame's bottom-centre pixel; base_width_px: the flame's
@@ -35,15 +35,14 @@ Expected<FlameBaseEstimate, LocaliseFailure> locate_flame_base(const GroundLocal
                                                                double base_width_px,
                                                                const JointAngles& at_capture);
 
-// From the base's outline: lowest_px, its lowest point (where the flame
-// meets the ground nearest the camera), and rows, the base's rows from the
-// lowest up. A round base seen at a slant is an ellipse whose widest row
-// is its centre's; the rows nearer the camera than that are the ground's
-// (the flame above leans and its rows localise beyond the base), so the
-// width is the widest chord of the rows up to the centre of the circle the
-// rows below make (the rim plus their widest half chord). The first band_rows
-// rows count whatever their depth: a far fire's base is a pixel or two
-// deep, its rows each part ground and part flame.
+// From the base's outline: lowest_px, its point farthest down the image's
+// down there (where the flame meets the ground nearest the point below the
+// camera), and rows, the base's rows from there up. A round base seen at a slant is an ellipse
+// whose widest row is its centre's; the rows nearer the camera than that are the ground's (the
+// flame above leans and its rows localise beyond the base), so the width is the widest chord of the
+// rows up to the centre of the circle the rows below make (the rim plus their widest half chord).
+// The first band_rows rows count whatever their depth: a far fire's base is a pixel or two deep,
+// its rows each part ground and part flame.
 Expected<FlameBaseEstimate, LocaliseFailure> locate_flame_base(const GroundLocaliser& localiser,
                                                                const Eigen::Vector2d& lowest_px,
                                                                std::span<const FlameBaseRow> rows,

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "firetrack/vision/frame_quality.hpp"
@@ -40,21 +41,36 @@ struct FlameDetectorParams {
   FrameQualityLimits quality;
 };
 
+// Which way is down in the image at a pixel: the way a vertical line
+// through the ground point seen there runs toward the ground, i.e. toward
+// the image of the point straight below the camera. A flame rises the other
+// way, so its base is the blob's end on this side. Seen at a slant that is
+// about the image's down; looking straight down, it points at the nadir's
+// image point, and a flame stands out radially from it.
+class ImageDown {
+ public:
+  virtual ~ImageDown() = default;
+  // nullopt where it is not known there (the blob is then measured along
+  // the image's columns).
+  virtual std::optional<cv::Point2d> at(const cv::Point2d& pixel_px) const = 0;
+};
+
 struct FlameCandidate {
-  // The centre of the flame's base, where it meets the ground (its lowest
-  // extent, to a fraction of a pixel): the point the paper localises.
+  // The centre of the flame's base, where it meets the ground (its extent
+  // farthest down, to a fraction of a pixel): the point the paper localises.
   cv::Point2d bottom_px;
   // The base's width, edge to edge, at the widest row of its band (the
   // box's width includes a flame leaning across the view).
   double base_width_px = 0.0;
-  // The blob's rows from its lowest up (at most kMaxBaseRows, fewer for a
-  // shorter blob), each's edges at the measuring level to a fraction of a
-  // pixel: the outline of the base, where the flame meets the ground.
+  // The blob's rows across the down direction, from its end farthest down
+  // up (at most kMaxBaseRows, fewer for a shorter blob), each's two edges at
+  // the measuring level to a fraction of a pixel: the outline of the base,
+  // where the flame meets the ground. With the image's own down, rows of
+  // the image, left edge first.
   static constexpr int kMaxBaseRows = 32;
   struct Row {
-    double v_px = 0.0;
-    double left_px = 0.0;
-    double right_px = 0.0;
+    cv::Point2d left_px;
+    cv::Point2d right_px;
   };
   std::array<Row, kMaxBaseRows> base_rows{};
   int base_row_count = 0;
@@ -85,14 +101,17 @@ class FlameDetector {
   explicit FlameDetector(const FlameDetectorParams& params = {});
 
   // frame: CV_8UC1 or CV_8UC3 (BGR). `detection` is overwritten (its
-  // vector's capacity is reused).
-  void detect(const cv::Mat& frame, FlameDetection& detection);
+  // vector's capacity is reused). down: which way is down in this frame
+  // (from the camera's pose at capture); without it, the image's down.
+  void detect(const cv::Mat& frame, FlameDetection& detection, const ImageDown* down = nullptr);
 
   const FlameDetectorParams& params() const { return params_; }
 
  private:
   void measure_blob(const cv::Mat& grey, const cv::Rect& reduced_bbox, double threshold,
-                    double background, FlameCandidate& candidate) const;
+                    double background, const ImageDown* down, FlameCandidate& candidate);
+  void measure_upright(const cv::Mat& grey, const cv::Rect& roi, double level,
+                       const cv::Point2d& down, FlameCandidate& candidate);
 
   FlameDetectorParams params_;
   cv::Mat grey_;
@@ -104,6 +123,7 @@ class FlameDetector {
   cv::Mat stats_;
   cv::Mat centroids_;
   cv::Mat scratch_;
+  cv::Mat upright_;  // a blob resampled with the down direction along its columns
   GreyStatistics statistics_;
 };
 

@@ -32,7 +32,7 @@ std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycl
     return std::nullopt;
   }
   const cv::Mat image = frame_view(*frame);
-  mission.vision.flame_detector.detect(image, mission.vision.flames);
+  mission.detect_flames(image, mission.status.joints);
   if (mission.vision.flames.verdict != vision::FrameVerdict::usable) return std::nullopt;
   mission.vision.flame_tracker.update(mission.vision.flames, image.size());
   ++frames_;

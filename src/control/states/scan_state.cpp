@@ -60,8 +60,8 @@ std::optional<Next> ScanState::step(MissionContext& mission, const Cycle& cycle)
   }
   const hal::Frame* frame = cycle.frame;
   if (frame && mission.trusted(*frame, hal::FilterPosition::ir_in)) {
-    mission.vision.flame_detector.detect(frame_view(*frame), mission.vision.flames);
     const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
+    mission.detect_flames(frame_view(*frame), at_capture);
     for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
       const auto ground = mission.model.localiser.ground_from_pixel(
           {candidate.bottom_px.x, candidate.bottom_px.y}, at_capture);

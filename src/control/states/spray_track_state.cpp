@@ -90,11 +90,11 @@ std::optional<Next> SprayTrackState::ir_check(MissionContext& mission, const Cyc
   mission.request_filter(hal::FilterPosition::ir_in, now);
   const hal::Frame* frame = cycle.frame;
   if (!frame || !mission.trusted(*frame, hal::FilterPosition::ir_in)) return std::nullopt;
-  mission.vision.flame_detector.detect(frame_view(*frame), mission.vision.flames);
+  const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
+  mission.detect_flames(frame_view(*frame), at_capture);
   if (mission.vision.flames.verdict != vision::FrameVerdict::usable) return std::nullopt;
   ++ir_frames_;
   KnownFire& fire = mission.fires[mission.target_fire];
-  const geometry::JointAngles at_capture = mission.joints_at(frame->captured);
   for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
     const auto base = mission.fire_base(candidate, at_capture);
     if (base && (base->centre_m - fire.ground_m).norm() <= track.fire_match_radius_m) {

@@ -35,7 +35,7 @@ std::optional<Next> VerifyState::step(MissionContext& mission, const Cycle& cycl
   if (frame && mission.trusted(*frame, hal::FilterPosition::ir_in) &&
       frame->captured >= *looking_since_) {
     const cv::Mat image = frame_view(*frame);
-    mission.vision.flame_detector.detect(image, mission.vision.flames);
+    mission.detect_flames(image, mission.status.joints);
     if (mission.vision.flames.verdict == vision::FrameVerdict::usable) {
       for (const vision::FlameCandidate& candidate : mission.vision.flames.candidates) {
         const auto ground = mission.fire_ground(candidate, mission.status.joints);
