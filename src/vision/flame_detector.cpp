@@ -187,6 +187,23 @@ FlameDetector::FlameDetector(const FlameDetectorParams& params) : params_(params
 void FlameDetector::measure_upright(const cv::Mat& grey, const cv::Rect& roi, double level,
                                     const cv::Point2d& down, FlameCandidate& candidate) {
   const cv::Point2d across(down.y, -down.x);
+  // The grid is anchored on the lit pixel farthest down, so that it passes
+  // through that pixel's centre and, where the way down is near a column,
+  // close to its neighbours' about the base: a far fire's base is a pixel
+  // or two, and resampling it between pixel centres would blur it.
+  cv::Point2d anchor(roi.x, roi.y);
+  double anchor_down = std::numeric_limits<double>::lowest();
+  for (int row = roi.y; row < roi.br().y; ++row) {
+    const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
+    for (int column = roi.x; column < roi.br().x; ++column) {
+      if (pixels[column] < level) continue;
+      const double along = cv::Point2d(column, row).dot(down);
+      if (along > anchor_down + 1e-9) {
+        anchor_down = along;
+        anchor = cv::Point2d(column, row);
+      }
+    }
+  }
   double min_across = std::numeric_limits<double>::max();
   double max_across = std::numeric_limits<double>::lowest();
   double min_down = min_across;
@@ -195,20 +212,20 @@ void FlameDetector::measure_upright(const cv::Mat& grey, const cv::Rect& roi, do
     const std::uint8_t* pixels = grey.ptr<std::uint8_t>(row);
     for (int column = roi.x; column < roi.br().x; ++column) {
       if (pixels[column] < level) continue;
-      const cv::Point2d offset(column - roi.x, row - roi.y);
+      const cv::Point2d offset = cv::Point2d(column, row) - anchor;
       min_across = std::min(min_across, offset.dot(across));
       max_across = std::max(max_across, offset.dot(across));
       min_down = std::min(min_down, offset.dot(down));
       max_down = std::max(max_down, offset.dot(down));
     }
   }
-  // Whole grid steps from the roi's corner, so that with the image's own
-  // down every grid point is a pixel's centre.
+  // Whole grid steps from the anchor, so that with the image's own down
+  // every grid point is a pixel's centre.
   const double first_across = std::floor(min_across + 1e-9) - 1.0;
   const double first_down = std::floor(min_down + 1e-9) - 1.0;
   const int columns = static_cast<int>(std::ceil(max_across - 1e-9) - first_across) + 2;
   const int rows = static_cast<int>(std::ceil(max_down - 1e-9) - first_down) + 2;
-  const cv::Point2d origin = cv::Point2d(roi.x, roi.y) + first_across * across + first_down * down;
+  const cv::Point2d origin = anchor + first_across * across + first_down * down;
   // Into a buffer that only grows, so that steady-state detection allocates
   // nothing.
   if (upright_.rows < rows || upright_.cols < columns) {
