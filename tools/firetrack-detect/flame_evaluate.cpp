@@ -19,10 +19,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "firetrack/common/statistics.hpp"
+#include "firetrack/control/ground_down.hpp"
 #include "firetrack/geometry/angles.hpp"
 #include "firetrack/geometry/flame_base.hpp"
 #include "firetrack/geometry/localisation.hpp"
@@ -241,6 +243,20 @@ std::string nearest_thing(const Sequence& s, const Eigen::Vector2d& at) {
   return name;
 }
 
+Expected<geometry::FlameBaseEstimate, geometry::LocaliseFailure> locate_base(
+    const geometry::GroundLocaliser& localiser, const vision::FlameCandidate& flame,
+    const geometry::JointAngles& joints) {
+  std::array<geometry::FlameBaseRow, vision::FlameCandidate::kMaxBaseRows> rows;
+  const auto count = static_cast<std::size_t>(flame.base_row_count);
+  for (std::size_t k = 0; k < count; ++k) {
+    const vision::FlameCandidate::Row& row = flame.base_rows[k];
+    rows[k] = {{row.left_px.x, row.left_px.y}, {row.right_px.x, row.right_px.y}};
+  }
+  return geometry::locate_flame_base(localiser, {flame.bottom_px.x, flame.bottom_px.y},
+                                     std::span(rows.data(), count),
+                                     static_cast<std::size_t>(flame.base_band_rows), joints);
+}
+
 SequenceScore score_sequence(const Sequence& s, sim::SceneRenderer& renderer,
                              const FlameEvaluateOptions& options, cv::Mat& frame) {
   const geometry::CameraIntrinsics in = intrinsics_of(kFieldsDeg[s.lens], s.render.size);
@@ -263,14 +279,15 @@ SequenceScore score_sequence(const Sequence& s, sim::SceneRenderer& renderer,
   for (int k = 0; k < options.frames; ++k) {
     renderer.render_ir({&camera, s.joints}, fires, s.first_frame + static_cast<std::uint64_t>(k),
                        frame);
-    detector.detect(frame, detection);
+    // As the controller measures it: each base at its blob's end toward
+    // the ground below the camera, from the base's rows.
+    const control::GroundDown down(localiser, s.joints);
+    detector.detect(frame, detection, &down);
     if (detection.verdict != vision::FrameVerdict::usable) continue;
     tracker.update(detection, frame.size());
     bool fire_now = false;
     for (const vision::TrackedFlame& flame : tracker.flames()) {
-      const auto base = geometry::locate_flame_base(
-          localiser, {flame.latest.bottom_px.x, flame.latest.bottom_px.y},
-          flame.latest.base_width_px, s.joints);
+      const auto base = locate_base(localiser, flame.latest, s.joints);
       const bool on_fire =
           s.has_fire && base && (base->centre_m - s.fire.ground_m).norm() <= match_m;
       if (flame.hits_in_window >= vision::FlameTrackerParams{}.confirm_hits) {
