@@ -9,6 +9,7 @@
 
 #include "firetrack/control/aim_tracker.hpp"
 #include "firetrack/control/debounced_input.hpp"
+#include "firetrack/control/ground_down.hpp"
 #include "firetrack/control/radius_rule.hpp"
 #include "firetrack/control/scan_planner.hpp"
 
@@ -273,6 +274,52 @@ TEST(ControlConfig, TheDefaultsAreValidAndBadValuesAreNamed) {
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_NE(problems[0].find("track.gain"), std::string::npos);
   EXPECT_NE(problems[1].find("faults.camera_stall_s"), std::string::npos);
+}
+
+// The way down in the image, from the camera's pose: looking nearly
+// straight down it points at the nadir's image point from every pixel (a
+// flame stands out radially from there); looking out at a slant it is about
+// the image's own down at the image's centre.
+geometry::GroundLocaliser roof_localiser() {
+  geometry::RobotGeometry robot;
+  robot.height_m = 25.0;
+  robot.link_m = 0.6;
+  geometry::CameraIntrinsics in;
+  in.fx_px = 1111.0;
+  in.fy_px = 1111.0;
+  in.cx_px = 639.5;
+  in.cy_px = 359.5;
+  in.width_px = 1280;
+  in.height_px = 720;
+  return {geometry::RobotKinematics(robot), geometry::CameraModel(in)};
+}
+
+TEST(GroundDown, LookingDownItPointsAtTheNadirsImagePoint) {
+  const geometry::GroundLocaliser localiser = roof_localiser();
+  const geometry::JointAngles joints{30.0, 5.0};
+  const Eigen::Vector3d camera_m = localiser.kinematics().ground_from_camera(joints).translation();
+  const auto nadir = localiser.pixel_from_ground(camera_m.head<2>(), joints);
+  ASSERT_TRUE(nadir.has_value());
+  const GroundDown down(localiser, joints);
+  for (const cv::Point2d pixel : {cv::Point2d(100.0, 100.0), cv::Point2d(1180.0, 360.0),
+                                  cv::Point2d(640.0, 700.0), cv::Point2d(300.0, 650.0)}) {
+    const auto way = down.at(pixel);
+    ASSERT_TRUE(way.has_value());
+    const cv::Point2d toward_nadir = cv::Point2d(nadir->x(), nadir->y()) - pixel;
+    const double cosine = way->dot(toward_nadir) / (cv::norm(*way) * cv::norm(toward_nadir));
+    EXPECT_GT(cosine, std::cos(0.5 * M_PI / 180.0)) << pixel;
+  }
+}
+
+TEST(GroundDown, AtASlantItIsAboutTheImagesDownAtTheCentre) {
+  const geometry::GroundLocaliser localiser = roof_localiser();
+  const GroundDown down(localiser, {-40.0, 60.0});
+  const auto way = down.at({639.5, 359.5});
+  ASSERT_TRUE(way.has_value());
+  EXPECT_GT(way->y / cv::norm(*way), std::cos(1.0 * M_PI / 180.0));
+  // Above the horizon there is no ground: no way down known.
+  const GroundDown level(localiser, {0.0, 89.0});
+  EXPECT_FALSE(level.at({639.5, 0.0}).has_value());
 }
 
 }  // namespace

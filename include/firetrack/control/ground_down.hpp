@@ -10,7 +10,7 @@ namespace firetrack::control {
 
 class GroundDown final : public vision::ImageDown {
  public:
-  // Both are kept by reference: the object lives for one detection.
+  // The localiser is kept by reference: the object lives for one detection.
   GroundDown(const geometry::GroundLocaliser& localiser, const geometry::JointAngles& at_capture)
       : localiser_(localiser), at_capture_(at_capture) {}
 
@@ -20,7 +20,7 @@ class GroundDown final : public vision::ImageDown {
 
  private:
   const geometry::GroundLocaliser& localiser_;
-  const geometry::JointAngles& at_capture_;
+  geometry::JointAngles at_capture_;
 };
 
 }  // namespace firetrack::control
