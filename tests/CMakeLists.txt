@@ -3,7 +3,11 @@ include(GoogleTest)
 # What the default sanitizer pass runs (tools/asan-ci.sh): the tests
 # labelled unit or fuzz and the representative hil subset (label
 # hil_subset, tests/hil/CMakeLists.txt). This target builds only their
-# executables and the programs those run, not every test.
+# executables and the programs those run, not every test. It leaves out the
+# tests labelled incident (besides unit): each runs whole incidents or test
+# shots through a started firetrackd, 20 to 80 s under the sanitizers; of
+# those it keeps Daemon.RunsAWholeIncidentAndStopsWhenItEnds
+# (docs/reliability.md#ci).
 add_custom_target(sanitizer_pass)
 
 # FIRETRACK_SOURCE_DIR and FIRETRACK_BINARY_DIR for every test, named on one
@@ -35,6 +39,36 @@ function(firetrack_add_test name)
   if("unit" IN_LIST labels)
     add_dependencies(sanitizer_pass ${name})
   endif()
+endfunction()
+
+# firetrack_label_tests(TARGET TESTS name... LABELS label...): these tests of
+# TARGET (a firetrack_add_test) get these labels besides the target's own
+# (ctest adds labels, it never takes one away). gtest_discover_tests finds the
+# tests only when the executable is built, so the labels are set when ctest
+# reads the tests, after gtest's own lists (as for hil_subset,
+# tests/hil/CMakeLists.txt). A name the built executable does not hold stops
+# ctest with an error, so that a renamed test cannot drop its label unseen.
+function(firetrack_label_tests target)
+  cmake_parse_arguments(ARG "" "" "TESTS;LABELS" ${ARGN})
+  set(label_names "${ARG_TESTS}")
+  set(label_labels "${ARG_LABELS}")
+  set(label_list "${target}_TESTS")
+  file(RELATIVE_PATH label_caller ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_LIST_FILE})
+  set(include_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(CONFIGURE OUTPUT ${include_file} CONTENT [==[
+# Written by firetrack_label_tests (tests/CMakeLists.txt) for @target@.
+if(@label_list@)
+  foreach(test IN ITEMS @label_names@)
+    # No IN_LIST: ctest reads this file with no policies set.
+    list(FIND @label_list@ "${test}" found_at)
+    if(found_at EQUAL -1)
+      message(FATAL_ERROR "@label_caller@: firetrack_label_tests names ${test}, which @target@ does not hold")
+    endif()
+    set_tests_properties("${test}" PROPERTIES LABELS "@label_labels@")
+  endforeach()
+endif()
+]==] @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${include_file})
 endfunction()
 
 # Linked into every test program that drives the supervisor: a test during

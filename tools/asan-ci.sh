@@ -5,7 +5,8 @@
 # fails its test).
 #   tools/asan-ci.sh         builds the target sanitizer_pass only and runs
 #                            the tests labelled unit, fuzz (the seeds'
-#                            replays) or hil_subset (tests/hil/CMakeLists.txt)
+#                            replays) or hil_subset (tests/hil/CMakeLists.txt),
+#                            but not those labelled incident
 #   tools/asan-ci.sh --full  builds everything and runs every test
 # Further arguments go to ctest. FIRETRACK_ASAN_CI=0 switches it off, on
 # purpose only with a reason in FIRETRACK_ASAN_CI_WHY (it fails without
@@ -31,7 +32,9 @@ if [[ $full == 1 ]]; then
 else
   echo "asan-ci: the unit tests, the fuzz replays and the hil subset under ASan + UBSan (build/asan)"
   tools/build.sh asan sanitizer_pass >/dev/null
-  selection=(-L '^(unit|fuzz|hil_subset)$')
+  # incident: whole incidents through a started firetrackd, 20 to 80 s each
+  # here (tests/CMakeLists.txt); the release pass runs them.
+  selection=(-L '^(unit|fuzz|hil_subset)$' -LE '^incident$')
 fi
 started=$SECONDS
 ctest --preset asan -j "$(nproc)" --no-tests=error "${selection[@]}" "$@"

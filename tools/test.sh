@@ -128,7 +128,7 @@ elif ((switch == 1)); then
 elif ((full)); then
   run_pass asan "every test" "$here/tools/asan-ci.sh" --full
 else
-  run_pass asan "labels unit, fuzz, hil_subset" "$here/tools/asan-ci.sh"
+  run_pass asan "labels unit (not incident), fuzz, hil_subset" "$here/tools/asan-ci.sh"
 fi
 
 if ((!full)); then

@@ -10,3 +10,9 @@ foreach(part bms records calibration liveview)
   endif()
 endforeach()
 firetrack_add_test(app_daemon_test SOURCES daemon_test.cpp LIBRARIES firetrack_daemon)
+# Whole incidents, run again and again (label incident, tests/CMakeLists.txt).
+firetrack_label_tests(
+  app_daemon_test
+  TESTS Daemon.RecordsTheIncidentsEventsSnapshotsAndSummary Daemon.KeepsTheLearnedAimMapAcrossRuns
+        Daemon.AnAimMapThatCannotBeSavedIsCountedAndWarned
+  LABELS incident)

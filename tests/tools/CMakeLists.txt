@@ -28,6 +28,14 @@ firetrack_add_test(firetrackd_tool_tests SOURCES firetrackd_cli_test.cpp
                    LIBRARIES firetrack_test_support firetrack_records firetrack_app
                              nlohmann_json::nlohmann_json PkgConfig::MODBUS)
 add_dependencies(firetrackd_tool_tests firetrackd firetrack-calibrate)
+# Whole incidents or test-shot series through firetrackd (label incident,
+# tests/CMakeLists.txt); the shorter stops, kills and refusals stay unit.
+firetrack_label_tests(
+  firetrackd_tool_tests
+  TESTS Firetrackd.TestShotsWriteAShotsFileThatFitCompensationReads
+        Firetrackd.AnAimMapNotSavedAtStopExitsFour Firetrackd.ABmsClientWatchesAWholeIncident
+        Firetrackd.TheBmsStartsTestShotsAndResetsTheAimMap
+  LABELS incident)
 
 # --check-config on the machine's side: files, folders, ports, unit slips.
 firetrack_add_test(firetrackd_check_config_tests SOURCES check_config_test.cpp
@@ -72,7 +80,7 @@ add_dependencies(firetrack_durability_tests firetrackd)
 
 # tools/demo.sh's daemon step on a fresh clone: no warning, the aim map kept.
 firetrack_add_test(firetrack_demo_tests SOURCES demo_daemon_test.cpp
-                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json)
+                   LIBRARIES firetrack_test_support nlohmann_json::nlohmann_json LABELS incident)
 add_dependencies(firetrack_demo_tests firetrackd)
 
 # firetrack-detect evaluate on a small drawn set (label evaluate: about 20 s of
