@@ -83,6 +83,23 @@ std::optional<std::filesystem::path> incident_folder(const ChildProcess& daemon,
   return folder;
 }
 
+// How long one incident takes here and now, from the daemon's start to the
+// aim map's save after it (the map learns in every incident of this
+// world): one run, not killed, on the shard's own files. Falls back to
+// 4000 ms (an idle machine's figure before) when no save is seen in 30 s.
+long measured_incident_ms(const std::filesystem::path& config_path,
+                          const std::filesystem::path& records) {
+  const auto started = std::chrono::steady_clock::now();
+  ChildProcess daemon({built_executable("firetrackd"), "--config", config_path.string(),
+                       "--records", records.string()});
+  const bool saved = daemon.wait_for_line("aim map saved", 30s);
+  const auto took = std::chrono::steady_clock::now() - started;
+  daemon.send_signal(SIGTERM);
+  daemon.wait_for_exit(10s);
+  if (!saved) return 4000;
+  return static_cast<long>(std::chrono::duration_cast<std::chrono::milliseconds>(took).count());
+}
+
 class Durability : public ::testing::TestWithParam<int> {};
 
 TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing) {
@@ -97,10 +114,6 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
       static_cast<unsigned>(shard);
   std::printf("durability shard %d: %ld kills, seed %u\n", shard, kills, seed);
   std::mt19937 random(seed);
-  // As fast as the simulation runs: an incident takes about 4 s on an idle
-  // machine, and the kills fall anywhere in it, before it, or after it in
-  // idle (some while the aim map is being saved).
-  std::uniform_int_distribution<int> kill_after_ms(50, 5000);
 
   // Named by the process too: another checkout's suite may run at once.
   const std::string name = text_of("firetrackd-durability-", shard, "-", ::getpid());
@@ -115,6 +128,15 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
     learned.restore({{22, 6, 0.1, 0.8, 2}});
     app::AimMapStore(aim_map_path, config.control.aim_map).save(learned);
   }
+  // As fast as the simulation runs, so an incident's wall time follows the
+  // machine and the code (about 4 s on an idle machine before the jet
+  // detector was made cheaper): the kills fall anywhere over 1.25 times the
+  // incident measured now (at most 5 s, as before, so a loaded machine's
+  // long incidents do not stretch the test), before it, in it, or after it
+  // in idle (some while the aim map is being saved).
+  const long incident_ms = measured_incident_ms(config_path, records);
+  std::uniform_int_distribution<long> kill_after_ms(50,
+                                                    std::clamp(incident_ms * 5 / 4, 1000L, 5000L));
 
   int records_checked = 0;
   int records_not_yet_written = 0;
@@ -184,11 +206,13 @@ TEST_P(Durability, SigkillAtRandomMomentsLosesNothingCommittedAndCorruptsNothing
     }
   }
   std::printf(
-      "durability shard %d: %ld kills, %d incident records checked (%d with a torn last line), "
+      "durability shard %d: an incident took %ld ms, %ld kills, %d incident records checked (%d "
+      "with a torn last line), "
       "%d killed before their first write, %zu transitions found committed (the closest %lld ms "
       "before its kill), the aim map saved "
       "in %d runs and whole after every kill\n",
-      shard, kills, records_checked, torn_tails, records_not_yet_written, transitions_checked,
+      shard, incident_ms, kills, records_checked, torn_tails, records_not_yet_written,
+      transitions_checked,
       static_cast<long long>(
           std::chrono::duration_cast<std::chrono::milliseconds>(smallest_margin).count()),
       map_saves);
