@@ -36,6 +36,20 @@ double sample(const cv::Mat& grey, const cv::Point2d& p) {
          fy * ((1 - fx) * at(y1, x0) + fx * at(y1, x1));
 }
 
+// Bilinear grey at p, for p with 0 <= x < cols - 1 and 0 <= y < rows - 1
+// (where sample() clamps nothing): the same value, without the clamps, for
+// the ridge's many samples well inside the frame.
+double sample_inside(const cv::Mat& grey, const cv::Point2d& p) {
+  const int x0 = static_cast<int>(p.x);
+  const int y0 = static_cast<int>(p.y);
+  const double fx = p.x - x0;
+  const double fy = p.y - y0;
+  const uchar* row0 = grey.ptr<uchar>(y0) + x0;
+  const uchar* row1 = row0 + grey.step[0];
+  return (1 - fy) * ((1 - fx) * static_cast<double>(row0[0]) + fx * static_cast<double>(row0[1])) +
+         fy * ((1 - fx) * static_cast<double>(row1[0]) + fx * static_cast<double>(row1[1]));
+}
+
 // The median of values[first, end), through scratch.
 double median_of(const std::vector<double>& values, std::size_t first,
                  std::vector<double>& scratch) {
@@ -52,6 +66,11 @@ cv::Point2d unit(const cv::Point2d& v) {
 }
 
 // The direction from the entry whose ray holds the highest median crest.
+// A ray is given up once more than half its samples lie below
+// min_ridge_grey or at most the best median so far: its median then could
+// neither start a trace nor beat the best, so the answer is the same as
+// with every ray measured whole (trace_ridge needs best_median only where
+// it is at least min_ridge_grey).
 cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
                            const RidgeSettings& settings, std::vector<double>& heights,
                            std::vector<double>& scratch, double& best_median) {
@@ -61,20 +80,25 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
   const bool restricted = expected != cv::Point2d(0, 0) && settings.max_start_turn_deg < 180.0;
   const double min_cosine =
       restricted ? std::cos(settings.max_start_turn_deg * std::numbers::pi / 180.0) : -2.0;
+  const double first_r = settings.start_radius_px;
+  const double last_r = settings.start_radius_px + settings.probe_length_px;
+  std::size_t samples_per_ray = 0;
+  for (double r = first_r; r <= last_r; r += settings.start_probe_step_px) ++samples_per_ray;
+  // The median is the sorted heights' element size / 2 (size at most
+  // samples_per_ray): it is hopeless once this many are.
+  const std::size_t hopeless_count = samples_per_ray / 2 + 1;
   for (double angle_deg = 0.0; angle_deg < 360.0; angle_deg += kDirectionStepDeg) {
     const double angle = angle_deg * std::numbers::pi / 180.0;
     const cv::Point2d d{std::cos(angle), std::sin(angle)};
     if (d.dot(expected) < min_cosine) continue;
     heights.clear();
-    int outside = 0;
-    for (double r = settings.start_radius_px;
-         r <= settings.start_radius_px + settings.probe_length_px;
+    const double floor_grey = settings.min_ridge_grey;
+    const double bar = best_median;
+    std::size_t hopeless = 0;
+    for (double r = first_r; r <= last_r && hopeless < hopeless_count;
          r += settings.start_probe_step_px) {
       const cv::Point2d p = entry + r * d;
-      if (!inside(grey, p, 1.0)) {
-        ++outside;
-        continue;
-      }
+      if (!inside(grey, p, 1.0)) continue;
       double height = ridge_height(grey, p, d, settings.side_offset_px);
       // Either side at the reach only: the crest of a thin jet is as wide.
       if (const double c = settings.start_cross_reach_px; c > 0.0) {
@@ -82,8 +106,10 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
         height = std::max({height, ridge_height(grey, p + c * n, d, settings.side_offset_px),
                            ridge_height(grey, p - c * n, d, settings.side_offset_px)});
       }
+      if (height < floor_grey || height <= bar) ++hopeless;
       heights.push_back(height);
     }
+    if (hopeless >= hopeless_count) continue;
     // A ray that leaves the frame at once says nothing.
     if (static_cast<double>(heights.size()) * settings.start_probe_step_px <
         0.5 * settings.probe_length_px)
@@ -105,6 +131,20 @@ double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d
   double centre = 0.0;
   double left = 0.0;
   double right = 0.0;
+  // Every sample lies within these of p along x and y.
+  const double side = std::abs(side_offset_px);
+  const double reach_x = std::abs(d.x) + side * std::abs(d.y);
+  const double reach_y = std::abs(d.y) + side * std::abs(d.x);
+  if (p.x - reach_x >= 0.0 && p.y - reach_y >= 0.0 && p.x + reach_x < grey.cols - 1.0 &&
+      p.y + reach_y < grey.rows - 1.0) {
+    for (int k = -1; k <= 1; ++k) {
+      const cv::Point2d q = p + static_cast<double>(k) * d;
+      centre += sample_inside(grey, q);
+      left += sample_inside(grey, q + side_offset_px * n);
+      right += sample_inside(grey, q - side_offset_px * n);
+    }
+    return (centre - std::max(left, right)) / 3.0;
+  }
   for (int k = -1; k <= 1; ++k) {
     const cv::Point2d q = p + static_cast<double>(k) * d;
     centre += sample(grey, q);
