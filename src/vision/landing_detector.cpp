@@ -327,7 +327,7 @@ void land_from_far_seeds(const cv::Mat& frame, const cv::Mat& grey, const cv::Po
   // it only partly covers).
   const detail::RidgeSeedSettings seed_settings = seed_settings_for(scales, settings);
   settings.min_ridge_grey *= kSeedTraceRidgeShare;
-  detail::find_ridge_seeds(grey, nozzle_px, seed_settings, workspace.arc_heights,
+  detail::find_ridge_seeds(grey, nozzle_px, seed_settings, workspace.seed_buffers,
                            workspace.ridge_seeds);
   // A jet whose water shows only far off is far: thin. Its trace's chord
   // runs away from the nozzle as its start did.

@@ -26,10 +26,19 @@ struct RidgeSeed {
   double ridge_grey = 0.0;
 };
 
+// Scratch kept between frames: the ridge's heights along one arc, and each
+// arc's unit directions from the nozzle, one a pixel along it (the same for
+// every frame of a size, so worked out once).
+struct RidgeSeedBuffers {
+  std::vector<double> heights;
+  std::array<double, 4> direction_radii_px{};
+  std::array<std::vector<cv::Point2d>, 4> directions;
+};
+
 // The seeds on each arc in turn (within the frame), highest first on each.
-// seeds is cleared and refilled; heights is scratch.
+// seeds is cleared and refilled.
 void find_ridge_seeds(const cv::Mat& grey, const cv::Point2d& nozzle_px,
-                      const RidgeSeedSettings& settings, std::vector<double>& heights,
+                      const RidgeSeedSettings& settings, RidgeSeedBuffers& buffers,
                       std::vector<RidgeSeed>& seeds);
 
 }  // namespace firetrack::vision::detail

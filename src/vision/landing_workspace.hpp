@@ -41,7 +41,7 @@ struct LandingWorkspace {
   RidgeTrace ridge;           // the trace along the jet's own direction, where no region was found
   RidgeJetBuffers ridge_jet;  // its width and contrast, measured for the walk beyond it
   std::vector<RidgeSeed> ridge_seeds;  // where a far jet's water first shows, for the trace
-  std::vector<double> arc_heights;     // scratch: the ridge along one arc
+  RidgeSeedBuffers seed_buffers;       // scratch: the arcs they are sought on
   FrameScales scales;
 
   // Works out the scales for frame_size and sizes every buffer for them;
