@@ -228,14 +228,19 @@ std::optional<geometry::FlameBaseEstimate> MissionContext::fire_base(
   return *base;
 }
 
-void MissionContext::saw_fire_width(KnownFire& fire, double base_width_m) {
+void MissionContext::saw_fire_width(KnownFire& fire, double base_width_m, hal::Timestamp now) {
   if (!std::isfinite(base_width_m) || !(base_width_m > fire.base_width_m)) return;
   // The widest seen: as parts go out the flames narrow, but what was
   // burning is still to be kept wet until the whole is out.
   fire.base_width_m = std::min(base_width_m, config.sweep.max_fire_diameter_m);
-  if (target_fire < fires.size() && &fires[target_fire] == &fire) {
-    spray_pattern.widen(0.5 * fire.base_width_m + config.sweep.extent_margin_m);
+  if (target_fire >= fires.size() || &fires[target_fire] != &fire || !spray_pattern.active()) {
+    return;
   }
+  // The widened path goes on from another point: the aim goes there too,
+  // or every step after would start from a point the water is not at.
+  const Eigen::Vector2d from_m = water_target_m();
+  spray_pattern.widen(0.5 * fire.base_width_m + config.sweep.extent_margin_m, now);
+  move_aim_between(from_m, water_target_m(), now);
 }
 
 Eigen::Vector2d MissionContext::within_radius(const Eigen::Vector2d& ground_m) const {
@@ -540,7 +545,11 @@ bool MissionContext::step_spray_pattern(hal::Timestamp now,
     if (!spray_pattern.due(now, measure_dwell_s)) return false;
     spray_pattern.next(now);
   }
-  const Eigen::Vector2d to_m = water_target_m();
+  return move_aim_between(from_m, water_target_m(), now);
+}
+
+bool MissionContext::move_aim_between(const Eigen::Vector2d& from_m, const Eigen::Vector2d& to_m,
+                                      hal::Timestamp now) {
   // From one point to the next as a step of the loop would move a landing
   // from the one to the other, all of it: the loop's own error is what it
   // measures at each point.

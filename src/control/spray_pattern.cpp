@@ -106,7 +106,7 @@ bool SprayPattern::start(double fire_radius_m, const Eigen::Vector2d& centre_m,
   return active();
 }
 
-void SprayPattern::widen(double fire_radius_m) {
+void SprayPattern::widen(double fire_radius_m, hal::Timestamp now) {
   if (!active() || !(fire_radius_m > fire_radius_m_)) return;
   std::vector<SweepPoint> path = sweep_path(fire_radius_m, wetted_radius_m_, config_);
   if (path.size() <= 1) return;
@@ -128,6 +128,8 @@ void SprayPattern::widen(double fire_radius_m) {
   path_ = std::move(path);
   index_ = resume;
   fire_radius_m_ = fire_radius_m;
+  // A new point: its dwell from now.
+  aimed_at_ = now;
 }
 
 Eigen::Vector2d SprayPattern::offset_m() const {

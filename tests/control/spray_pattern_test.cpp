@@ -182,12 +182,12 @@ TEST(SprayPattern, AFireSeenWiderWidensThePathFromWhereTheFrontIs) {
   SprayPattern pattern(sweep_config());
   ASSERT_TRUE(pattern.start(1.5, {30.0, 0.0}, at(0.0)));
   const std::size_t before = pattern.path().size();
-  pattern.widen(1.4);
+  pattern.widen(1.4, at(1.0));
   EXPECT_EQ(pattern.path().size(), before) << "never narrower";
   EXPECT_DOUBLE_EQ(pattern.fire_radius_m(), 1.5);
   // Out along the front to its middle station.
   while (std::abs(pattern.path()[pattern.index()].along_m) > 1e-9) pattern.next(at(1.0));
-  pattern.widen(3.0);
+  pattern.widen(3.0, at(2.0));
   EXPECT_DOUBLE_EQ(pattern.fire_radius_m(), 3.0);
   EXPECT_GT(pattern.path().size(), before);
   EXPECT_LE(worst_gap_m(pattern.path(), 3.0), 1.001);

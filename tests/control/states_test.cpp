@@ -228,6 +228,44 @@ TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed)
   EXPECT_TRUE(m.fires[fire].water_at.has_value());
 }
 
+// An area fire's water steps over its spray pattern; seen wider during an
+// IR check, the pattern widens and goes on from another point: the aim
+// moves there with it, so the water lands as far from the new point as it
+// did from the old one, and the steps after start where the water is.
+TEST_F(States, AFireSeenWiderMovesTheAimToTheWidenedPatternsPoint) {
+  MissionContext& m = mission();
+  const Eigen::Vector2d fire_m(30.0, 6.0);
+  const std::size_t fire = known_fire(fire_m);
+  m.fires[fire].base_width_m = 3.0;
+  CompensateState compensate(fire);
+  compensate.enter(m, robot_.clock.now());
+  m.predict_jet(m.command, true);
+  m.aim_tracker.start(m.command, robot_.clock.now());
+  ASSERT_TRUE(m.jet.landing_m.has_value());
+  // The loop's landing on the fire starts the pattern at its first point.
+  ASSERT_TRUE(m.step_spray_pattern(robot_.clock.now(), fire_m));
+  ASSERT_TRUE(m.spray_pattern.active());
+  const Eigen::Vector2d point_before_m = m.water_target_m();
+  const Eigen::Vector2d miss_before_m = *m.jet.landing_m - point_before_m;
+  const geometry::JointAngles tracked_before = m.aim_tracker.command();
+
+  m.saw_fire_width(m.fires[fire], 6.0, robot_.clock.now());
+  const Eigen::Vector2d point_after_m = m.water_target_m();
+  ASSERT_GT((point_after_m - point_before_m).norm(), 0.5)
+      << "the widened pattern's point is elsewhere, or this test proves nothing";
+  ASSERT_TRUE(m.jet.landing_m.has_value());
+  const Eigen::Vector2d miss_after_m = *m.jet.landing_m - point_after_m;
+  EXPECT_LT((miss_after_m - miss_before_m).norm(), 0.15)
+      << "the water would land " << (miss_after_m - miss_before_m).norm()
+      << " m farther from the widened pattern's point than it did from the old one";
+  EXPECT_GT(std::abs(m.aim_tracker.command().theta1_deg - tracked_before.theta1_deg) +
+                std::abs(m.aim_tracker.command().theta2_deg - tracked_before.theta2_deg),
+            0.0);
+  EXPECT_NEAR(m.aim_tracker.command().theta1_deg, m.command.theta1_deg, 1e-9);
+  EXPECT_NEAR(m.aim_tracker.command().theta2_deg, m.command.theta2_deg, 1e-9)
+      << "the loop goes on from the aim the water is at";
+}
+
 // Back from verify a moment after the valve closed, the flow switch still
 // shows the last water (its release delay; the valve was still stroking
 // shut): that reading does not confirm the new opening, which would then

@@ -333,8 +333,9 @@ class MissionContext {
   std::optional<geometry::FlameBaseEstimate> fire_base(
       const vision::FlameCandidate& flame, const geometry::JointAngles& at_capture) const;
   // The target fire was seen with a base this wide: kept where the widest
-  // (within [control.sweep] max_fire_diameter_m), the pattern widened.
-  void saw_fire_width(KnownFire& fire, double base_width_m);
+  // (within [control.sweep] max_fire_diameter_m), the pattern widened and
+  // the aim moved to the widened path's point.
+  void saw_fire_width(KnownFire& fire, double base_width_m, hal::Timestamp now);
   bool ignored_at(const Eigen::Vector2d& ground_m, hal::Timestamp now) const;
   // The point, or where its bearing crosses the monitoring radius if it
   // lies beyond: no water goes farther (a fire on the radius is wetted up
@@ -358,6 +359,11 @@ class MissionContext {
   // has the water on it, stepped to its next point when due. True where the
   // aim moved.
   bool step_spray_pattern(hal::Timestamp now, const std::optional<Eigen::Vector2d>& settled);
+  // Moves the aim as a step of the loop would move the water from `from_m`
+  // to `to_m`, all of it (the tracker's command with it). True where it
+  // moved.
+  bool move_aim_between(const Eigen::Vector2d& from_m, const Eigen::Vector2d& to_m,
+                        hal::Timestamp now);
   // The jet has been fitted to enough pairs ([control.reach] min_shots)
   // and `ground_m` lies farther than its reach by more than the margin.
   bool beyond_reach(const Eigen::Vector2d& ground_m) const;

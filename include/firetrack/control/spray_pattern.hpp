@@ -57,8 +57,9 @@ class SprayPattern {
   // disabled. True where a pattern started.
   bool start(double fire_radius_m, const Eigen::Vector2d& centre_m, hal::Timestamp now);
   // The fire was seen wider: the path covers the new radius, from the
-  // station the front has reached. Never narrower.
-  void widen(double fire_radius_m);
+  // station the front has reached, its point aimed from `now`. Never
+  // narrower.
+  void widen(double fire_radius_m, hal::Timestamp now);
 
   bool active() const { return path_.size() > 1; }
   // Where the water goes now, from the fire's centre, on the ground; zero

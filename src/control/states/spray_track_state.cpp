@@ -122,7 +122,7 @@ std::optional<Next> SprayTrackState::ir_check(MissionContext& mission, const Cyc
     // A fire grown wider than its pattern covers: the pattern widens.
     std::nth_element(ir_width_m_.begin(), ir_width_m_.begin() + ir_width_m_.size() / 2,
                      ir_width_m_.end());
-    mission.saw_fire_width(fire, ir_width_m_[ir_width_m_.size() / 2]);
+    mission.saw_fire_width(fire, ir_width_m_[ir_width_m_.size() / 2], now);
   }
   phase_ = Phase::watching;
   mission.request_filter(hal::FilterPosition::visible, now);
