@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -168,6 +169,15 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
   double next_progress_s = 0.0;
   std::optional<IncidentPictures> pictures;
   if (options.record_dir) pictures.emplace(*options.record_dir);
+  // Every established landing on a fire being sprayed, with what the
+  // controller believed then: the way to see, trial by trial, whether an
+  // error is the estimate's, the landing detector's or the loop's.
+  std::ofstream landings_csv;
+  if (options.record_dir) {
+    landings_csv.open(*options.record_dir / "landings.csv");
+    landings_csv << "t_s,state,fire,landing_x_m,landing_y_m,offset_taken_x_m,offset_taken_y_m,"
+                    "estimate_x_m,estimate_y_m,found_x_m,found_y_m\n";
+  }
   double next_record_s = 0.0;
   std::vector<PendingShot> pending_shots;
   LandingMeasurementTally landing_measurement;
@@ -276,6 +286,17 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       tally.landings.push_back({now_s, water.landing_m, aim.spray_offset_m,
                                 offset_taken_off_m(aim.spray_offset_m, aim.target_m, fire.ground_m,
                                                    0.5 * fire.diameter_m)});
+      if (landings_csv.is_open()) {
+        const AimedLanding& landing = tally.landings.back();
+        const auto either = [](const std::optional<Eigen::Vector2d>& point, int axis) {
+          return point ? std::to_string((*point)[axis]) : std::string();
+        };
+        landings_csv << now_s - alarm_s << ',' << control::name(status.state) << ',' << *sprayed + 1
+                     << ',' << landing.landing_m.x() << ',' << landing.landing_m.y() << ','
+                     << landing.offset_taken_off_m.x() << ',' << landing.offset_taken_off_m.y()
+                     << ',' << either(aim.target_m, 0) << ',' << either(aim.target_m, 1) << ','
+                     << either(status.landing_m, 0) << ',' << either(status.landing_m, 1) << '\n';
+      }
       const bool covered = fire.wetted_fraction > 0.0 || error_m <= water.splash_radius_m;
       tally.established_reached |= covered && fire.burning;
       if (tally.established_reached && fire.burning) {
