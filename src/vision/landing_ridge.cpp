@@ -125,33 +125,41 @@ cv::Point2d best_direction(const cv::Mat& grey, const cv::Point2d& entry,
 
 }  // namespace
 
-double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d& d,
-                    double side_offset_px) {
+namespace {
+
+// The crest over its sides at p across d, three samples along d, each
+// sample taken by sample_at.
+template <typename Sampler>
+double crest_over_sides(const cv::Point2d& p, const cv::Point2d& d, double side_offset_px,
+                        Sampler sample_at) {
   const cv::Point2d n{-d.y, d.x};
   double centre = 0.0;
   double left = 0.0;
   double right = 0.0;
+  for (int k = -1; k <= 1; ++k) {
+    const cv::Point2d q = p + static_cast<double>(k) * d;
+    centre += sample_at(q);
+    left += sample_at(q + side_offset_px * n);
+    right += sample_at(q - side_offset_px * n);
+  }
+  return (centre - std::max(left, right)) / 3.0;
+}
+
+}  // namespace
+
+double ridge_height(const cv::Mat& grey, const cv::Point2d& p, const cv::Point2d& d,
+                    double side_offset_px) {
   // Every sample lies within these of p along x and y.
   const double side = std::abs(side_offset_px);
   const double reach_x = std::abs(d.x) + side * std::abs(d.y);
   const double reach_y = std::abs(d.y) + side * std::abs(d.x);
   if (p.x - reach_x >= 0.0 && p.y - reach_y >= 0.0 && p.x + reach_x < grey.cols - 1.0 &&
       p.y + reach_y < grey.rows - 1.0) {
-    for (int k = -1; k <= 1; ++k) {
-      const cv::Point2d q = p + static_cast<double>(k) * d;
-      centre += sample_inside(grey, q);
-      left += sample_inside(grey, q + side_offset_px * n);
-      right += sample_inside(grey, q - side_offset_px * n);
-    }
-    return (centre - std::max(left, right)) / 3.0;
+    return crest_over_sides(p, d, side_offset_px,
+                            [&](const cv::Point2d& q) { return sample_inside(grey, q); });
   }
-  for (int k = -1; k <= 1; ++k) {
-    const cv::Point2d q = p + static_cast<double>(k) * d;
-    centre += sample(grey, q);
-    left += sample(grey, q + side_offset_px * n);
-    right += sample(grey, q - side_offset_px * n);
-  }
-  return (centre - std::max(left, right)) / 3.0;
+  return crest_over_sides(p, d, side_offset_px,
+                          [&](const cv::Point2d& q) { return sample(grey, q); });
 }
 
 void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSettings& settings,
