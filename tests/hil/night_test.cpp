@@ -56,6 +56,28 @@ struct NightRun {
   std::vector<control::ViewMode> modes_while_spraying;
 };
 
+// What a day's incident at the site teaches: the aim map and the jet's
+// shots, as the site's incidents and commissioning would.
+struct DayLearning {
+  control::AimMap map;
+  std::vector<geometry::JetShot> jet_shots;
+  harness::IncidentReport report;
+
+  void teach(hil::SimBench& bench) const {
+    bench.controller().aim_map() = map;
+    bench.controller().jet_learning().restore(jet_shots);
+  }
+};
+
+DayLearning learn_by_day(const app::FiretrackConfig& config, const sim::Scenario& day) {
+  DayLearning learned{control::AimMap(config.control.aim_map), {}, {}};
+  harness::IncidentOptions options;
+  options.aim_map = &learned.map;
+  options.jet_shots = &learned.jet_shots;
+  learned.report = harness::run_incident(config, day, options);
+  return learned;
+}
+
 NightRun run_night(hil::SimBench& bench, double limit_s) {
   NightRun run;
   sim::SimWorld& world = bench.world();
@@ -174,18 +196,12 @@ TEST(HilNight, WithoutAnIlluminatorFlameOnlyTrackingStillWetsTheFire) {
   const app::FiretrackConfig config = sim_config(false);
   sim::Scenario day = night_scenario();
   day.light = sim::SceneLight::day;
-  control::AimMap map(config.control.aim_map);
-  std::vector<geometry::JetShot> jet_shots;
-  harness::IncidentOptions learned;
-  learned.aim_map = &map;
-  learned.jet_shots = &jet_shots;
-  const harness::IncidentReport by_day = harness::run_incident(config, day, learned);
-  ASSERT_EQ(by_day.outcome, "extinguished") << harness::to_json(by_day).dump(1);
-  ASSERT_FALSE(map.empty());
+  const DayLearning by_day = learn_by_day(config, day);
+  ASSERT_EQ(by_day.report.outcome, "extinguished") << harness::to_json(by_day.report).dump(1);
+  ASSERT_FALSE(by_day.map.empty());
 
   hil::SimBench bench(config, night_scenario());
-  bench.controller().aim_map() = map;
-  bench.controller().jet_learning().restore(jet_shots);
+  by_day.teach(bench);
   const NightRun run = run_night(bench, 115.0);
   ASSERT_GT(run.spraying_cycles, 50);
   EXPECT_EQ(run.lit_while_spraying + run.lit_otherwise, 0);  // it has none
@@ -208,19 +224,13 @@ TEST(HilNight, WithoutAnIlluminatorFlameOnlyTrackingStillWetsTheFire) {
 TEST(HilNight, LitButBlindFallsBackToFlameOnlyTrackingAndWetsTheFire) {
   const app::FiretrackConfig config = sim_config(true);
   sim::Scenario day = sim::load_scenario(kSource / "scenarios" / "paper_45_45.toml");
-  control::AimMap map(config.control.aim_map);
-  std::vector<geometry::JetShot> jet_shots;
-  harness::IncidentOptions learned;
-  learned.aim_map = &map;
-  learned.jet_shots = &jet_shots;
-  const harness::IncidentReport by_day = harness::run_incident(config, day, learned);
-  ASSERT_EQ(by_day.outcome, "extinguished") << harness::to_json(by_day).dump(1);
+  const DayLearning by_day = learn_by_day(config, day);
+  ASSERT_EQ(by_day.report.outcome, "extinguished") << harness::to_json(by_day.report).dump(1);
 
   sim::Scenario night = day;
   night.light = sim::SceneLight::night;
   hil::SimBench bench(config, night);
-  bench.controller().aim_map() = map;
-  bench.controller().jet_learning().restore(jet_shots);
+  by_day.teach(bench);
   const NightRun run = run_night(bench, 115.0);
   ASSERT_GT(run.spraying_cycles, 50);
   // Lit all the while it sprays, looking for the landing, finding none.
