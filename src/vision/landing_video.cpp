@@ -99,22 +99,35 @@ cv::Point2d walk_beyond(const cv::Mat& change, double threshold, const cv::Point
   return last_water;
 }
 
+// Distance from `point` to the segment from `from` to `to`.
+double distance_to_segment(const cv::Point2d& point, const cv::Point2d& from,
+                           const cv::Point2d& to) {
+  const cv::Point2d along = to - from;
+  const double length2 = along.dot(along);
+  const double t = length2 > 0.0 ? std::clamp((point - from).dot(along) / length2, 0.0, 1.0) : 0.0;
+  return cv::norm(point - (from + t * along));
+}
+
 // The splash in the change image, found apart from the trace: about the
-// water's far end, the change pixels, droplets joined (a closing) and the
-// stream and loose droplets removed (an opening wider than the stream: a
-// splash is wide where the stream is narrow); the blob nearest the far end,
-// holes filled, and the change-weighted centroid of its part wide across
-// the water's arrival `direction` (below).
+// water's way from `from_px` to its far end `far_px`, the change pixels,
+// droplets joined (a closing) and the stream and loose droplets removed (an
+// opening wider than the stream: a splash is wide where the stream is
+// narrow); of the blobs within radius_px of that way, the one nearest the
+// far end, holes filled, and the change-weighted centroid of its part wide
+// across the water's arrival `direction` (below). With from_px = far_px the
+// way is the far end alone.
 Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_over_blue,
-                   double threshold, const cv::Point2d& far_px, const cv::Point2d& direction,
-                   double radius_px, int opening_px, int min_pixels, cv::Mat& mask,
-                   cv::Mat& fire_mask) {
+                   double threshold, const cv::Point2d& from_px, const cv::Point2d& far_px,
+                   const cv::Point2d& direction, double radius_px, int opening_px, int min_pixels,
+                   cv::Mat& mask, cv::Mat& fire_mask) {
   Splash splash;
   const int reach = static_cast<int>(std::ceil(2.0 * radius_px));
+  const auto box_about = [&](const cv::Point2d& point) {
+    return cv::Rect(static_cast<int>(point.x) - reach, static_cast<int>(point.y) - reach,
+                    2 * reach + 1, 2 * reach + 1);
+  };
   const cv::Rect around =
-      cv::Rect(static_cast<int>(far_px.x) - reach, static_cast<int>(far_px.y) - reach,
-               2 * reach + 1, 2 * reach + 1) &
-      cv::Rect(0, 0, change.cols, change.rows);
+      (box_about(far_px) | box_about(from_px)) & cv::Rect(0, 0, change.cols, change.rows);
   if (around.empty()) return splash;
   const cv::Mat region = change(around);
   cv::threshold(region, mask, threshold - 1.0, 255, cv::THRESH_BINARY);
@@ -139,19 +152,28 @@ Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_o
   const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
   if (count < 2) return splash;
   const cv::Point2d far_in_region = far_px - cv::Point2d(around.x, around.y);
+  const cv::Point2d from_in_region = from_px - cv::Point2d(around.x, around.y);
   std::vector<double> nearest(static_cast<std::size_t>(count), 1e18);
+  std::vector<double> off_the_way(static_cast<std::size_t>(count), 1e18);
   for (int row = 0; row < labels.rows; ++row) {
     const int* line = labels.ptr<int>(row);
     for (int col = 0; col < labels.cols; ++col) {
       if (line[col] == 0) continue;
-      const cv::Point2d offset = cv::Point2d(col, row) - far_in_region;
-      double& best = nearest[static_cast<std::size_t>(line[col])];
-      best = std::min(best, offset.dot(offset));
+      const cv::Point2d pixel(col, row);
+      const cv::Point2d offset = pixel - far_in_region;
+      const auto label = static_cast<std::size_t>(line[col]);
+      nearest[label] = std::min(nearest[label], offset.dot(offset));
+      off_the_way[label] =
+          std::min(off_the_way[label], distance_to_segment(pixel, from_in_region, far_in_region));
     }
   }
-  const auto chosen =
-      static_cast<int>(std::min_element(nearest.begin() + 1, nearest.end()) - nearest.begin());
-  if (nearest[static_cast<std::size_t>(chosen)] > radius_px * radius_px) return splash;
+  int chosen = 0;
+  for (int label = 1; label < count; ++label) {
+    const auto k = static_cast<std::size_t>(label);
+    if (off_the_way[k] > radius_px) continue;
+    if (chosen == 0 || nearest[k] < nearest[static_cast<std::size_t>(chosen)]) chosen = label;
+  }
+  if (chosen == 0) return splash;
   // The blob's width across the water's direction, by 1 px steps along it.
   // The splash lies on the ground, symmetric about the landing, and is
   // widest across its middle; the water still in the air (the breaking jet,
@@ -162,11 +184,14 @@ Splash find_splash(const cv::Mat& change, const cv::Mat& frame, double max_red_o
   // pixels high, by metres. Only the steps at least kWideShare of the
   // widest count toward the centre.
   constexpr double kWideShare = 0.6;
-  // Every pixel of the box about the far end lies within half_span of it
-  // along any direction (the box's half diagonal), so each step is its own:
-  // none gathers the pixels beyond the steps' ends, which would make the
-  // stream's upstream part one "widest" step when the arrival is diagonal.
-  const int half_span = static_cast<int>(std::ceil(std::numbers::sqrt2 * (reach + 1))) + 1;
+  // Every pixel of the box lies within half_span of the far end along any
+  // direction (the box's half diagonal, and the way's length), so each step
+  // is its own: none gathers the pixels beyond the steps' ends, which would
+  // make the stream's upstream part one "widest" step when the arrival is
+  // diagonal.
+  const int half_span =
+      static_cast<int>(std::ceil(std::numbers::sqrt2 * (reach + 1) + cv::norm(far_px - from_px))) +
+      1;
   const int steps = 2 * half_span + 1;
   const auto step_of = [&](int col, int row) {
     const double along = (cv::Point2d(col, row) - far_in_region).dot(direction);
@@ -401,9 +426,20 @@ void VideoLandingDetector::judge(const cv::Mat& frame, const cv::Mat& grey,
   }
   // Wider than any stream at this scale (jets are 4 to 14 px wide at 720 rows).
   const int opening_px = std::max(5, static_cast<int>(std::lround(20.0 * scale))) | 1;
-  const Splash splash = find_splash(change_, frame, params_.max_red_over_blue, threshold, far_px,
-                                    arrival_direction(trace, radius_px), radius_px, opening_px,
-                                    params_.min_splash_pixels, splash_mask_, fire_mask_);
+  const cv::Point2d arrival = arrival_direction(trace, radius_px);
+  Splash splash =
+      find_splash(change_, frame, params_.max_red_over_blue, threshold, far_px, far_px, arrival,
+                  radius_px, opening_px, params_.min_splash_pixels, splash_mask_, fire_mask_);
+  if (!splash.found && cv::norm(far_px - trace.end_px) > radius_px) {
+    // The walk beyond the trace's end goes on while any pixel across its
+    // widening corridor is change: a few stray ones (the sensor's noise, an
+    // edge the reference does not quite match) carry it past the splash,
+    // which then lies farther than radius_px from where the walk stopped.
+    // The splash is then looked for along the whole way walked.
+    splash = find_splash(change_, frame, params_.max_red_over_blue, threshold, trace.end_px, far_px,
+                         arrival, radius_px, opening_px, params_.min_splash_pixels, splash_mask_,
+                         fire_mask_);
+  }
   if (params_.require_splash && !splash.found) return;
   landing.splash_found = splash.found;
   landing.landing_in_view = true;
