@@ -134,6 +134,52 @@ TEST(VideoLanding, ReferenceIsThePerPixelMedian) {
                std::invalid_argument);
 }
 
+// The walk beyond the trace's end goes on while any pixel across its
+// widening corridor is change. Past the splash, a few lone changed pixels
+// (noise, an edge the reference does not quite match) carry it 60 px on;
+// the splash is still the landing, not the place the walk stopped.
+TEST(VideoLanding, LoneChangedPixelsBeyondTheSplashDoNotCarryTheLandingAway) {
+  const cv::Point2d landing{330.0, 200.0};
+  cv::RNG random(5);
+  cv::Mat ground(kSize, CV_8UC3);
+  random.fill(ground, cv::RNG::NORMAL, cv::Scalar(80, 110, 90), cv::Scalar(6, 6, 6));
+  cv::GaussianBlur(ground, ground, {5, 5}, 1.5);
+  VideoLandingParams params;
+  params.reference_frames = 3;
+  params.require_splash = true;
+  VideoLandingDetector detector(params, {330.0, 0.0});
+  VideoLanding landing_found;
+  for (int k = 0; k < 3; ++k) detector.process(ground, landing_found);
+  int within = 0;
+  double farthest_walked_px = 0.0;
+  for (int k = 0; k < 9; ++k) {
+    cv::Mat frame = ground.clone();
+    cv::Mat mask(kSize, CV_8UC1, cv::Scalar(0));
+    cv::line(mask, {330, 0}, {330, 170}, cv::Scalar(255), 3);
+    for (int drop = 0; drop < 40; ++drop) {
+      const cv::Point centre(cvRound(330.0 + random.gaussian(2.5)),
+                             cvRound(random.uniform(170.0, 196.0)));
+      cv::circle(mask, centre, 1, cv::Scalar(255), cv::FILLED);
+    }
+    cv::ellipse(mask, cv::Point(330, 200), {14, 6}, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+    frame.setTo(cv::Scalar(225, 225, 220), mask);
+    // One lone pixel every 9 rows, up to 20 px to either side.
+    for (int row = 212; row <= 266; row += 9) {
+      const int col = 330 + cvRound(random.uniform(-20.0, 20.0));
+      frame.at<cv::Vec3b>(row, col) = cv::Vec3b(250, 250, 250);
+      farthest_walked_px = row;
+    }
+    detector.process(frame, landing_found);
+    ASSERT_TRUE(landing_found.jet_found) << k;
+    if (landing_found.landing_in_view && cv::norm(landing_found.landing_px - landing) <= 3.0) {
+      ++within;
+    }
+  }
+  // The lone pixels lie farther beyond the splash than its search radius.
+  EXPECT_GT(farthest_walked_px - landing.y, params.splash_radius_px_at_720p * kSize.height / 720.0);
+  EXPECT_EQ(within, 9) << landing_found.landing_px;
+}
+
 }  // namespace
 
 // A far landing, seen nearly edge on from behind the nozzle: the splash a
