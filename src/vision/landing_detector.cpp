@@ -34,6 +34,10 @@ constexpr double kEntryDepthPxAt720p = 16.0;
 // no jet of water.
 constexpr double kMaxFireColouredShare = 0.5;
 
+// A near jet's trace runs on into its splash, which may be most of it: the
+// stream's width is that of its narrower part, not the trace's median.
+constexpr double kShortJetWidthQuantile = 0.25;
+
 void clear_detection(JetDetection& detection) {
   detection.found = false;
   detection.points.clear();
@@ -393,7 +397,7 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
   detection.verdict = judge_frame(workspace.statistics, params_.quality);
   if (detection.verdict != FrameVerdict::usable) return;
 
-  detect_by_region(frame, grey, nozzle_px, frames.scale, detection);
+  detect_by_region(frame, grey, nozzle_px, frames.scale, false, detection);
   if (detection.status != LandingStatus::no_jet) {
     detection.jet_found = true;
   } else if (params_.direction_trace_min_ridge_grey > 0.0) {
@@ -410,19 +414,37 @@ void LandingPointDetector::detect(const cv::Mat& frame, const cv::Point2d& nozzl
                             params_.min_length_fraction * scales.diagonal_px)) {
     clear_detection(detection);
   }
+  // A near jet: its water and splash one short blob at the nozzle, shorter
+  // or less elongated than a jet's region must be. Its splash is the
+  // evidence: only a landing found stands.
+  if (!detection.jet_found) {
+    detect_by_region(frame, grey, nozzle_px, frames.scale, true, detection);
+    if (detection.found) {
+      detection.jet_found = true;
+    } else {
+      clear_detection(detection);
+    }
+  }
 }
 
 void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat& grey,
                                             const cv::Point2d& nozzle_px, double reduced_scale,
-                                            JetDetection& detection) {
+                                            bool short_jet, JetDetection& detection) {
   detail::LandingWorkspace& workspace = *workspace_;
   const detail::FrameScales& scales = workspace.scales;
 
   // The jet's region among the bright ones (Fig 8).
-  detail::label_bright_regions(workspace.reduced, workspace.statistics, params_, workspace.regions);
+  // The regions are labelled once a frame: the short jet's search looks
+  // again at the same ones.
+  if (!short_jet) {
+    detail::label_bright_regions(workspace.reduced, workspace.statistics, params_,
+                                 workspace.regions);
+  }
+  const detail::JetRegionKind kind =
+      short_jet ? detail::JetRegionKind::short_jet : detail::JetRegionKind::long_jet;
   cv::Point2d centroid_px;
   if (!detail::find_jet_region(workspace.regions, nozzle_px, reduced_scale, scales.diagonal_px,
-                               params_, centroid_px)) {
+                               params_, kind, centroid_px)) {
     return;
   }
 
@@ -439,8 +461,8 @@ void LandingPointDetector::detect_by_region(const cv::Mat& frame, const cv::Mat&
   if (!detail::fit_trace_line(points, coherent_end + 1, plan.by_rows, detection.a0, detection.a1)) {
     return;
   }
-  const detail::CoherentJet jet =
-      detail::measure_coherent_jet(workspace.trace, coherent_end + 1, detection.a1);
+  const detail::CoherentJet jet = detail::measure_coherent_jet(
+      workspace.trace, coherent_end + 1, detection.a1, short_jet ? kShortJetWidthQuantile : 0.5);
 
   // The path beyond: a parabola about eq 13's line through the coherent jet.
   detail::JetPath path;

@@ -36,11 +36,14 @@ cv::Point2d line_direction(const TracePlan& plan, double a1) {
   return plan.by_rows ? cv::Point2d(a1, 1.0) * plan.step : cv::Point2d(1.0, a1) * plan.step;
 }
 
-CoherentJet measure_coherent_jet(TraceBuffers& buffers, std::size_t count, double a1) {
+CoherentJet measure_coherent_jet(TraceBuffers& buffers, std::size_t count, double a1,
+                                 double width_quantile) {
   std::vector<double>& sorted = buffers.sorted;
   const auto end = static_cast<std::ptrdiff_t>(count);
   sorted.assign(buffers.water_width_px.begin(), buffers.water_width_px.begin() + end);
-  auto median_width = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  const double quantile = std::clamp(width_quantile, 0.0, 1.0);
+  auto median_width = sorted.begin() + static_cast<std::ptrdiff_t>(
+                                           quantile * static_cast<double>(sorted.size() - 1) + 0.5);
   std::nth_element(sorted.begin(), median_width, sorted.end());
   CoherentJet jet;
   jet.width_px = std::max(1.5, *median_width / std::sqrt(1.0 + a1 * a1));

@@ -27,8 +27,10 @@ struct CoherentJet {
   double contrast_grey = 0.0;  // the grey at M_i over the local ground
 };
 
-// Medians over the trace's first count steps; buffers.sorted is the
+// Over the trace's first count steps: the width's width_quantile (the
+// median by default) and the contrast's median; buffers.sorted is the
 // scratch.
-CoherentJet measure_coherent_jet(TraceBuffers& buffers, std::size_t count, double a1);
+CoherentJet measure_coherent_jet(TraceBuffers& buffers, std::size_t count, double a1,
+                                 double width_quantile = 0.5);
 
 }  // namespace firetrack::vision::detail

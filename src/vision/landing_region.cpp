@@ -17,8 +17,9 @@ void label_bright_regions(const cv::Mat& reduced, const GreyStatistics& statisti
 }
 
 bool find_jet_region(const RegionBuffers& regions, const cv::Point2d& nozzle_px, double scale,
-                     double diagonal_px, const LandingDetectorParams& params,
+                     double diagonal_px, const LandingDetectorParams& params, JetRegionKind kind,
                      cv::Point2d& centroid_px) {
+  const bool long_jet = kind == JetRegionKind::long_jet;
   const cv::Mat& stats = regions.stats;
   const cv::Point2d nozzle_reduced = nozzle_px * (1.0 / scale);
   int jet_label = -1;
@@ -38,8 +39,8 @@ bool find_jet_region(const RegionBuffers& regions, const cv::Point2d& nozzle_px,
           cv::Point2d(box.br().x, box.br().y)}) {
       length = std::max(length, cv::norm(corner - nozzle_reduced));
     }
-    if (length * scale < params.min_length_fraction * diagonal_px) continue;
-    if (length * length / area < params.min_elongation) continue;
+    if (long_jet && length * scale < params.min_length_fraction * diagonal_px) continue;
+    if (long_jet && length * length / area < params.min_elongation) continue;
     if (area > jet_area) {
       jet_area = area;
       jet_label = label;

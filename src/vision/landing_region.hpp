@@ -27,12 +27,23 @@ struct RegionBuffers {
 void label_bright_regions(const cv::Mat& reduced, const GreyStatistics& statistics,
                           const LandingDetectorParams& params, RegionBuffers& regions);
 
+// Which regions may be the jet's.
+enum class JetRegionKind {
+  // Long and elongated: a jet by its shape alone.
+  long_jet,
+  // Any region that starts at the nozzle, however short: a near jet whose
+  // splash lies a few tens of pixels from the nozzle (its water and splash
+  // one blob). Only a landing whose splash passes its checks may stand on it.
+  short_jet,
+};
+
 // Rejection of disturbing regions: the jet starts at the nozzle, is long
-// and elongated; a fire or a sunlit puddle is not. Of the regions that
-// pass, the largest. nozzle_px and centroid_px at full resolution, scale
-// full-resolution pixels per reduced pixel. False where none passes.
+// and elongated (long_jet); a fire or a sunlit puddle is not. Of the
+// regions that pass, the largest. nozzle_px and centroid_px at full
+// resolution, scale full-resolution pixels per reduced pixel. False where
+// none passes.
 bool find_jet_region(const RegionBuffers& regions, const cv::Point2d& nozzle_px, double scale,
-                     double diagonal_px, const LandingDetectorParams& params,
+                     double diagonal_px, const LandingDetectorParams& params, JetRegionKind kind,
                      cv::Point2d& centroid_px);
 
 }  // namespace firetrack::vision::detail

@@ -191,13 +191,22 @@ cv::Point2d stream_free_centroid(const MapView& view, const JetPath& path, cv::P
       }
     }
     if (mass <= 0.0) break;
+    // Per pixel along, over the steps of the corridor in view: a near
+    // jet's disc lies within two radii of the frame's edge, its corridor
+    // partly beyond it, where no water is seen but the stream still ran.
     double stream = 0.0;
+    double steps = 0.0;
+    double steps_in_view = 0.0;
     for (double a = -2.0 * radius; a < -radius; a += 1.0) {
+      steps += 1.0;
+      if (!view.box.contains(rounded(centre + a * direction))) continue;
+      steps_in_view += 1.0;
       for (int t = -corridor; t <= corridor; ++t) {
         const cv::Point pixel = rounded(centre + a * direction + static_cast<double>(t) * normal);
         if (view.box.contains(pixel)) stream += std::max(0.0F, view.at(pixel.x, pixel.y));
       }
     }
+    if (steps_in_view > 0.0) stream *= steps / steps_in_view;
     const double stream_mass = std::min(stream, kMaxStreamCorrection * mass);
     stream_share = stream_mass / mass;
     const double along = (along_moment + 0.5 * stream_mass * radius) / (mass - stream_mass);

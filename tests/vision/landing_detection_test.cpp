@@ -223,6 +223,49 @@ TEST(LandingDetection, FarJetWhoseWaterShowsOnlyFarFromItsNozzle) {
   EXPECT_GE(found, 5);
 }
 
+// A near jet: its splash lies closer to the nozzle than a jet's region
+// must reach (min_length_fraction of the diagonal, 73 px at 1280x720), so
+// its water and splash are one short blob at the nozzle. The splash that
+// passes its checks is the evidence of the jet, and the stream's width is
+// that of its narrow part, not of the splash it runs into.
+TEST(LandingDetection, NearJetWhoseSplashIsCloseToItsNozzle) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> length(30.0, 45.0);
+  std::uniform_real_distribution<double> splash(12.0, 16.0);
+  LandingPointDetector detector;
+  JetDetection detection;
+  const double min_length_px = detector.params().min_length_fraction * std::hypot(1280.0, 720.0);
+  int found = 0;
+  int frames = 0;
+  for (const Entry& entry : {Entry{{640.0, 0.0}, 90.0}, Entry{{600.0, 719.0}, -85.0}}) {
+    for (int round = 0; round < 4; ++round) {
+      VisibleScene scene;
+      scene.jet = random_jet(rng, entry.nozzle, entry.direction_deg, length(rng));
+      scene.jet.bend_px = 0.0;
+      scene.jet.splash_radius_px = splash(rng);
+      VisibleFrameTruth truth;
+      const std::uint64_t seed = 700 + static_cast<std::uint64_t>(frames);
+      const cv::Mat frame = synthetic::render_visible_frame(scene, round, seed, &truth);
+      ASSERT_LT(cv::norm(truth.landing_px - scene.jet.nozzle_px) + scene.jet.splash_radius_px,
+                min_length_px);
+      ++frames;
+      detector.detect(frame, scene.jet.nozzle_px, detection);
+      if (!detection.found) continue;
+      ++found;
+      EXPECT_TRUE(detection.jet_found);
+      EXPECT_EQ(detection.status, LandingStatus::landed);
+      EXPECT_LT(cv::norm(detection.landing_px - truth.landing_px), 0.01 * frame.rows)
+          << "nozzle " << scene.jet.nozzle_px << " truth " << truth.landing_px << " found "
+          << detection.landing_px << " round " << round;
+    }
+  }
+  // Measured: 6 of 8, all within 1 % of the height; the two missed have
+  // their splash's disc against the nozzle's edge, with none of the
+  // arriving stream in view (a splash without its stream is not reported).
+  EXPECT_EQ(frames, 8);
+  EXPECT_GE(found, 6);
+}
+
 TEST(LandingDetection, NoJetMeansNotFound) {
   VisibleScene scene;
   scene.has_jet = false;

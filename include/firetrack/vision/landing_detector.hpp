@@ -179,9 +179,11 @@ class LandingPointDetector {
   const LandingDetectorParams& params() const { return params_; }
 
  private:
-  // The region, trace, walk and splash search on a usable frame.
+  // The region, trace, walk and splash search on a usable frame; with
+  // short_jet, any region at the nozzle (a near jet), where only a landing
+  // found stands.
   void detect_by_region(const cv::Mat& frame, const cv::Mat& grey, const cv::Point2d& nozzle_px,
-                        double reduced_scale, JetDetection& detection);
+                        double reduced_scale, bool short_jet, JetDetection& detection);
 
   LandingDetectorParams params_;
   std::unique_ptr<detail::LandingWorkspace> workspace_;
