@@ -15,6 +15,11 @@ constexpr double kSettleSpeedDps = 0.05;
 // on it (static friction), instead of creeping toward it for ever.
 constexpr double kStandstillDeg = 1e-7;
 constexpr double kStandstillDps = 1e-5;
+// The joint's true speed is measured over at least this long. The world's
+// clock ends some steps a rounding remainder (1e-12 s) past the last: over
+// such a step the gear's give, which steps with the jet's torque, read as
+// a speed of 10^6 deg/s, so a nozzle at rest seemed to move.
+constexpr double kSpeedWindowS = 1e-3;
 
 }  // namespace
 
@@ -205,9 +210,15 @@ void SimAxis::move_joint(double dt_s) {
   const double give_deg =
       limits_.stiffness_nm_per_deg > 0.0 ? load_torque_nm_ / limits_.stiffness_nm_per_deg : 0.0;
   const double joint_deg = std::clamp(gear_deg_ + give_deg, limits_.min_deg, limits_.max_deg);
-  joint_velocity_dps_ = dt_s > 0.0 ? (joint_deg - joint_deg_) / dt_s : joint_velocity_dps_;
-  if (std::abs(joint_velocity_dps_) < 1e-9) joint_velocity_dps_ = 0.0;
+  speed_window_deg_ += joint_deg - joint_deg_;
+  speed_window_s_ += dt_s;
   joint_deg_ = joint_deg;
+  // A shorter step carries its travel into the next one's speed.
+  if (speed_window_s_ < kSpeedWindowS) return;
+  joint_velocity_dps_ = speed_window_deg_ / speed_window_s_;
+  if (std::abs(joint_velocity_dps_) < 1e-9) joint_velocity_dps_ = 0.0;
+  speed_window_deg_ = 0.0;
+  speed_window_s_ = 0.0;
 }
 
 }  // namespace firetrack::sim

@@ -184,6 +184,29 @@ TEST(SimAxis, ATorqueOnTheJointPressesItAgainstThePlayAndBendsTheGear) {
   EXPECT_EQ(axis.true_velocity_dps(), 0.0);
 }
 
+// The world's clock ends some steps a rounding remainder past the last
+// (1e-12 s). The jet's torque, moved by the pressure, bends the gear by a
+// step: over such a remainder that read as 10^6 deg/s on a nozzle at rest.
+TEST(SimAxis, ATorqueStepOverAClockRemainderIsNoSpeedOfTheJoint) {
+  AxisLimits limits = ideal();
+  limits.stiffness_nm_per_deg = 1000.0;
+  SimAxis axis(limits, 30.0);
+  axis.enable();
+  axis.set_load_torque(8.0);
+  run(axis, 0.0, 0.1);
+  ASSERT_EQ(axis.true_velocity_dps(), 0.0);
+  axis.set_load_torque(8.1);  // the pressure moved: 1e-4 deg more give
+  axis.advance(at(0.1 + 1e-12), 1e-12);
+  const double after_remainder_dps = axis.true_velocity_dps();
+  axis.advance(at(0.102 + 1e-12), 0.002);
+  // The give's 1e-4 deg over the remainder and the step after it.
+  EXPECT_LT(std::abs(after_remainder_dps), 0.05);
+  EXPECT_NEAR(axis.true_velocity_dps(), 1e-4 / (0.002 + 1e-12), 1e-6);
+  EXPECT_NEAR(axis.true_position_deg(), 30.0 + 0.0081, 1e-12);
+  axis.advance(at(0.104 + 1e-12), 0.002);
+  EXPECT_EQ(axis.true_velocity_dps(), 0.0) << "at rest again";
+}
+
 TEST(SimAxis, TheEncoderNoiseHasItsSpreadAndRepeatsWithItsSeed) {
   AxisLimits limits = ideal();
   limits.encoder_noise_deg = 0.01;

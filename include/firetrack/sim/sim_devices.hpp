@@ -96,6 +96,9 @@ class SimAxis final : public hal::Axis {
   double gear_deg_;
   double joint_deg_;
   double joint_velocity_dps_ = 0.0;
+  // The joint's travel and time since its speed was last measured.
+  double speed_window_deg_ = 0.0;
+  double speed_window_s_ = 0.0;
   double load_torque_nm_ = 0.0;
   std::mt19937_64 noise_random_;
   double encoder_noise_now_deg_ = 0.0;
