@@ -15,11 +15,11 @@ constexpr double kSettleSpeedDps = 0.05;
 // on it (static friction), instead of creeping toward it for ever.
 constexpr double kStandstillDeg = 1e-7;
 constexpr double kStandstillDps = 1e-5;
-// The joint's true speed is measured over at least this long. The world's
-// clock ends some steps a rounding remainder (1e-12 s) past the last: over
-// such a step the gear's give, which steps with the jet's torque, read as
-// a speed of 10^6 deg/s, so a nozzle at rest seemed to move.
-constexpr double kSpeedWindowS = 1e-3;
+// A step this short is a rounding remainder of the world's clock (some
+// steps end 1e-12 s past the last), not a time to measure a speed over:
+// the gear's give, which steps with the jet's torque, read over it as
+// 10^6 deg/s on a nozzle at rest. Its travel goes into the next step's.
+constexpr double kClockRemainderS = 1e-9;
 
 }  // namespace
 
@@ -213,8 +213,7 @@ void SimAxis::move_joint(double dt_s) {
   speed_window_deg_ += joint_deg - joint_deg_;
   speed_window_s_ += dt_s;
   joint_deg_ = joint_deg;
-  // A shorter step carries its travel into the next one's speed.
-  if (speed_window_s_ < kSpeedWindowS) return;
+  if (speed_window_s_ < kClockRemainderS) return;
   joint_velocity_dps_ = speed_window_deg_ / speed_window_s_;
   if (std::abs(joint_velocity_dps_) < 1e-9) joint_velocity_dps_ = 0.0;
   speed_window_deg_ = 0.0;
