@@ -134,6 +134,30 @@ TEST(VideoLanding, ReferenceIsThePerPixelMedian) {
                std::invalid_argument);
 }
 
+// Noisy grass-coloured ground, blurred as a lens would, for the two scenes
+// of a stream down column 330 into a splash at (330, 200) below.
+cv::Mat noisy_ground(cv::RNG& random) {
+  cv::Mat ground(kSize, CV_8UC3);
+  random.fill(ground, cv::RNG::NORMAL, cv::Scalar(80, 110, 90), cv::Scalar(6, 6, 6));
+  cv::GaussianBlur(ground, ground, {5, 5}, 1.5);
+  return ground;
+}
+
+// The water's mask: the stream from the top edge to row 170, `drops`
+// droplets falling from there to `drops_to_row`, and the splash, an ellipse
+// of half axes `splash_px` about (330, 200).
+cv::Mat stream_into_splash(cv::RNG& random, int drops, double drops_to_row, cv::Size splash_px) {
+  cv::Mat mask(kSize, CV_8UC1, cv::Scalar(0));
+  cv::line(mask, {330, 0}, {330, 170}, cv::Scalar(255), 3);
+  for (int drop = 0; drop < drops; ++drop) {
+    const cv::Point centre(cvRound(330.0 + random.gaussian(2.5)),
+                           cvRound(random.uniform(170.0, drops_to_row)));
+    cv::circle(mask, centre, 1, cv::Scalar(255), cv::FILLED);
+  }
+  cv::ellipse(mask, cv::Point(330, 200), splash_px, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+  return mask;
+}
+
 // The walk beyond the trace's end goes on while any pixel across its
 // widening corridor is change. Past the splash, a few lone changed pixels
 // (noise, an edge the reference does not quite match) carry it 60 px on;
@@ -141,9 +165,7 @@ TEST(VideoLanding, ReferenceIsThePerPixelMedian) {
 TEST(VideoLanding, LoneChangedPixelsBeyondTheSplashDoNotCarryTheLandingAway) {
   const cv::Point2d landing{330.0, 200.0};
   cv::RNG random(5);
-  cv::Mat ground(kSize, CV_8UC3);
-  random.fill(ground, cv::RNG::NORMAL, cv::Scalar(80, 110, 90), cv::Scalar(6, 6, 6));
-  cv::GaussianBlur(ground, ground, {5, 5}, 1.5);
+  const cv::Mat ground = noisy_ground(random);
   VideoLandingParams params;
   params.reference_frames = 3;
   params.require_splash = true;
@@ -154,14 +176,7 @@ TEST(VideoLanding, LoneChangedPixelsBeyondTheSplashDoNotCarryTheLandingAway) {
   double farthest_walked_px = 0.0;
   for (int k = 0; k < 9; ++k) {
     cv::Mat frame = ground.clone();
-    cv::Mat mask(kSize, CV_8UC1, cv::Scalar(0));
-    cv::line(mask, {330, 0}, {330, 170}, cv::Scalar(255), 3);
-    for (int drop = 0; drop < 40; ++drop) {
-      const cv::Point centre(cvRound(330.0 + random.gaussian(2.5)),
-                             cvRound(random.uniform(170.0, 196.0)));
-      cv::circle(mask, centre, 1, cv::Scalar(255), cv::FILLED);
-    }
-    cv::ellipse(mask, cv::Point(330, 200), {14, 6}, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+    const cv::Mat mask = stream_into_splash(random, 40, 196.0, {14, 6});
     frame.setTo(cv::Scalar(225, 225, 220), mask);
     // One lone pixel every 9 rows, up to 20 px to either side.
     for (int row = 212; row <= 266; row += 9) {
@@ -190,9 +205,7 @@ TEST(VideoLanding, LoneChangedPixelsBeyondTheSplashDoNotCarryTheLandingAway) {
 TEST(VideoLanding, AFarSplashIsItsWideMiddleNotPulledUpTheFallingDroplets) {
   const cv::Point2d landing{330.0, 200.0};
   cv::RNG random(21);
-  cv::Mat ground(kSize, CV_8UC3);
-  random.fill(ground, cv::RNG::NORMAL, cv::Scalar(80, 110, 90), cv::Scalar(6, 6, 6));
-  cv::GaussianBlur(ground, ground, {5, 5}, 1.5);
+  const cv::Mat ground = noisy_ground(random);
   VideoLandingParams params;
   params.reference_frames = 3;
   params.require_splash = true;
@@ -203,14 +216,7 @@ TEST(VideoLanding, AFarSplashIsItsWideMiddleNotPulledUpTheFallingDroplets) {
   int within = 0;
   for (int k = 0; k < 9; ++k) {
     cv::Mat frame = ground.clone();
-    cv::Mat mask(kSize, CV_8UC1, cv::Scalar(0));
-    cv::line(mask, {330, 0}, {330, 170}, cv::Scalar(255), 3);
-    for (int drop = 0; drop < 70; ++drop) {
-      const cv::Point centre(cvRound(330.0 + random.gaussian(2.5)),
-                             cvRound(random.uniform(170.0, 200.0)));
-      cv::circle(mask, centre, 1, cv::Scalar(255), cv::FILLED);
-    }
-    cv::ellipse(mask, cv::Point(330, 200), {14, 4}, 0.0, 0.0, 360.0, cv::Scalar(255), cv::FILLED);
+    const cv::Mat mask = stream_into_splash(random, 70, 200.0, {14, 4});
     frame.setTo(cv::Scalar(225, 225, 220), mask);
     water_mask = mask;
     detector.process(frame, landing_found);
