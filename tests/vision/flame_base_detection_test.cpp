@@ -17,6 +17,19 @@
 namespace firetrack::vision {
 namespace {
 
+// The IR frame of a bed and flame drawn as balls (whose coverage the
+// rasteriser draws exactly): on a dark background with sensor noise.
+cv::Mat ir_frame_of(cv::Size size, const std::vector<synthetic::drawing::ImageDisc>& balls) {
+  const synthetic::drawing::IrBodyField field =
+      synthetic::drawing::rasterise_ir_body(size, {}, 0.0, balls, 0.7);
+  cv::Mat image(size, CV_8U);
+  cv::randn(image, 18.0, 1.0);
+  cv::Mat noise_free(field.intensity.size(), CV_8U);
+  field.intensity.convertTo(noise_free, CV_8U, 180.0, 18.0);
+  noise_free.copyTo(image(field.roi));
+  return image;
+}
+
 // A flame leaning across the view, drawn through the IR bodies' rasteriser
 // as balls of flame: a bed of small balls in a row, their lowest edge at
 // lowest_v_px (between two rows or not), under puffs that lean to the
@@ -36,13 +49,7 @@ TEST(FlameDetection, TheBaseIsTheBedsUnderAFlameLeaningAcrossTheView) {
     for (int k = 0; k < 6; ++k) {
       balls.push_back({{324.0 + 3.0 * k, lowest_v_px - 10.0 - 4.0 * k}, 5.0 - 0.5 * k, 1.0});
     }
-    const synthetic::drawing::IrBodyField field =
-        synthetic::drawing::rasterise_ir_body(size, {}, 0.0, balls, 0.7);
-    cv::Mat image(size, CV_8U);
-    cv::randn(image, 18.0, 1.0);
-    cv::Mat noise_free(field.intensity.size(), CV_8U);
-    field.intensity.convertTo(noise_free, CV_8U, 180.0, 18.0);
-    noise_free.copyTo(image(field.roi));
+    const cv::Mat image = ir_frame_of(size, balls);
     FlameDetector detector;
     FlameDetection detection;
     detector.detect(image, detection);
@@ -96,13 +103,7 @@ TEST(FlameDetection, LookingDownTheBaseIsTheBlobsEndTowardTheNadir) {
   for (int k = 0; k < 6; ++k) {
     balls.push_back({{bed_centre_px.x + 8.0 + 4.0 * k, bed_centre_px.y}, 5.0 - 0.5 * k, 1.0});
   }
-  const synthetic::drawing::IrBodyField field =
-      synthetic::drawing::rasterise_ir_body(size, {}, 0.0, balls, 0.7);
-  cv::Mat image(size, CV_8U);
-  cv::randn(image, 18.0, 1.0);
-  cv::Mat noise_free(field.intensity.size(), CV_8U);
-  field.intensity.convertTo(noise_free, CV_8U, 180.0, 18.0);
-  noise_free.copyTo(image(field.roi));
+  const cv::Mat image = ir_frame_of(size, balls);
 
   FlameDetector detector;
   FlameDetection detection;
