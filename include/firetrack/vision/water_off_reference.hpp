@@ -17,11 +17,12 @@ namespace firetrack::vision {
 
 struct WaterOffReferenceParams {
   // Frames kept for the reference (their per-pixel median). 0 turns the
-  // reference off: the landing is found from single images only. 5: a
-  // median of 5 keeps out what crosses the view in up to 2 of them (a
-  // droplet, a flicker, a bird), and at 25 fps they are 0.2 s of still view,
-  // within max_wait_s (docs/vision.md, "Landing by change in the loop").
-  int frames = 5;
+  // reference off: the landing is found from single images only. Off by
+  // default for a site without the key, and in config/sim.toml: its far
+  // landings are nearer the water than the single image's, but the whole
+  // hil set has not yet been run with it on (docs/vision.md, "Landing by
+  // change in the loop").
+  int frames = 0;
   // Before opening, the controller waits up to this long for `frames`
   // frames of the still view (after that it opens with what it has).
   double max_wait_s = 0.4;
