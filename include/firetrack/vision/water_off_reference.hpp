@@ -19,9 +19,9 @@ struct WaterOffReferenceParams {
   // Frames kept for the reference (their per-pixel median). 0 turns the
   // reference off: the landing is found from single images only. Off by
   // default for a site without the key, and in config/sim.toml: its far
-  // landings are nearer the water than the single image's, but the whole
-  // hil set has not yet been run with it on (docs/vision.md, "Landing by
-  // change in the loop").
+  // landings are nearer the water than the single image's on the paper's
+  // scenarios, but the 30-trial campaign is worse with it on (docs/vision.md,
+  // "Not yet on by default").
   int frames = 0;
   // Before opening, the controller waits up to this long for `frames`
   // frames of the still view (after that it opens with what it has).
