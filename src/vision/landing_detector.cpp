@@ -260,6 +260,12 @@ constexpr std::array<double, 4> kSeedArcRowShares{0.15, 0.3, 0.45, 0.6};
 constexpr double kSeedMaxStartTurnDeg = 30.0;
 // The trace from a seed follows a crest this share of the direction trace's.
 constexpr double kSeedTraceRidgeShare = 0.8;
+// The trace from a seed turns by at most this a step. A jet seen from
+// behind its nozzle and landing far off is nearly straight in the image
+// (its bow over hundreds of pixels is tens of pixels: a turn of well under
+// 0.1 deg a pixel); where it breaks into droplets, the chord between
+// scattered crests swung the trace 30 to 45 deg onto the ground beside it.
+constexpr double kSeedMaxTurnDegPerStep = 0.25;
 
 detail::RidgeSeedSettings seed_settings_for(const detail::FrameScales& scales,
                                             const detail::RidgeSettings& ridge) {
@@ -326,6 +332,7 @@ void land_from_far_seeds(const cv::Mat& frame, const cv::Mat& grey, const cv::Po
   settings.max_start_turn_deg = kSeedMaxStartTurnDeg;
   settings.start_cross_reach_px = std::max(1.0, scales.rows_scale);
   settings.start_probe_step_px = 2.0;
+  settings.max_turn_deg_per_step = kSeedMaxTurnDegPerStep;
   // The seed stood out across its arc; along the jet from it, a crest a
   // little fainter is followed (a far jet is a few grey levels over ground
   // it only partly covers).

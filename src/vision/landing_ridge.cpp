@@ -65,6 +65,18 @@ cv::Point2d unit(const cv::Point2d& v) {
   return length > 0.0 ? v / length : cv::Point2d(0, 0);
 }
 
+// The unit direction `from` turned toward unit `to` by at most max_turn_rad
+// (all the way where max_turn_rad is not positive).
+cv::Point2d turn_toward(const cv::Point2d& from, const cv::Point2d& to, double max_turn_rad) {
+  if (!(max_turn_rad > 0.0)) return to;
+  const double turn = std::atan2(from.x * to.y - from.y * to.x, from.dot(to));
+  if (std::abs(turn) <= max_turn_rad) return to;
+  const double angle = std::copysign(max_turn_rad, turn);
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  return {c * from.x - s * from.y, s * from.x + c * from.y};
+}
+
 // The direction from the entry whose ray holds the highest median crest.
 // A ray is given up once more than half its samples lie below
 // min_ridge_grey or at most the best median so far: its median then could
@@ -182,9 +194,17 @@ void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSe
   cv::Point2d p = entry_px;
   trace.points.push_back(entry_px);
   double gap_px = 0.0;
+  const double max_turn_rad = settings.max_turn_deg_per_step * std::numbers::pi / 180.0;
+  // Where the turn is limited, the crest is searched across the line the
+  // trace's direction draws, not about the last crest: else a stripe of the
+  // ground crossing at a slant pulls the crest along it up to
+  // max_cross_shift_px a step, whatever the direction does.
+  const bool along_line = max_turn_rad > 0.0;
+  cv::Point2d line_point = p;
   const double max_steps = 2.0 * (grey.cols + grey.rows);
   for (int step = 0; step < max_steps; ++step) {
-    const cv::Point2d ahead = p + d;
+    const cv::Point2d ahead = (along_line ? line_point : p) + d;
+    line_point = ahead;
     if (!inside(grey, ahead, 0.0)) {
       // The crest was still there on the last step: the jet goes on out of view.
       trace.left_frame = gap_px == 0.0;
@@ -218,7 +238,7 @@ void trace_ridge(const cv::Mat& grey, const cv::Point2d& entry_px, const RidgeSe
       if (trace.points.size() > kDirectionChordPoints) {
         const cv::Point2d chord =
             unit(p - trace.points[trace.points.size() - 1 - kDirectionChordPoints]);
-        if (chord != cv::Point2d(0, 0)) d = chord;
+        if (chord != cv::Point2d(0, 0)) d = turn_toward(d, chord, max_turn_rad);
       }
     } else {
       p = ahead;

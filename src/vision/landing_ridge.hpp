@@ -37,6 +37,13 @@ struct RidgeSettings {
   // a thin jet a pixel or two wide is missed by a ray a degree off it.
   double start_cross_reach_px = 0.0;
   double start_probe_step_px = 1.0;  // the direction search's samples this far apart on a ray
+  // The trace's direction turns by at most this much a step (0: as the
+  // chord over its last crest points turns), and the crest is then searched
+  // across the line that direction draws rather than about the last crest.
+  // A jet's image bows slowly; where it breaks into droplets the crest
+  // jumps from one to the next and the chord can swing onto a stripe of the
+  // ground beside it.
+  double max_turn_deg_per_step = 0.0;
 };
 
 struct RidgeTrace {

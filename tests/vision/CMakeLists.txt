@@ -3,6 +3,7 @@ firetrack_add_test(firetrack_vision_tests
     flame_detection_test.cpp
     flame_base_detection_test.cpp
     landing_detection_test.cpp
+    landing_far_jet_test.cpp
     flame_tracker_test.cpp
     frame_quality_test.cpp
     landing_video_test.cpp
