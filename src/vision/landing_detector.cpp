@@ -266,6 +266,12 @@ constexpr double kSeedTraceRidgeShare = 0.8;
 // 0.1 deg a pixel); where it breaks into droplets, the chord between
 // scattered crests swung the trace 30 to 45 deg onto the ground beside it.
 constexpr double kSeedMaxTurnDegPerStep = 0.25;
+// A trace from a seed, held to its line, can run on past the splash over
+// ground whose texture keeps a crest over its threshold (the running
+// median it is measured against falls with it): the jet it followed ends
+// at its last crest at least this share of the trace's median crest. Its
+// path is fitted to that part and the walk to the splash starts from it.
+constexpr double kSeedJetCrestShare = 0.5;
 
 detail::RidgeSeedSettings seed_settings_for(const detail::FrameScales& scales,
                                             const detail::RidgeSettings& ridge) {
@@ -285,28 +291,42 @@ detail::RidgeSeedSettings seed_settings_for(const detail::FrameScales& scales,
 // route's. Where no splash passes them the trace's own report stands.
 void land_beyond_ridge(const cv::Mat& frame, const cv::Mat& grey,
                        const LandingDetectorParams& params, detail::LandingWorkspace& workspace,
-                       JetDetection& detection, double max_jet_width_px = 1e9) {
+                       JetDetection& detection, double max_jet_width_px = 1e9,
+                       bool end_at_jet_crest = false) {
   const detail::RidgeTrace& trace = workspace.ridge;
   if (trace.left_frame || trace.points.size() < 2) return;
-  const cv::Point2d chord = trace.end_px - trace.points.front();
+  // The jet followed, into detection.points: the whole trace, or up to its
+  // last crest at least kSeedJetCrestShare of the trace's median.
+  std::size_t count = trace.points.size();
+  if (end_at_jet_crest && !trace.heights.empty()) {
+    std::size_t last = 0;  // heights[k] is the crest's at points[k + 1]
+    for (std::size_t k = 0; k < trace.heights.size(); ++k) {
+      if (trace.heights[k] >= kSeedJetCrestShare * trace.median_ridge_grey) last = k;
+    }
+    count = std::min(count, last + 2);
+  }
+  detection.points.assign(trace.points.begin(),
+                          trace.points.begin() + static_cast<std::ptrdiff_t>(count));
+  const std::vector<cv::Point2d>& points = detection.points;
+  if (points.size() < 2) return;
+  const cv::Point2d chord = points.back() - points.front();
   const double chord_px = cv::norm(chord);
   if (!(chord_px > 0.0)) return;
   detail::JetPath path;
-  if (!detail::fit_jet_path(trace.points, trace.points.size(), chord / chord_px, path)) return;
+  if (!detail::fit_jet_path(points, points.size(), chord / chord_px, path)) return;
   const int band_half_width = workspace.scales.band_half_width;
   detail::CoherentJet jet;
-  if (!detail::measure_ridge_jet(grey, trace.points, path, band_half_width,
-                                 params.water_contrast_grey, workspace.ridge_jet, jet) ||
+  if (!detail::measure_ridge_jet(grey, points, path, band_half_width, params.water_contrast_grey,
+                                 workspace.ridge_jet, jet) ||
       jet.width_px > max_jet_width_px) {
     return;
   }
   const bool by_rows = std::abs(chord.y) >= std::abs(chord.x);
   double a0 = 0.0;
   double a1 = 0.0;
-  if (!detail::fit_trace_line(trace.points, trace.points.size(), by_rows, a0, a1)) return;
-  detection.points.assign(trace.points.begin(), trace.points.end());
-  land_along_path(frame, grey, path, detection.points.size() - 1, jet, band_half_width, params,
-                  workspace, detection);
+  if (!detail::fit_trace_line(points, points.size(), by_rows, a0, a1)) return;
+  land_along_path(frame, grey, path, points.size() - 1, jet, band_half_width, params, workspace,
+                  detection);
   if (detection.found) {
     detection.jet_found = true;
     detection.scanned_by_rows = by_rows;
@@ -350,7 +370,7 @@ void land_from_far_seeds(const cv::Mat& frame, const cv::Mat& grey, const cv::Po
     if (!workspace.ridge.found) continue;
     const cv::Point2d chord = workspace.ridge.end_px - seed.point_px;
     if (chord.dot(seed.outward) < min_cosine * cv::norm(chord)) continue;
-    land_beyond_ridge(frame, grey, params, workspace, detection, max_jet_width_px);
+    land_beyond_ridge(frame, grey, params, workspace, detection, max_jet_width_px, true);
     if (detection.found) return;
     clear_detection(detection);
   }
