@@ -55,6 +55,11 @@ Keys<ScanConfig> scan_keys() {
                      "top sweep speed"),
       config::number("min_range_m", &ScanConfig::min_range_m, NumberRange::between(0.0, 500.0), "m",
                      "nearest ground range to cover (0: down to the point below the robot)"),
+      config::choice(
+          "order", &ScanConfig::order,
+          {{"inner_first", ScanOrder::inner_first}, {"outer_first", ScanOrder::outer_first}},
+          "which ring the scan sweeps first (the paper: inner_first; the outer ring "
+          "holds most of the area)"),
   };
 }
 

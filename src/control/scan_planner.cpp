@@ -134,7 +134,27 @@ Expected<ScanPlan, std::string> plan_scan(const geometry::GroundLocaliser& local
                 : 0.5 * (plan.rings[i].far_range_m + plan.rings[i + 1].near_range_m);
         const double extent_deg =
             narrowest_extent_deg(localiser, plan.rings[i].theta2_joint_deg, from_m, to_m);
-        plan.rings[i].sweep_speed_dps = std::min(config.max_speed_dps, extent_deg / dwell_s);
+        ScanRing& ring = plan.rings[i];
+        ring.sweep_speed_dps = std::min(config.max_speed_dps, extent_deg / dwell_s);
+        // A ground point at the sector's edge comes into view half the
+        // extent before joint 1 points at it, and must stay in view for the
+        // dwell's turn (and a frame more: the frames fall anywhere along it)
+        // before the sweep turns back: where the speed is capped below
+        // extent/dwell that is short of the edge, otherwise beyond it.
+        const double inset_deg =
+            0.5 * extent_deg - ring.sweep_speed_dps * (dwell_s + 1.0 / frame_rate_hz);
+        ring.sweep_min_deg = std::max(limits.joint1_min_deg, plan.azimuth_min_deg + inset_deg);
+        ring.sweep_max_deg = std::min(limits.joint1_max_deg, plan.azimuth_max_deg - inset_deg);
+        if (!(ring.sweep_max_deg > ring.sweep_min_deg)) {
+          // A sector narrower than the view: one look at its middle.
+          ring.sweep_min_deg = ring.sweep_max_deg =
+              0.5 * (plan.azimuth_min_deg + plan.azimuth_max_deg);
+        }
+      }
+      plan.sweep_order.resize(plan.rings.size());
+      for (std::size_t turn = 0; turn < plan.rings.size(); ++turn) {
+        plan.sweep_order[turn] =
+            config.order == ScanOrder::inner_first ? turn : plan.rings.size() - 1 - turn;
       }
       return plan;
     }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "firetrack/control/ground_down.hpp"
 #include "firetrack/control/radius_rule.hpp"
 #include "firetrack/control/scan_planner.hpp"
+#include "firetrack/geometry/angles.hpp"
 
 namespace firetrack::control {
 namespace {
@@ -112,6 +114,72 @@ TEST(ScanPlanner, EveryPointOfARingStaysInViewForTheConfirmationFrames) {
       best_frames = std::max(best_frames, frames_seen);
     }
     EXPECT_GE(best_frames, config.frames_in_view) << "range " << range_m << " m";
+  }
+}
+
+// The sweep turns back where the ground at the sector's edge has been in
+// view for the dwell: inside the edge where the top speed leaves time to
+// spare, beyond it where the dwell sets the speed.
+TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  const double fps = 25.0;
+  for (const double max_speed_dps : {10.0, 1000.0}) {
+    SCOPED_TRACE(max_speed_dps);
+    ScanConfig config;
+    config.azimuth_min_deg = -90.0;
+    config.azimuth_max_deg = 90.0;
+    config.max_speed_dps = max_speed_dps;
+    const auto plan = plan_scan(localiser, limits, config, fps);
+    ASSERT_TRUE(plan) << plan.error();
+    for (const ScanRing& ring : plan->rings) {
+      if (max_speed_dps < 100.0) {
+        EXPECT_LT(ring.sweep_max_deg, config.azimuth_max_deg) << "no turn wasted past the edge";
+        EXPECT_GT(ring.sweep_min_deg, config.azimuth_min_deg);
+      } else {
+        EXPECT_GT(ring.sweep_max_deg, config.azimuth_max_deg);
+        EXPECT_LT(ring.sweep_min_deg, config.azimuth_min_deg);
+      }
+    }
+    // Ground points on both edges, swept at each ring's speed between its
+    // turning points: some ring keeps each in view for the dwell.
+    for (const double edge_deg : {config.azimuth_min_deg, config.azimuth_max_deg}) {
+      const Eigen::Vector2d along{std::cos(geometry::radians_from_degrees(edge_deg)),
+                                  std::sin(geometry::radians_from_degrees(edge_deg))};
+      for (double range_m = 0.5; range_m <= limits.monitoring_radius_m; range_m += 1.0) {
+        int best_frames = 0;
+        for (const ScanRing& ring : plan->rings) {
+          int frames_seen = 0;
+          for (double theta1 = ring.sweep_min_deg; theta1 <= ring.sweep_max_deg;
+               theta1 += ring.sweep_speed_dps / fps) {
+            if (localiser.pixel_from_ground(range_m * along, {theta1, ring.theta2_joint_deg})) {
+              ++frames_seen;
+            }
+          }
+          best_frames = std::max(best_frames, frames_seen);
+        }
+        EXPECT_GE(best_frames, config.frames_in_view)
+            << "edge " << edge_deg << " deg, range " << range_m << " m";
+      }
+    }
+  }
+}
+
+TEST(ScanPlanner, OuterFirstSweepsTheRingsFromTheOutside) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  ScanConfig config;
+  const auto inner = plan_scan(localiser, limits, config, 25.0);
+  config.order = ScanOrder::outer_first;
+  const auto outer = plan_scan(localiser, limits, config, 25.0);
+  ASSERT_TRUE(inner && outer);
+  ASSERT_GT(outer->rings.size(), 1U);
+  for (std::size_t turn = 0; turn < outer->rings.size(); ++turn) {
+    EXPECT_EQ(inner->ring_in_turn(turn).theta2_joint_deg, inner->rings[turn].theta2_joint_deg);
+    EXPECT_EQ(outer->ring_in_turn(turn).theta2_joint_deg,
+              outer->rings[outer->rings.size() - 1 - turn].theta2_joint_deg);
   }
 }
 

@@ -6,8 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "fake_devices.hpp"
 #include "firetrack/app/config/config.hpp"
@@ -135,27 +139,77 @@ TEST_F(States, ANewIncidentsScanForgetsTheLastOnesFiresAndStartsOnTheFirstRing) 
   MissionContext& m = mission();
   known_fire({10.0, 10.0});
   m.ignored.add({20.0, 0.0}, hal::Timestamp::max());
-  m.scan.ring = 1;
+  m.scan.turn = 1;
   ScanState scan(ScanState::Start::new_incident);
   scan.enter(m, robot_.clock.now());
   EXPECT_TRUE(m.fires.empty());
   EXPECT_FALSE(m.ignored_at({20.0, 0.0}, robot_.clock.now()));
-  EXPECT_EQ(m.scan.ring, 0U);
+  EXPECT_EQ(m.scan.turn, 0U);
   EXPECT_DOUBLE_EQ(robot_.azimuth.status().target_deg, m.command.theta1_deg);
-  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.rings[0].theta2_joint_deg);
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.ring_in_turn(0).theta2_joint_deg);
 }
 
 TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
   MissionContext& m = mission();
   ASSERT_GT(plan_.rings.size(), 1U);
   known_fire({10.0, 10.0});
-  m.scan.ring = 1;
+  m.scan.turn = 1;
   ScanState scan(ScanState::Start::resume);
   scan.enter(m, robot_.clock.now());
-  EXPECT_EQ(m.scan.ring, 1U);
+  EXPECT_EQ(m.scan.turn, 1U);
   EXPECT_EQ(m.fires.size(), 1U);
-  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.rings[1].theta2_joint_deg);
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.ring_in_turn(1).theta2_joint_deg);
 }
+
+// The order of the rings, and each ring whole: the sweep starts where joint
+// 1 is, goes to the ring's nearer end, back over the whole ring to its far
+// end, and only then on to the next ring. The fake axes reach each target
+// at once, so every cycle moves the scan on by one command.
+class ScanOrderTest : public States, public ::testing::WithParamInterface<ScanOrder> {};
+
+TEST_P(ScanOrderTest, EachRingIsSweptWholeInTheConfiguredOrder) {
+  config_.control.scan.order = GetParam();
+  plan_ = plan_for(config_.control, model_);
+  ASSERT_GT(plan_.rings.size(), 1U);
+  robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
+  robot_.azimuth.move_to(20.0, 30.0);  // parked part way round the sector
+  MissionContext& m = mission();
+  ScanState scan(ScanState::Start::new_incident);
+  scan.enter(m, robot_.clock.now());
+  // The commands as (elevation, azimuth), each change once.
+  std::vector<std::pair<double, double>> commands;
+  const auto record = [&] {
+    const std::pair<double, double> now{robot_.elevation.status().target_deg,
+                                        robot_.azimuth.status().target_deg};
+    if (commands.empty() || commands.back() != now) commands.push_back(now);
+  };
+  record();
+  for (int cycles = 0; cycles < 12; ++cycles) {
+    ASSERT_FALSE(scan.step(m, cycle()).has_value());
+    record();
+  }
+  const ScanRing& first =
+      GetParam() == ScanOrder::outer_first ? plan_.rings.back() : plan_.rings.front();
+  const ScanRing& second =
+      plan_.rings[GetParam() == ScanOrder::outer_first ? plan_.rings.size() - 2 : 1];
+  ASSERT_GE(commands.size(), 5U);
+  EXPECT_EQ(commands[0], std::make_pair(first.theta2_joint_deg, 20.0));
+  // 20 degrees is nearer the sector's maximum.
+  EXPECT_EQ(commands[1], std::make_pair(first.theta2_joint_deg, first.sweep_max_deg));
+  EXPECT_EQ(commands[2], std::make_pair(first.theta2_joint_deg, first.sweep_min_deg))
+      << "the first ring swept back whole before the next";
+  EXPECT_EQ(commands[3], std::make_pair(second.theta2_joint_deg,
+                                        std::clamp(first.sweep_min_deg, second.sweep_min_deg,
+                                                   second.sweep_max_deg)));
+  EXPECT_EQ(commands[4], std::make_pair(second.theta2_joint_deg, second.sweep_max_deg));
+}
+
+INSTANTIATE_TEST_SUITE_P(Orders, ScanOrderTest,
+                         ::testing::Values(ScanOrder::outer_first, ScanOrder::inner_first),
+                         [](const ::testing::TestParamInfo<ScanOrder>& info) {
+                           return std::string(info.param == ScanOrder::outer_first ? "outer_first"
+                                                                                   : "inner_first");
+                         });
 
 TEST_F(States, AScanAfterAFireIsOutShowsNoFireAndNoLanding) {
   MissionContext& m = mission();
@@ -177,7 +231,7 @@ TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) 
   const Eigen::Vector2d candidate(20.0, 5.0);
   LocateState locate(candidate);
   locate.enter(m, robot_.clock.now());
-  EXPECT_GT(robot_.azimuth.halts, 0) << "the scan stops";
+  EXPECT_EQ(robot_.azimuth.halts, 0) << "straight from the sweep to the view, no stop between";
   EXPECT_FALSE(locate.step(m, cycle()).has_value());
   const geometry::JointAngles view = m.view_command(candidate);
   EXPECT_NEAR(robot_.azimuth.status().target_deg, view.theta1_deg, 1e-9);

@@ -26,6 +26,11 @@ struct InputWiring {
 
 enum class FireChoice { largest_first, nearest_first };
 
+// Which scan ring first. The paper sweeps the inner ring, then the outer
+// (its Fig 2); the outer ring holds most of the monitored area (all but the
+// inner ring's disc), so sweeping it first finds most fires sooner.
+enum class ScanOrder { inner_first, outer_first };
+
 struct ScanConfig {
   // Azimuth sector to sweep (joint 1, joint angles): walls may limit it.
   double azimuth_min_deg = -180.0;
@@ -39,6 +44,7 @@ struct ScanConfig {
   // The nearest ground range the scan must cover, m (0: down to the point
   // below the robot).
   double min_range_m = 0.0;
+  ScanOrder order = ScanOrder::inner_first;
 };
 
 struct LocateConfig {

@@ -204,10 +204,15 @@ struct JetPrediction {
 
 // The scan's progress, kept while a candidate is looked at.
 struct ScanProgress {
-  std::size_t ring = 0;
+  // The ring's turn in the plan's sweep order (ScanPlan::ring_in_turn).
+  std::size_t turn = 0;
   bool sweep_forward = true;
-  // Rings swept since the last fire was verified out: one more than there
-  // are rings covers the whole area (the first one starts part way).
+  // The ring was started from where joint 1 happened to be: it is swept
+  // back to its other end before the next ring, so each ring is covered
+  // whole in its turn.
+  bool ring_started_part_way = false;
+  // Rings swept whole since the last fire was verified out: as many as
+  // there are rings cover the whole area.
   std::optional<std::size_t> rings_since_fire_out;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 // The paper's scan patterns (its Fig 2): one horizontal sweep at a fixed
 // elevation when the camera's ground footprint covers the monitoring
-// radius, otherwise rings from the inside out, each at its own elevation.
+// radius, otherwise rings, each at its own elevation, swept inner first as
+// the paper does or outer first (ScanConfig::order).
 
 #include <string>
 #include <vector>
@@ -20,12 +21,22 @@ struct ScanRing {
   // Joint 1 speed such that every ground point of the ring stays in view
   // for ScanConfig::frames_in_view frames.
   double sweep_speed_dps = 0.0;
+  // Where joint 1 turns back: the sector's ends moved in (or out) so that
+  // the ground at the sector's edge is still in view for the dwell, and no
+  // further (within joint 1's limits).
+  double sweep_min_deg = -180.0;
+  double sweep_max_deg = 180.0;
 };
 
 struct ScanPlan {
   std::vector<ScanRing> rings;  // inner first
+  // Indices into rings in the order they are swept.
+  std::vector<std::size_t> sweep_order;
   double azimuth_min_deg = -180.0;
   double azimuth_max_deg = 180.0;
+
+  // The ring swept `turn`-th in a round of the scan.
+  const ScanRing& ring_in_turn(std::size_t turn) const { return rings[sweep_order[turn]]; }
 };
 
 Expected<ScanPlan, std::string> plan_scan(const geometry::GroundLocaliser& localiser,

@@ -66,7 +66,6 @@ class LocateState {
 
  private:
   Eigen::Vector2d candidate_m_;
-  bool aimed_ = false;
   int frames_ = 0;
 };
 

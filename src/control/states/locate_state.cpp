@@ -1,4 +1,4 @@
-// Locate: stopped on a candidate, look at it straight, confirm it over
+// Locate: turned from the sweep to a candidate, look at it straight, confirm it over
 // frames, localise its base (eq 1 to 7) and choose what to spray.
 
 #include <algorithm>
@@ -11,21 +11,16 @@
 namespace firetrack::control {
 
 void LocateState::enter(MissionContext& mission, hal::Timestamp) {
-  mission.halt_axes();
+  // Straight from the sweep to the view of the candidate: the drives take
+  // a new set-point while moving, so stopping first would only cost time.
+  mission.command = mission.view_command(candidate_m_);
+  mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
   mission.vision.flame_tracker.reset();
 }
 
 std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycle) {
   const hal::Timestamp now = cycle.now;
   mission.request_filter(hal::FilterPosition::ir_in, now);
-  if (!aimed_) {
-    if (!mission.axes_settled()) return std::nullopt;
-    mission.command = mission.view_command(candidate_m_);
-    mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
-    aimed_ = true;
-    mission.vision.flame_tracker.reset();
-    return std::nullopt;
-  }
   const hal::Frame* frame = cycle.frame;
   if (!mission.axes_on(mission.command, 0.2) || !frame ||
       !mission.trusted(*frame, hal::FilterPosition::ir_in)) {

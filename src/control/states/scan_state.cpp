@@ -23,22 +23,26 @@ void ScanState::enter(MissionContext& mission, hal::Timestamp) {
     scan.rings_since_fire_out = 0;
   }
   if (start_ != Start::resume) {
-    scan.ring = 0;
-    // Sweep from where joint 1 is toward the nearer end of the sector: the
-    // outer rings, which hold most of the area, start sooner. The part of
-    // the first ring left behind is swept in the next round.
+    scan.turn = 0;
+    // Sweep from where joint 1 is toward the nearer end of the ring, then
+    // back over the whole ring: looking all the way, rather than first
+    // turning to an end without looking.
+    const ScanRing& ring = mission.plan.ring_in_turn(0);
     const double azimuth_deg = mission.read.azimuth.position_deg;
-    scan.sweep_forward = std::abs(azimuth_deg - mission.plan.azimuth_max_deg) <=
-                         std::abs(azimuth_deg - mission.plan.azimuth_min_deg);
+    const double to_max_deg = std::abs(azimuth_deg - ring.sweep_max_deg);
+    const double to_min_deg = std::abs(azimuth_deg - ring.sweep_min_deg);
+    scan.sweep_forward = to_max_deg <= to_min_deg;
+    constexpr double kAtAnEndDeg = 1.0;
+    scan.ring_started_part_way = std::min(to_max_deg, to_min_deg) > kAtAnEndDeg;
   }
   position_on_ring(mission);
 }
 
 void ScanState::position_on_ring(MissionContext& mission) {
   phase_ = Phase::positioning;
-  const ScanRing& ring = mission.plan.rings[mission.scan.ring];
-  const double start_deg = std::clamp(mission.read.azimuth.position_deg,
-                                      mission.plan.azimuth_min_deg, mission.plan.azimuth_max_deg);
+  const ScanRing& ring = mission.plan.ring_in_turn(mission.scan.turn);
+  const double start_deg =
+      std::clamp(mission.read.azimuth.position_deg, ring.sweep_min_deg, ring.sweep_max_deg);
   mission.command = {start_deg, ring.theta2_joint_deg};
   mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
   mission.vision.flame_tracker.reset();
@@ -48,8 +52,8 @@ std::optional<Next> ScanState::step(MissionContext& mission, const Cycle& cycle)
   mission.request_filter(hal::FilterPosition::ir_in, cycle.now);
   ScanProgress& scan = mission.scan;
   const ScanPlan& plan = mission.plan;
-  const ScanRing& ring = plan.rings[scan.ring];
-  const double end_deg = scan.sweep_forward ? plan.azimuth_max_deg : plan.azimuth_min_deg;
+  const ScanRing& ring = plan.ring_in_turn(scan.turn);
+  const double end_deg = scan.sweep_forward ? ring.sweep_max_deg : ring.sweep_min_deg;
   if (phase_ == Phase::positioning) {
     if (mission.axes_on(mission.command, 0.2)) {
       phase_ = Phase::sweeping;
@@ -71,11 +75,17 @@ std::optional<Next> ScanState::step(MissionContext& mission, const Cycle& cycle)
     }
   }
   if (mission.axes_on(mission.command, 0.5)) {
-    // This ring is done: the next one, sweeping back; after the outermost,
-    // start again from the inside while the alarm lasts.
-    scan.ring = (scan.ring + 1) % plan.rings.size();
     scan.sweep_forward = !scan.sweep_forward;
-    if (scan.rings_since_fire_out && ++*scan.rings_since_fire_out > plan.rings.size() &&
+    if (scan.ring_started_part_way) {
+      // Back over the part just swept to the ring's other end.
+      scan.ring_started_part_way = false;
+      position_on_ring(mission);
+      return std::nullopt;
+    }
+    // This ring is done: the next one, sweeping back; after the last,
+    // start the round again while the alarm lasts.
+    scan.turn = (scan.turn + 1) % plan.rings.size();
+    if (scan.rings_since_fire_out && ++*scan.rings_since_fire_out >= plan.rings.size() &&
         mission.config.incident.after_fires_out == AfterFiresOut::idle) {
       return Next{IdleState(true), TransitionReason::fires_out,
                   "a full scan found no further fire"};
