@@ -60,6 +60,12 @@ Keys<ScanConfig> scan_keys() {
           {{"inner_first", ScanOrder::inner_first}, {"outer_first", ScanOrder::outer_first}},
           "which ring the scan sweeps first (the paper: inner_first; the outer ring "
           "holds most of the area)"),
+      config::choice(
+          "turns", &ScanConfig::turns,
+          {{"at_sector_ends", ScanTurns::at_sector_ends}, {"after_dwell", ScanTurns::after_dwell}},
+          "where a sweep turns back: at the sector's ends (a first ring started part "
+          "way finished in the next round), or once the sector's edge has been in "
+          "view for the dwell (each ring whole in its turn)"),
   };
 }
 
@@ -80,6 +86,9 @@ Keys<LocateConfig> locate_keys() {
                      NumberRange::between(0.0, 5.0), "deg",
                      "a fire localised beyond the radius by what this line-of-sight error "
                      "moves a point there counts as inside"),
+      config::boolean("stop_first", &LocateConfig::stop_first,
+                      "halt the sweep and let the axes settle before turning to a candidate "
+                      "(false: straight from the sweep, sooner)"),
   };
 }
 

@@ -141,8 +141,12 @@ Expected<ScanPlan, std::string> plan_scan(const geometry::GroundLocaliser& local
         // dwell's turn (and a frame more: the frames fall anywhere along it)
         // before the sweep turns back: where the speed is capped below
         // extent/dwell that is short of the edge, otherwise beyond it.
+        // at_sector_ends turns at the sector's ends (within joint 1's limits
+        // already).
         const double inset_deg =
-            0.5 * extent_deg - ring.sweep_speed_dps * (dwell_s + 1.0 / frame_rate_hz);
+            config.turns == ScanTurns::after_dwell
+                ? 0.5 * extent_deg - ring.sweep_speed_dps * (dwell_s + 1.0 / frame_rate_hz)
+                : 0.0;
         ring.sweep_min_deg = std::max(limits.joint1_min_deg, plan.azimuth_min_deg + inset_deg);
         ring.sweep_max_deg = std::min(limits.joint1_max_deg, plan.azimuth_max_deg - inset_deg);
         if (!(ring.sweep_max_deg > ring.sweep_min_deg)) {

@@ -131,6 +131,13 @@ TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
     config.azimuth_min_deg = -90.0;
     config.azimuth_max_deg = 90.0;
     config.max_speed_dps = max_speed_dps;
+    const auto at_ends = plan_scan(localiser, limits, config, fps);
+    ASSERT_TRUE(at_ends) << at_ends.error();
+    for (const ScanRing& ring : at_ends->rings) {
+      EXPECT_EQ(ring.sweep_min_deg, config.azimuth_min_deg) << "the default turns at the ends";
+      EXPECT_EQ(ring.sweep_max_deg, config.azimuth_max_deg);
+    }
+    config.turns = ScanTurns::after_dwell;
     const auto plan = plan_scan(localiser, limits, config, fps);
     ASSERT_TRUE(plan) << plan.error();
     for (const ScanRing& ring : plan->rings) {

@@ -161,14 +161,16 @@ TEST_F(States, ScanResumedAfterACandidateKeepsItsRing) {
   EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.ring_in_turn(1).theta2_joint_deg);
 }
 
-// The order of the rings, and each ring whole: the sweep starts where joint
-// 1 is, goes to the ring's nearer end, back over the whole ring to its far
-// end, and only then on to the next ring. The fake axes reach each target
-// at once, so every cycle moves the scan on by one command.
+// The order of the rings, and each ring whole (turns = after_dwell): the
+// sweep starts where joint 1 is, goes to the ring's nearer end, back over
+// the whole ring to its far end, and only then on to the next ring. The
+// fake axes reach each target at once, so every cycle moves the scan on by
+// one command.
 class ScanOrderTest : public States, public ::testing::WithParamInterface<ScanOrder> {};
 
 TEST_P(ScanOrderTest, EachRingIsSweptWholeInTheConfiguredOrder) {
   config_.control.scan.order = GetParam();
+  config_.control.scan.turns = ScanTurns::after_dwell;
   plan_ = plan_for(config_.control, model_);
   ASSERT_GT(plan_.rings.size(), 1U);
   robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
@@ -211,6 +213,22 @@ INSTANTIATE_TEST_SUITE_P(Orders, ScanOrderTest,
                                                                                    : "inner_first");
                          });
 
+// The paper's sweep (turns = at_sector_ends): from where joint 1 is to the
+// sector's nearer end, then straight on to the next ring.
+TEST_F(States, AtSectorEndsTheFirstRingStartedPartWayIsLeftForTheNextRound) {
+  ASSERT_EQ(config_.control.scan.turns, ScanTurns::at_sector_ends) << "the default";
+  ASSERT_GT(plan_.rings.size(), 1U);
+  robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
+  robot_.azimuth.move_to(20.0, 30.0);
+  MissionContext& m = mission();
+  ScanState scan(ScanState::Start::new_incident);
+  scan.enter(m, robot_.clock.now());
+  for (int cycles = 0; cycles < 2; ++cycles) ASSERT_FALSE(scan.step(m, cycle()).has_value());
+  EXPECT_DOUBLE_EQ(robot_.azimuth.status().target_deg, plan_.azimuth_max_deg);
+  ASSERT_FALSE(scan.step(m, cycle()).has_value());
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, plan_.ring_in_turn(1).theta2_joint_deg);
+}
+
 TEST_F(States, AScanAfterAFireIsOutShowsNoFireAndNoLanding) {
   MissionContext& m = mission();
   m.target_fire = known_fire({20.0, 20.0});
@@ -231,7 +249,7 @@ TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) 
   const Eigen::Vector2d candidate(20.0, 5.0);
   LocateState locate(candidate);
   locate.enter(m, robot_.clock.now());
-  EXPECT_EQ(robot_.azimuth.halts, 0) << "straight from the sweep to the view, no stop between";
+  EXPECT_GT(robot_.azimuth.halts, 0) << "the scan stops";
   EXPECT_FALSE(locate.step(m, cycle()).has_value());
   const geometry::JointAngles view = m.view_command(candidate);
   EXPECT_NEAR(robot_.azimuth.status().target_deg, view.theta1_deg, 1e-9);
@@ -247,6 +265,18 @@ TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) 
   EXPECT_TRUE(m.ignored_at(candidate + Eigen::Vector2d(1.0, 0.0), robot_.clock.now()));
   robot_.clock.advance(config_.control.locate.retry_rejected_after_s + 1.0);
   EXPECT_FALSE(m.ignored_at(candidate, robot_.clock.now())) << "tried again after a while";
+}
+
+TEST_F(States, LocateWithoutStoppingFirstTurnsStraightToTheView) {
+  config_.control.locate.stop_first = false;
+  MissionContext& m = mission();
+  const Eigen::Vector2d candidate(20.0, 5.0);
+  LocateState locate(candidate);
+  locate.enter(m, robot_.clock.now());
+  EXPECT_EQ(robot_.azimuth.halts, 0) << "no stop between the sweep and the view";
+  const geometry::JointAngles view = m.view_command(candidate);
+  EXPECT_NEAR(robot_.azimuth.status().target_deg, view.theta1_deg, 1e-9);
+  EXPECT_NEAR(robot_.elevation.status().target_deg, view.theta2_deg, 1e-9);
 }
 
 TEST_F(States, CompensateAimsOpensTheWaterOnAimAndMovesOnWhenTheFlowIsConfirmed) {

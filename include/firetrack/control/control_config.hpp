@@ -31,6 +31,13 @@ enum class FireChoice { largest_first, nearest_first };
 // inner ring's disc), so sweeping it first finds most fires sooner.
 enum class ScanOrder { inner_first, outer_first };
 
+// Where a sweep turns back. at_sector_ends: at the sector's ends, and a
+// first ring started part way is finished in the next round (the paper's
+// sweep). after_dwell: where the ground at the sector's edge has been in
+// view for the dwell (inside the end when the top speed leaves time to
+// spare), and each ring is swept whole in its turn.
+enum class ScanTurns { at_sector_ends, after_dwell };
+
 struct ScanConfig {
   // Azimuth sector to sweep (joint 1, joint angles): walls may limit it.
   double azimuth_min_deg = -180.0;
@@ -45,6 +52,7 @@ struct ScanConfig {
   // below the robot).
   double min_range_m = 0.0;
   ScanOrder order = ScanOrder::inner_first;
+  ScanTurns turns = ScanTurns::at_sector_ends;
 };
 
 struct LocateConfig {
@@ -62,6 +70,10 @@ struct LocateConfig {
   // the installation errors commissioning leaves (0.3 deg on each joint and
   // the mounting) put a fire on a 65 m radius 1 to 2 m out, deg.
   double radius_tolerance_deg = 0.5;
+  // Halt the sweep and wait for the axes to settle before turning to the
+  // candidate's view; false turns straight from the sweep (the drives take
+  // a new set-point while moving), which is sooner.
+  bool stop_first = true;
 };
 
 struct CompensateConfig {

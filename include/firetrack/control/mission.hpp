@@ -207,12 +207,12 @@ struct ScanProgress {
   // The ring's turn in the plan's sweep order (ScanPlan::ring_in_turn).
   std::size_t turn = 0;
   bool sweep_forward = true;
-  // The ring was started from where joint 1 happened to be: it is swept
-  // back to its other end before the next ring, so each ring is covered
-  // whole in its turn.
+  // The ring was started from where joint 1 happened to be (turns =
+  // after_dwell): it is swept back to its other end before the next ring,
+  // so each ring is covered whole in its turn.
   bool ring_started_part_way = false;
-  // Rings swept whole since the last fire was verified out: as many as
-  // there are rings cover the whole area.
+  // Rings swept since the last fire was verified out: as many as there are
+  // rings cover the whole area, one more where the first starts part way.
   std::optional<std::size_t> rings_since_fire_out;
 };
 

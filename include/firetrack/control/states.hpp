@@ -65,7 +65,10 @@ class LocateState {
   const Eigen::Vector2d& candidate_m() const { return candidate_m_; }
 
  private:
+  void turn_to_view(MissionContext& mission);
+
   Eigen::Vector2d candidate_m_;
+  bool aimed_ = false;
   int frames_ = 0;
 };
 

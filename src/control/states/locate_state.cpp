@@ -1,5 +1,6 @@
-// Locate: turned from the sweep to a candidate, look at it straight, confirm it over
-// frames, localise its base (eq 1 to 7) and choose what to spray.
+// Locate: stopped on a candidate (or turned straight from the sweep), look
+// at it straight, confirm it over frames, localise its base (eq 1 to 7) and
+// choose what to spray.
 
 #include <algorithm>
 
@@ -11,16 +12,31 @@
 namespace firetrack::control {
 
 void LocateState::enter(MissionContext& mission, hal::Timestamp) {
-  // Straight from the sweep to the view of the candidate: the drives take
-  // a new set-point while moving, so stopping first would only cost time.
+  if (mission.config.locate.stop_first) {
+    mission.halt_axes();
+  } else {
+    // Straight from the sweep to the view of the candidate: the drives
+    // take a new set-point while moving.
+    turn_to_view(mission);
+  }
+  mission.vision.flame_tracker.reset();
+}
+
+void LocateState::turn_to_view(MissionContext& mission) {
   mission.command = mission.view_command(candidate_m_);
   mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
-  mission.vision.flame_tracker.reset();
+  aimed_ = true;
 }
 
 std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycle) {
   const hal::Timestamp now = cycle.now;
   mission.request_filter(hal::FilterPosition::ir_in, now);
+  if (!aimed_) {
+    if (!mission.axes_settled()) return std::nullopt;
+    turn_to_view(mission);
+    mission.vision.flame_tracker.reset();
+    return std::nullopt;
+  }
   const hal::Frame* frame = cycle.frame;
   if (!mission.axes_on(mission.command, 0.2) || !frame ||
       !mission.trusted(*frame, hal::FilterPosition::ir_in)) {

@@ -24,16 +24,18 @@ void ScanState::enter(MissionContext& mission, hal::Timestamp) {
   }
   if (start_ != Start::resume) {
     scan.turn = 0;
-    // Sweep from where joint 1 is toward the nearer end of the ring, then
-    // back over the whole ring: looking all the way, rather than first
-    // turning to an end without looking.
+    // Sweep from where joint 1 is toward the nearer end of the ring. With
+    // turns = after_dwell, then back over the whole ring (looking all the
+    // way, rather than first turning to an end without looking); otherwise
+    // on to the next ring, the part left behind swept in the next round.
     const ScanRing& ring = mission.plan.ring_in_turn(0);
     const double azimuth_deg = mission.read.azimuth.position_deg;
     const double to_max_deg = std::abs(azimuth_deg - ring.sweep_max_deg);
     const double to_min_deg = std::abs(azimuth_deg - ring.sweep_min_deg);
     scan.sweep_forward = to_max_deg <= to_min_deg;
     constexpr double kAtAnEndDeg = 1.0;
-    scan.ring_started_part_way = std::min(to_max_deg, to_min_deg) > kAtAnEndDeg;
+    scan.ring_started_part_way = mission.config.scan.turns == ScanTurns::after_dwell &&
+                                 std::min(to_max_deg, to_min_deg) > kAtAnEndDeg;
   }
   position_on_ring(mission);
 }
@@ -85,7 +87,12 @@ std::optional<Next> ScanState::step(MissionContext& mission, const Cycle& cycle)
     // This ring is done: the next one, sweeping back; after the last,
     // start the round again while the alarm lasts.
     scan.turn = (scan.turn + 1) % plan.rings.size();
-    if (scan.rings_since_fire_out && ++*scan.rings_since_fire_out >= plan.rings.size() &&
+    // Rings swept whole cover the area in one round; otherwise the first
+    // one started part way needs one ring more.
+    const std::size_t rings_to_cover = mission.config.scan.turns == ScanTurns::after_dwell
+                                           ? plan.rings.size()
+                                           : plan.rings.size() + 1;
+    if (scan.rings_since_fire_out && ++*scan.rings_since_fire_out >= rings_to_cover &&
         mission.config.incident.after_fires_out == AfterFiresOut::idle) {
       return Next{IdleState(true), TransitionReason::fires_out,
                   "a full scan found no further fire"};
