@@ -1,5 +1,6 @@
-// Locate: stopped on a candidate, look at it straight, confirm it over
-// frames, localise its base (eq 1 to 7) and choose what to spray.
+// Locate: stopped on a candidate (or turned straight from the sweep), look
+// at it straight, confirm it over frames, localise its base (eq 1 to 7) and
+// choose what to spray.
 
 #include <algorithm>
 
@@ -11,8 +12,20 @@
 namespace firetrack::control {
 
 void LocateState::enter(MissionContext& mission, hal::Timestamp) {
-  mission.halt_axes();
+  if (mission.config.locate.stop_first) {
+    mission.halt_axes();
+  } else {
+    // Straight from the sweep to the view of the candidate: the drives
+    // take a new set-point while moving.
+    turn_to_view(mission);
+  }
   mission.vision.flame_tracker.reset();
+}
+
+void LocateState::turn_to_view(MissionContext& mission) {
+  mission.command = mission.view_command(candidate_m_);
+  mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
+  aimed_ = true;
 }
 
 std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycle) {
@@ -20,9 +33,7 @@ std::optional<Next> LocateState::step(MissionContext& mission, const Cycle& cycl
   mission.request_filter(hal::FilterPosition::ir_in, now);
   if (!aimed_) {
     if (!mission.axes_settled()) return std::nullopt;
-    mission.command = mission.view_command(candidate_m_);
-    mission.move_axes(mission.command, mission.config.compensate.move_speed_dps);
-    aimed_ = true;
+    turn_to_view(mission);
     mission.vision.flame_tracker.reset();
     return std::nullopt;
   }
