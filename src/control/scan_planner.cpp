@@ -150,9 +150,11 @@ Expected<ScanPlan, std::string> plan_scan(const geometry::GroundLocaliser& local
         ring.sweep_min_deg = std::max(limits.joint1_min_deg, plan.azimuth_min_deg + inset_deg);
         ring.sweep_max_deg = std::min(limits.joint1_max_deg, plan.azimuth_max_deg - inset_deg);
         if (!(ring.sweep_max_deg > ring.sweep_min_deg)) {
-          // A sector narrower than the view: one look at its middle.
-          ring.sweep_min_deg = ring.sweep_max_deg =
-              0.5 * (plan.azimuth_min_deg + plan.azimuth_max_deg);
+          // A sector narrower than twice that: swept from end to end, which
+          // keeps its edges in view for the dwell (the inset is positive),
+          // where a stop at its middle would see them for a frame.
+          ring.sweep_min_deg = plan.azimuth_min_deg;
+          ring.sweep_max_deg = plan.azimuth_max_deg;
         }
       }
       plan.sweep_order.resize(plan.rings.size());

@@ -173,6 +173,25 @@ TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
   }
 }
 
+// A sector narrower than the view less the dwell's turn is still swept end
+// to end: a stop at its middle would see its edges for a frame only.
+TEST(ScanPlanner, ANarrowSectorIsSweptFromEndToEnd) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits;
+  limits.monitoring_radius_m = 65.0;
+  ScanConfig config;
+  config.azimuth_min_deg = 40.0;
+  config.azimuth_max_deg = 50.0;
+  config.max_speed_dps = 5.0;
+  config.turns = ScanTurns::after_dwell;
+  const auto plan = plan_scan(localiser, limits, config, 25.0);
+  ASSERT_TRUE(plan) << plan.error();
+  for (const ScanRing& ring : plan->rings) {
+    EXPECT_EQ(ring.sweep_min_deg, 40.0);
+    EXPECT_EQ(ring.sweep_max_deg, 50.0);
+  }
+}
+
 TEST(ScanPlanner, OuterFirstSweepsTheRingsFromTheOutside) {
   const auto localiser = paper_localiser(-6.0);
   geometry::AimLimits limits;
