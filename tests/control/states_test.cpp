@@ -206,6 +206,23 @@ TEST_P(ScanOrderTest, EachRingIsSweptWholeInTheConfiguredOrder) {
   EXPECT_EQ(commands[4], std::make_pair(second.theta2_joint_deg, second.sweep_max_deg));
 }
 
+// Started at a ring's end, the sweep goes to the other end: the whole ring
+// in its turn, not a sweep of nothing and on to the next ring.
+TEST_P(ScanOrderTest, StartedAtAnEndTheRingIsSweptToTheOther) {
+  config_.control.scan.order = GetParam();
+  config_.control.scan.turns = ScanTurns::after_dwell;
+  plan_ = plan_for(config_.control, model_);
+  const ScanRing& first = plan_.ring_in_turn(0);
+  robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
+  robot_.azimuth.move_to(first.sweep_max_deg, 30.0);
+  MissionContext& m = mission();
+  ScanState scan(ScanState::Start::new_incident);
+  scan.enter(m, robot_.clock.now());
+  ASSERT_FALSE(scan.step(m, cycle()).has_value());
+  EXPECT_DOUBLE_EQ(robot_.elevation.status().target_deg, first.theta2_joint_deg);
+  EXPECT_DOUBLE_EQ(robot_.azimuth.status().target_deg, first.sweep_min_deg);
+}
+
 INSTANTIATE_TEST_SUITE_P(Orders, ScanOrderTest,
                          ::testing::Values(ScanOrder::outer_first, ScanOrder::inner_first),
                          [](const ::testing::TestParamInfo<ScanOrder>& info) {

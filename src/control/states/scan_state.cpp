@@ -33,9 +33,13 @@ void ScanState::enter(MissionContext& mission, hal::Timestamp) {
     const double to_max_deg = std::abs(azimuth_deg - ring.sweep_max_deg);
     const double to_min_deg = std::abs(azimuth_deg - ring.sweep_min_deg);
     scan.sweep_forward = to_max_deg <= to_min_deg;
-    constexpr double kAtAnEndDeg = 1.0;
-    scan.ring_started_part_way = mission.config.scan.turns == ScanTurns::after_dwell &&
-                                 std::min(to_max_deg, to_min_deg) > kAtAnEndDeg;
+    if (mission.config.scan.turns == ScanTurns::after_dwell) {
+      // Already at an end: the whole ring lies toward the other one.
+      constexpr double kAtAnEndDeg = 1.0;
+      const bool at_an_end = std::min(to_max_deg, to_min_deg) <= kAtAnEndDeg;
+      scan.ring_started_part_way = !at_an_end;
+      if (at_an_end) scan.sweep_forward = !scan.sweep_forward;
+    }
   }
   position_on_ring(mission);
 }
