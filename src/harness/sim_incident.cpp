@@ -24,11 +24,14 @@ namespace {
 // close, m.
 constexpr double kSameFireM = 3.0;
 constexpr double kFinalWindowS = 10.0;
-// The first shot's landing is averaged over its first second on the ground
-// (the aim cannot have changed within it: the loop waits a time of flight
-// and more before it corrects), so that the turbulence's wander of the
-// moment it came down does not decide it.
-constexpr double kFirstShotWindowS = 1.0;
+// The first shot's landing is averaged over all the water that left the
+// nozzle at the first shot's aim (the world's joints within kSameAimDeg of
+// where they were when its first water left), for at most
+// kFirstShotMaxS: the turbulence's wander (up to a metre, 1 to 3 Hz at
+// 60 m) averages out over a few of its periods, where over one second it
+// decides the figure by tenths of a metre.
+constexpr double kFirstShotMaxS = 3.0;
+constexpr double kSameAimDeg = 0.02;
 constexpr double kRecordPeriodS = 0.1;
 
 // The spray pattern's offsets as the controller commanded them, by time,
@@ -41,11 +44,13 @@ struct ReportedAim {
   double t_s = 0.0;
   Eigen::Vector2d spray_offset_m = Eigen::Vector2d::Zero();
   std::optional<Eigen::Vector2d> target_m;
+  geometry::JointAngles true_joints;  // the world's, not the controller's
 };
 
 struct AimedLanding {
   double t_s = 0.0;
-  Eigen::Vector2d landing_m;  // the world's
+  Eigen::Vector2d landing_m;          // the world's
+  geometry::JointAngles launched_at;  // the world's joints when that water left the nozzle
   // The spray pattern's offset the water was aimed with, as the controller
   // reported it, and the part of it taken off the landing (aimed_landing_m):
   // all of it where it aimed inside the fire's true burning area, none
@@ -210,7 +215,7 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
     reported_aims.push_back({now_s,
                              options.reported_spray_offset ? options.reported_spray_offset(status)
                                                            : status.spray_offset_m,
-                             status.target_m});
+                             status.target_m, world.true_joints()});
     while (reported_aims.front().t_s < now_s - kOffsetHistoryS) reported_aims.pop_front();
 
     // Which truth fire the controller is spraying: the one nearest its target.
@@ -283,7 +288,7 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
              "fire " + std::to_string(*sprayed + 1) + ": the first shot has landed"});
       }
       const ReportedAim aim = reported_aim_at(now_s - water.flight_time_s);
-      tally.landings.push_back({now_s, water.landing_m, aim.spray_offset_m,
+      tally.landings.push_back({now_s, water.landing_m, aim.true_joints, aim.spray_offset_m,
                                 offset_taken_off_m(aim.spray_offset_m, aim.target_m, fire.ground_m,
                                                    0.5 * fire.diameter_m)});
       if (landings_csv.is_open()) {
@@ -426,7 +431,19 @@ IncidentReport run_incident(const app::FiretrackConfig& config, const sim::Scena
       };
       const double first_s = tally.landings.front().t_s;
       const double last_s = tally.landings.back().t_s;
-      out.first_landing_error_m = mean_over(first_s, first_s + kFirstShotWindowS).error_m;
+      const geometry::JointAngles first_aim = tally.landings.front().launched_at;
+      // Until the aim first moved: water launched after that is not the
+      // first shot's, even where a later aim came back near it.
+      double first_shot_end_s = first_s + kFirstShotMaxS;
+      for (const AimedLanding& landing : tally.landings) {
+        if (landing.t_s > first_shot_end_s) break;
+        if (std::abs(landing.launched_at.theta1_deg - first_aim.theta1_deg) > kSameAimDeg ||
+            std::abs(landing.launched_at.theta2_deg - first_aim.theta2_deg) > kSameAimDeg) {
+          first_shot_end_s = landing.t_s - 1e-9;
+          break;
+        }
+      }
+      out.first_landing_error_m = mean_over(first_s, first_shot_end_s).error_m;
       const WindowMeans final_window = mean_over(last_s - kFinalWindowS, last_s);
       out.final_landing_error_m = final_window.error_m;
       out.final_spray_offset_m = final_window.reported_offset_m;

@@ -86,8 +86,11 @@ std::string scenario_body(const std::filesystem::path& path) {
 sim::Scenario incident_world(const World& world, const FireAt& fire) {
   const double azimuth_rad = fire.azimuth_deg * M_PI / 180.0;
   std::ostringstream text;
+  // Without gusts: commissioning corrects the aim's own error, which a gust
+  // of the moment (0.3 m/s, the default) would add to or take from by
+  // tenths of a metre at 61 m, differently for each aim.
   text << "duration_s = 240.0\n"
-       << world.water
+       << world.water << "[wind]\ngust_mps = 0.0\n"
        << "[alarm]\nat_s = 1.0\n[[fire]]\nx_m = " << fire.range_m * std::cos(azimuth_rad)
        << "\ny_m = " << fire.range_m * std::sin(azimuth_rad) << "\n";
   return sim::parse_scenario(text.str(), std::string("commissioning_test ") + world.name);
