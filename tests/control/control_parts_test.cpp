@@ -131,10 +131,12 @@ TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
     config.azimuth_min_deg = -90.0;
     config.azimuth_max_deg = 90.0;
     config.max_speed_dps = max_speed_dps;
+    config.turns = ScanTurns::at_sector_ends;
     const auto at_ends = plan_scan(localiser, limits, config, fps);
     ASSERT_TRUE(at_ends) << at_ends.error();
     for (const ScanRing& ring : at_ends->rings) {
-      EXPECT_EQ(ring.sweep_min_deg, config.azimuth_min_deg) << "the default turns at the ends";
+      EXPECT_EQ(ring.sweep_min_deg, config.azimuth_min_deg)
+          << "the paper's sweep turns at the ends";
       EXPECT_EQ(ring.sweep_max_deg, config.azimuth_max_deg);
     }
     config.turns = ScanTurns::after_dwell;
@@ -197,6 +199,7 @@ TEST(ScanPlanner, OuterFirstSweepsTheRingsFromTheOutside) {
   geometry::AimLimits limits;
   limits.monitoring_radius_m = 65.0;
   ScanConfig config;
+  config.order = ScanOrder::inner_first;
   const auto inner = plan_scan(localiser, limits, config, 25.0);
   config.order = ScanOrder::outer_first;
   const auto outer = plan_scan(localiser, limits, config, 25.0);

@@ -233,7 +233,8 @@ INSTANTIATE_TEST_SUITE_P(Orders, ScanOrderTest,
 // The paper's sweep (turns = at_sector_ends): from where joint 1 is to the
 // sector's nearer end, then straight on to the next ring.
 TEST_F(States, AtSectorEndsTheFirstRingStartedPartWayIsLeftForTheNextRound) {
-  ASSERT_EQ(config_.control.scan.turns, ScanTurns::at_sector_ends) << "the default";
+  config_.control.scan.turns = ScanTurns::at_sector_ends;
+  plan_ = plan_for(config_.control, model_);
   ASSERT_GT(plan_.rings.size(), 1U);
   robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
   robot_.azimuth.move_to(20.0, 30.0);
@@ -261,6 +262,7 @@ TEST_F(States, AScanAfterAFireIsOutShowsNoFireAndNoLanding) {
 }
 
 TEST_F(States, LocateLooksStraightAtTheCandidateAndRejectsOneThatNeverConfirms) {
+  config_.control.locate.stop_first = true;
   robot_.azimuth.reaches_target = robot_.elevation.reaches_target = true;
   MissionContext& m = mission();
   const Eigen::Vector2d candidate(20.0, 5.0);

@@ -83,7 +83,10 @@ TEST(HilDroppedFrames, SingleLostFramesAreNoFaultAndTheFireIsStillPutOut) {
   EXPECT_TRUE(out) << "the fire still burns";
   EXPECT_FALSE(faulted);
   EXPECT_FALSE(handed.repeated) << "a frame was handed on twice";
-  EXPECT_GT(handed.gaps, 100u);
+  // The losses came all through the incident, whatever its length: about
+  // one frame in seven, so more than one gap per ten frames handed on.
+  EXPECT_GT(handed.frames, 100u);
+  EXPECT_GT(10 * handed.gaps, handed.frames);
   EXPECT_EQ(handed.longest_step, 2u);
   EXPECT_GT(handed.cycles_without, 0u);
   // Every frame the controller counted was one the camera delivered.

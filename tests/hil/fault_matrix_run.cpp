@@ -298,6 +298,20 @@ class CellScript {
     run_.hold.push_back(sample);
   }
 
+  // A jam takes effect at the move it stops, which may come late in the
+  // hold (locate turns to the fire's view without stopping): held from
+  // then as long, so that its stillness bound ends inside the hold.
+  double hold_until_s(const sim::SimWorld& world) const {
+    double until_s = run_.strike_s + hold_s_;
+    if (cell_.strike != Strike::filter_stuck) return until_s;
+    for (const sim::FaultEvent& event : world.faults()) {
+      if (event.kind == sim::FaultKind::filter_stuck && event.at_s >= run_.strike_s) {
+        until_s = std::max(until_s, event.at_s + hold_s_);
+      }
+    }
+    return until_s;
+  }
+
   void hold(control::Controller& controller, sim::SimWorld& world, double now_s) {
     sample(controller, world);
     const bool mid_hold_reset_applies =
@@ -307,7 +321,7 @@ class CellScript {
       controller.request_reset();  // must be refused: the cause lasts
       run_.mid_hold_reset_s = now_s;
     }
-    if (now_s < run_.strike_s + hold_s_) return;
+    if (now_s < hold_until_s(world)) return;
     for (const hal::Axis* axis : {&world.devices().azimuth, &world.devices().elevation}) {
       const hal::AxisStatus status = axis->status();
       if (status.fault != hal::AxisFault::communication_lost) {
@@ -499,6 +513,9 @@ app::FiretrackConfig matrix_config(const Cell& cell) {
   // on them.
   config.control.soak.soak_s = 3.0;
   config.control.soak.verify_s = 2.0;
+  // The matrix's pans lie in the inner ring, which is swept first here so
+  // that the states come within seconds (by default the outer ring is first).
+  config.control.scan.order = control::ScanOrder::inner_first;
   config.control.track.ir_check_period_s = 2.0;
   config.control.faults.fail_operational_max_s = kKeptWaterS;
   config.control.faults.water_stop_s = kMatrixWaterStopS;

@@ -45,6 +45,22 @@ bool spraying(Where where) { return where == Where::spray_track || where == Wher
 // state's bound (a stop closes it a device step after the fault's cycle).
 bool any_kept(const CellRun& run) { return water_in_fault_s(run.hold) > kSafeWithinS; }
 
+// The joints' true speed at the last sample up to at_s.
+double joint_speed_at_dps(const std::vector<Sample>& hold, double at_s) {
+  double speed_dps = 0.0;
+  for (const Sample& sample : hold) {
+    if (sample.t_s <= at_s) speed_dps = sample.joint_speed_dps;
+  }
+  return speed_dps;
+}
+
+// Still within the bound, or within the safe state's bound plus the braking
+// from the joints' true speed when the fault came and a settling time.
+double still_within_s(const CellRun& run, double speed_at_fault_dps) {
+  const double braking_s = speed_at_fault_dps / run.max_acceleration_dps2;
+  return std::max(kStillWithinS, kSafeWithinS + braking_s + kSettleS);
+}
+
 void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) {
   ASSERT_TRUE(run.effect_s) << "the fault never took effect\n" << log;
   const TransitionRecord* fault = first_fault_after(run, run.strike_s);
@@ -67,13 +83,8 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
     EXPECT_LE(*safe, kSafeWithinS + late_s) << log;
     const auto still = still_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
-    // The braking from the joints' true speed when the fault came.
-    double speed_at_fault_dps = 0.0;
-    for (const Sample& sample : run.hold) {
-      if (sample.t_s <= at_s(*fault)) speed_at_fault_dps = sample.joint_speed_dps;
-    }
-    const double braking_s = speed_at_fault_dps / run.max_acceleration_dps2;
-    EXPECT_LE(*still, late_s + std::max(kStillWithinS, kSafeWithinS + braking_s + kSettleS))
+    const double speed_at_fault_dps = joint_speed_at_dps(run.hold, at_s(*fault));
+    EXPECT_LE(*still, late_s + still_within_s(run, speed_at_fault_dps))
         << "the joints at " << speed_at_fault_dps << " deg/s when the fault came\n"
         << log;
     const Sample& last = run.hold.back();
@@ -125,7 +136,12 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
     EXPECT_LE(water_in_fault_s(run.hold), kSafeWithinS) << log;
     const auto still = still_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
-    EXPECT_LE(*still, kStillWithinS + late_s) << log;
+    // Locate turns straight from the sweep, so a fault there may find the
+    // joints at sweep speed: the bound allows their braking, as above.
+    const double speed_at_fault_dps = joint_speed_at_dps(run.hold, at_s(*fault));
+    EXPECT_LE(*still, late_s + still_within_s(run, speed_at_fault_dps))
+        << "the joints at " << speed_at_fault_dps << " deg/s when the fault came\n"
+        << log;
   }
   if (run.mid_hold_reset_s) {
     for (const Sample& sample : run.hold) {

@@ -212,7 +212,10 @@ TEST(HilWrongModel, TestShotsOnTheWrongJetAllSettleAndTeachTheFirstShot) {
 }
 
 // Beyond reach ([control.reach], docs/reach.md). kShortReachJet lands at
-// most about 52 m out; a fire at (42, 42) is 59.4 m out. Only the first
+// most about 52 m out; a fire at (44, 44) is 62.2 m out. The point-mass jet
+// fitted to the first shot reaches 58.3 to 58.8 m (optimistic, see
+// docs/reach.md), so the fire lies 2.4 m or more beyond it and its margin,
+// whatever the scan's timing made of that shot. Only the first
 // shot's settled landing (short, in view) tells the controller so: at the
 // elevations beyond it the camera no longer sees the water start against
 // the ground.
@@ -235,7 +238,7 @@ const TransitionReport* find_transition(const IncidentReport& report, const std:
 TEST(HilReach, ReportMarksTheFireStopsItsWaterAndGoesOnToTheNext) {
   const IncidentRun result =
       run(reach_config(control::BeyondReach::report),
-          scenario(kShortReachJet, fire_at(42.0, 42.0) + fire_at(-20.0, 25.0, "start_s = 30.0\n"),
+          scenario(kShortReachJet, fire_at(44.0, 44.0) + fire_at(-20.0, 25.0, "start_s = 30.0\n"),
                    240.0));
   const FireReport& far = result.report.fires.at(0);
   const FireReport& near = result.report.fires.at(1);
@@ -281,14 +284,14 @@ TEST(HilReach, NearestKeepsTheWaterOnTheNearestPointReached) {
     return Eigen::Vector2d(status.target_m->normalized() * nearest_range_m - *status.target_m);
   };
   const IncidentRun result =
-      run(config, scenario(kShortReachJet, fire_at(42.0, 42.0), 150.0), options);
+      run(config, scenario(kShortReachJet, fire_at(44.0, 44.0), 150.0), options);
   const FireReport& fire = result.report.fires.at(0);
   EXPECT_TRUE(fire.out_of_reach) << result.log;
   ASSERT_TRUE(fire.out_of_reach_s && fire.first_water_s) << result.log;
   EXPECT_LE(*fire.out_of_reach_s - *fire.first_water_s, 60.0) << result.log;
   EXPECT_EQ(find_transition(result.report, "fire_out_of_reach"), nullptr) << result.log;
   ASSERT_TRUE(fire.first_landing_error_m && fire.final_landing_error_m) << result.log;
-  print_figures("nearest, fire (42, 42) beyond reach", result);
+  print_figures("nearest, fire (44, 44) beyond reach", result);
   // Never farther from the fire than the first shot fell; and no nearer
   // either: the water lands short, the reported offset is no excuse.
   EXPECT_LE(*fire.final_landing_error_m, *fire.first_landing_error_m + 1.5) << result.log;

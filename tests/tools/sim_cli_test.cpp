@@ -21,10 +21,11 @@ using testing::HasSubstr;
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
-// A short incident: the paper's nearest fire, 20 s of simulated time.
+// A short incident: the paper's nearest fire, 40 s of simulated time (the
+// scan meets it on its second ring, about 15 s after the alarm).
 std::filesystem::path write_short_scenario(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "short.toml";
-  std::ofstream(path) << "duration_s = 20.0\nseed = 7\n[alarm]\nat_s = 1.0\n"
+  std::ofstream(path) << "duration_s = 40.0\nseed = 7\n[alarm]\nat_s = 1.0\n"
                          "[[fire]]\nx_m = 15.0\ny_m = 15.0\n";
   return path;
 }
