@@ -46,7 +46,8 @@ class Incident : public SimBench {
   static app::FiretrackConfig loaded_config(
       const std::function<void(app::FiretrackConfig&)>& configure) {
     app::FiretrackConfig loaded = app::load_config(kSource / "config" / "sim.toml");
-    // The matrix's pans lie in the inner ring: swept first, as in the matrix.
+    // The matrix's pans lie in the inner ring: swept first, as in the matrix,
+    // whatever the shipped order.
     loaded.control.scan.order = control::ScanOrder::inner_first;
     if (configure) configure(loaded);
     return loaded;

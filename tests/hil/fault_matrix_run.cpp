@@ -299,8 +299,9 @@ class CellScript {
   }
 
   // A jam takes effect at the move it stops, which may come late in the
-  // hold (locate turns to the fire's view without stopping): held from
-  // then as long, so that its stillness bound ends inside the hold.
+  // hold (with stop_first = false, locate turns to the fire's view at
+  // once): held from then as long, so that its stillness bound ends inside
+  // the hold.
   double hold_until_s(const sim::SimWorld& world) const {
     double until_s = run_.strike_s + hold_s_;
     if (cell_.strike != Strike::filter_stuck) return until_s;
@@ -514,7 +515,7 @@ app::FiretrackConfig matrix_config(const Cell& cell) {
   config.control.soak.soak_s = 3.0;
   config.control.soak.verify_s = 2.0;
   // The matrix's pans lie in the inner ring, which is swept first here so
-  // that the states come within seconds (by default the outer ring is first).
+  // that the states come within seconds whatever the shipped order.
   config.control.scan.order = control::ScanOrder::inner_first;
   config.control.track.ir_check_period_s = 2.0;
   config.control.faults.fail_operational_max_s = kKeptWaterS;

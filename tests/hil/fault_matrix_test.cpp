@@ -136,8 +136,9 @@ void expect_fault(const Cell& cell, const CellRun& run, const std::string& log) 
     EXPECT_LE(water_in_fault_s(run.hold), kSafeWithinS) << log;
     const auto still = still_after_s(run.hold, *run.effect_s);
     ASSERT_TRUE(still) << "not safe and still at the end of the hold\n" << log;
-    // Locate turns straight from the sweep, so a fault there may find the
-    // joints at sweep speed: the bound allows their braking, as above.
+    // A fault in locate may find the joints at sweep speed (with stop_first
+    // = false it turns straight from the sweep): the bound allows their
+    // braking, as above.
     const double speed_at_fault_dps = joint_speed_at_dps(run.hold, at_s(*fault));
     EXPECT_LE(*still, late_s + still_within_s(run, speed_at_fault_dps))
         << "the joints at " << speed_at_fault_dps << " deg/s when the fault came\n"

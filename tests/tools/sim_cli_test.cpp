@@ -21,8 +21,9 @@ using testing::HasSubstr;
 
 const std::filesystem::path kSource(FIRETRACK_SOURCE_DIR);
 
-// A short incident: the paper's nearest fire, 40 s of simulated time (the
-// scan meets it on its second ring, about 15 s after the alarm).
+// A short incident: the paper's nearest fire, 40 s of simulated time, long
+// enough for either ring order to find it (outer_first meets it on the
+// second ring, about 15 s after the alarm) and put it out.
 std::filesystem::path write_short_scenario(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "short.toml";
   std::ofstream(path) << "duration_s = 40.0\nseed = 7\n[alarm]\nat_s = 1.0\n"
