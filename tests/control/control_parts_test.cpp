@@ -60,10 +60,16 @@ geometry::GroundLocaliser paper_localiser(double pitch_deg) {
   return geometry::GroundLocaliser(geometry::RobotKinematics(robot), geometry::CameraModel(camera));
 }
 
-TEST(ScanPlanner, TwoRingsWhenOneFootprintCannotCoverTheRadius) {
-  const auto localiser = paper_localiser(-6.0);
+// The paper's layout's joint limits, with its 65 m monitoring radius.
+geometry::AimLimits paper_limits() {
   geometry::AimLimits limits;
   limits.monitoring_radius_m = 65.0;
+  return limits;
+}
+
+TEST(ScanPlanner, TwoRingsWhenOneFootprintCannotCoverTheRadius) {
+  const auto localiser = paper_localiser(-6.0);
+  geometry::AimLimits limits = paper_limits();
   limits.joint2_max_deg = 120.0;
   ScanConfig config;
   config.min_range_m = 0.0;
@@ -92,8 +98,7 @@ TEST(ScanPlanner, OneSweepWhenTheFootprintCoversTheRadius) {
 
 TEST(ScanPlanner, EveryPointOfARingStaysInViewForTheConfirmationFrames) {
   const auto localiser = paper_localiser(-6.0);
-  geometry::AimLimits limits;
-  limits.monitoring_radius_m = 65.0;
+  geometry::AimLimits limits = paper_limits();
   ScanConfig config;
   config.max_speed_dps = 1000.0;  // only the dwell limits the speed
   config.frames_in_view = 14;
@@ -122,8 +127,7 @@ TEST(ScanPlanner, EveryPointOfARingStaysInViewForTheConfirmationFrames) {
 // spare, beyond it where the dwell sets the speed.
 TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
   const auto localiser = paper_localiser(-6.0);
-  geometry::AimLimits limits;
-  limits.monitoring_radius_m = 65.0;
+  geometry::AimLimits limits = paper_limits();
   const double fps = 25.0;
   for (const double max_speed_dps : {10.0, 1000.0}) {
     SCOPED_TRACE(max_speed_dps);
@@ -179,8 +183,7 @@ TEST(ScanPlanner, TheSweepTurnsWhereTheSectorsEdgeHasBeenInViewForTheDwell) {
 // to end: a stop at its middle would see its edges for a frame only.
 TEST(ScanPlanner, ANarrowSectorIsSweptFromEndToEnd) {
   const auto localiser = paper_localiser(-6.0);
-  geometry::AimLimits limits;
-  limits.monitoring_radius_m = 65.0;
+  geometry::AimLimits limits = paper_limits();
   ScanConfig config;
   config.azimuth_min_deg = 40.0;
   config.azimuth_max_deg = 50.0;
@@ -196,8 +199,7 @@ TEST(ScanPlanner, ANarrowSectorIsSweptFromEndToEnd) {
 
 TEST(ScanPlanner, OuterFirstSweepsTheRingsFromTheOutside) {
   const auto localiser = paper_localiser(-6.0);
-  geometry::AimLimits limits;
-  limits.monitoring_radius_m = 65.0;
+  geometry::AimLimits limits = paper_limits();
   ScanConfig config;
   config.order = ScanOrder::inner_first;
   const auto inner = plan_scan(localiser, limits, config, 25.0);
@@ -214,8 +216,7 @@ TEST(ScanPlanner, OuterFirstSweepsTheRingsFromTheOutside) {
 
 TEST(ScanPlanner, AnEmptySectorOrAnUnreachableRadiusIsAnError) {
   const auto localiser = paper_localiser(-6.0);
-  geometry::AimLimits limits;
-  limits.monitoring_radius_m = 65.0;
+  geometry::AimLimits limits = paper_limits();
   ScanConfig config;
   config.azimuth_min_deg = 10.0;
   config.azimuth_max_deg = 10.0;
