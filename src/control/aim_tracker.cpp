@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "firetrack/geometry/aim_correction.hpp"
 
@@ -81,6 +82,8 @@ void AimTracker::start(const geometry::JointAngles& open_loop_command,
   corrections_ = 0;
   offsets_.clear();
   drift_mps_.setZero();
+  launched_.clear();
+  last_launch_correction_.reset();
 }
 
 void AimTracker::aim_changed(hal::Timestamp now, double settle_s) {
@@ -141,9 +144,189 @@ std::optional<Eigen::Vector2d> AimTracker::settled_landing() const {
   return median;
 }
 
+void AimTracker::add_launched_landing(const Eigen::Vector2d& landing_m, hal::Timestamp captured,
+                                      hal::Timestamp launched,
+                                      const geometry::JointAngles& launched_at,
+                                      double range_slope_m_per_deg) {
+  if (!landing_m.allFinite() || !std::isfinite(range_slope_m_per_deg)) return;
+  launched_.push_back({captured, launched, landing_m, launched_at, range_slope_m_per_deg});
+  const hal::Timestamp oldest =
+      captured - hal::from_seconds(std::max(config_.launch_window_s, kLaunchDriftWindowS));
+  std::erase_if(launched_, [&](const LaunchedLanding& point) { return point.captured < oldest; });
+}
+
+std::optional<Eigen::Vector2d> AimTracker::referenced(const LaunchedLanding& point,
+                                                      const geometry::JointAngles& command) {
+  const double turn_deg = command.theta1_deg - point.launched_at.theta1_deg;
+  const double raise_deg = command.theta2_deg - point.launched_at.theta2_deg;
+  if (std::max(std::abs(turn_deg), std::abs(raise_deg)) > kMaxReferencedDeg) return std::nullopt;
+  const double range_m = point.landing_m.norm();
+  if (range_m <= 0.0) return std::nullopt;
+  const double bearing_rad =
+      std::atan2(point.landing_m.y(), point.landing_m.x()) + turn_deg * std::numbers::pi / 180.0;
+  const double moved_range_m = range_m + point.range_slope_m_per_deg * raise_deg;
+  return Eigen::Vector2d(moved_range_m * std::cos(bearing_rad),
+                         moved_range_m * std::sin(bearing_rad));
+}
+
+Eigen::Vector2d AimTracker::launch_drift_mps(const geometry::JointAngles& command) const {
+  if (!config_.follow_drift || launched_.empty()) return Eigen::Vector2d::Zero();
+  // Bins of half a second by launch time, each its points' median: the
+  // wander (1 to 3 Hz) leaves neighbouring frames alike, the bins nearly
+  // independent, so the scatter about the line is an honest one.
+  constexpr double kBinS = 0.5;
+  const hal::Timestamp origin = launched_.front().launched;
+  std::vector<std::vector<Eigen::Vector2d>> bins;
+  std::vector<double> bin_times;
+  std::vector<double> bin_counts;
+  for (const LaunchedLanding& point : launched_) {
+    const auto moved = referenced(point, command);
+    if (!moved) continue;
+    const double t = hal::seconds(point.launched - origin);
+    const auto bin = static_cast<std::size_t>(std::max(0.0, t / kBinS));
+    if (bin >= bins.size()) {
+      bins.resize(bin + 1);
+      bin_times.resize(bin + 1, 0.0);
+      bin_counts.resize(bin + 1, 0.0);
+    }
+    bins[bin].push_back(*moved);
+    bin_times[bin] += t;
+    bin_counts[bin] += 1.0;
+  }
+  std::vector<double> ts;
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t bin = 0; bin < bins.size(); ++bin) {
+    if (bins[bin].size() < 3) continue;
+    std::vector<double> xs;
+    std::vector<double> ys;
+    for (const Eigen::Vector2d& p : bins[bin]) {
+      xs.push_back(p.x());
+      ys.push_back(p.y());
+    }
+    ts.push_back(bin_times[bin] / bin_counts[bin]);
+    points.emplace_back(median_of(xs), median_of(ys));
+  }
+  const std::size_t n = ts.size();
+  if (n < 5 || ts.back() - ts.front() < 3.0) return Eigen::Vector2d::Zero();
+  double mean_t = 0.0;
+  Eigen::Vector2d mean_point = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    mean_t += ts[i];
+    mean_point += points[i];
+  }
+  mean_t /= static_cast<double>(n);
+  mean_point /= static_cast<double>(n);
+  double spread_t = 0.0;
+  Eigen::Vector2d covariance = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    spread_t += (ts[i] - mean_t) * (ts[i] - mean_t);
+    covariance += (ts[i] - mean_t) * (points[i] - mean_point);
+  }
+  if (spread_t <= 0.0) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d slope = covariance / spread_t;
+  double residuals = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    residuals += (points[i] - mean_point - slope * (ts[i] - mean_t)).squaredNorm();
+  }
+  const double standard_error =
+      std::sqrt(residuals / (2.0 * static_cast<double>(n - 2)) / spread_t);
+  // Student's t at 99% (two-sided) for n - 2 = 3 to 10 degrees of freedom.
+  constexpr std::array<double, 8> kStudentT99{5.841, 4.604, 4.032, 3.707,
+                                              3.499, 3.355, 3.250, 3.169};
+  const double critical = kStudentT99[std::min(n - 5, kStudentT99.size() - 1)];
+  if (slope.norm() < config_.min_drift_mps || slope.norm() < critical * standard_error) {
+    return Eigen::Vector2d::Zero();
+  }
+  if (slope.norm() > config_.max_drift_mps) slope *= config_.max_drift_mps / slope.norm();
+  return slope;
+}
+
+std::optional<Eigen::Vector2d> AimTracker::launched_landing(
+    const geometry::JointAngles& command) const {
+  std::vector<Eigen::Vector2d> moved;
+  if (launched_.empty()) return std::nullopt;
+  const hal::Timestamp from =
+      launched_.back().captured - hal::from_seconds(config_.launch_window_s);
+  for (const LaunchedLanding& point : launched_) {
+    if (point.captured < from) continue;
+    if (const auto p = referenced(point, command)) moved.push_back(*p);
+  }
+  if (static_cast<int>(moved.size()) < config_.landing_samples) return std::nullopt;
+  std::vector<double> xs;
+  std::vector<double> ys;
+  for (const Eigen::Vector2d& point : moved) {
+    xs.push_back(point.x());
+    ys.push_back(point.y());
+  }
+  const Eigen::Vector2d median{median_of(xs), median_of(ys)};
+  const auto agreeing = std::count_if(moved.begin(), moved.end(), [&](const auto& p) {
+    return (p - median).norm() <= config_.max_landing_spread_m;
+  });
+  if (4 * agreeing < 3 * static_cast<long>(moved.size())) return std::nullopt;
+  return median;
+}
+
+std::optional<Eigen::Vector2d> AimTracker::current_landing(
+    const geometry::JointAngles& command) const {
+  return config_.loop == TrackLoop::launch_aim ? launched_landing(command) : settled_landing();
+}
+
+AimStep AimTracker::step_toward(const geometry::AimCorrection& full, double gain,
+                                const Eigen::Vector2d& error_m) {
+  AimStep step;
+  step.error_m = error_m;
+  step.drift_mps = drift_mps_;
+  const double delta1 = clamp_magnitude(gain * full.delta_theta1_deg, config_.max_step_deg);
+  const double delta2 = clamp_magnitude(gain * full.delta_theta2_deg, config_.max_step_deg);
+  step.command.theta1_deg =
+      open_loop_.theta1_deg + clamp_magnitude(command_.theta1_deg + delta1 - open_loop_.theta1_deg,
+                                              config_.max_total_correction_deg);
+  step.command.theta2_deg =
+      open_loop_.theta2_deg + clamp_magnitude(command_.theta2_deg + delta2 - open_loop_.theta2_deg,
+                                              config_.max_total_correction_deg);
+  command_ = step.command;
+  ++corrections_;
+  return step;
+}
+
+std::optional<AimStep> AimTracker::launch_correction(const Eigen::Vector2d& fire_m,
+                                                     double range_slope_m_per_deg) {
+  if (launched_.empty()) return std::nullopt;
+  const hal::Timestamp newest = launched_.back().captured;
+  if (last_launch_correction_ &&
+      newest - *last_launch_correction_ < hal::from_seconds(config_.launch_correction_period_s)) {
+    return std::nullopt;
+  }
+  std::optional<Eigen::Vector2d> landing = launched_landing(command_);
+  if (!landing) return std::nullopt;
+  last_launch_correction_ = newest;
+  drift_mps_ = launch_drift_mps(command_);
+  if (!drift_mps_.isZero()) {
+    // The window's water left about its mean launch time; the next
+    // command's water leaves from now to the next correction.
+    const hal::Timestamp from = newest - hal::from_seconds(config_.launch_window_s);
+    double launched_s = 0.0;
+    double count = 0.0;
+    for (const LaunchedLanding& point : launched_) {
+      if (point.captured < from) continue;
+      launched_s += hal::seconds(point.launched - newest);
+      count += 1.0;
+    }
+    const double lead_s = -launched_s / count + 0.5 * config_.launch_correction_period_s;
+    *landing += drift_mps_ * lead_s;
+  }
+  const Eigen::Vector2d error_m = fire_m - *landing;
+  if (error_m.norm() <= config_.deadband_m) return std::nullopt;
+  const auto full = geometry::correction_from_ground_error(fire_m, *landing, range_slope_m_per_deg);
+  if (!full) return std::nullopt;
+  return step_toward(*full, config_.launch_gain, error_m);
+}
+
 std::optional<AimStep> AimTracker::correction(const Eigen::Vector2d& fire_m,
                                               double range_slope_m_per_deg,
                                               const std::optional<DriftReference>& drift) {
+  if (config_.loop == TrackLoop::launch_aim)
+    return launch_correction(fire_m, range_slope_m_per_deg);
   const std::optional<Eigen::Vector2d> settled = settled_landing();
   if (!settled) return std::nullopt;
   Eigen::Vector2d landing = *settled;
@@ -177,19 +360,7 @@ std::optional<AimStep> AimTracker::correction(const Eigen::Vector2d& fire_m,
   }
   const auto full = geometry::correction_from_ground_error(fire_m, landing, range_slope_m_per_deg);
   if (!full) return std::nullopt;
-  const double delta1 =
-      clamp_magnitude(config_.gain * full->delta_theta1_deg, config_.max_step_deg);
-  const double delta2 =
-      clamp_magnitude(config_.gain * full->delta_theta2_deg, config_.max_step_deg);
-  step.command.theta1_deg =
-      open_loop_.theta1_deg + clamp_magnitude(command_.theta1_deg + delta1 - open_loop_.theta1_deg,
-                                              config_.max_total_correction_deg);
-  step.command.theta2_deg =
-      open_loop_.theta2_deg + clamp_magnitude(command_.theta2_deg + delta2 - open_loop_.theta2_deg,
-                                              config_.max_total_correction_deg);
-  command_ = step.command;
-  ++corrections_;
-  return step;
+  return step_toward(*full, config_.gain, step.error_m);
 }
 
 }  // namespace firetrack::control

@@ -112,8 +112,22 @@ Keys<CompensateConfig> compensate_keys() {
 
 Keys<TrackConfig> track_keys() {
   return {
+      config::choice(
+          "loop", &TrackConfig::loop,
+          {{"settled_window", TrackLoop::settled_window}, {"launch_aim", TrackLoop::launch_aim}},
+          "settled_window: wait the flight after each aim change, then correct once "
+          "from a window of landings; launch_aim: each landing put down to the aim its "
+          "water left at, corrected every launch_correction_period_s"),
       config::number("gain", &TrackConfig::gain, NumberRange::positive(1.0), "",
                      "share of the landing error corrected per step"),
+      config::number("launch_window_s", &TrackConfig::launch_window_s,
+                     NumberRange::between(0.05, 10.0), "s",
+                     "launch_aim: the landings of this last stretch make one correction"),
+      config::number("launch_correction_period_s", &TrackConfig::launch_correction_period_s,
+                     NumberRange::between(0.05, 10.0), "s",
+                     "launch_aim: at most one correction per this"),
+      config::number("launch_gain", &TrackConfig::launch_gain, NumberRange::positive(1.0), "",
+                     "launch_aim: share of the landing error corrected per correction"),
       config::number("flight_time_factor", &TrackConfig::flight_time_factor,
                      NumberRange::between(1.0, 10.0), "",
                      "after an aim change, wait the predicted time of flight times this"),

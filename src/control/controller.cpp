@@ -180,6 +180,7 @@ void Controller::read_inputs(hal::Timestamp now) {
   mission_.read.filter = devices.filter.status();
   status.joints = {mission_.read.azimuth.position_deg, mission_.read.elevation.position_deg};
   mission_.joint_history.record(now, status.joints);
+  mission_.launch_history.record(now, status.joints);
 }
 
 std::vector<ActiveFault> Controller::active_faults(hal::Timestamp now, hal::CameraResult camera) {

@@ -18,6 +18,9 @@ namespace firetrack::control {
 namespace {
 
 constexpr std::size_t kJointHistory = 32;
+// 20 ms apart over 10 s: longer than any flight.
+constexpr std::size_t kLaunchHistory = 500;
+constexpr hal::Duration kLaunchHistorySpacing = std::chrono::milliseconds(20);
 constexpr double kTrajectorySampleS = 0.01;
 // Within this of the robot's axis a landing point's bearing means nothing.
 constexpr double kBearingMinRangeM = 2.0;
@@ -29,6 +32,8 @@ double bearing_deg(const Eigen::Vector2d& ground_m) {
 }  // namespace
 
 void JointHistory::record(hal::Timestamp at, const geometry::JointAngles& joints) {
+  if (last_kept_ && at - *last_kept_ < min_spacing_) return;
+  last_kept_ = at;
   samples_[next_] = {at, joints};
   next_ = (next_ + 1) % samples_.size();
 }
@@ -59,6 +64,7 @@ MissionContext::MissionContext(const ControlConfig& config_in, const ControlMode
       inputs{DebouncedInput(config_in.fire_alarm, false), DebouncedInput(config_in.estop, true),
              DebouncedInput(config_in.water_flow, false)},
       joint_history(kJointHistory),
+      launch_history(kLaunchHistory, kLaunchHistorySpacing),
       vision{vision::FlameDetector(config_in.flame),
              vision::FlameTracker(config_in.tracker),
              vision::LandingPointDetector(config_in.jet,
@@ -386,6 +392,13 @@ void MissionContext::observe_landing(const hal::Frame& frame) {
   }
   status.landing_m = *landing;
   aim_tracker.add_landing(*landing, frame.captured);
+  if (config.track.loop == TrackLoop::launch_aim) {
+    // Its water left one flight before the frame: at the joints then.
+    const hal::Timestamp launched = frame.captured - hal::from_seconds(jet.flight_time_s);
+    aim_tracker.add_launched_landing(*landing, frame.captured, launched,
+                                     launch_history.at(launched, at_capture),
+                                     jet.range_slope_m_per_deg);
+  }
 }
 
 bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) {
@@ -403,7 +416,7 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
     light.landing_search(landing_seen(), now, config.light.blind_after_s + settle_after_flight_s());
   }
   KnownFire& fire = fires[target_fire];
-  const std::optional<Eigen::Vector2d> settled = aim_tracker.settled_landing();
+  const std::optional<Eigen::Vector2d> settled = aim_tracker.current_landing(command);
   bool jet_changed = false;
   if (settled) {
     // Against where the water is meant to be now: the fire, or the spray
@@ -416,9 +429,12 @@ bool MissionContext::track_landing(hal::Timestamp now, const hal::Frame* frame) 
     // the pair is exact where the water went. What reaches this far is the
     // image's evidence (observe_landing) agreed over a window; the jet's
     // bounds and the map's cap what a wrong one can do.
-    if (!aim_learned) {
+    const bool launch_loop = config.track.loop == TrackLoop::launch_aim;
+    if (launch_loop ? !learned_at || now - *learned_at >= hal::from_seconds(settle_after_flight_s())
+                    : !aim_learned) {
       jet_changed = learn_from_landing(*settled);
       aim_learned = true;
+      learned_at = now;
     }
   }
   if (!jet_changed && !status.open_loop && step_spray_pattern(now, settled)) return steady;

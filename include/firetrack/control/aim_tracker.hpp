@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "firetrack/control/control_config.hpp"
+#include "firetrack/geometry/aim_correction.hpp"
 #include "firetrack/geometry/kinematics.hpp"
 #include "firetrack/hal/clock.hpp"
 
@@ -60,6 +61,26 @@ class AimTracker {
   // they agree; empty otherwise.
   std::optional<Eigen::Vector2d> settled_landing() const;
 
+  // launch_aim (TrackConfig::loop): a landing point, the joints its water
+  // left the nozzle at, and the jet's d(range)/d(theta2) there. Kept for
+  // launch_window_s, whatever the aim did since.
+  void add_launched_landing(const Eigen::Vector2d& landing_m, hal::Timestamp captured,
+                            hal::Timestamp launched, const geometry::JointAngles& launched_at,
+                            double range_slope_m_per_deg);
+  // launch_aim: where the water of `command` lands, as the last
+  // launch_window_s of landing points say: each moved from the aim it left
+  // at to `command` (joint 1 turns it about the robot's axis, joint 2
+  // moves it along the range by the slope), their median once there are
+  // landing_samples of them and three quarters agree. Points whose aim
+  // lies more than kMaxReferencedDeg from `command` are left out: the slope
+  // holds only near its aim.
+  std::optional<Eigen::Vector2d> launched_landing(const geometry::JointAngles& command) const;
+  // The landing the loop goes by: launched_landing(command) with
+  // launch_aim, settled_landing() otherwise.
+  std::optional<Eigen::Vector2d> current_landing(const geometry::JointAngles& command) const;
+  static constexpr double kMaxReferencedDeg = 2.0;
+  static constexpr double kLaunchDriftWindowS = 6.0;
+
   // A correction toward the fire, or nothing while unsettled or within the
   // deadband. range_slope_m_per_deg: d(range)/d(theta2) at the aim.
   // With `drift`, the offset between where the water lands and where the
@@ -70,6 +91,8 @@ class AimTracker {
                                     const std::optional<DriftReference>& drift = std::nullopt);
 
   const geometry::JointAngles& command() const { return command_; }
+  // launch_aim: the landing points kept.
+  std::size_t launched_landings() const { return launched_.size(); }
   const geometry::JointAngles& open_loop_command() const { return open_loop_; }
   hal::Timestamp settled_after() const { return settled_after_; }
   int corrections() const { return corrections_; }
@@ -89,6 +112,29 @@ class AimTracker {
     Eigen::Vector2d offset_m;
   };
   Eigen::Vector2d drift_rate() const;
+  std::optional<AimStep> launch_correction(const Eigen::Vector2d& fire_m,
+                                           double range_slope_m_per_deg);
+  // Bounded and applied to command_: the step toward `full` at `gain`.
+  AimStep step_toward(const geometry::AimCorrection& full, double gain,
+                      const Eigen::Vector2d& error_m);
+  // launch_aim: the drift of where `command`'s water lands, by launch
+  // time, from the last kLaunchDriftWindowS of points; zero unless clear of
+  // their scatter.
+  Eigen::Vector2d launch_drift_mps(const geometry::JointAngles& command) const;
+  struct LaunchedLanding;
+  // A point moved from its launch aim to `command`; none where the two lie
+  // more than kMaxReferencedDeg apart.
+  static std::optional<Eigen::Vector2d> referenced(const LaunchedLanding& point,
+                                                   const geometry::JointAngles& command);
+  struct LaunchedLanding {
+    hal::Timestamp captured;
+    hal::Timestamp launched;
+    Eigen::Vector2d landing_m;
+    geometry::JointAngles launched_at;
+    double range_slope_m_per_deg = 0.0;
+  };
+  std::vector<LaunchedLanding> launched_;
+  std::optional<hal::Timestamp> last_launch_correction_;
   std::vector<TimedOffset> offsets_;
   geometry::JointAngles offsets_command_;
   Eigen::Vector2d drift_mps_ = Eigen::Vector2d::Zero();

@@ -89,10 +89,26 @@ struct CompensateConfig {
   double stale_flow_s = 2.0;
 };
 
+// How the closed loop judges the water it sees land. settled_window: after
+// each aim change, wait the flight and a settling margin, then correct once
+// from a window of landing points (the paper's way). launch_aim: every
+// landing point is put down to the aim its water left the nozzle at (the
+// joints one flight time before the frame), moved by the jet's slope to
+// the aim now, and the loop corrects every launch_correction_period_s from
+// the last launch_window_s of them: no wait for the water in the air (a
+// Smith predictor), so a drift is followed with the flight's delay only.
+enum class TrackLoop { settled_window, launch_aim };
+
 struct TrackConfig {
+  TrackLoop loop = TrackLoop::settled_window;
   // Share of the measured error corrected per step (below 1: the water's
   // time of flight delays every observation).
   double gain = 0.6;
+  // launch_aim: the landing points taken (by capture time), the least time
+  // between corrections, and the share corrected per correction.
+  double launch_window_s = 1.0;
+  double launch_correction_period_s = 0.5;
+  double launch_gain = 0.5;
   // After an aim change, wait the predicted time of flight times this, plus
   // settle_margin_s, before the landing point counts as settled.
   double flight_time_factor = 1.2;

@@ -153,7 +153,10 @@ struct Cycle {
 // with the joints at its capture rather than at its delivery.
 class JointHistory {
  public:
-  explicit JointHistory(std::size_t capacity) : samples_(capacity) {}
+  // min_spacing: a sample this soon after the last one kept is not kept,
+  // so that a long stretch fits a short ring.
+  explicit JointHistory(std::size_t capacity, hal::Duration min_spacing = {})
+      : samples_(capacity), min_spacing_(min_spacing) {}
   void record(hal::Timestamp at, const geometry::JointAngles& joints);
   // The latest sample at or before `captured`; `fallback` where none is.
   geometry::JointAngles at(hal::Timestamp captured, const geometry::JointAngles& fallback) const;
@@ -165,6 +168,8 @@ class JointHistory {
   };
   std::vector<Sample> samples_;  // ring
   std::size_t next_ = 0;
+  hal::Duration min_spacing_{};
+  std::optional<hal::Timestamp> last_kept_;
 };
 
 // Places not to stop for: rejected candidates (for a while), fires that
@@ -241,6 +246,9 @@ class MissionContext {
     hal::FilterStatus filter;
   } read;
   JointHistory joint_history;
+  // Longer and sparser: the joints each landing's water left the nozzle at
+  // (a flight time before its frame), for the launch_aim loop.
+  JointHistory launch_history;
 
   struct Vision {
     vision::FlameDetector flame_detector;
@@ -275,6 +283,9 @@ class MissionContext {
   AimMap aim_map;
   JetLearning jet_learning;
   bool aim_learned = false;  // the current aim has taught the map already
+  // launch_aim: when the loop last taught the map and the jet (its aim
+  // changes every correction, so it teaches once per settling time).
+  std::optional<hal::Timestamp> learned_at;
   LightMode light;
 
   struct Water {

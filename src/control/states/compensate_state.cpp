@@ -18,6 +18,7 @@ void CompensateState::enter(MissionContext& mission, hal::Timestamp now) {
   const WaterAim aim = mission.aim_for(mission.water_target_m(), mission.status.joints.theta1_deg);
   mission.command = aim.solution.command;
   mission.aim_learned = false;
+  mission.learned_at.reset();
   mission.last_settled_landing_m.reset();
   // An area fire's pattern starts afresh once the water is on it again.
   mission.spray_pattern.reset();
