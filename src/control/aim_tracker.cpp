@@ -84,6 +84,7 @@ void AimTracker::start(const geometry::JointAngles& open_loop_command,
   drift_mps_.setZero();
   launched_.clear();
   last_launch_correction_.reset();
+  launch_valid_after_ = settled_after;
 }
 
 void AimTracker::aim_changed(hal::Timestamp now, double settle_s) {
@@ -148,6 +149,9 @@ void AimTracker::add_launched_landing(const Eigen::Vector2d& landing_m, hal::Tim
                                       hal::Timestamp launched,
                                       const geometry::JointAngles& launched_at,
                                       double range_slope_m_per_deg) {
+  // The water of the valve's opening and the pump's run-up is not the
+  // jet's: as in settled_window, nothing before start()'s settling counts.
+  if (captured < launch_valid_after_) return;
   if (!landing_m.allFinite() || !std::isfinite(range_slope_m_per_deg)) return;
   launched_.push_back({captured, launched, landing_m, launched_at, range_slope_m_per_deg});
   const hal::Timestamp oldest =

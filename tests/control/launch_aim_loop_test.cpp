@@ -101,6 +101,27 @@ TEST(LaunchAimLoop, PointsFromAFarAimAreLeftOut) {
   EXPECT_TRUE(tracker.launched_landing({45.0, 58.5}));
 }
 
+TEST(LaunchAimLoop, TheRunUpsWaterBeforeTheSettlingIsIgnored) {
+  TrackConfig config = launch_config();
+  config.landing_samples = 3;
+  AimTracker tracker(config);
+  tracker.start({45.0, 60.0}, at(3.0));
+  // The valve stroking and the pump running up: short water.
+  for (int i = 0; i < 10; ++i) {
+    tracker.add_launched_landing(on_bearing(30.0), at(2.0 + 0.04 * i), at(0.5), {45.0, 60.0},
+                                 kSlopeMPerDeg);
+  }
+  EXPECT_FALSE(tracker.launched_landing({45.0, 60.0}));
+  EXPECT_FALSE(tracker.correction(on_bearing(45.0), kSlopeMPerDeg));
+  for (int i = 0; i < 3; ++i) {
+    tracker.add_launched_landing(on_bearing(40.0), at(3.0 + 0.04 * i), at(1.0), {45.0, 60.0},
+                                 kSlopeMPerDeg);
+  }
+  const auto landing = tracker.launched_landing({45.0, 60.0});
+  ASSERT_TRUE(landing);
+  EXPECT_NEAR(landing->norm(), 40.0, 1e-9);
+}
+
 TEST(LaunchAimLoop, PointsOlderThanTheWindowDoNotCount) {
   TrackConfig config = launch_config();
   config.landing_samples = 3;

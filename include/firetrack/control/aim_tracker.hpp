@@ -63,7 +63,9 @@ class AimTracker {
 
   // launch_aim (TrackConfig::loop): a landing point, the joints its water
   // left the nozzle at, and the jet's d(range)/d(theta2) there. Kept for
-  // launch_window_s, whatever the aim did since.
+  // launch_window_s, whatever the aim did since; points captured before
+  // start()'s settled_after are ignored (the valve's and the pump's
+  // run-up).
   void add_launched_landing(const Eigen::Vector2d& landing_m, hal::Timestamp captured,
                             hal::Timestamp launched, const geometry::JointAngles& launched_at,
                             double range_slope_m_per_deg);
@@ -135,6 +137,7 @@ class AimTracker {
   };
   std::vector<LaunchedLanding> launched_;
   std::optional<hal::Timestamp> last_launch_correction_;
+  hal::Timestamp launch_valid_after_;  // start()'s settled_after
   std::vector<TimedOffset> offsets_;
   geometry::JointAngles offsets_command_;
   Eigen::Vector2d drift_mps_ = Eigen::Vector2d::Zero();
