@@ -128,20 +128,25 @@ void AimTracker::add_landing(const Eigen::Vector2d& landing_m, hal::Timestamp ca
 }
 
 std::optional<Eigen::Vector2d> AimTracker::settled_landing() const {
-  if (static_cast<int>(landings_m_.size()) < config_.landing_samples) return std::nullopt;
+  return agreed_median(landings_m_);
+}
+
+std::optional<Eigen::Vector2d> AimTracker::agreed_median(
+    const std::vector<Eigen::Vector2d>& points) const {
+  if (static_cast<int>(points.size()) < config_.landing_samples) return std::nullopt;
   std::vector<double> xs;
   std::vector<double> ys;
-  for (const Eigen::Vector2d& point : landings_m_) {
+  for (const Eigen::Vector2d& point : points) {
     xs.push_back(point.x());
     ys.push_back(point.y());
   }
   const Eigen::Vector2d median{median_of(xs), median_of(ys)};
   // Most points must agree with the median: a few stray detections (the
   // splash hidden by smoke, a glint) are outvoted, a jet still swinging is not.
-  const auto agreeing = std::count_if(landings_m_.begin(), landings_m_.end(), [&](const auto& p) {
+  const auto agreeing = std::count_if(points.begin(), points.end(), [&](const auto& p) {
     return (p - median).norm() <= config_.max_landing_spread_m;
   });
-  if (4 * agreeing < 3 * static_cast<long>(landings_m_.size())) return std::nullopt;
+  if (4 * agreeing < 3 * static_cast<long>(points.size())) return std::nullopt;
   return median;
 }
 
@@ -255,19 +260,7 @@ std::optional<Eigen::Vector2d> AimTracker::launched_landing(
     if (point.captured < from) continue;
     if (const auto p = referenced(point, command)) moved.push_back(*p);
   }
-  if (static_cast<int>(moved.size()) < config_.landing_samples) return std::nullopt;
-  std::vector<double> xs;
-  std::vector<double> ys;
-  for (const Eigen::Vector2d& point : moved) {
-    xs.push_back(point.x());
-    ys.push_back(point.y());
-  }
-  const Eigen::Vector2d median{median_of(xs), median_of(ys)};
-  const auto agreeing = std::count_if(moved.begin(), moved.end(), [&](const auto& p) {
-    return (p - median).norm() <= config_.max_landing_spread_m;
-  });
-  if (4 * agreeing < 3 * static_cast<long>(moved.size())) return std::nullopt;
-  return median;
+  return agreed_median(moved);
 }
 
 std::optional<Eigen::Vector2d> AimTracker::current_landing(

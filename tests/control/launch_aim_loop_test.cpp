@@ -24,6 +24,15 @@ Eigen::Vector2d on_bearing(double range_m, double bearing_deg = kBearingDeg) {
   return {range_m * std::cos(rad), range_m * std::sin(rad)};
 }
 
+// `count` points one frame apart from `first_s`, all of water that left
+// at (45, 60) at `launched_s` and landed `range_m` out on 45 deg.
+void add_points(AimTracker& tracker, int count, double range_m, double first_s, double launched_s) {
+  for (int i = 0; i < count; ++i) {
+    tracker.add_launched_landing(on_bearing(range_m), at(first_s + kFrameS * i), at(launched_s),
+                                 {45.0, 60.0}, kSlopeMPerDeg);
+  }
+}
+
 TrackConfig launch_config() {
   TrackConfig config;
   config.loop = TrackLoop::launch_aim;
@@ -107,16 +116,10 @@ TEST(LaunchAimLoop, TheRunUpsWaterBeforeTheSettlingIsIgnored) {
   AimTracker tracker(config);
   tracker.start({45.0, 60.0}, at(3.0));
   // The valve stroking and the pump running up: short water.
-  for (int i = 0; i < 10; ++i) {
-    tracker.add_launched_landing(on_bearing(30.0), at(2.0 + 0.04 * i), at(0.5), {45.0, 60.0},
-                                 kSlopeMPerDeg);
-  }
+  add_points(tracker, 10, 30.0, 2.0, 0.5);
   EXPECT_FALSE(tracker.launched_landing({45.0, 60.0}));
   EXPECT_FALSE(tracker.correction(on_bearing(45.0), kSlopeMPerDeg));
-  for (int i = 0; i < 3; ++i) {
-    tracker.add_launched_landing(on_bearing(40.0), at(3.0 + 0.04 * i), at(1.0), {45.0, 60.0},
-                                 kSlopeMPerDeg);
-  }
+  add_points(tracker, 3, 40.0, 3.0, 1.0);
   const auto landing = tracker.launched_landing({45.0, 60.0});
   ASSERT_TRUE(landing);
   EXPECT_NEAR(landing->norm(), 40.0, 1e-9);
@@ -127,10 +130,7 @@ TEST(LaunchAimLoop, PointsOlderThanTheWindowDoNotCount) {
   config.landing_samples = 3;
   AimTracker tracker(config);
   tracker.start({45.0, 60.0}, at(0.0));
-  for (int i = 0; i < 3; ++i) {
-    tracker.add_launched_landing(on_bearing(40.0), at(1.0 + 0.04 * i), at(0.0), {45.0, 60.0},
-                                 kSlopeMPerDeg);
-  }
+  add_points(tracker, 3, 40.0, 1.0, 0.0);
   EXPECT_TRUE(tracker.launched_landing({45.0, 60.0}));
   // A second later (the window is 1 s) only the newest is left of four.
   tracker.add_launched_landing(on_bearing(40.0), at(2.2), at(0.2), {45.0, 60.0}, kSlopeMPerDeg);

@@ -114,6 +114,9 @@ class AimTracker {
     Eigen::Vector2d offset_m;
   };
   Eigen::Vector2d drift_rate() const;
+  // The points' median, once there are landing_samples of them and three
+  // quarters lie within max_landing_spread_m of it.
+  std::optional<Eigen::Vector2d> agreed_median(const std::vector<Eigen::Vector2d>& points) const;
   std::optional<AimStep> launch_correction(const Eigen::Vector2d& fire_m,
                                            double range_slope_m_per_deg);
   // Bounded and applied to command_: the step toward `full` at `gain`.
