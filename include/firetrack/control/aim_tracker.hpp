@@ -93,8 +93,6 @@ class AimTracker {
                                     const std::optional<DriftReference>& drift = std::nullopt);
 
   const geometry::JointAngles& command() const { return command_; }
-  // launch_aim: the landing points kept.
-  std::size_t launched_landings() const { return launched_.size(); }
   const geometry::JointAngles& open_loop_command() const { return open_loop_; }
   hal::Timestamp settled_after() const { return settled_after_; }
   int corrections() const { return corrections_; }
