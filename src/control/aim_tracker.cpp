@@ -17,6 +17,17 @@ double median_of(std::vector<double> values) {
   return values[middle];
 }
 
+// Per axis: the points' median east and their median north.
+Eigen::Vector2d median_point(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<double> xs;
+  std::vector<double> ys;
+  for (const Eigen::Vector2d& point : points) {
+    xs.push_back(point.x());
+    ys.push_back(point.y());
+  }
+  return {median_of(xs), median_of(ys)};
+}
+
 double clamp_magnitude(double value, double limit) { return std::clamp(value, -limit, limit); }
 
 // The drift line is fitted to the last few settled windows, spanning at
@@ -24,53 +35,67 @@ double clamp_magnitude(double value, double limit) { return std::clamp(value, -l
 constexpr std::size_t kDriftWindows = 6;
 constexpr double kMinDriftSpanS = 3.0;
 
+// A straight line through the points over time (in time order), by least
+// squares: its slope is the drift, trusted only where at least min_points
+// span kMinDriftSpanS and it stands clear of the scatter of the points
+// about the line (a t test at 99%) and of min_drift_mps; at most
+// max_drift_mps.
+Eigen::Vector2d significant_drift(const std::vector<double>& times_s,
+                                  const std::vector<Eigen::Vector2d>& points,
+                                  std::size_t min_points, const TrackConfig& config) {
+  const std::size_t n = times_s.size();
+  if (n < std::max<std::size_t>(min_points, 3) ||
+      times_s.back() - times_s.front() < kMinDriftSpanS) {
+    return Eigen::Vector2d::Zero();
+  }
+  double mean_t = 0.0;
+  Eigen::Vector2d mean_point = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    mean_t += times_s[i];
+    mean_point += points[i];
+  }
+  mean_t /= static_cast<double>(n);
+  mean_point /= static_cast<double>(n);
+  double spread_t = 0.0;
+  Eigen::Vector2d covariance = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    spread_t += (times_s[i] - mean_t) * (times_s[i] - mean_t);
+    covariance += (times_s[i] - mean_t) * (points[i] - mean_point);
+  }
+  if (spread_t <= 0.0) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d slope = covariance / spread_t;
+  double residuals = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    residuals += (points[i] - mean_point - slope * (times_s[i] - mean_t)).squaredNorm();
+  }
+  const double standard_error =
+      std::sqrt(residuals / (2.0 * static_cast<double>(n - 2)) / spread_t);
+  // Student's t at 99% (two-sided) for the fit's n - 2 = 1 to 10 degrees of
+  // freedom, and the last beyond.
+  constexpr std::array<double, 10> kStudentT99{63.66, 9.925, 5.841, 4.604, 4.032,
+                                               3.707, 3.499, 3.355, 3.250, 3.169};
+  const double critical = kStudentT99[std::min(n - 3, kStudentT99.size() - 1)];
+  if (slope.norm() < config.min_drift_mps || slope.norm() < critical * standard_error) {
+    return Eigen::Vector2d::Zero();
+  }
+  if (slope.norm() > config.max_drift_mps) slope *= config.max_drift_mps / slope.norm();
+  return slope;
+}
+
 }  // namespace
 
 AimTracker::AimTracker(const TrackConfig& config) : config_(config) {}
 
 Eigen::Vector2d AimTracker::drift_rate() const {
-  // A straight line through the offsets over time, by least squares: its
-  // slope is the drift, trusted only where it stands clear of the scatter
-  // of the points about the line (a t test at 99%) and of the floor.
-  const std::size_t n = offsets_.size();
-  if (n < 3) return Eigen::Vector2d::Zero();
-  const hal::Timestamp origin = offsets_.front().at;
-  double mean_t = 0.0;
-  Eigen::Vector2d mean_offset = Eigen::Vector2d::Zero();
+  std::vector<double> times_s;
+  std::vector<Eigen::Vector2d> offsets_m;
   for (const TimedOffset& sample : offsets_) {
-    mean_t += hal::seconds(sample.at - origin);
-    mean_offset += sample.offset_m;
+    times_s.push_back(hal::seconds(sample.at - offsets_.front().at));
+    offsets_m.push_back(sample.offset_m);
   }
-  mean_t /= static_cast<double>(n);
-  mean_offset /= static_cast<double>(n);
-  double spread_t = 0.0;
-  Eigen::Vector2d covariance = Eigen::Vector2d::Zero();
-  for (const TimedOffset& sample : offsets_) {
-    const double dt = hal::seconds(sample.at - origin) - mean_t;
-    spread_t += dt * dt;
-    covariance += dt * (sample.offset_m - mean_offset);
-  }
-  if (hal::seconds(offsets_.back().at - origin) < kMinDriftSpanS || spread_t <= 0.0) {
-    return Eigen::Vector2d::Zero();
-  }
-  Eigen::Vector2d slope = covariance / spread_t;
-  double residuals = 0.0;
-  for (const TimedOffset& sample : offsets_) {
-    const double dt = hal::seconds(sample.at - origin) - mean_t;
-    residuals += (sample.offset_m - mean_offset - slope * dt).squaredNorm();
-  }
-  const double standard_error =
-      std::sqrt(residuals / (2.0 * static_cast<double>(n - 2)) / spread_t);
-  // Student's t at 99% (two-sided) for the fit's n - 2 degrees of freedom:
-  // with three windows one stray point makes a slope, so it must stand far
+  // With three windows one stray point makes a slope, so it must stand far
   // clear of the scatter; with six, less far.
-  constexpr std::array<double, 4> kStudentT99{63.66, 9.925, 5.841, 4.604};
-  const double critical = kStudentT99[std::min(n - 3, kStudentT99.size() - 1)];
-  if (slope.norm() < config_.min_drift_mps || slope.norm() < critical * standard_error) {
-    return Eigen::Vector2d::Zero();
-  }
-  if (slope.norm() > config_.max_drift_mps) slope *= config_.max_drift_mps / slope.norm();
-  return slope;
+  return significant_drift(times_s, offsets_m, 3, config_);
 }
 
 void AimTracker::start(const geometry::JointAngles& open_loop_command,
@@ -134,13 +159,7 @@ std::optional<Eigen::Vector2d> AimTracker::settled_landing() const {
 std::optional<Eigen::Vector2d> AimTracker::agreed_median(
     const std::vector<Eigen::Vector2d>& points) const {
   if (static_cast<int>(points.size()) < config_.landing_samples) return std::nullopt;
-  std::vector<double> xs;
-  std::vector<double> ys;
-  for (const Eigen::Vector2d& point : points) {
-    xs.push_back(point.x());
-    ys.push_back(point.y());
-  }
-  const Eigen::Vector2d median{median_of(xs), median_of(ys)};
+  const Eigen::Vector2d median = median_point(points);
   // Most points must agree with the median: a few stray detections (the
   // splash hidden by smoke, a glint) are outvoted, a jet still swinging is not.
   const auto agreeing = std::count_if(points.begin(), points.end(), [&](const auto& p) {
@@ -187,7 +206,6 @@ Eigen::Vector2d AimTracker::launch_drift_mps(const geometry::JointAngles& comman
   const hal::Timestamp origin = launched_.front().launched;
   std::vector<std::vector<Eigen::Vector2d>> bins;
   std::vector<double> bin_times;
-  std::vector<double> bin_counts;
   for (const LaunchedLanding& point : launched_) {
     const auto moved = referenced(point, command);
     if (!moved) continue;
@@ -196,58 +214,18 @@ Eigen::Vector2d AimTracker::launch_drift_mps(const geometry::JointAngles& comman
     if (bin >= bins.size()) {
       bins.resize(bin + 1);
       bin_times.resize(bin + 1, 0.0);
-      bin_counts.resize(bin + 1, 0.0);
     }
     bins[bin].push_back(*moved);
     bin_times[bin] += t;
-    bin_counts[bin] += 1.0;
   }
   std::vector<double> ts;
   std::vector<Eigen::Vector2d> points;
   for (std::size_t bin = 0; bin < bins.size(); ++bin) {
     if (bins[bin].size() < 3) continue;
-    std::vector<double> xs;
-    std::vector<double> ys;
-    for (const Eigen::Vector2d& p : bins[bin]) {
-      xs.push_back(p.x());
-      ys.push_back(p.y());
-    }
-    ts.push_back(bin_times[bin] / bin_counts[bin]);
-    points.emplace_back(median_of(xs), median_of(ys));
+    ts.push_back(bin_times[bin] / static_cast<double>(bins[bin].size()));
+    points.push_back(median_point(bins[bin]));
   }
-  const std::size_t n = ts.size();
-  if (n < 5 || ts.back() - ts.front() < 3.0) return Eigen::Vector2d::Zero();
-  double mean_t = 0.0;
-  Eigen::Vector2d mean_point = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_t += ts[i];
-    mean_point += points[i];
-  }
-  mean_t /= static_cast<double>(n);
-  mean_point /= static_cast<double>(n);
-  double spread_t = 0.0;
-  Eigen::Vector2d covariance = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    spread_t += (ts[i] - mean_t) * (ts[i] - mean_t);
-    covariance += (ts[i] - mean_t) * (points[i] - mean_point);
-  }
-  if (spread_t <= 0.0) return Eigen::Vector2d::Zero();
-  Eigen::Vector2d slope = covariance / spread_t;
-  double residuals = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    residuals += (points[i] - mean_point - slope * (ts[i] - mean_t)).squaredNorm();
-  }
-  const double standard_error =
-      std::sqrt(residuals / (2.0 * static_cast<double>(n - 2)) / spread_t);
-  // Student's t at 99% (two-sided) for n - 2 = 3 to 10 degrees of freedom.
-  constexpr std::array<double, 8> kStudentT99{5.841, 4.604, 4.032, 3.707,
-                                              3.499, 3.355, 3.250, 3.169};
-  const double critical = kStudentT99[std::min(n - 5, kStudentT99.size() - 1)];
-  if (slope.norm() < config_.min_drift_mps || slope.norm() < critical * standard_error) {
-    return Eigen::Vector2d::Zero();
-  }
-  if (slope.norm() > config_.max_drift_mps) slope *= config_.max_drift_mps / slope.norm();
-  return slope;
+  return significant_drift(ts, points, 5, config_);
 }
 
 std::optional<Eigen::Vector2d> AimTracker::launched_landing(
